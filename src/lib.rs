@@ -1,0 +1,16 @@
+//! scalecert: rigorous certificates that a delayed multiplex network rejects polynomial
+//! disturbances and does not amplify residual ones, uniformly in the number of agents.
+//!
+//! The theory is Proposition 1 of Xie and Russo, "On the design of scalable networks rejecting
+//! first order disturbances" (conditions C1-C3 and the bound (5)). Modules depend downwards only:
+//! `spec -> network -> {bound, measure} -> certify`.
+#![forbid(unsafe_code)]
+#![deny(clippy::float_cmp)]
+
+pub mod bound;
+pub mod certify;
+pub mod expr;
+pub mod interval;
+pub mod measure;
+pub mod network;
+pub mod spec;
