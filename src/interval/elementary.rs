@@ -1,0 +1,1 @@
+//! Elementary functions on intervals (filled in by the expression work).

@@ -1,0 +1,201 @@
+//! The checked configuration a spec file is turned into. Everything downstream reads these
+//! types only; no strings that still need interpreting travel past `spec`.
+
+use crate::expr::Expr;
+
+/// A whole formation spec, version 1 (DESIGN.md, "Spec file").
+#[derive(Clone, Debug)]
+pub struct Spec {
+    /// Free-form name shown in reports.
+    pub name: String,
+    /// n: dimension of each agent's state x_i.
+    pub dimension: usize,
+    pub topology: Topology,
+    pub agent: AgentModel,
+    pub protocol: Protocol,
+    pub disturbances: Vec<Disturbance>,
+    pub certificate: CertificateSettings,
+    pub simulation: SimulationSettings,
+    /// The optional `[design]` table.
+    pub design: Option<DesignSettings>,
+}
+
+/// Which graph family (or explicit graph) the agents form.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TopologyKind {
+    /// Concentric circles, circle k holding 4k robots (the seed formation).
+    Circles { circles: usize },
+    /// Each agent hears the agents just before and after it on a cycle.
+    Ring { agents: usize },
+    /// Each agent hears the agents just before and after it on a line.
+    Path { agents: usize },
+    /// rows x cols lattice, each agent hears its 4-neighbours.
+    Grid { rows: usize, cols: usize },
+    /// Explicit edges `(i, j)`: agent i hears agent j. Validated: indices < agents, no
+    /// self-loops, no duplicates.
+    Edges { agents: usize, edges: Vec<(usize, usize)> },
+}
+
+/// Which agents hear the (virtual) leader.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LeaderLinks {
+    All,
+    None,
+    /// Sorted, deduplicated, each index < agents.
+    Agents(Vec<usize>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Topology {
+    pub kind: TopologyKind,
+    /// Geometry scale in metres (circle radius step, ring/path/grid spacing).
+    pub spacing: f64,
+    pub leader: LeaderLinks,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum AgentModel {
+    /// x_i' = v_l(t) + u_i + d_i in hand coordinates (the seed's eq. (10)).
+    HandPosition,
+    /// Unicycle with heading, feedback-linearised at the hand, `hand_offset` = l_i > 0.
+    Unicycle { hand_offset: f64 },
+}
+
+/// The communication delay tau(t).
+#[derive(Clone, Debug)]
+pub enum Delay {
+    /// tau(t) = value >= 0.
+    Constant(f64),
+    /// tau(t) = expr(t), validated to lie in [0, max] for all t >= 0.
+    Varying { expr: Expr, max: f64 },
+}
+
+impl Delay {
+    /// tau_max, the bound used by the certificate.
+    pub fn max(&self) -> f64 {
+        match self {
+            Delay::Constant(v) => *v,
+            Delay::Varying { max, .. } => *max,
+        }
+    }
+}
+
+/// The multiplex protocol: q layers and the gain vectors, each of length q + 1.
+#[derive(Clone, Debug)]
+pub struct Protocol {
+    /// q, number of integral layers (0..=MAX_LAYERS).
+    pub layers: usize,
+    pub delay: Delay,
+    /// a_0..a_q
+    pub leader_gains: Vec<f64>,
+    /// c_0..c_q
+    pub delayed_gains: Vec<f64>,
+    /// b_0..b_q (default zeros)
+    pub instant_gains: Vec<f64>,
+    /// psi, an expression in `x` (default `x`); bounded slope checked on the coupling box.
+    pub coupling: Expr,
+}
+
+/// Largest number of multiplex layers a spec may ask for.
+pub const MAX_LAYERS: usize = 6;
+
+/// Disturbance on one agent: d_i(t) = w_i(t) + sum_m dbar_{i,m} t^m.
+#[derive(Clone, Debug)]
+pub struct Disturbance {
+    pub agent: usize,
+    /// dbar_{i,0}, dbar_{i,1}, ...: one vector of length `dimension` per power of t.
+    pub polynomial: Vec<Vec<f64>>,
+    /// w_i: one expression in `t` per component (length `dimension`), or empty for none.
+    pub residual: Vec<Expr>,
+}
+
+/// The p of the p-norms in C2, C3 and the bound (5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Norm {
+    One,
+    Two,
+    Inf,
+}
+
+impl Norm {
+    /// The name used in the JSON contract: "1", "2" or "inf".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Norm::One => "1",
+            Norm::Two => "2",
+            Norm::Inf => "inf",
+        }
+    }
+    /// The dual norm p* with 1/p + 1/p* = 1.
+    pub fn dual(self) -> Norm {
+        match self {
+            Norm::One => Norm::Inf,
+            Norm::Two => Norm::Two,
+            Norm::Inf => Norm::One,
+        }
+    }
+}
+
+/// How the transform T is chosen.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TransformChoice {
+    /// Searched globally over [-10, 10]^q for the objective.
+    Auto,
+    /// alpha_1..alpha_q as given (length q).
+    Fixed(Vec<f64>),
+}
+
+/// What the automatic transform search optimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Objective {
+    /// Minimise gamma = kappa / (sigma_bar - sigma_under).
+    Gain,
+    /// Maximise sigma_bar - sigma_under.
+    Margin,
+    /// Maximise lambda_hat.
+    Rate,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct CertificateSettings {
+    pub norm: Norm,
+    pub transform: TransformChoice,
+    pub objective: Objective,
+    /// Certify only where every argument of psi has |.| <= box (a local certificate).
+    pub coupling_box: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulationSettings {
+    pub horizon: f64,
+    /// v_l, length `dimension`.
+    pub leader_velocity: Vec<f64>,
+    pub rtol: f64,
+}
+
+/// Which gain vectors `design` may change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum GainKind {
+    Leader,
+    Delayed,
+    Instant,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DesignObjective {
+    /// Maximise the sum of the delayed gains c_k.
+    Coupling,
+    /// Maximise sigma_bar - sigma_under.
+    Margin,
+    /// Minimise gamma.
+    Gain,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignSettings {
+    pub free: Vec<GainKind>,
+    pub bounds: (f64, f64),
+    pub min_margin: f64,
+    pub transform_box: f64,
+    pub objective: DesignObjective,
+}
