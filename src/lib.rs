@@ -5,7 +5,7 @@
 //! first order disturbances" (conditions C1-C3 and the bound (5)). Modules depend downwards only:
 //! `spec -> network -> {bound, measure} -> certify`.
 #![forbid(unsafe_code)]
-#![deny(clippy::float_cmp)]
+#![cfg_attr(not(test), deny(clippy::float_cmp))]
 
 pub mod bound;
 pub mod certify;
