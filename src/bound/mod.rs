@@ -1,1 +1,124 @@
-//! placeholder
+//! Jacobian bounding: enclosures of the blocks A_bar_ii, A_bar_ij, B_bar_ij of the seed's
+//! eq. (4), generalised to q layers (DESIGN.md, "The model").
+//!
+//! With e = (x - x*, zeta_1, ..., zeta_q) and s_j = psi'(arg_j) the slope of the coupling on
+//! the link i <- j, every block is a (q+1) x (q+1) scalar matrix Kronecker a diagonal n x n
+//! matrix of slopes:
+//!
+//! ```text
+//! A_bar_ii = J (x) I_n + (-a l_i e_0 - b S_i) e_0^T     S_i = sum_{j in N_i} diag(s_j)
+//! A_bar_ij = b e_0^T (x) diag(s_j)                      (j in N_i, j != i)
+//! B_bar_ii = -c e_0^T (x) S_i,   B_bar_ij = c e_0^T (x) diag(s_j)
+//! ```
+//!
+//! where J is the upper shift (ones on the superdiagonal: r_k feeds the layer below), a, b, c
+//! are the leader, instant and delayed gain vectors (columns) and e_0 the first unit vector.
+//! f_i contributes nothing: in the hand-position model f_i = v_l(t) does not depend on x_i.
+//! A permutation of coordinates (an isometry of every p-norm) makes each block diagonal over
+//! the n components, so mu_p and ||.||_p of the blocks are maxima over components of the
+//! (q+1) x (q+1) scalar matrices built here; the certifier combines components (see there).
+
+use crate::expr::{Expr, Var};
+use crate::interval::Interval;
+use crate::measure::IMat;
+
+/// Why the slopes of the coupling could not be bounded.
+#[derive(Debug, thiserror::Error)]
+pub enum BoundError {
+    #[error("the slope of the coupling psi = {psi} is unbounded on {domain} (enclosure {enclosure})")]
+    Unbounded {
+        psi: String,
+        domain: String,
+        enclosure: String,
+    },
+    #[error("the slope of the coupling psi = {psi} cannot be evaluated on {domain}: {reason}")]
+    Undefined {
+        psi: String,
+        domain: String,
+        reason: String,
+    },
+}
+
+/// The domain of psi's argument: all of R, or [-box, box] for a local certificate.
+pub fn coupling_domain(coupling_box: Option<f64>) -> Interval {
+    match coupling_box {
+        Some(b) => Interval::symmetric(b),
+        None => Interval::ENTIRE,
+    }
+}
+
+/// An enclosure [s_lo, s_hi] of psi'(x) over the coupling domain.
+pub fn coupling_slopes(psi: &Expr, coupling_box: Option<f64>) -> Result<Interval, BoundError> {
+    let domain = coupling_domain(coupling_box);
+    let domain_text = match coupling_box {
+        Some(b) => format!("the coupling box [-{b}, {b}]"),
+        None => "all of R".to_string(),
+    };
+    let slope = psi
+        .derivative(Var::X)
+        .eval_interval(domain, Interval::ZERO)
+        .map_err(|e| BoundError::Undefined {
+            psi: psi.to_string(),
+            domain: domain_text.clone(),
+            reason: e.message,
+        })?;
+    if !slope.is_finite() {
+        return Err(BoundError::Unbounded {
+            psi: psi.to_string(),
+            domain: domain_text,
+            enclosure: slope.to_string(),
+        });
+    }
+    Ok(slope)
+}
+
+/// The gains of the protocol, each of length q + 1.
+#[derive(Clone, Debug)]
+pub struct Gains {
+    /// a_0..a_q
+    pub leader: Vec<f64>,
+    /// b_0..b_q
+    pub instant: Vec<f64>,
+    /// c_0..c_q
+    pub delayed: Vec<f64>,
+}
+
+impl Gains {
+    /// q, the number of layers.
+    pub fn layers(&self) -> usize {
+        self.leader.len() - 1
+    }
+}
+
+/// The scalar (q+1) x (q+1) block of A_bar_ii for one component, with sum of slopes `s_sum`:
+/// J + (-a l_i - b S) e_0^T.
+pub fn a_ii(g: &Gains, hears_leader: bool, s_sum: Interval) -> IMat {
+    let m = g.leader.len();
+    let mut a = IMat::zeros(m, m);
+    for k in 0..m {
+        if k + 1 < m {
+            a.set(k, k + 1, Interval::ONE);
+        }
+        let lead = if hears_leader {
+            Interval::point(g.leader[k])
+        } else {
+            Interval::ZERO
+        };
+        let v = -(lead + Interval::point(g.instant[k]) * s_sum);
+        a.set(k, 0, a.get(k, 0) + v);
+    }
+    a
+}
+
+/// The column vector u with A_bar_ij = u e_0^T s_j (instant couplings), i.e. u = b.
+pub fn instant_column(g: &Gains) -> Vec<Interval> {
+    g.instant.iter().map(|&v| Interval::point(v)).collect()
+}
+
+/// The column vector u with B_bar_ij = u e_0^T s_j (delayed couplings), i.e. u = c.
+pub fn delayed_column(g: &Gains) -> Vec<Interval> {
+    g.delayed.iter().map(|&v| Interval::point(v)).collect()
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,1 +1,148 @@
-//! placeholder
+//! The certifier: conditions C1-C3 of Proposition 1 (generalised to q layers), the transform
+//! T, and the constants sigma_bar, sigma_under, lambda_hat, kappa and gamma of the bound (5).
+//!
+//! Soundness: `sigma_bar` is a rigorous lower bound of
+//! -max_i [mu_p(T_i A_bar_ii T_i^-1) + sum_{j != i} ||T_i A_bar_ij T_j^-1||_p] over all states
+//! (or over the coupling box), `sigma_under` a rigorous upper bound of
+//! max_i sum_j ||T_i B_bar_ij T_j^-1||_p, and the verdict is `Certified` only when
+//! sigma_bar > sigma_under >= 0 holds for these bounds and C1 holds exactly.
+
+mod evaluate;
+mod explicit;
+mod rate;
+mod report;
+mod search;
+mod transform;
+
+pub use evaluate::{evaluate, C2Row, C3Row, Evaluation, Mode, Problem};
+pub use explicit::{explicit_check, reduced_matrices, ExplicitCheck};
+pub use rate::{lambda_approx, lambda_lower};
+pub use report::{Certificate, ClassReport, ConditionReport, Failure, SearchReport, Verdict};
+pub use search::{score, search, Score, SearchOutcome, SearchSettings};
+pub use transform::{t_inverse, t_matrix};
+
+use crate::bound::{coupling_slopes, BoundError, Gains};
+use crate::interval::{div_up, Interval};
+use crate::network::{family_classes, AgentClass, Network};
+use crate::spec::{Norm, Objective, Spec, TransformChoice};
+
+/// Settings of one certification; `from_spec` reads the spec's `[certificate]` table, and the
+/// CLI may override the norm and the transform.
+#[derive(Clone, Debug)]
+pub struct CertifyOptions {
+    pub norm: Norm,
+    pub transform: TransformChoice,
+    pub objective: Objective,
+    pub search: SearchSettings,
+}
+
+impl CertifyOptions {
+    pub fn from_spec(spec: &Spec) -> CertifyOptions {
+        let c = &spec.certificate;
+        CertifyOptions {
+            norm: c.norm,
+            transform: c.transform.clone(),
+            objective: c.objective,
+            search: SearchSettings::new(c.objective),
+        }
+    }
+}
+
+/// Why a certificate could not be computed at all (bad input that only shows here).
+#[derive(Debug, thiserror::Error)]
+pub enum CertifyError {
+    #[error(transparent)]
+    Slopes(#[from] BoundError),
+    #[error("certificate.transform has {given} values but the protocol has {layers} layers; give {layers} alphas")]
+    TransformLength { given: usize, layers: usize },
+}
+
+/// The classes a certificate covers: the family's (every N) or the instance's own.
+fn classes_for(spec: &Spec, net: &Network) -> (Vec<AgentClass>, bool) {
+    match family_classes(&spec.topology) {
+        Some(set) => (set.into_iter().collect(), true),
+        None => (net.classes().keys().copied().collect(), false),
+    }
+}
+
+/// Build the problem C2/C3 depend on.
+pub fn problem(spec: &Spec, net: &Network, norm: Norm) -> Result<(Problem, bool), CertifyError> {
+    let slopes = coupling_slopes(&spec.protocol.coupling, spec.certificate.coupling_box)?;
+    let (classes, uniform) = classes_for(spec, net);
+    let pr = &spec.protocol;
+    let gains = Gains {
+        leader: pr.leader_gains.clone(),
+        instant: pr.instant_gains.clone(),
+        delayed: pr.delayed_gains.clone(),
+    };
+    Ok((
+        Problem {
+            gains,
+            norm,
+            slopes,
+            dimension: spec.dimension,
+            classes,
+            tau_max: pr.delay.max(),
+        },
+        uniform,
+    ))
+}
+
+/// C1: psi(0) = 0, evaluated exactly in interval arithmetic. The offsets delta are derived
+/// from the desired positions, so x* makes every coupling argument zero and C1 reduces to
+/// psi(0) = 0. Returns (holds, |psi(0)| upper bound, decided).
+fn condition_c1(spec: &Spec) -> (bool, f64, bool) {
+    match spec
+        .protocol
+        .coupling
+        .eval_interval(Interval::ZERO, Interval::ZERO)
+    {
+        Ok(v) if v.is_point() && v.contains(0.0) => (true, 0.0, true),
+        Ok(v) if !v.contains(0.0) => (false, v.mig(), true),
+        Ok(v) => (false, v.mag(), false),
+        Err(_) => (false, f64::INFINITY, false),
+    }
+}
+
+/// Certify `spec` on the network `net`.
+pub fn certify(spec: &Spec, net: &Network, opts: &CertifyOptions) -> Result<Certificate, CertifyError> {
+    let (p, uniform) = problem(spec, net, opts.norm)?;
+    let q = p.gains.layers();
+    let (alpha, outcome) = match &opts.transform {
+        TransformChoice::Fixed(a) => {
+            if a.len() != q {
+                return Err(CertifyError::TransformLength { given: a.len(), layers: q });
+            }
+            (a.clone(), None)
+        }
+        TransformChoice::Auto => {
+            let mut s = opts.search.clone();
+            s.objective = opts.objective;
+            let o = search(&p, &s);
+            (o.alpha.clone(), Some(o))
+        }
+    };
+    let point: Vec<Interval> = alpha.iter().map(|&a| Interval::point(a)).collect();
+    let rigorous = evaluate(&p, &point, Mode::Upper);
+    let approx = evaluate(&p, &point, Mode::Approx).ok();
+    let (c1_holds, c1_value, c1_decided) = condition_c1(spec);
+    let explicit = explicit_check(&p, net, &point);
+    Ok(report::assemble(report::Inputs {
+        spec,
+        net,
+        problem: &p,
+        uniform,
+        alpha,
+        rigorous,
+        approx,
+        c1: (c1_holds, c1_value, c1_decided),
+        explicit,
+        search: outcome,
+        opts,
+    }))
+}
+
+/// gamma = kappa / (sigma_bar - sigma_under), rounded up; `None` when the margin is not positive.
+pub fn gamma_upper(kappa: f64, margin: f64) -> Option<f64> {
+    (margin > 0.0).then(|| div_up(kappa, margin))
+}

@@ -1,0 +1,219 @@
+//! Evaluation of C2 and C3 per agent class for one transform (a point) or a box of
+//! transforms, in one of three modes: approximate (fast floats, for the search), upper
+//! (rigorous upper bounds of the sup over the box: what a certificate needs) and lower
+//! (rigorous lower bounds of the inf over the box: what the branch and bound prunes with).
+//!
+//! For agent i with class (l_i, d_i) and slopes s in [s_lo, s_hi] on each of its d_i links,
+//! with P(S) = T_i A_bar_ii(S) T_i^-1, beta = ||T (b e_0^T) T^-1||_p = |T b|_p |e_0^T T^-1|_p*
+//! and gamma_c = |T c|_p |e_0^T T^-1|_p* (rank-one blocks):
+//!
+//! * n >= 2 components can take different slopes, so the worst diagonal block and the worst
+//!   off-diagonal blocks are attained separately and
+//!   `C2_i = max_{S in {d s_lo, d s_hi}} mu_p(P(S)) + d beta max|s|`;
+//!   mu_p is convex and P affine in S, so the sup over S is at an endpoint.
+//! * n = 1 couples them: C2_i is the sup of a convex function of (s_1..s_d) over a box, so it
+//!   is attained at a vertex; by symmetry only the number m of links at s_hi matters:
+//!   `C2_i = max_{m=0..d} mu_p(P(m s_hi + (d-m) s_lo)) + beta (m |s_hi| + (d-m) |s_lo|)`.
+//! * `C3_i = sum_j ||T B_bar_ij T^-1|| = gamma_c (|S_i| + sum_j |s_j|) <= 2 d gamma_c max|s|`,
+//!   attained when all slopes sit at the larger magnitude.
+//!
+//! Both are exact sups over all states (up to the rounding of the chosen mode).
+
+use super::transform::{t_inverse, t_inverse_first_row, t_matrix, t_times};
+use crate::bound::{a_ii, delayed_column, instant_column, Gains};
+use crate::interval::{add_down, add_up, mul_down, mul_up, Interval};
+use crate::measure::{self, IMat, MeasureError};
+use crate::network::AgentClass;
+use crate::spec::Norm;
+
+/// Which bound an evaluation produces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Floating-point estimates, not rigorous.
+    Approx,
+    /// Rigorous upper bounds of the sup over the transform box.
+    Upper,
+    /// Rigorous lower bounds of the inf over the transform box.
+    Lower,
+}
+
+impl Mode {
+    fn add(self, a: f64, b: f64) -> f64 {
+        match self {
+            Mode::Approx => a + b,
+            Mode::Upper => add_up(a, b),
+            Mode::Lower => add_down(a, b),
+        }
+    }
+    fn mul(self, a: f64, b: f64) -> f64 {
+        match self {
+            Mode::Approx => a * b,
+            Mode::Upper => mul_up(a, b),
+            Mode::Lower => mul_down(a, b),
+        }
+    }
+    fn mu(self, m: &IMat, p: Norm) -> Result<f64, MeasureError> {
+        match self {
+            Mode::Approx => Ok(measure::mu_approx(&m.mid(), p)),
+            Mode::Upper => measure::mu_upper(m, p),
+            Mode::Lower => Ok(measure::mu_lower(m, p)),
+        }
+    }
+    fn norm(self, m: &IMat, p: Norm) -> Result<f64, MeasureError> {
+        match self {
+            Mode::Approx => Ok(measure::norm_approx(&m.mid(), p)),
+            Mode::Upper => measure::norm_upper(m, p),
+            Mode::Lower => Ok(measure::norm_lower(m, p)),
+        }
+    }
+    fn vec_norm(self, v: &[Interval], p: Norm) -> f64 {
+        match self {
+            Mode::Lower => measure::vec_norm_lower(v, p),
+            _ => measure::vec_norm_upper(v, p),
+        }
+    }
+}
+
+/// What C2 and C3 depend on, fixed for one certificate.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    pub gains: Gains,
+    pub norm: Norm,
+    /// Enclosure of psi' over the coupling domain.
+    pub slopes: Interval,
+    /// n
+    pub dimension: usize,
+    /// The agent classes the certificate must cover.
+    pub classes: Vec<AgentClass>,
+    /// tau_max
+    pub tau_max: f64,
+}
+
+/// C2 of one class split as the paper's row of Lemma 1: the diagonal term mu_p(T A_ii T^-1)
+/// and the off-diagonal norms, `high` of them at the larger slope and `low` at the other.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct C2Row {
+    pub diagonal: f64,
+    pub off_high: f64,
+    pub off_low: f64,
+    pub count_high: usize,
+    pub value: f64,
+}
+
+/// C3 of one class as a row: diagonal block norm and the per-link norm.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct C3Row {
+    pub diagonal: f64,
+    pub per_link: f64,
+    pub value: f64,
+}
+
+/// The evaluation of all classes at one transform (or over one box).
+#[derive(Clone, Debug)]
+pub struct Evaluation {
+    pub mode: Mode,
+    pub c2: Vec<C2Row>,
+    pub c3: Vec<C3Row>,
+    /// Index into `Problem::classes` of the largest C2_i.
+    pub c2_worst: usize,
+    pub c3_worst: usize,
+    /// kappa = ||T||_p ||T^-1||_p
+    pub kappa: f64,
+}
+
+impl Evaluation {
+    pub fn c2_max(&self) -> f64 {
+        self.c2[self.c2_worst].value
+    }
+    pub fn c3_max(&self) -> f64 {
+        self.c3[self.c3_worst].value
+    }
+    /// sigma_bar = -max_i C2_i.
+    pub fn sigma_bar(&self) -> f64 {
+        -self.c2_max()
+    }
+    /// sigma_under = max_i C3_i (>= 0).
+    pub fn sigma_under(&self) -> f64 {
+        self.c3_max().max(0.0)
+    }
+    /// sigma_bar - sigma_under, rounded in the direction of the mode (a rigorous lower bound
+    /// in `Upper` mode, where C2 and C3 are upper bounds; an upper bound in `Lower` mode).
+    pub fn margin(&self) -> f64 {
+        match self.mode {
+            Mode::Approx => self.sigma_bar() - self.sigma_under(),
+            Mode::Upper => crate::interval::sub_down(self.sigma_bar(), self.sigma_under()),
+            Mode::Lower => crate::interval::sub_up(self.sigma_bar(), self.sigma_under()),
+        }
+    }
+}
+
+/// Evaluate every class at the transform box `alpha` (q intervals).
+pub fn evaluate(p: &Problem, alpha: &[Interval], mode: Mode) -> Result<Evaluation, MeasureError> {
+    let t = t_matrix(alpha);
+    let ti = t_inverse(alpha);
+    let row1 = t_inverse_first_row(alpha);
+    let row1_norm = mode.vec_norm(&row1, p.norm.dual());
+    let beta = mode.mul(mode.vec_norm(&t_times(alpha, &instant_column(&p.gains)), p.norm), row1_norm);
+    let gamma_c = mode.mul(mode.vec_norm(&t_times(alpha, &delayed_column(&p.gains)), p.norm), row1_norm);
+    let kappa = mode.mul(mode.norm(&t, p.norm)?, mode.norm(&ti, p.norm)?);
+    let (s_lo, s_hi) = (p.slopes.lo(), p.slopes.hi());
+    let smag = p.slopes.mag();
+    let instant_free = p.gains.instant.iter().all(|&b| b == 0.0);
+    // mu_p(T A_ii(S) T^-1); without instant gains it does not depend on S.
+    let mut cache: Vec<(bool, Interval, f64)> = Vec::new();
+    let mut mu_of = |leader: bool, s_sum: Interval| -> Result<f64, MeasureError> {
+        let key = if instant_free { Interval::ZERO } else { s_sum };
+        if let Some(&(_, _, v)) = cache.iter().find(|(l, s, _)| *l == leader && *s == key) {
+            return Ok(v);
+        }
+        let m = &(&t * &a_ii(&p.gains, leader, key)) * &ti;
+        let v = mode.mu(&m, p.norm)?;
+        cache.push((leader, key, v));
+        Ok(v)
+    };
+    let mut c2 = Vec::with_capacity(p.classes.len());
+    let mut c3 = Vec::with_capacity(p.classes.len());
+    for class in &p.classes {
+        let d = class.in_degree;
+        let df = Interval::point(d as f64);
+        let row = if p.dimension >= 2 || d == 0 || instant_free {
+            let lo = mu_of(class.hears_leader, df * Interval::point(s_lo))?;
+            let hi = mu_of(class.hears_leader, df * Interval::point(s_hi))?;
+            let diagonal = lo.max(hi);
+            let link = mode.mul(beta, smag);
+            let value = mode.add(diagonal, mode.mul(d as f64, link));
+            C2Row { diagonal, off_high: link, off_low: link, count_high: d, value }
+        } else {
+            let (lo_mag, hi_mag) = (s_lo.abs(), s_hi.abs());
+            let (off_high, off_low) = (mode.mul(beta, hi_mag), mode.mul(beta, lo_mag));
+            let mut best: Option<C2Row> = None;
+            for m in 0..=d {
+                let s_sum = Interval::point(m as f64) * Interval::point(s_hi)
+                    + Interval::point((d - m) as f64) * Interval::point(s_lo);
+                let diagonal = mu_of(class.hears_leader, s_sum)?;
+                let off = mode.add(mode.mul(m as f64, off_high), mode.mul((d - m) as f64, off_low));
+                let value = mode.add(diagonal, off);
+                if best.is_none_or(|b| value > b.value) {
+                    best = Some(C2Row { diagonal, off_high, off_low, count_high: m, value });
+                }
+            }
+            best.expect("internal: at least one vertex")
+        };
+        c2.push(row);
+        let per_link = mode.mul(gamma_c, smag);
+        let diagonal = mode.mul(d as f64, per_link);
+        c3.push(C3Row { diagonal, per_link, value: mode.mul(2.0, diagonal) });
+    }
+    let argmax = |v: &mut dyn Iterator<Item = f64>| {
+        let mut best = (0, f64::NEG_INFINITY);
+        for (i, x) in v.enumerate() {
+            if x > best.1 {
+                best = (i, x);
+            }
+        }
+        best.0
+    };
+    let c2_worst = argmax(&mut c2.iter().map(|r| r.value));
+    let c3_worst = argmax(&mut c3.iter().map(|r| r.value));
+    Ok(Evaluation { mode, c2, c3, c2_worst, c3_worst, kappa })
+}

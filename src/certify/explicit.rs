@@ -1,0 +1,91 @@
+//! The explicit per-agent check on the instance graph: the reduced N x N matrices of the
+//! seed's Lemma 1, A_hat (diagonal mu_p(T_i A_bar_ii T_i^-1), off-diagonal
+//! ||T_i A_bar_ij T_j^-1||_p) and B_hat (||T_i B_bar_ij T_j^-1||_p), built row by row from the
+//! graph as faer sparse matrices, and mu_inf(A_hat), ||B_hat||_inf with their worst rows.
+//! With the G-norm max_i |e_i|_p (Remark 3) these are exactly the left-hand sides of C2 and
+//! C3 maximised over agents. Each row is taken at the state that is worst for that row (the
+//! slopes of C2Row), so the row sums are the per-agent sups.
+
+use super::evaluate::{evaluate, Mode, Problem};
+use crate::interval::Interval;
+use crate::measure::{ReducedBuilder, ReducedMatrix};
+use crate::network::{AgentClass, Network};
+use serde_json::{json, Value};
+
+/// The result of the explicit check.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExplicitCheck {
+    pub agents: usize,
+    /// mu_inf(A_hat): max_i C2_i over the instance, rounded up.
+    pub c2_max: f64,
+    pub c2_worst_agent: usize,
+    /// ||B_hat||_inf: max_i C3_i over the instance, rounded up.
+    pub c3_max: f64,
+    pub c3_worst_agent: usize,
+    /// -c2_max > c3_max >= 0.
+    pub certified: bool,
+    /// The per-agent maxima agree with the per-class values (to rounding of the row sums).
+    pub consistent: bool,
+    /// Stored entries of A_hat and B_hat.
+    pub nonzeros: usize,
+}
+
+impl ExplicitCheck {
+    pub fn to_json(&self) -> Value {
+        json!({
+            "agents": self.agents,
+            "c2_max": self.c2_max,
+            "c2_worst_agent": self.c2_worst_agent,
+            "c3_max": self.c3_max,
+            "c3_worst_agent": self.c3_worst_agent,
+            "certified": self.certified,
+            "consistent": self.consistent,
+            "nonzeros": self.nonzeros,
+        })
+    }
+}
+
+/// Build A_hat and B_hat for the instance at transform `alpha` (point intervals).
+pub fn reduced_matrices(p: &Problem, net: &Network, alpha: &[Interval]) -> Option<(ReducedMatrix, ReducedMatrix, (f64, f64))> {
+    let classes: Vec<AgentClass> = net.classes().keys().copied().collect();
+    let local = Problem { classes: classes.clone(), ..p.clone() };
+    let ev = evaluate(&local, alpha, Mode::Upper).ok()?;
+    let g = net.graph();
+    let n = net.agents();
+    let mut a_hat = ReducedBuilder::new(n, g.edges() + n);
+    let mut b_hat = ReducedBuilder::new(n, g.edges() + n);
+    let mut off_a: Vec<(usize, f64)> = Vec::new();
+    let mut off_b: Vec<(usize, f64)> = Vec::new();
+    for i in 0..n {
+        let k = classes.binary_search(&net.class_of(i)).ok()?;
+        let (r2, r3) = (&ev.c2[k], &ev.c3[k]);
+        off_a.clear();
+        off_b.clear();
+        for (t, &j) in g.neighbours(i).iter().enumerate() {
+            let v = if t < r2.count_high { r2.off_high } else { r2.off_low };
+            off_a.push((j as usize, v));
+            off_b.push((j as usize, r3.per_link));
+        }
+        a_hat.push_row(r2.diagonal, &off_a).ok()?;
+        b_hat.push_row(r3.diagonal, &off_b).ok()?;
+    }
+    Some((a_hat.finish().ok()?, b_hat.finish().ok()?, (ev.c2_max(), ev.c3_max())))
+}
+
+/// The explicit check; `None` when a verified bound fails (the verdict is then inconclusive).
+pub fn explicit_check(p: &Problem, net: &Network, alpha: &[Interval]) -> Option<ExplicitCheck> {
+    let (a_hat, b_hat, (c2_class, c3_class)) = reduced_matrices(p, net, alpha)?;
+    let c2 = a_hat.mu_inf_upper();
+    let c3 = b_hat.norm_inf_upper();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300);
+    Some(ExplicitCheck {
+        agents: net.agents(),
+        c2_max: c2.value,
+        c2_worst_agent: c2.row,
+        c3_max: c3.value,
+        c3_worst_agent: c3.row,
+        certified: -c2.value > c3.value.max(0.0),
+        consistent: close(c2.value, c2_class) && close(c3.value, c3_class),
+        nonzeros: a_hat.nnz() + b_hat.nnz(),
+    })
+}

@@ -1,0 +1,396 @@
+//! Global search for the transform parameters alpha in [-B, B]^q.
+//!
+//! 1. a coarse grid, evaluated in parallel with fast floating-point bounds;
+//! 2. Nelder-Mead refinement from the best few grid points;
+//! 3. branch and bound with rigorous interval bounds over boxes of alphas, which either
+//!    proves that no box can beat the incumbent by more than a tolerance (the reported
+//!    optimality gap) or finds a better point and refines it. Because the bounds are
+//!    rigorous, a certifying transform is found whenever one exists with a margin above the
+//!    tolerance, and when none is found the search has proven that no transform in the box
+//!    certifies.
+//!
+//! Every step is deterministic: the parallel grid keeps its order and ties break by index.
+
+use super::evaluate::{evaluate, Evaluation, Mode, Problem};
+use super::rate::lambda_approx;
+use crate::interval::{div_down, Interval};
+use crate::spec::Objective;
+use rayon::prelude::*;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// How an objective value compares: certifying transforms above all others, then by value
+/// (for non-certifying ones the value is the margin, so the search climbs towards
+/// feasibility first).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Score {
+    pub feasible: bool,
+    /// The objective to maximise: margin, -gamma or lambda_hat; for infeasible, the margin.
+    pub value: f64,
+}
+
+impl Score {
+    pub const WORST: Score = Score {
+        feasible: false,
+        value: f64::NEG_INFINITY,
+    };
+
+    fn cmp(&self, o: &Score) -> Ordering {
+        self.feasible
+            .cmp(&o.feasible)
+            .then(self.value.total_cmp(&o.value))
+    }
+
+    /// Whether `self` (an upper bound) may beat `incumbent` by more than `tol`.
+    fn may_beat(&self, incumbent: &Score, tol: f64) -> bool {
+        match (self.feasible, incumbent.feasible) {
+            (true, false) => true,
+            (false, true) => false,
+            _ => self.value > incumbent.value + tol,
+        }
+    }
+}
+
+/// The score of an evaluation: a point estimate (Approx/Upper mode) or, from a Lower-mode
+/// evaluation of a box, an upper bound of the score over the box.
+pub fn score(ev: &Evaluation, objective: Objective, tau: f64) -> Score {
+    let margin = ev.margin();
+    if margin.is_nan() || margin <= 0.0 {
+        return Score {
+            feasible: false,
+            value: if margin.is_nan() { f64::NEG_INFINITY } else { margin },
+        };
+    }
+    let upper = ev.mode == Mode::Lower;
+    let value = match objective {
+        Objective::Margin => margin,
+        Objective::Gain => {
+            if upper {
+                -div_down(ev.kappa, margin)
+            } else {
+                -ev.kappa / margin
+            }
+        }
+        Objective::Rate => {
+            let l = lambda_approx(ev.sigma_bar(), ev.sigma_under(), tau).unwrap_or(0.0);
+            if upper {
+                l * (1.0 + 1e-12) + 1e-300
+            } else {
+                l
+            }
+        }
+    };
+    Score {
+        feasible: true,
+        value,
+    }
+}
+
+/// Knobs of the search (defaults are what `certify` uses).
+#[derive(Clone, Debug)]
+pub struct SearchSettings {
+    /// B: alphas lie in [-B, B]^q.
+    pub half_width: f64,
+    pub objective: Objective,
+    /// Relative optimality tolerance proven by the branch and bound.
+    pub rel_tol: f64,
+    /// Most boxes the branch and bound may bound before it stops with the gap it has.
+    pub max_boxes: usize,
+}
+
+impl SearchSettings {
+    pub fn new(objective: Objective) -> SearchSettings {
+        SearchSettings {
+            half_width: 10.0,
+            objective,
+            rel_tol: 1e-4,
+            max_boxes: 60_000,
+        }
+    }
+}
+
+/// What the search found and how it knows.
+#[derive(Clone, Debug)]
+pub struct SearchOutcome {
+    pub alpha: Vec<f64>,
+    pub score: Score,
+    pub grid_points: usize,
+    pub local_starts: usize,
+    pub boxes: usize,
+    /// sup of the score upper bounds over the boxes not pruned, minus the incumbent's score
+    /// (in objective units; 0 when everything was pruned); `None` when the best score is
+    /// infeasible and some box may still hold a feasible transform.
+    pub gap: Option<f64>,
+    /// true when every box was pruned within the tolerance (the gap is proven).
+    pub complete: bool,
+}
+
+fn point_score(p: &Problem, a: &[f64], objective: Objective) -> Score {
+    let iv: Vec<Interval> = a.iter().map(|&x| Interval::point(x)).collect();
+    match evaluate(p, &iv, Mode::Approx) {
+        Ok(ev) => score(&ev, objective, p.tau_max),
+        Err(_) => Score::WORST,
+    }
+}
+
+fn box_upper(p: &Problem, b: &[Interval], objective: Objective) -> Score {
+    match evaluate(p, b, Mode::Lower) {
+        Ok(ev) => score(&ev, objective, p.tau_max),
+        Err(_) => Score {
+            feasible: true,
+            value: f64::INFINITY,
+        },
+    }
+}
+
+fn grid_size(q: usize) -> usize {
+    match q {
+        1 => 201,
+        2 => 41,
+        3 => 15,
+        4 => 9,
+        _ => 5,
+    }
+}
+
+/// Nelder-Mead on the score, clamped to the box, from `start` with initial step `step`.
+fn nelder_mead(
+    p: &Problem,
+    start: &[f64],
+    step: f64,
+    s: &SearchSettings,
+    iters: usize,
+) -> (Vec<f64>, Score) {
+    let q = start.len();
+    let clamp = |v: &mut Vec<f64>| {
+        for x in v.iter_mut() {
+            *x = x.clamp(-s.half_width, s.half_width);
+        }
+    };
+    let f = |v: &[f64]| point_score(p, v, s.objective);
+    let mut simplex: Vec<(Vec<f64>, Score)> = Vec::with_capacity(q + 1);
+    simplex.push((start.to_vec(), f(start)));
+    for k in 0..q {
+        let mut v = start.to_vec();
+        v[k] += if v[k] + step <= s.half_width { step } else { -step };
+        clamp(&mut v);
+        let sc = f(&v);
+        simplex.push((v, sc));
+    }
+    for _ in 0..iters {
+        simplex.sort_by(|a, b| b.1.cmp(&a.1));
+        let best = simplex[0].1;
+        let worst = simplex[q].1;
+        let size: f64 = simplex[1..]
+            .iter()
+            .map(|(v, _)| v.iter().zip(&simplex[0].0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max);
+        if size < 1e-11 * (1.0 + simplex[0].0.iter().fold(0.0_f64, |m, x| m.max(x.abs()))) {
+            break;
+        }
+        let _ = (best, worst);
+        let centroid: Vec<f64> = (0..q)
+            .map(|k| simplex[..q].iter().map(|(v, _)| v[k]).sum::<f64>() / q as f64)
+            .collect();
+        let along = |t: f64| -> Vec<f64> {
+            let mut v: Vec<f64> = (0..q)
+                .map(|k| centroid[k] + t * (simplex[q].0[k] - centroid[k]))
+                .collect();
+            clamp(&mut v);
+            v
+        };
+        let r = along(-1.0);
+        let fr = f(&r);
+        if fr.cmp(&simplex[0].1) == Ordering::Greater {
+            let e = along(-2.0);
+            let fe = f(&e);
+            simplex[q] = if fe.cmp(&fr) == Ordering::Greater { (e, fe) } else { (r, fr) };
+            continue;
+        }
+        if fr.cmp(&simplex[q - 1].1) == Ordering::Greater {
+            simplex[q] = (r, fr);
+            continue;
+        }
+        let outside = fr.cmp(&simplex[q].1) == Ordering::Greater;
+        let c = along(if outside { -0.5 } else { 0.5 });
+        let fc = f(&c);
+        let accept = if outside { &fr } else { &simplex[q].1 };
+        if fc.cmp(accept) != Ordering::Less {
+            simplex[q] = (c, fc);
+            continue;
+        }
+        let b0 = simplex[0].0.clone();
+        for item in simplex.iter_mut().skip(1) {
+            let mut v: Vec<f64> = item.0.iter().zip(&b0).map(|(x, b)| b + 0.5 * (x - b)).collect();
+            clamp(&mut v);
+            let sc = f(&v);
+            *item = (v, sc);
+        }
+    }
+    simplex.sort_by(|a, b| b.1.cmp(&a.1));
+    simplex.swap_remove(0)
+}
+
+struct Node {
+    upper: Score,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    seq: usize,
+}
+impl PartialEq for Node {
+    fn eq(&self, o: &Node) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Node {}
+impl PartialOrd for Node {
+    fn partial_cmp(&self, o: &Node) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Node {
+    fn cmp(&self, o: &Node) -> Ordering {
+        self.upper.cmp(&o.upper).then(o.seq.cmp(&self.seq))
+    }
+}
+
+fn as_box(lo: &[f64], hi: &[f64]) -> Vec<Interval> {
+    lo.iter().zip(hi).map(|(&a, &b)| Interval::new(a, b)).collect()
+}
+
+/// Search alpha in [-B, B]^q for the best score.
+pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
+    let q = p.gains.layers();
+    if q == 0 {
+        return SearchOutcome {
+            alpha: vec![],
+            score: point_score(p, &[], s.objective),
+            grid_points: 1,
+            local_starts: 0,
+            boxes: 0,
+            gap: Some(0.0),
+            complete: true,
+        };
+    }
+    let b = s.half_width;
+    let g = grid_size(q);
+    let step = 2.0 * b / (g - 1) as f64;
+    let total = g.pow(q as u32);
+    let coords = |mut idx: usize| -> Vec<f64> {
+        (0..q)
+            .map(|_| {
+                let k = idx % g;
+                idx /= g;
+                -b + step * k as f64
+            })
+            .collect()
+    };
+    let scores: Vec<Score> = (0..total)
+        .into_par_iter()
+        .map(|i| point_score(p, &coords(i), s.objective))
+        .collect();
+    let mut order: Vec<usize> = (0..total).collect();
+    order.sort_by(|&i, &j| scores[j].cmp(&scores[i]).then(i.cmp(&j)));
+    // Start Nelder-Mead from the best grid points that are not neighbours of a better start.
+    let mut starts: Vec<Vec<f64>> = Vec::new();
+    for &i in &order {
+        let c = coords(i);
+        let near = starts
+            .iter()
+            .any(|st| st.iter().zip(&c).all(|(a, b)| (a - b).abs() <= 1.5 * step));
+        if !near {
+            starts.push(c);
+        }
+        if starts.len() == 6 {
+            break;
+        }
+    }
+    let refined: Vec<(Vec<f64>, Score)> = starts
+        .par_iter()
+        .map(|st| nelder_mead(p, st, 0.5 * step, s, 400 * q))
+        .collect();
+    let mut best = refined
+        .iter()
+        .cloned()
+        .reduce(|a, b| if b.1.cmp(&a.1) == Ordering::Greater { b } else { a })
+        .expect("internal: at least one start");
+
+    // Branch and bound over boxes of alphas.
+    let tol = |inc: &Score| (s.rel_tol * inc.value.abs()).max(1e-12);
+    let mut heap = BinaryHeap::new();
+    let mut seq = 0usize;
+    let cells = 4usize;
+    let cw = 2.0 * b / cells as f64;
+    for i in 0..cells.pow(q as u32) {
+        let mut idx = i;
+        let lo: Vec<f64> = (0..q)
+            .map(|_| {
+                let k = idx % cells;
+                idx /= cells;
+                -b + cw * k as f64
+            })
+            .collect();
+        let hi: Vec<f64> = lo.iter().map(|x| (x + cw).min(b)).collect();
+        let upper = box_upper(p, &as_box(&lo, &hi), s.objective);
+        heap.push(Node { upper, lo, hi, seq });
+        seq += 1;
+    }
+    let mut boxes = heap.len();
+    let mut complete = true;
+    while let Some(node) = heap.pop() {
+        if !node.upper.may_beat(&best.1, tol(&best.1)) {
+            heap.push(node);
+            break;
+        }
+        if boxes >= s.max_boxes {
+            complete = false;
+            heap.push(node);
+            break;
+        }
+        let mid: Vec<f64> = node.lo.iter().zip(&node.hi).map(|(a, b)| 0.5 * (a + b)).collect();
+        let ms = point_score(p, &mid, s.objective);
+        if ms.cmp(&best.1) == Ordering::Greater {
+            let w = node.lo.iter().zip(&node.hi).map(|(a, b)| b - a).fold(0.0, f64::max);
+            let r = nelder_mead(p, &mid, 0.25 * w, s, 200 * q);
+            best = if r.1.cmp(&ms) == Ordering::Greater { r } else { (mid.clone(), ms) };
+        }
+        let k = (0..q)
+            .max_by(|&i, &j| {
+                (node.hi[i] - node.lo[i])
+                    .total_cmp(&(node.hi[j] - node.lo[j]))
+                    .then(j.cmp(&i))
+            })
+            .expect("internal: q >= 1");
+        let split = 0.5 * (node.lo[k] + node.hi[k]);
+        for half in 0..2 {
+            let (mut lo, mut hi) = (node.lo.clone(), node.hi.clone());
+            if half == 0 {
+                hi[k] = split;
+            } else {
+                lo[k] = split;
+            }
+            let upper = box_upper(p, &as_box(&lo, &hi), s.objective);
+            boxes += 1;
+            if upper.may_beat(&best.1, tol(&best.1)) {
+                heap.push(Node { upper, lo, hi, seq });
+                seq += 1;
+            }
+        }
+    }
+    let top = heap.peek().map(|n| n.upper);
+    let gap = match top {
+        None => Some(0.0),
+        Some(u) if u.feasible == best.1.feasible => Some((u.value - best.1.value).max(0.0)),
+        Some(u) if !u.feasible => Some(0.0),
+        Some(_) => None,
+    };
+    SearchOutcome {
+        alpha: best.0,
+        score: best.1,
+        grid_points: total,
+        local_starts: starts.len(),
+        boxes,
+        gap,
+        complete,
+    }
+}

@@ -1,0 +1,76 @@
+//! Raw command-line arguments (clap), converted once into typed settings.
+
+use crate::spec::{Norm, TransformChoice};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Rigorous scalability certificates for delayed multiplex networks.
+#[derive(Debug, Parser)]
+#[command(name = "scalecert", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Certify conditions C1-C3 and compute the constants of the bound (5).
+    Certify(CertifyArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CertifyArgs {
+    /// The formation spec (TOML).
+    pub spec: PathBuf,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// The p of the p-norms (overrides certificate.norm).
+    #[arg(long, value_enum)]
+    pub norm: Option<NormArg>,
+    /// `auto` or the alphas `A1,A2,...` (overrides certificate.transform).
+    #[arg(long, allow_hyphen_values = true)]
+    pub transform: Option<String>,
+    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum NormArg {
+    #[value(name = "1")]
+    One,
+    #[value(name = "2")]
+    Two,
+    #[value(name = "inf")]
+    Inf,
+}
+
+impl From<NormArg> for Norm {
+    fn from(n: NormArg) -> Norm {
+        match n {
+            NormArg::One => Norm::One,
+            NormArg::Two => Norm::Two,
+            NormArg::Inf => Norm::Inf,
+        }
+    }
+}
+
+/// `auto` or comma-separated finite numbers.
+pub fn parse_transform(s: &str) -> Result<TransformChoice, String> {
+    if s.trim() == "auto" {
+        return Ok(TransformChoice::Auto);
+    }
+    let mut v = Vec::new();
+    for part in s.split(',') {
+        let x: f64 = part
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{}` is not a number; expected `auto` or alphas like `-0.6,-1.5`", part.trim()))?;
+        if !x.is_finite() {
+            return Err(format!("`{}` is not finite; alphas must be finite numbers", part.trim()));
+        }
+        v.push(x);
+    }
+    Ok(TransformChoice::Fixed(v))
+}

@@ -1,0 +1,149 @@
+//! The certificate against an independent computation (tests/common/reference.rs): full
+//! Kronecker blocks, LU inverse, dense eigen/SVD, vertex enumeration, and a brute-force grid
+//! search over the transform parameters. Tolerances: the library's numbers are rigorous
+//! bounds of the exact values, off by a few ulps of the block entries (~1e-15 relative);
+//! the reference's eigen/SVD are backward stable (~1e-15). Hence 1e-9 for the constants at a
+//! given transform. The optimum: the reference's nested grids end with a step of ~1e-6 near
+//! a smooth maximum, so its objective is within ~1e-11 of the true maximum; the library's
+//! branch and bound proves its own gap (<= 1e-4 relative); we require 1e-6 relative.
+
+mod common;
+
+use common::reference::{grid_max, lambda_hat, Model, P};
+use scalecert::certify::{certify, Certificate, CertifyOptions};
+use scalecert::spec::{self, Norm, Objective, Override};
+
+fn load(path: &str, sets: &[&str]) -> (spec::Spec, scalecert::network::Network) {
+    let src = std::fs::read_to_string(path).expect("example exists");
+    let ov: Vec<Override> = sets.iter().map(|s| s.parse().expect("override")).collect();
+    let spec = spec::parse(&src, path, &ov).expect("example parses");
+    let net = scalecert::network::Network::build(&spec.topology).expect("network builds");
+    (spec, net)
+}
+
+fn run(path: &str, sets: &[&str]) -> (spec::Spec, Certificate) {
+    let (spec, net) = load(path, sets);
+    let opts = CertifyOptions::from_spec(&spec);
+    let cert = certify(&spec, &net, &opts).expect("certify runs");
+    (spec, cert)
+}
+
+fn model(spec: &spec::Spec, s_hi: f64) -> Model {
+    let pr = &spec.protocol;
+    Model {
+        leader: pr.leader_gains.clone(),
+        instant: pr.instant_gains.clone(),
+        delayed: pr.delayed_gains.clone(),
+        n: spec.dimension,
+        s_lo: 0.0,
+        s_hi,
+        p: match spec.certificate.norm {
+            Norm::One => P::One,
+            Norm::Two => P::Two,
+            Norm::Inf => P::Inf,
+        },
+    }
+}
+
+fn objective_of(o: Objective, sb: f64, su: f64, kappa: f64, tau: f64) -> f64 {
+    if sb <= su {
+        return f64::NEG_INFINITY;
+    }
+    match o {
+        Objective::Margin => sb - su,
+        Objective::Gain => -kappa / (sb - su),
+        Objective::Rate => lambda_hat(sb, su, tau),
+    }
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+/// Check every constant at the library's transform, then the optimality of the transform.
+fn check(path: &str, sets: &[&str], classes: &[(bool, usize)], per_dim: usize, levels: usize) {
+    let (spec, cert) = run(path, sets);
+    assert!(cert.certified(), "{path} {sets:?} should certify: {:?}", cert.verdict);
+    let m = model(&spec, 0.1);
+    let tau = spec.protocol.delay.max();
+    let (sb, su, kappa) = m.constants(&cert.transform, classes);
+    assert!(rel(cert.sigma_bar, sb) < 1e-9, "sigma_bar {} vs {sb}", cert.sigma_bar);
+    assert!(rel(cert.sigma_under, su) < 1e-9, "sigma_under {} vs {su}", cert.sigma_under);
+    assert!(rel(cert.kappa, kappa) < 1e-9, "kappa {} vs {kappa}", cert.kappa);
+    // Safe side: the rigorous bounds may only be more pessimistic than the exact values.
+    assert!(cert.sigma_bar <= sb * (1.0 + 1e-12) && cert.sigma_under >= su * (1.0 - 1e-12));
+    assert!(rel(cert.margin, sb - su) < 1e-9);
+    let gamma = kappa / (sb - su);
+    assert!(rel(cert.gamma.unwrap(), gamma) < 1e-9, "gamma {:?} vs {gamma}", cert.gamma);
+    assert!(cert.gamma.unwrap() >= gamma * (1.0 - 1e-12));
+    let lam = lambda_hat(sb, su, tau);
+    assert!(rel(cert.lambda_hat.unwrap(), lam) < 1e-9, "lambda {:?} vs {lam}", cert.lambda_hat);
+
+    let obj = spec.certificate.objective;
+    let q = spec.protocol.layers;
+    let f = |a: &[f64]| {
+        let (sb, su, k) = m.constants(a, classes);
+        objective_of(obj, sb, su, k, tau)
+    };
+    let (best_a, best) = grid_max(q, 10.0, &f, per_dim, levels);
+    let ours = objective_of(obj, cert.sigma_bar, cert.sigma_under, cert.kappa, tau);
+    assert!(
+        ours >= best - 1e-6 * best.abs(),
+        "{path}: library objective {ours} at {:?} is below the brute-force optimum {best} at {best_a:?}",
+        cert.transform
+    );
+    assert!(
+        ours <= best + 1e-6 * best.abs(),
+        "{path}: library objective {ours} exceeds the brute-force optimum {best}: the reference grid missed it or the bounds are unsound"
+    );
+}
+
+const CIRCLES: &[(bool, usize)] = &[(true, 2), (true, 3)];
+
+#[test]
+fn seed_gain_objective_matches_brute_force() {
+    check("examples/seed.toml", &[], CIRCLES, 61, 6);
+}
+
+#[test]
+fn seed_margin_objective_matches_brute_force() {
+    check("examples/seed.toml", &["certificate.objective=\"margin\""], CIRCLES, 61, 6);
+}
+
+#[test]
+fn seed_rate_objective_matches_brute_force() {
+    check("examples/seed.toml", &["certificate.objective=\"rate\""], CIRCLES, 61, 6);
+}
+
+#[test]
+fn ring_matches_brute_force() {
+    check("examples/ring.toml", &[], &[(true, 2)], 61, 6);
+}
+
+#[test]
+fn grid_matches_brute_force() {
+    check("examples/grid.toml", &[], &[(true, 2), (true, 3), (true, 4)], 61, 6);
+}
+
+#[test]
+fn path_with_one_layer_matches_brute_force() {
+    check("examples/path-one-layer.toml", &[], &[(true, 1), (true, 2)], 2001, 4);
+}
+
+#[test]
+fn path_with_seed_protocol_matches_brute_force() {
+    check("tests/fixtures/path-seed.toml", &[], &[(true, 1), (true, 2)], 61, 6);
+}
+
+#[test]
+fn three_layers_match_brute_force() {
+    check("examples/three-layers.toml", &[], CIRCLES, 17, 9);
+}
+
+#[test]
+fn the_seed_fixed_transform_reproduces_the_reference_constants() {
+    let (spec, cert) = run("examples/seed.toml", &["certificate.transform=[-0.6, -1.5]"]);
+    let (sb, su, kappa) = model(&spec, 0.1).constants(&[-0.6, -1.5], CIRCLES);
+    assert_eq!(cert.transform, vec![-0.6, -1.5]);
+    assert!(rel(cert.sigma_bar, sb) < 1e-12 && rel(cert.sigma_under, su) < 1e-12 && rel(cert.kappa, kappa) < 1e-12);
+}
