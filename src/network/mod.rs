@@ -1,1 +1,275 @@
-//! placeholder
+//! Topologies and families: the communication graph (who hears whom), the leader links l_i,
+//! the desired positions x_i* of the formation, and the local neighbourhood classes that make a
+//! certificate hold for every number of agents.
+//!
+//! A [`Network`] is built once from the validated [`Topology`]; the graph is stored as
+//! in-neighbour lists N_i in [`Csr`] form, with no allocation per agent.
+
+mod classes;
+mod csr;
+mod families;
+
+pub use classes::{family_classes, AgentClass, ClassInfo};
+pub use csr::{Csr, DegreeStats};
+
+use crate::spec::{LeaderLinks, Topology, TopologyKind};
+
+/// Largest number of agents [`Network::build`] accepts. At 3 edges per agent a network costs
+/// roughly 50 bytes per agent (graph, positions, circle index), so this cap keeps one network
+/// in the low gigabytes.
+pub const MAX_AGENTS: usize = 50_000_000;
+
+/// What the spec's validation cannot know about a topology (its size against memory), and a
+/// defensive re-check of the validated invariants for callers that bypass `spec`.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum NetworkError {
+    /// More agents than [`MAX_AGENTS`].
+    #[error(
+        "topology `{topology}` has {agents} agents, more than the {max} this tool builds in \
+         memory; a family certificate (circles, ring, path, grid) already holds for every \
+         number of agents, so certify a smaller instance of the family"
+    )]
+    TooManyAgents {
+        /// The family and its size, e.g. "grid 10000 x 10000".
+        topology: String,
+        /// Number of agents asked for (saturated at `u128::MAX`).
+        agents: u128,
+        /// [`MAX_AGENTS`].
+        max: usize,
+    },
+    /// A topology without agents (0 circles, 0 rows, ...).
+    #[error("topology `{topology}` has no agents; it needs at least one")]
+    NoAgents {
+        /// The family and its size.
+        topology: String,
+    },
+    /// A ring needs N >= 3 so that i-1, i and i+1 are distinct.
+    #[error(
+        "a ring needs at least 3 agents, got {agents}: with fewer, agent i's neighbours i-1 and \
+         i+1 coincide or are i itself; use kind = \"path\" instead"
+    )]
+    RingTooSmall {
+        /// N as given.
+        agents: usize,
+    },
+    /// `spacing` must be a finite number > 0.
+    #[error("topology spacing must be a finite number > 0, got {spacing}")]
+    BadSpacing {
+        /// The value given.
+        spacing: f64,
+    },
+    /// An explicit edge names an agent that does not exist.
+    #[error("edge [{i}, {j}] names an agent outside 0..{agents}")]
+    EdgeOutOfRange { i: usize, j: usize, agents: usize },
+    /// An explicit edge `[i, i]`.
+    #[error("edge [{i}, {i}] is a self-loop; an agent does not hear itself")]
+    SelfLoop { i: usize },
+    /// The same edge listed twice.
+    #[error("edge [{i}, {j}] is listed more than once")]
+    DuplicateEdge { i: usize, j: usize },
+    /// A leader link to an agent that does not exist.
+    #[error("leader link to agent {agent}, outside 0..{agents}")]
+    LeaderOutOfRange { agent: usize, agents: usize },
+}
+
+/// A graph family, with its size. `None` in [`Network::family`] means explicit edges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Family {
+    /// K concentric circles (the seed formation).
+    Circles { circles: usize },
+    /// N agents on a cycle.
+    Ring { agents: usize },
+    /// N agents on a line.
+    Path { agents: usize },
+    /// rows x cols lattice.
+    Grid { rows: usize, cols: usize },
+}
+
+/// One concrete network: graph N_i, leader links l_i and desired positions x_i*.
+#[derive(Clone, Debug)]
+pub struct Network {
+    graph: Csr,
+    /// Bit i of word i / 64 is l_i.
+    leader: Vec<u64>,
+    leader_count: usize,
+    positions: Vec<[f64; 2]>,
+    circle: Option<Vec<u32>>,
+    family: Option<Family>,
+}
+
+impl Network {
+    /// Builds the network of a (validated) topology. O(N + E) time, memory linear in N + E.
+    ///
+    /// # Errors
+    /// [`NetworkError::TooManyAgents`] above [`MAX_AGENTS`]; the other variants only for
+    /// input that `spec` validation would have rejected.
+    pub fn build(t: &Topology) -> Result<Network, NetworkError> {
+        if !(t.spacing.is_finite() && t.spacing > 0.0) {
+            return Err(NetworkError::BadSpacing { spacing: t.spacing });
+        }
+        let (family, agents) = size(&t.kind)?;
+        let layout = match &t.kind {
+            TopologyKind::Circles { circles } => families::circles(*circles, t.spacing),
+            TopologyKind::Ring { agents } => {
+                if *agents < 3 {
+                    return Err(NetworkError::RingTooSmall { agents: *agents });
+                }
+                families::ring(*agents, t.spacing)
+            }
+            TopologyKind::Path { agents } => families::path(*agents, t.spacing),
+            TopologyKind::Grid { rows, cols } => families::grid(*rows, *cols, t.spacing),
+            TopologyKind::Edges { agents, edges } => {
+                check_edges(*agents, edges)?;
+                let layout = families::edges(*agents, edges, t.spacing);
+                check_duplicates(&layout.graph)?;
+                layout
+            }
+        };
+        debug_assert_eq!(layout.graph.agents(), agents);
+        let (leader, leader_count) = leader_bits(agents, &t.leader)?;
+        Ok(Network {
+            graph: layout.graph,
+            leader,
+            leader_count,
+            positions: layout.positions,
+            circle: layout.circle,
+            family,
+        })
+    }
+
+    /// N, the number of agents.
+    pub fn agents(&self) -> usize {
+        self.graph.agents()
+    }
+
+    /// The in-neighbour graph: row i is N_i.
+    pub fn graph(&self) -> &Csr {
+        &self.graph
+    }
+
+    /// l_i: does agent i hear the leader?
+    ///
+    /// # Panics
+    /// If `i >= agents()`.
+    pub fn hears_leader(&self, i: usize) -> bool {
+        assert!(i < self.agents(), "agent {i} out of range");
+        self.leader[i / 64] >> (i % 64) & 1 == 1
+    }
+
+    /// Number of agents that hear the leader, sum_i l_i.
+    pub fn leader_count(&self) -> usize {
+        self.leader_count
+    }
+
+    /// Desired positions x_i* in the plane, relative to the leader at the origin, metres.
+    pub fn positions(&self) -> &[[f64; 2]] {
+        &self.positions
+    }
+
+    /// For circles, the circle k = 1..K of each agent (1-based, as the paper counts);
+    /// `None` for other topologies.
+    pub fn circles(&self) -> Option<&[u32]> {
+        self.circle.as_deref()
+    }
+
+    /// The family this network is an instance of, `None` for explicit edges.
+    pub fn family(&self) -> Option<Family> {
+        self.family
+    }
+
+    /// max_i |N_i|.
+    pub fn max_in_degree(&self) -> usize {
+        self.graph.in_degrees().max().unwrap_or(0)
+    }
+}
+
+/// Family and agent count of a topology, checked against 1..=MAX_AGENTS.
+fn size(kind: &TopologyKind) -> Result<(Option<Family>, usize), NetworkError> {
+    let (family, topology, agents) = match kind {
+        TopologyKind::Circles { circles } => {
+            let k = *circles as u128;
+            let n = k.saturating_mul(k + 1).saturating_mul(2);
+            (Some(Family::Circles { circles: *circles }), format!("circles {circles}"), n)
+        }
+        TopologyKind::Ring { agents } => {
+            let f = Family::Ring { agents: *agents };
+            (Some(f), format!("ring {agents}"), *agents as u128)
+        }
+        TopologyKind::Path { agents } => {
+            let f = Family::Path { agents: *agents };
+            (Some(f), format!("path {agents}"), *agents as u128)
+        }
+        TopologyKind::Grid { rows, cols } => {
+            let f = Family::Grid {
+                rows: *rows,
+                cols: *cols,
+            };
+            let n = (*rows as u128).saturating_mul(*cols as u128);
+            (Some(f), format!("grid {rows} x {cols}"), n)
+        }
+        TopologyKind::Edges { agents, .. } => (None, format!("edges {agents}"), *agents as u128),
+    };
+    if agents == 0 {
+        return Err(NetworkError::NoAgents { topology });
+    }
+    if agents > MAX_AGENTS as u128 {
+        return Err(NetworkError::TooManyAgents {
+            topology,
+            agents,
+            max: MAX_AGENTS,
+        });
+    }
+    Ok((family, agents as usize))
+}
+
+/// Re-checks what `spec` validates for explicit edges: indices in range, no self-loops.
+fn check_edges(agents: usize, edges: &[(usize, usize)]) -> Result<(), NetworkError> {
+    for &(i, j) in edges {
+        if i >= agents || j >= agents {
+            return Err(NetworkError::EdgeOutOfRange { i, j, agents });
+        }
+        if i == j {
+            return Err(NetworkError::SelfLoop { i });
+        }
+    }
+    Ok(())
+}
+
+/// No edge twice: rows are sorted, so a repeat shows as two equal neighbours side by side.
+fn check_duplicates(graph: &Csr) -> Result<(), NetworkError> {
+    for i in 0..graph.agents() {
+        if let Some(w) = graph.neighbours(i).windows(2).find(|w| w[0] == w[1]) {
+            let j = w[0] as usize;
+            return Err(NetworkError::DuplicateEdge { i, j });
+        }
+    }
+    Ok(())
+}
+
+/// The leader flags l_i as a bitset, and their count.
+fn leader_bits(agents: usize, links: &LeaderLinks) -> Result<(Vec<u64>, usize), NetworkError> {
+    let words = agents.div_ceil(64);
+    match links {
+        LeaderLinks::All => {
+            let mut bits = vec![u64::MAX; words];
+            if agents % 64 != 0 {
+                bits[words - 1] = (1u64 << (agents % 64)) - 1;
+            }
+            Ok((bits, agents))
+        }
+        LeaderLinks::None => Ok((vec![0; words], 0)),
+        LeaderLinks::Agents(list) => {
+            let mut bits = vec![0u64; words];
+            let mut count = 0;
+            for &agent in list {
+                if agent >= agents {
+                    return Err(NetworkError::LeaderOutOfRange { agent, agents });
+                }
+                let (w, b) = (agent / 64, agent % 64);
+                count += usize::from(bits[w] >> b & 1 == 0);
+                bits[w] |= 1 << b;
+            }
+            Ok((bits, count))
+        }
+    }
+}
