@@ -104,7 +104,10 @@ pub fn family_classes(t: &Topology) -> Option<BTreeSet<AgentClass>> {
         TopologyKind::Path { agents } => (&[1, 2], line_degrees(*agents)),
         TopologyKind::Grid { rows, cols } => {
             let (r, c) = (line_degrees(*rows), line_degrees(*cols));
-            let sums = r.iter().flat_map(|a| c.iter().map(move |b| a + b)).collect();
+            let sums = r
+                .iter()
+                .flat_map(|a| c.iter().map(move |b| a + b))
+                .collect();
             (&[2, 3, 4], sums)
         }
         TopologyKind::Edges { .. } => return None,

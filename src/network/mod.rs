@@ -189,7 +189,11 @@ fn size(kind: &TopologyKind) -> Result<(Option<Family>, usize), NetworkError> {
         TopologyKind::Circles { circles } => {
             let k = *circles as u128;
             let n = k.saturating_mul(k + 1).saturating_mul(2);
-            (Some(Family::Circles { circles: *circles }), format!("circles {circles}"), n)
+            (
+                Some(Family::Circles { circles: *circles }),
+                format!("circles {circles}"),
+                n,
+            )
         }
         TopologyKind::Ring { agents } => {
             let f = Family::Ring { agents: *agents };
