@@ -157,6 +157,9 @@ fn inner_neighbour_is_nearest_on_inner_circle() {
             .map(|m| dist(pos[i], pos[m]))
             .fold(f64::INFINITY, f64::min);
         let d = dist(pos[i], pos[chosen as usize]);
-        assert!(d <= best + 1e-9, "agent {i} hears {chosen} at {d}, nearest at {best}");
+        assert!(
+            d <= best + 1e-9,
+            "agent {i} hears {chosen} at {d}, nearest at {best}"
+        );
     }
 }

@@ -35,9 +35,16 @@ fn ring_hears_both_sides() {
         assert_eq!(n.family(), Some(Family::Ring { agents }));
         assert_eq!(n.graph().edges(), 2 * agents);
         for i in 0..agents {
-            let mut want = vec![((i + 1) % agents) as u32, ((i + agents - 1) % agents) as u32];
+            let mut want = [
+                ((i + 1) % agents) as u32,
+                ((i + agents - 1) % agents) as u32,
+            ];
             want.sort_unstable();
-            assert_eq!(n.graph().neighbours(i), &want[..], "N = {agents}, agent {i}");
+            assert_eq!(
+                n.graph().neighbours(i),
+                &want[..],
+                "N = {agents}, agent {i}"
+            );
         }
         assert_symmetric(&n);
         // Neighbouring points are `spacing` apart; the error of R = s / (2 sin(pi/N)) and of
@@ -80,13 +87,16 @@ fn grid_neighbours_by_hand() {
     let h = n.graph().degree_stats().histogram;
     assert_eq!(h.into_iter().collect::<Vec<_>>(), [(2, 4), (3, 6), (4, 2)]);
     assert!(dist(n.positions()[7], [1.5, 0.5]) < 1e-15); // r1 c3
-    // E = 2 * (horizontal + vertical links) = 2 * (3*3 + 2*4) = 34.
+                                                         // E = 2 * (horizontal + vertical links) = 2 * (3*3 + 2*4) = 34.
     assert_eq!(n.graph().edges(), 34);
 }
 
 #[test]
 fn large_grid_and_ring_build() {
-    let g = build(TopologyKind::Grid { rows: 300, cols: 200 });
+    let g = build(TopologyKind::Grid {
+        rows: 300,
+        cols: 200,
+    });
     let s = g.graph().degree_stats();
     assert_eq!((s.min, s.max), (2, 4));
     // E = 2 * (300*199 + 299*200); mean = E / N.
@@ -139,7 +149,10 @@ fn leader_links() {
 fn errors_carry_clear_messages() {
     let err = |kind| Network::build(&topo(kind)).expect_err("must fail");
 
-    let e = err(TopologyKind::Grid { rows: 10_000, cols: 10_000 });
+    let e = err(TopologyKind::Grid {
+        rows: 10_000,
+        cols: 10_000,
+    });
     assert_eq!(
         e,
         NetworkError::TooManyAgents {
@@ -154,11 +167,16 @@ fn errors_carry_clear_messages() {
     // 2K(K+1) = 50_010_000 for K = 5000, just over the cap; K = 4999 is 49_990_000.
     assert!(matches!(
         err(TopologyKind::Circles { circles: 5000 }),
-        NetworkError::TooManyAgents { agents: 50_010_000, .. }
+        NetworkError::TooManyAgents {
+            agents: 50_010_000,
+            ..
+        }
     ));
     // Sizes whose agent count overflows usize do not wrap around.
     assert!(matches!(
-        err(TopologyKind::Circles { circles: usize::MAX }),
+        err(TopologyKind::Circles {
+            circles: usize::MAX
+        }),
         NetworkError::TooManyAgents { .. }
     ));
 
