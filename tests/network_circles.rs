@@ -80,7 +80,7 @@ fn counts_are_2k_k_plus_1() {
         let n = circles(k);
         assert_eq!(n.agents(), 2 * k * (k + 1), "K = {k}");
         assert_eq!(n.family(), Some(Family::Circles { circles: k }));
-        let circle = n.circles().expect("circle indices");
+        let circle = n.circle_indices().expect("circle indices");
         for c in 1..=k {
             let on_c = circle.iter().filter(|&&x| x as usize == c).count();
             assert_eq!(on_c, 4 * c, "K = {k}, circle {c}");
@@ -94,7 +94,7 @@ fn counts_are_2k_k_plus_1() {
 #[test]
 fn inner_robots_never_hear_outer_ones() {
     let n = circles(12);
-    let circle = n.circles().expect("circle indices");
+    let circle = n.circle_indices().expect("circle indices");
     for i in 0..n.agents() {
         let k = circle[i];
         let nb = n.graph().neighbours(i);
@@ -140,7 +140,7 @@ fn positions_match_polar_formula() {
 #[test]
 fn inner_neighbour_is_nearest_on_inner_circle() {
     let n = circles(10);
-    let circle = n.circles().expect("circle indices");
+    let circle = n.circle_indices().expect("circle indices");
     let pos = n.positions();
     for i in 0..n.agents() {
         let k = circle[i];

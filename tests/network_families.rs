@@ -112,7 +112,7 @@ fn explicit_edges_kept_sorted() {
     let edges = vec![(0, 2), (0, 1), (2, 0), (1, 3), (3, 0), (0, 3)];
     let n = build(TopologyKind::Edges { agents: 4, edges });
     assert_eq!(n.family(), None);
-    assert!(n.circles().is_none());
+    assert!(n.circle_indices().is_none());
     assert_eq!(n.graph().neighbours(0), &[1, 2, 3]);
     assert_eq!(n.graph().neighbours(1), &[3]);
     assert_eq!(n.graph().neighbours(2), &[0]);

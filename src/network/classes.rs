@@ -160,6 +160,7 @@ fn instance_degree(kind: &TopologyKind, i: usize) -> usize {
             let cols = (*cols).max(1);
             line(*rows, i / cols) + line(cols, i % cols)
         }
-        TopologyKind::Edges { edges, .. } => edges.iter().filter(|&&(a, _)| a == i).count(),
+        // Not a family: `family_classes` returns before asking.
+        TopologyKind::Edges { .. } => 0,
     }
 }

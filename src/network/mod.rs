@@ -60,29 +60,63 @@ pub enum NetworkError {
     },
     /// An explicit edge names an agent that does not exist.
     #[error("edge [{i}, {j}] names an agent outside 0..{agents}")]
-    EdgeOutOfRange { i: usize, j: usize, agents: usize },
+    EdgeOutOfRange {
+        /// The hearing agent of the edge.
+        i: usize,
+        /// The heard agent of the edge.
+        j: usize,
+        /// N.
+        agents: usize,
+    },
     /// An explicit edge `[i, i]`.
     #[error("edge [{i}, {i}] is a self-loop; an agent does not hear itself")]
-    SelfLoop { i: usize },
+    SelfLoop {
+        /// The agent.
+        i: usize,
+    },
     /// The same edge listed twice.
     #[error("edge [{i}, {j}] is listed more than once")]
-    DuplicateEdge { i: usize, j: usize },
+    DuplicateEdge {
+        /// The hearing agent of the edge.
+        i: usize,
+        /// The heard agent of the edge.
+        j: usize,
+    },
     /// A leader link to an agent that does not exist.
     #[error("leader link to agent {agent}, outside 0..{agents}")]
-    LeaderOutOfRange { agent: usize, agents: usize },
+    LeaderOutOfRange {
+        /// The index given.
+        agent: usize,
+        /// N.
+        agents: usize,
+    },
 }
 
 /// A graph family, with its size. `None` in [`Network::family`] means explicit edges.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Family {
     /// K concentric circles (the seed formation).
-    Circles { circles: usize },
+    Circles {
+        /// K.
+        circles: usize,
+    },
     /// N agents on a cycle.
-    Ring { agents: usize },
+    Ring {
+        /// N.
+        agents: usize,
+    },
     /// N agents on a line.
-    Path { agents: usize },
+    Path {
+        /// N.
+        agents: usize,
+    },
     /// rows x cols lattice.
-    Grid { rows: usize, cols: usize },
+    Grid {
+        /// Number of rows.
+        rows: usize,
+        /// Number of columns.
+        cols: usize,
+    },
 }
 
 /// One concrete network: graph N_i, leader links l_i and desired positions x_i*.
@@ -168,7 +202,7 @@ impl Network {
 
     /// For circles, the circle k = 1..K of each agent (1-based, as the paper counts);
     /// `None` for other topologies.
-    pub fn circles(&self) -> Option<&[u32]> {
+    pub fn circle_indices(&self) -> Option<&[u32]> {
         self.circle.as_deref()
     }
 
