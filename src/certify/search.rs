@@ -41,12 +41,14 @@ impl Score {
             .then(self.value.total_cmp(&o.value))
     }
 
-    /// Whether `self` (an upper bound) may beat `incumbent` by more than `tol`.
+    /// Whether `self` (an upper bound over a box) may beat `incumbent` by more than `tol`.
+    /// While no certifying transform is known only feasibility matters: a box whose bound
+    /// says no transform in it certifies is done with, however close its margin.
     fn may_beat(&self, incumbent: &Score, tol: f64) -> bool {
         match (self.feasible, incumbent.feasible) {
             (true, false) => true,
-            (false, true) => false,
-            _ => self.value > incumbent.value + tol,
+            (false, _) => false,
+            (true, true) => self.value > incumbent.value + tol,
         }
     }
 }

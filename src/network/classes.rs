@@ -83,9 +83,9 @@ impl Network {
 ///   dimension 1 is a path (degrees 1, 2; 0 for 1 x 1).
 ///
 /// Leader flags: `All` gives every degree with l_i = 1, `None` every degree with l_i = 0,
-/// `Agents(list)` every degree with l_i = 0 plus (1, |N_i|) for each listed agent i, its
-/// in-degree taken in the given instance. (So for a list, "every instance" means every size in
-/// which the listed agents keep the neighbourhood size they have here.)
+/// `Agents(list)` every degree with both flags: a listed agent may have any of the family's
+/// in-degrees in some instance (a path's end agent is interior in a longer path), so only
+/// the pessimistic union covers every N.
 ///
 /// The result is always united with the given instance's own classes, so it is a superset of
 /// `Network::build(t)?.classes()`. The instance's degrees are computed here in closed form,
@@ -122,12 +122,7 @@ pub fn family_classes(t: &Topology) -> Option<BTreeSet<AgentClass>> {
     let classes = match &t.leader {
         LeaderLinks::All => with(true).collect(),
         LeaderLinks::None => with(false).collect(),
-        LeaderLinks::Agents(list) => with(false)
-            .chain(list.iter().map(|&i| AgentClass {
-                hears_leader: true,
-                in_degree: instance_degree(&t.kind, i),
-            }))
-            .collect(),
+        LeaderLinks::Agents(_) => with(false).chain(with(true)).collect(),
     };
     Some(classes)
 }
