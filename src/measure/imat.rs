@@ -144,7 +144,12 @@ impl IMat {
         let mut s = IMat::zeros(self.rows, self.cols);
         for i in 0..self.rows {
             for j in 0..=i {
-                let v = (self.get(i, j) + self.get(j, i)) * half;
+                // (m_ii + m_ii) / 2 = m_ii exactly; rounding it could only widen.
+                let v = if i == j {
+                    self.get(i, i)
+                } else {
+                    (self.get(i, j) + self.get(j, i)) * half
+                };
                 s.set(i, j, v);
                 s.set(j, i, v);
             }
