@@ -119,9 +119,10 @@ proptest! {
 
 /// A random interval matrix: midpoints from `entry`, radius = w * |mid| + a with w, a drawn
 /// from a mix of zero, narrow and wide choices. `picks` (values in [0, 1)) choose members.
-fn interval_matrix(
-    square: bool,
-) -> impl Strategy<Value = (usize, usize, Vec<(f64, f64)>, Vec<Vec<f64>>)> {
+/// (rows, cols, (midpoint, radius) per entry, member picks).
+type IntervalCase = (usize, usize, Vec<(f64, f64)>, Vec<Vec<f64>>);
+
+fn interval_matrix(square: bool) -> impl Strategy<Value = IntervalCase> {
     let width = prop_oneof![Just(0.0), 1e-12f64..1e-9, 1e-4f64..1e-2, 0.1f64..1.0];
     (1usize..=6, 1usize..=6).prop_flat_map(move |(r, c)| {
         let c = if square { r } else { c };
@@ -220,7 +221,7 @@ proptest! {
         let im = build(n, n, &e);
         let worst: Vec<f64> = (0..n * n).map(|t| {
             let x = im.as_slice()[t];
-            if t / n == t % n { x.hi() } else if x.hi().abs() >= x.lo().abs() { x.hi() } else { x.lo() }
+            if t / n == t % n || x.hi().abs() >= x.lo().abs() { x.hi() } else { x.lo() }
         }).collect();
         let best: Vec<f64> = (0..n * n).map(|t| {
             let x = im.as_slice()[t];

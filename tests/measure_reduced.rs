@@ -22,7 +22,10 @@ fn config(cases: u32) -> Config {
 
 /// A random graph on n nodes: per row a diagonal value and off-diagonal (j, b) pairs, j != i,
 /// possibly repeated.
-fn graph() -> impl Strategy<Value = (usize, Vec<(f64, Vec<(usize, f64)>)>)> {
+/// One row: the diagonal value and the off-diagonal (column, value) pairs.
+type Row = (f64, Vec<(usize, f64)>);
+
+fn graph() -> impl Strategy<Value = (usize, Vec<Row>)> {
     (1usize..=12).prop_flat_map(|n| {
         let row = (
             -10.0f64..10.0,
@@ -40,7 +43,7 @@ fn graph() -> impl Strategy<Value = (usize, Vec<(f64, Vec<(usize, f64)>)>)> {
 }
 
 /// The dense N x N matrix of the rows (repeated columns summed).
-fn dense(n: usize, rows: &[(f64, Vec<(usize, f64)>)]) -> Vec<Vec<f64>> {
+fn dense(n: usize, rows: &[Row]) -> Vec<Vec<f64>> {
     let mut a = vec![vec![0.0; n]; n];
     for (i, (d, off)) in rows.iter().enumerate() {
         a[i][i] = *d;
@@ -51,7 +54,7 @@ fn dense(n: usize, rows: &[(f64, Vec<(usize, f64)>)]) -> Vec<Vec<f64>> {
     a
 }
 
-fn build(n: usize, rows: &[(f64, Vec<(usize, f64)>)]) -> ReducedMatrix {
+fn build(n: usize, rows: &[Row]) -> ReducedMatrix {
     let mut b = ReducedBuilder::new(n, 5 * n);
     for (d, off) in rows {
         b.push_row(*d, off).unwrap();
@@ -71,9 +74,9 @@ proptest! {
         let a = dense(n, &rows);
         let r = build(n, &rows);
         prop_assert_eq!(r.nrows(), n);
-        for i in 0..n {
-            for j in 0..n {
-                prop_assert!((r.get(i, j) - a[i][j]).abs() <= 1e-14 * (1.0 + a[i][j].abs()));
+        for (i, row) in a.iter().enumerate() {
+            for (j, &x) in row.iter().enumerate() {
+                prop_assert!((r.get(i, j) - x).abs() <= 1e-14 * (1.0 + x.abs()));
             }
         }
         let mu_rows: Vec<f64> = (0..n)
