@@ -40,7 +40,7 @@ fn max_over(n: usize, f: impl Fn(usize) -> f64) -> f64 {
     (0..n).map(f).fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// An upper bound of sup { mu_p(M) : M in [M] }.
+/// An upper bound of sup { mu_p(M) : M in `[M]` }.
 ///
 /// - p = inf: max_i (sup m_ii + sum_{j != i} mag m_ij), rounded up (exact up to rounding,
 ///   since each row's expression is maximised at one corner of the box);
@@ -77,7 +77,7 @@ pub fn mu_upper(m: &IMat, p: Norm) -> Result<f64, MeasureError> {
     })
 }
 
-/// An upper bound of sup { ||M||_p : M in [M] }.
+/// An upper bound of sup { ||M||_p : M in `[M]` }.
 ///
 /// - p = inf: max_i sum_j mag m_ij, rounded up; p = 1: the same on columns;
 /// - p = 2: sigma_max(M) = lambda_max([[0, M], [M^T, 0]]), bounded by a verified lambda_max
@@ -110,13 +110,13 @@ pub fn norm_upper(m: &IMat, p: Norm) -> Result<f64, MeasureError> {
     })
 }
 
-/// A lower bound of inf { mu_p(M) : M in [M] }.
+/// A lower bound of inf { mu_p(M) : M in `[M]` }.
 ///
 /// - p = inf: max_i (inf m_ii + sum_{j != i} mig m_ij), rounded down (the lower corner
 ///   minimises every row at once, so this is exact up to rounding); p = 1: on columns;
 /// - p = 2: for any v != 0, mu_2(M) >= v^T M v / v^T v (Rayleigh); v ranges over the unit
 ///   vectors e_i and an approximate top eigenvector of the midpoint's symmetric part, the
-///   quotient evaluated in interval arithmetic over [M] (lower endpoint).
+///   quotient evaluated in interval arithmetic over `[M]` (lower endpoint).
 ///
 /// Never fails: with infinite entries the bound may be -inf.
 ///
@@ -156,7 +156,7 @@ pub fn mu_lower(m: &IMat, p: Norm) -> f64 {
     })
 }
 
-/// An enclosure of { u^T M v : M in [M] }.
+/// An enclosure of { u^T M v : M in `[M]` }.
 fn bilinear(m: &IMat, u: &[f64], v: &[f64]) -> Interval {
     let mut acc = Interval::ZERO;
     for (i, &ui) in u.iter().enumerate() {
@@ -167,11 +167,11 @@ fn bilinear(m: &IMat, u: &[f64], v: &[f64]) -> Interval {
     acc
 }
 
-/// A lower bound of inf { ||M||_p : M in [M] }.
+/// A lower bound of inf { ||M||_p : M in `[M]` }.
 ///
 /// - p = inf: max_i sum_j mig m_ij, rounded down; p = 1: on columns;
 /// - p = 2: ||M||_2 >= |u^T M v| / (|u|_2 |v|_2) for any u, v != 0 (Cauchy-Schwarz), with u, v
-///   approximate top singular vectors of the midpoint, evaluated over [M]; and
+///   approximate top singular vectors of the midpoint, evaluated over `[M]`; and
 ///   ||M||_2 >= max_ij mig m_ij.
 ///
 /// # Panics
@@ -207,7 +207,7 @@ fn vec_norm2_upper_f64(x: &[f64]) -> f64 {
     sqrt_up(x.iter().fold(0.0, |a, &y| add_up(a, mul_up(y, y))))
 }
 
-/// An upper bound of sup { |x|_p : x in [x] } (0 for an empty vector; +inf if an entry is
+/// An upper bound of sup { |x|_p : x in `[x]` } (0 for an empty vector; +inf if an entry is
 /// unbounded). For rank-one blocks, ||u v^T||_p = |u|_p |v|_{p*} with p* = `p.dual()`.
 pub fn vec_norm_upper(x: &[Interval], p: Norm) -> f64 {
     match p {
@@ -229,7 +229,7 @@ pub fn vec_norm_upper(x: &[Interval], p: Norm) -> f64 {
     }
 }
 
-/// A lower bound of inf { |x|_p : x in [x] }: the p-norm of the vector of mignitudes, rounded
+/// A lower bound of inf { |x|_p : x in `[x]` }: the p-norm of the vector of mignitudes, rounded
 /// down (each component is minimised independently).
 pub fn vec_norm_lower(x: &[Interval], p: Norm) -> f64 {
     match p {

@@ -26,7 +26,7 @@ pub(super) fn scale_f64(x: f64, k: i32) -> f64 {
     x * pow2(k1.clamp(-1022, 1023)) * pow2((k - k1).clamp(-1022, 1023))
 }
 
-/// An interval enclosing { x * 2^k : x in [x] }.
+/// An interval enclosing { x * 2^k : x in `[x]` }.
 pub(super) fn scale_interval(x: Interval, k: i32) -> Interval {
     let k1 = k / 2;
     x * pow2(k1.clamp(-1022, 1023)) * pow2((k - k1).clamp(-1022, 1023))

@@ -6,8 +6,8 @@ use super::MeasureError;
 use crate::interval::Interval;
 use std::ops::{Add, Mul, Sub};
 
-/// A dense rows x cols interval matrix [M]; it stands for the set of real matrices M with
-/// m_ij in [m_ij] for every i, j.
+/// A dense rows x cols interval matrix `[M]`; it stands for the set of real matrices M with
+/// m_ij in `[m_ij]` for every i, j.
 #[derive(Clone, Debug, PartialEq)]
 pub struct IMat {
     rows: usize,
@@ -119,12 +119,12 @@ impl IMat {
         &self.data[i * self.cols..(i + 1) * self.cols]
     }
 
-    /// [M]^T.
+    /// `[M]^T`.
     pub fn transpose(&self) -> IMat {
         IMat::from_fn(self.cols, self.rows, |i, j| self.get(j, i))
     }
 
-    /// s [M], every entry multiplied by the interval s.
+    /// s `[M]`, every entry multiplied by the interval s.
     pub fn scale(&self, s: Interval) -> IMat {
         IMat {
             rows: self.rows,
@@ -133,7 +133,7 @@ impl IMat {
         }
     }
 
-    /// The interval symmetric part ([M] + [M]^T) / 2: entry (i, j) encloses (m_ij + m_ji) / 2
+    /// The interval symmetric part (`[M]` + `[M]`^T) / 2: entry (i, j) encloses (m_ij + m_ji) / 2
     /// for every member M, and the result is symmetric entry by entry.
     ///
     /// # Panics
@@ -203,7 +203,7 @@ fn assert_same_shape(a: &IMat, b: &IMat, op: &str) {
 
 impl Add for &IMat {
     type Output = IMat;
-    /// Entry-wise [A] + [B].
+    /// Entry-wise `[A]` + `[B]`.
     ///
     /// # Panics
     /// If the shapes differ.
@@ -224,7 +224,7 @@ impl Add for &IMat {
 
 impl Sub for &IMat {
     type Output = IMat;
-    /// Entry-wise [A] - [B].
+    /// Entry-wise `[A]` - `[B]`.
     ///
     /// # Panics
     /// If the shapes differ.
@@ -245,7 +245,7 @@ impl Sub for &IMat {
 
 impl Mul for &IMat {
     type Output = IMat;
-    /// The interval product [A][B]: entry (i, j) encloses sum_k a_ik b_kj for every pair of
+    /// The interval product `[A][B]`: entry (i, j) encloses sum_k a_ik b_kj for every pair of
     /// members A, B.
     ///
     /// # Panics

@@ -1,7 +1,7 @@
 //! Verified upper bounds of lambda_max over an interval symmetric matrix.
 //!
-//! A candidate u is accepted when the interval Cholesky factorisation of u I - [S] runs to the
-//! end with every pivot's lower endpoint > 0. For any symmetric member S of [S], the exact
+//! A candidate u is accepted when the interval Cholesky factorisation of u I - `[S]` runs to the
+//! end with every pivot's lower endpoint > 0. For any symmetric member S of `[S]`, the exact
 //! Cholesky factorisation of u I - S computes, step by step, real numbers lying inside the
 //! intervals computed here (inclusion property of interval arithmetic; only the lower triangle
 //! is read, and a symmetric member is determined by its lower triangle). So all its pivots are
@@ -18,7 +18,7 @@ const SHIFT_ATTEMPTS: u32 = 8;
 /// Bisection steps between lambda_max(S_mid) and the fallback bound for wide matrices.
 const BISECTION_STEPS: u32 = 24;
 
-/// Whether u I - S is proved positive definite for every symmetric S in [S] (module doc).
+/// Whether u I - S is proved positive definite for every symmetric S in `[S]` (module doc).
 /// `work` is scratch space for the interval factor L.
 fn shifted_is_pd(s: &IMat, u: f64, work: &mut [Interval]) -> bool {
     let n = s.rows();
@@ -61,7 +61,7 @@ fn gershgorin_upper(s: &IMat) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// An upper bound of ||R||_2 for the entry-wise radius R of [S]: min(||R||_F, ||R||_inf)
+/// An upper bound of ||R||_2 for the entry-wise radius R of `[S]`: min(||R||_F, ||R||_inf)
 /// (R is symmetric, so ||R||_2 <= sqrt(||R||_1 ||R||_inf) = ||R||_inf), rounded up.
 fn radius_norm_upper(s: &IMat) -> f64 {
     let n = s.rows();
@@ -76,12 +76,12 @@ fn radius_norm_upper(s: &IMat) -> f64 {
     sqrt_up(frob2).min(inf)
 }
 
-/// A rigorous upper bound of sup { lambda_max(S) : S symmetric, S in [S] }.
+/// A rigorous upper bound of sup { lambda_max(S) : S symmetric, S in `[S]` }.
 ///
 /// Only the lower triangle of `s` is read. Tries, in order: the interval Cholesky test of
 /// u I - S_mid for u just above an approximate lambda_max(S_mid) (shift 2^-44 |theta| +
-/// 2 (n + 1) eps ||S||_F, four times larger on each retry); for a non-point [S], a bisection
-/// with the interval Cholesky test on [S] itself between theta and the fallback
+/// 2 (n + 1) eps ||S||_F, four times larger on each retry); for a non-point `[S]`, a bisection
+/// with the interval Cholesky test on `[S]` itself between theta and the fallback
 /// lambda_max(S_mid) + ||S_rad||_2 (Weyl). Gershgorin's bound is always a candidate; the
 /// smallest verified value is returned (possibly +inf on overflow).
 ///
