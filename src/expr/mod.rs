@@ -1,5 +1,197 @@
-//! Expressions in `x` and `t` (placeholder until the expression module lands).
+//! Expressions in `x` (the argument of psi) and `t` (time): parsing, symbolic derivatives,
+//! evaluation on f64 and on intervals, and compilation to a flat program.
+//!
+//! Grammar (whitespace is ignored):
+//!
+//! ```text
+//! expr    := term (('+' | '-') term)*
+//! term    := unary (('*' | '/') unary)*
+//! unary   := '-'* power                     -x^2 = -(x^2)
+//! power   := primary ('^' unary)?           right-associative: 2^3^2 = 2^9
+//! primary := number | 'x' | 't' | 'pi' | func '(' expr ')' | '(' expr ')'
+//! func    := sin cos tan exp log sqrt abs tanh atan sinh cosh
+//! number  := digits ['.' digits] [('e' | 'E') ['+' | '-'] digits]   (or '.' digits ...)
+//! ```
+//!
+//! `log` is the natural logarithm; `pi` is the only named constant. A number denotes the
+//! decimal the user wrote: one that is not a double (such as `0.1`) is enclosed in interval
+//! evaluation by the correctly rounded double and its neighbour on the side of the decimal.
+//! Expressions nest at most [`MAX_DEPTH`] levels (both parentheses and tree depth), so every
+//! recursive walk is bounded and a million nested parentheses give a clean [`ParseError`].
 
-/// A parsed expression.
-#[derive(Clone, Debug)]
-pub struct Expr;
+mod build;
+mod compile;
+mod deriv;
+mod display;
+mod eval;
+mod literal;
+mod parse;
+
+pub use compile::Compiled;
+pub use eval::EvalError;
+pub use parse::{parse, ParseError, MAX_DEPTH};
+
+/// A variable of an expression.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Var {
+    /// The argument of the coupling function psi.
+    X,
+    /// Time.
+    T,
+}
+
+impl Var {
+    /// The name in expression syntax: `x` or `t`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Var::X => "x",
+            Var::T => "t",
+        }
+    }
+}
+
+impl std::fmt::Display for Var {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A parsed expression. `Display` prints a canonical form that parses back to the same
+/// expression (and so the same values).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    root: Node,
+}
+
+/// One-argument functions of the grammar.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum Func {
+    Sin,
+    Cos,
+    Tan,
+    Exp,
+    Log,
+    Sqrt,
+    Abs,
+    Tanh,
+    Atan,
+    Sinh,
+    Cosh,
+}
+
+impl Func {
+    /// Every function, in the order error messages list them.
+    const ALL: [Func; 11] = [
+        Func::Sin,
+        Func::Cos,
+        Func::Tan,
+        Func::Exp,
+        Func::Log,
+        Func::Sqrt,
+        Func::Abs,
+        Func::Tanh,
+        Func::Atan,
+        Func::Sinh,
+        Func::Cosh,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Exp => "exp",
+            Func::Log => "log",
+            Func::Sqrt => "sqrt",
+            Func::Abs => "abs",
+            Func::Tanh => "tanh",
+            Func::Atan => "atan",
+            Func::Sinh => "sinh",
+            Func::Cosh => "cosh",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Func> {
+        Func::ALL.into_iter().find(|f| f.name() == name)
+    }
+}
+
+/// Binary operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
+}
+
+/// A decimal literal that no double represents exactly.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Literal {
+    /// The source text, printed back verbatim.
+    text: Box<str>,
+    /// The correctly rounded double, used by f64 evaluation.
+    value: f64,
+    /// Doubles enclosing the decimal: `value` and its neighbour on the decimal's side.
+    lo: f64,
+    hi: f64,
+}
+
+/// Expression tree node.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Node {
+    /// A real number that this double represents exactly.
+    Num(f64),
+    /// An inexact decimal literal.
+    Lit(Box<Literal>),
+    /// The constant pi.
+    Pi,
+    Var(Var),
+    Neg(Box<Node>),
+    Bin(BinOp, Box<Node>, Box<Node>),
+    Call(Func, Box<Node>),
+}
+
+impl Expr {
+    /// The expression `v`.
+    pub fn var(v: Var) -> Expr {
+        Expr { root: Node::Var(v) }
+    }
+
+    /// The exact real number `v`.
+    ///
+    /// # Panics
+    /// If v is not finite.
+    pub fn number(v: f64) -> Expr {
+        assert!(v.is_finite(), "Expr::number({v}) needs a finite value");
+        Expr { root: Node::Num(v) }
+    }
+
+    /// Whether the expression mentions `v`.
+    pub fn depends_on(&self, v: Var) -> bool {
+        self.root.depends_on(v)
+    }
+
+    /// The value when the expression is a plain number (exact double, possibly negative).
+    pub fn as_number(&self) -> Option<f64> {
+        match self.root {
+            Node::Num(v) => Some(v),
+            _ => None,
+        }
+    }
+}
+
+impl Node {
+    fn depends_on(&self, v: Var) -> bool {
+        match self {
+            Node::Num(_) | Node::Lit(_) | Node::Pi => false,
+            Node::Var(w) => *w == v,
+            Node::Neg(a) | Node::Call(_, a) => a.depends_on(v),
+            Node::Bin(_, a, b) => a.depends_on(v) || b.depends_on(v),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,61 @@
+//! Canonical printing with the fewest parentheses the grammar needs.
+//!
+//! Binding strength: `+ -` (1) < `* /` (2) < unary `-` (3) < `^` (4) < atoms (5). A child is
+//! parenthesised when it binds more loosely than its position requires; left-associative
+//! operators require one level more on the right, `^` (right-associative) on the left.
+
+use super::literal::exact_text;
+use super::{BinOp, Expr, Node};
+use std::fmt::{self, Write};
+
+impl fmt::Display for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write_node(&self.root, f, 0)
+    }
+}
+
+fn strength(n: &Node) -> u8 {
+    match n {
+        Node::Bin(BinOp::Add | BinOp::Sub, ..) => 1,
+        Node::Bin(BinOp::Mul | BinOp::Div, ..) => 2,
+        Node::Neg(_) => 3,
+        Node::Num(v) if v.is_sign_negative() => 3,
+        Node::Bin(BinOp::Pow, ..) => 4,
+        _ => 5,
+    }
+}
+
+fn write_node(n: &Node, f: &mut fmt::Formatter<'_>, min: u8) -> fmt::Result {
+    if strength(n) < min {
+        f.write_char('(')?;
+        write_node(n, f, 0)?;
+        return f.write_char(')');
+    }
+    match n {
+        Node::Num(v) => f.write_str(&exact_text(*v)),
+        Node::Lit(l) => f.write_str(&l.text),
+        Node::Pi => f.write_str("pi"),
+        Node::Var(v) => f.write_str(v.name()),
+        Node::Neg(a) => {
+            f.write_char('-')?;
+            write_node(a, f, 3)
+        }
+        Node::Call(func, a) => {
+            write!(f, "{}(", func.name())?;
+            write_node(a, f, 0)?;
+            f.write_char(')')
+        }
+        Node::Bin(op, a, b) => {
+            let (sym, left, right) = match op {
+                BinOp::Add => (" + ", 1, 2),
+                BinOp::Sub => (" - ", 1, 2),
+                BinOp::Mul => ("*", 2, 3),
+                BinOp::Div => ("/", 2, 3),
+                BinOp::Pow => ("^", 5, 3),
+            };
+            write_node(a, f, left)?;
+            f.write_str(sym)?;
+            write_node(b, f, right)
+        }
+    }
+}

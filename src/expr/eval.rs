@@ -1,0 +1,146 @@
+//! Evaluation on f64 and on intervals.
+//!
+//! f64 evaluation rounds every operation correctly (IEEE arithmetic, `sqrt`, and core-math
+//! for the transcendental functions and `^`). A correctly rounded value lies in every float
+//! interval holding the exact value, so by induction over the tree the f64 value at a point
+//! lies in the interval value over any box holding that point (whenever both are finite).
+
+use super::{BinOp, Expr, Func, Node};
+use crate::interval::Interval;
+
+/// The double just above pi; [PI, PI_HI] encloses pi.
+const PI_HI: f64 = 3.141_592_653_589_793_6;
+
+/// An expression left its domain somewhere in the box: which function and why.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct EvalError {
+    /// For example "log of an argument that may be <= 0".
+    pub message: String,
+}
+
+fn fail(message: &str) -> EvalError {
+    EvalError {
+        message: message.to_string(),
+    }
+}
+
+/// f64 value of a function (correctly rounded).
+pub(super) fn apply_func(f: Func, a: f64) -> f64 {
+    match f {
+        Func::Sin => core_math::sin(a),
+        Func::Cos => core_math::cos(a),
+        Func::Tan => core_math::tan(a),
+        Func::Exp => core_math::exp(a),
+        Func::Log => core_math::log(a),
+        Func::Sqrt => a.sqrt(),
+        Func::Abs => a.abs(),
+        Func::Tanh => core_math::tanh(a),
+        Func::Atan => core_math::atan(a),
+        Func::Sinh => core_math::sinh(a),
+        Func::Cosh => core_math::cosh(a),
+    }
+}
+
+/// f64 value of a binary operation (correctly rounded).
+pub(super) fn apply_bin(op: BinOp, a: f64, b: f64) -> f64 {
+    match op {
+        BinOp::Add => a + b,
+        BinOp::Sub => a - b,
+        BinOp::Mul => a * b,
+        BinOp::Div => a / b,
+        BinOp::Pow => core_math::pow(a, b),
+    }
+}
+
+impl Expr {
+    /// The f64 value at (x, t); NaN or infinite outside the domain.
+    pub fn eval(&self, x: f64, t: f64) -> f64 {
+        eval(&self.root, x, t)
+    }
+
+    /// An interval holding the value at every (x, t) in the box `x` x `t`.
+    ///
+    /// Even integer powers use `sqr` / `powi`, so 1 - tanh(u)^2 never dips below 0. Fails
+    /// when some point of the box may lie outside the domain: log or a real power of an
+    /// argument that may be <= 0, sqrt of one that may be < 0, division by one that may be 0,
+    /// tan with a possible pole.
+    pub fn eval_interval(&self, x: Interval, t: Interval) -> Result<Interval, EvalError> {
+        enclose(&self.root, x, t)
+    }
+}
+
+fn eval(n: &Node, x: f64, t: f64) -> f64 {
+    match n {
+        Node::Num(v) => *v,
+        Node::Lit(l) => l.value,
+        Node::Pi => std::f64::consts::PI,
+        Node::Var(super::Var::X) => x,
+        Node::Var(super::Var::T) => t,
+        Node::Neg(a) => -eval(a, x, t),
+        Node::Bin(op, a, b) => apply_bin(*op, eval(a, x, t), eval(b, x, t)),
+        Node::Call(f, a) => apply_func(*f, eval(a, x, t)),
+    }
+}
+
+fn enclose(n: &Node, x: Interval, t: Interval) -> Result<Interval, EvalError> {
+    Ok(match n {
+        Node::Num(v) => Interval::point(*v),
+        Node::Lit(l) => Interval::new(l.lo, l.hi),
+        Node::Pi => Interval::new(std::f64::consts::PI, PI_HI),
+        Node::Var(super::Var::X) => x,
+        Node::Var(super::Var::T) => t,
+        Node::Neg(a) => -enclose(a, x, t)?,
+        Node::Bin(op, a, b) => {
+            let (u, w) = (enclose(a, x, t)?, enclose(b, x, t)?);
+            match op {
+                BinOp::Add => u + w,
+                BinOp::Sub => u - w,
+                BinOp::Mul => u * w,
+                BinOp::Div => {
+                    if w.contains(0.0) {
+                        return Err(fail("division by an argument that may be 0"));
+                    }
+                    u / w
+                }
+                BinOp::Pow => u.pow(w).ok_or_else(|| pow_error(u, w))?,
+            }
+        }
+        Node::Call(f, a) => enclose_call(*f, enclose(a, x, t)?)?,
+    })
+}
+
+fn pow_error(base: Interval, exponent: Interval) -> EvalError {
+    if exponent.is_point() && exponent.lo().fract() == 0.0 {
+        fail("negative integer power of an argument that may be 0")
+    } else if base.lo() < 0.0 {
+        fail("power of an argument that may be negative to a non-integer exponent")
+    } else {
+        fail("power of an argument that may be 0 to an exponent that may be <= 0")
+    }
+}
+
+fn enclose_call(f: Func, u: Interval) -> Result<Interval, EvalError> {
+    Ok(match f {
+        Func::Sin => u.sin(),
+        Func::Cos => u.cos(),
+        Func::Tan => u
+            .tan()
+            .ok_or_else(|| fail("tan of an argument that may contain a pole pi/2 + k pi"))?,
+        Func::Exp => u.exp(),
+        Func::Log => u
+            .ln()
+            .ok_or_else(|| fail("log of an argument that may be <= 0"))?,
+        Func::Sqrt => {
+            if u.lo() < 0.0 {
+                return Err(fail("sqrt of an argument that may be < 0"));
+            }
+            u.sqrt().expect("internal: sqrt of a nonnegative interval")
+        }
+        Func::Abs => u.abs(),
+        Func::Tanh => u.tanh(),
+        Func::Atan => u.atan(),
+        Func::Sinh => u.sinh(),
+        Func::Cosh => u.cosh(),
+    })
+}
