@@ -9,7 +9,7 @@
 
 pub mod bound;
 pub mod certify;
-pub mod cli;
+//TMP pub mod cli;
 pub mod expr;
 pub mod interval;
 pub mod measure;

@@ -411,9 +411,10 @@ impl Certificate {
         let how = match (transform_choice, &self.search) {
             (TransformChoice::Auto, Some(sr)) => {
                 let gap = match sr.gap {
-                    Some(g) if sr.complete => format!("optimal within {g:.1e}"),
-                    Some(g) => format!("best found; gap {g:.1e} not closed"),
-                    None => "no certifying transform found".to_string(),
+                    Some(g) if sr.complete => format!("proven optimal within {g:.1e}"),
+                    Some(g) => format!("best found; optimality gap {g:.1e} not closed"),
+                    None if sr.complete => "proven: no transform in the box certifies".to_string(),
+                    None => "no certifying transform found; search budget exhausted".to_string(),
                 };
                 format!("searched over [-{0}, {0}]^q, {gap}", sr.half_width)
             }

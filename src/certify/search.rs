@@ -105,7 +105,7 @@ impl SearchSettings {
         SearchSettings {
             half_width: 10.0,
             objective,
-            rel_tol: 1e-4,
+            rel_tol: 1e-3,
             max_boxes: 60_000,
         }
     }
@@ -119,11 +119,11 @@ pub struct SearchOutcome {
     pub grid_points: usize,
     pub local_starts: usize,
     pub boxes: usize,
-    /// sup of the score upper bounds over the boxes not pruned, minus the incumbent's score
-    /// (in objective units; 0 when everything was pruned); `None` when the best score is
-    /// infeasible and some box may still hold a feasible transform.
+    /// For a certifying incumbent: the sup of the score upper bounds over the boxes not
+    /// pruned minus the incumbent's score (objective units). `None` when nothing certifies.
     pub gap: Option<f64>,
-    /// true when every box was pruned within the tolerance (the gap is proven).
+    /// Every box was pruned: the gap is proven, or (nothing certifying) it is proven that no
+    /// transform in the box certifies.
     pub complete: bool,
 }
 
@@ -379,12 +379,18 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
             }
         }
     }
-    let top = heap.peek().map(|n| n.upper);
-    let gap = match top {
-        None => Some(0.0),
-        Some(u) if u.feasible == best.1.feasible => Some((u.value - best.1.value).max(0.0)),
-        Some(u) if !u.feasible => Some(0.0),
-        Some(_) => None,
+    // With a certifying incumbent, the gap is what the remaining boxes could still add; with
+    // none, there is no objective gap: `complete` then says every box was proven infeasible.
+    let gap = if best.1.feasible {
+        Some(heap.peek().map_or(0.0, |n| {
+            if n.upper.feasible {
+                (n.upper.value - best.1.value).max(0.0)
+            } else {
+                0.0
+            }
+        }))
+    } else {
+        None
     };
     SearchOutcome {
         alpha: best.0,
