@@ -300,3 +300,52 @@ fn large_integer_powers_keep_signs() {
     assert!(r.contains(-1.0) && r.contains(-core_math::pow(1.5, -101.0)) && r.hi() < 0.0);
     assert_eq!(Interval::new(-1.0, 1.0).pow(k(-101.0)), None);
 }
+
+#[test]
+fn every_function_widens_inexact_values_by_one_ulp() {
+    // At x = 0.7 none of the values is exact (and none is clamped), so each enclosure is
+    // exactly [RN(f(x)) - ulp, RN(f(x)) + ulp].
+    let x = Interval::point(0.7);
+    let cases: [(&str, Interval, f64); 10] = [
+        ("exp", x.exp(), core_math::exp(0.7)),
+        ("ln", x.ln().expect("positive"), core_math::log(0.7)),
+        ("sin", x.sin(), core_math::sin(0.7)),
+        ("cos", x.cos(), core_math::cos(0.7)),
+        ("tan", x.tan().expect("no pole"), core_math::tan(0.7)),
+        ("tanh", x.tanh(), core_math::tanh(0.7)),
+        ("atan", x.atan(), core_math::atan(0.7)),
+        ("sinh", x.sinh(), core_math::sinh(0.7)),
+        ("cosh", x.cosh(), core_math::cosh(0.7)),
+        (
+            "pow",
+            x.pow(Interval::point(0.5)).expect("positive"),
+            core_math::pow(0.7, 0.5),
+        ),
+    ];
+    for (name, enc, r) in cases {
+        if name == "pow" {
+            // exp(0.5 ln 0.7) carries the error of ln, the product and exp: a few ulps.
+            assert!(
+                enc.contains(r) && enc.width() <= 8.0 * f64::EPSILON,
+                "{name}: {enc}"
+            );
+        } else {
+            assert_eq!((enc.lo(), enc.hi()), (r.next_down(), r.next_up()), "{name}");
+        }
+    }
+}
+
+#[test]
+fn extrema_just_inside_a_float_endpoint_are_found() {
+    // The double FRAC_PI_2 lies below pi/2 and the double PI below pi, so pi/2 is in
+    // [FRAC_PI_2, 2] and pi in [PI, 4]: the extrema must be included.
+    use std::f64::consts::{FRAC_PI_2, PI};
+    assert_eq!(Interval::new(FRAC_PI_2, 2.0).sin().hi(), 1.0);
+    assert_eq!(Interval::new(PI, 4.0).cos().lo(), -1.0);
+    assert_eq!(Interval::new(-2.0, -FRAC_PI_2).sin().lo(), -1.0);
+    assert_eq!(Interval::new(FRAC_PI_2, 1.6).tan(), None);
+    // Far out: [c - 1, c + 1] with c = fl(10^12 pi) holds 10^12 pi (they differ by about
+    // 10^12 * 1.2e-16 = 1.2e-4), an even multiple of pi where cos = 1.
+    let c = 1.0e12 * PI;
+    assert_eq!(Interval::new(c - 1.0, c + 1.0).cos().hi(), 1.0);
+}
