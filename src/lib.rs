@@ -9,7 +9,7 @@
 
 pub mod bound;
 pub mod certify;
-//TMP pub mod cli;
+pub mod cli;
 pub mod expr;
 pub mod interval;
 pub mod measure;

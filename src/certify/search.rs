@@ -339,6 +339,9 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
     }
     let mut boxes = heap.len();
     let mut complete = true;
+    // The largest upper bound among pruned boxes that might hold certifying transforms:
+    // what the proven gap is measured from.
+    let mut pruned_max = f64::NEG_INFINITY;
     while let Some(node) = heap.pop() {
         if !node.upper.may_beat(&best.1, tol(&best.1)) {
             heap.push(node);
@@ -376,19 +379,20 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
             if upper.may_beat(&best.1, tol(&best.1)) {
                 heap.push(Node { upper, lo, hi, seq });
                 seq += 1;
+            } else if upper.feasible {
+                pruned_max = pruned_max.max(upper.value);
             }
         }
     }
     // With a certifying incumbent, the gap is what the remaining boxes could still add; with
     // none, there is no objective gap: `complete` then says every box was proven infeasible.
     let gap = if best.1.feasible {
-        Some(heap.peek().map_or(0.0, |n| {
-            if n.upper.feasible {
-                (n.upper.value - best.1.value).max(0.0)
-            } else {
-                0.0
-            }
-        }))
+        let open = heap
+            .iter()
+            .filter(|n| n.upper.feasible)
+            .map(|n| n.upper.value)
+            .fold(pruned_max, f64::max);
+        Some((open - best.1.value).max(0.0))
     } else {
         None
     };

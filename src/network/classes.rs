@@ -138,24 +138,3 @@ fn line_degrees(n: usize) -> BTreeSet<usize> {
     }
 }
 
-/// |N_i| in the given instance, in closed form (independent of the graph builders).
-fn instance_degree(kind: &TopologyKind, i: usize) -> usize {
-    let line = |n: usize, x: usize| usize::from(x > 0) + usize::from(x + 1 < n);
-    match kind {
-        TopologyKind::Circles { .. } => {
-            if i < circle_offset(2) {
-                2
-            } else {
-                3
-            }
-        }
-        TopologyKind::Ring { .. } => 2,
-        TopologyKind::Path { agents } => line(*agents, i),
-        TopologyKind::Grid { rows, cols } => {
-            let cols = (*cols).max(1);
-            line(*rows, i / cols) + line(cols, i % cols)
-        }
-        // Not a family: `family_classes` returns before asking.
-        TopologyKind::Edges { .. } => 0,
-    }
-}
