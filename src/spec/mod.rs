@@ -1,4 +1,215 @@
-//! TOML formation spec: parsing with spans, defaults, validation, diagnostics.
+//! TOML formation spec, version 1 (DESIGN.md, "Spec file"): parsing with spans, `--set`
+//! overrides, defaults, validation and diagnostics.
+//!
+//! [`parse`] turns the text of a spec file into the checked [`Spec`]; nothing downstream
+//! interprets strings. Every problem found is reported in one pass as a [`Diagnostic`] naming
+//! the dotted field, its line and column (in the file, or in the `--set` override that
+//! supplied the value) and what would be valid. The library does no file I/O: the CLI reads
+//! the file and renders the diagnostics with [`Diagnostics::render`].
+//!
+//! Defaults: `name` = the file stem of `origin` ("unnamed" if empty), `dimension` = 2,
+//! `topology.spacing` = 1.0 m, `topology.leader` = "all", `agent.model` = "hand-position",
+//! `agent.hand_offset` = 0.1 m (unicycle only), `protocol.layers` = 2,
+//! `protocol.instant_gains` = zeros, `protocol.coupling` = "x", no disturbance,
+//! `certificate` = { norm = 2, transform = "auto", objective = "gain", no coupling box },
+//! `simulation` = { horizon = 80 s, leader_velocity = zeros, rtol = 1e-8 }, and when
+//! `[design]` is present, { free = ["leader", "delayed"], bounds = [0, 10],
+//! min_margin = 1e-6, transform_box = 10, objective = "coupling" }.
 
+mod diag;
+mod disturbance;
+mod expression;
+mod overrides;
+mod protocol;
+mod reader;
+mod settings;
+mod topology;
+mod tree;
 mod types;
+
+pub use diag::{Diagnostic, Diagnostics, Origin};
+pub use overrides::{Override, OverrideSyntaxError};
+pub use protocol::DEFAULT_LAYERS;
+pub use settings::{DEFAULT_HAND_OFFSET, DEFAULT_HORIZON, DEFAULT_RTOL};
+pub use topology::{DEFAULT_SPACING, MAX_AGENTS};
 pub use types::*;
+
+use reader::Ctx;
+use tree::{Node, Src, Value};
+
+/// Largest state dimension n a spec may ask for.
+pub const MAX_DIMENSION: usize = 1000;
+
+const TOP_FIELDS: &[&str] = &[
+    "name",
+    "dimension",
+    "topology",
+    "agent",
+    "protocol",
+    "disturbance",
+    "certificate",
+    "simulation",
+    "design",
+];
+
+/// Parses and validates a spec. `source` is the file's text, `origin` its name as the user
+/// should see it (used in diagnostics and for the default `name`), `overrides` the `--set`
+/// arguments, applied in order before validation.
+///
+/// # Errors
+/// Every problem found, in source order: malformed TOML (then nothing else is checked),
+/// bad overrides (then the document is not validated), otherwise all unknown fields, wrong
+/// types and invalid values.
+pub fn parse(source: &str, origin: &str, overrides: &[Override]) -> Result<Spec, Diagnostics> {
+    let mut ctx = Ctx::new(origin, source, overrides);
+    let doc = match toml::de::DeTable::parse(source) {
+        Ok(doc) => doc,
+        Err(e) => {
+            let span = e.span().unwrap_or(0..0);
+            ctx.error_at("", Src::File, span, e.message().to_string(), None);
+            return Err(finish(ctx));
+        }
+    };
+    let mut root = tree::from_toml_table(&doc, Src::File, 0);
+    overrides::apply(&mut root, overrides, &mut ctx);
+    if !ctx.diags.is_empty() {
+        return Err(finish(ctx));
+    }
+    let spec = read(&mut ctx, &root, origin);
+    match spec {
+        Some(spec) if ctx.diags.is_empty() => Ok(spec),
+        Some(_) => Err(finish(ctx)),
+        None => {
+            if ctx.diags.is_empty() {
+                let msg =
+                    "internal error, please report: the spec was rejected without a diagnostic";
+                ctx.error_at("", Src::File, 0..0, msg, None);
+            }
+            Err(finish(ctx))
+        }
+    }
+}
+
+/// Diagnostics in source order: the file's by position, then each override's.
+fn finish(ctx: Ctx<'_>) -> Diagnostics {
+    let mut diags = ctx.diags;
+    diags.sort_by_key(|(src, d)| (*src, d.span.start));
+    Diagnostics(diags.into_iter().map(|(_, d)| d).collect())
+}
+
+fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
+    let mut bad_numbers = Vec::new();
+    tree::non_finite(root, "", &mut bad_numbers);
+    for (field, node) in bad_numbers {
+        let Value::Float(v) = node.value else {
+            continue;
+        };
+        let hint = (field == "certificate.norm")
+            .then(|| "write norm = \"inf\" (a string) for the infinity norm".to_string());
+        ctx.error(
+            &field,
+            node,
+            format!("{field} is {v}; numbers in a spec must be finite"),
+            hint,
+        );
+    }
+
+    let Value::Table(top) = &root.value else {
+        return None;
+    };
+    ctx.check_fields("", "at the top level", top, TOP_FIELDS);
+
+    let name = match top.get("name") {
+        Some(n) => ctx.string("name", n, "a string").map(str::to_string),
+        None => Some(default_name(origin)),
+    };
+    let dimension = match top.get("dimension") {
+        Some(n) => ctx.count("dimension", n, 1).and_then(|d| {
+            if d <= MAX_DIMENSION as u64 {
+                usize::try_from(d).ok()
+            } else {
+                let msg = format!("dimension must be at most {MAX_DIMENSION}, found {d}");
+                ctx.error("dimension", n, msg, None);
+                None
+            }
+        }),
+        None => Some(2),
+    };
+
+    let topology = required_table(
+        ctx,
+        top,
+        root,
+        "topology",
+        "[topology] with kind = \"circles\" | \"ring\" | \"path\" | \"grid\" | \"edges\"",
+    )
+    .and_then(|n| topology::read(ctx, n));
+    let agents = topology.as_ref().map(|(_, a)| *a);
+    let agent = settings::agent(ctx, top.get("agent"), dimension);
+    let protocol = required_table(
+        ctx,
+        top,
+        root,
+        "protocol",
+        "[protocol] with delay, leader_gains and delayed_gains",
+    )
+    .and_then(|n| protocol::read(ctx, n));
+    let layers = protocol.as_ref().map(|p| p.protocol.layers);
+    let disturbances = match top.get("disturbance") {
+        Some(n) => disturbance::read(ctx, n, dimension, agents),
+        None => Some(Vec::new()),
+    };
+    let certificate = settings::certificate(ctx, top.get("certificate"), layers);
+    let simulation = settings::simulation(ctx, top.get("simulation"), dimension);
+    let design = match top.get("design") {
+        Some(n) => settings::design(ctx, n).map(Some),
+        None => Some(None),
+    };
+    if let (Some(p), Some(c)) = (&protocol, &certificate) {
+        if let Some((psi, node)) = &p.coupling {
+            expression::check_coupling(ctx, psi, node, c.coupling_box);
+        }
+    }
+
+    let (topology, _) = topology?;
+    Some(Spec {
+        name: name?,
+        dimension: dimension?,
+        topology,
+        agent: agent?,
+        protocol: protocol?.protocol,
+        disturbances: disturbances?,
+        certificate: certificate?,
+        simulation: simulation?,
+        design: design?,
+    })
+}
+
+/// A table the spec must have; a missing one is reported at the top of the file.
+fn required_table<'n>(
+    ctx: &mut Ctx<'_>,
+    top: &'n tree::Table,
+    root: &Node,
+    name: &str,
+    hint: &str,
+) -> Option<&'n Node> {
+    let found = top.get(name);
+    if found.is_none() {
+        ctx.error(
+            name,
+            root,
+            format!("missing table [{name}]"),
+            Some(format!("add {hint}")),
+        );
+    }
+    found
+}
+
+/// The file stem of `origin` ("seed" for "examples/seed.toml"), or "unnamed".
+fn default_name(origin: &str) -> String {
+    std::path::Path::new(origin)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .filter(|s| !s.is_empty())
+        .map_or_else(|| "unnamed".to_string(), str::to_string)
+}

@@ -1,0 +1,156 @@
+//! Expressions inside TOML strings: parse errors are reported at their column inside the
+//! string, and the interval checks on the coupling psi and a time-varying delay tau(t).
+
+use super::reader::Ctx;
+use super::tree::{Node, Value};
+use crate::expr::{self, Expr, Var};
+use crate::interval::Interval;
+
+/// An expression read from a string field, with the text the user wrote.
+pub(crate) struct Written {
+    pub expr: Expr,
+    pub text: String,
+}
+
+/// Parses the string `node` as an expression in `allowed`; a parse error points at its
+/// column inside the string.
+pub(crate) fn read(
+    ctx: &mut Ctx<'_>,
+    field: &str,
+    node: &Node,
+    allowed: &[Var],
+) -> Option<Written> {
+    let vars = match allowed {
+        [Var::X] => "an expression in x",
+        [Var::T] => "an expression in t",
+        _ => "an expression",
+    };
+    let Value::Str(text) = &node.value else {
+        ctx.wrong_type(field, node, &format!("a string holding {vars}"));
+        return None;
+    };
+    match expr::parse(text, allowed) {
+        Ok(expr) => Some(Written {
+            expr,
+            text: text.clone(),
+        }),
+        Err(e) => {
+            let names = match allowed {
+                [Var::X] => "x",
+                [Var::T] => "t",
+                _ => "x and t",
+            };
+            let hint = format!(
+                "expressions use {names}, numbers, + - * / ^, parentheses and the functions sin cos tan exp log sqrt abs tanh atan sinh cosh"
+            );
+            let message = format!("{field} is not a valid expression: {}", e.message);
+            match content_start(&ctx.text(node.src), node, text) {
+                Some(start) => {
+                    let at = start + e.offset;
+                    ctx.error_at(field, node.src, at..at + e.len, message, Some(hint));
+                }
+                None => {
+                    let message = format!(
+                        "{message} (at character {} of the expression)",
+                        e.offset + 1
+                    );
+                    ctx.error(field, node, message, Some(hint));
+                }
+            }
+            None
+        }
+    }
+}
+
+/// Byte offset in the source text where the string's content starts, when the content is
+/// written verbatim between its quotes (no escapes, no trimmed first newline).
+fn content_start(source: &str, node: &Node, decoded: &str) -> Option<usize> {
+    let raw = source.get(node.span.clone())?;
+    [3, 1].into_iter().find_map(|q| {
+        let inner = raw.get(q..raw.len().checked_sub(q)?)?;
+        (inner == decoded && raw.len() >= 2 * q).then_some(node.span.start + q)
+    })
+}
+
+/// `[lo, hi]` with Rust's shortest float formatting (`[0, inf]`).
+pub(crate) fn show(i: Interval) -> String {
+    format!("[{}, {}]", i.lo(), i.hi())
+}
+
+/// Checks psi: psi(0) = 0 (the desired formation is an equilibrium) and psi' bounded on the
+/// coupling box [-box, box] (all of R without a box), the bound C1-C3 need.
+pub(crate) fn check_coupling(
+    ctx: &mut Ctx<'_>,
+    psi: &Written,
+    node: &Node,
+    coupling_box: Option<f64>,
+) {
+    let field = "protocol.coupling";
+    let text = &psi.text;
+    if let Ok(at_zero) = psi.expr.eval_interval(Interval::ZERO, Interval::ZERO) {
+        if !at_zero.contains(0.0) {
+            let msg = format!(
+                "coupling `{text}` does not vanish at 0 (psi(0) in {}); psi(0) = 0 is needed for the desired formation to be an equilibrium",
+                show(at_zero)
+            );
+            ctx.error(field, node, msg, None);
+            return;
+        }
+    }
+    let slope = psi.expr.derivative(Var::X);
+    let (domain, where_) = match coupling_box {
+        Some(b) => (
+            Interval::symmetric(b),
+            format!("on the coupling box [-{b}, {b}]"),
+        ),
+        None => (Interval::ENTIRE, "over all of R".to_string()),
+    };
+    let advice = match coupling_box {
+        Some(_) => "use a smaller certificate.coupling_box or a coupling with bounded slope",
+        None => "set certificate.coupling_box or use a bounded coupling such as tanh",
+    };
+    match slope.eval_interval(domain, Interval::ZERO) {
+        Ok(enc) if enc.is_finite() => {}
+        Ok(enc) => {
+            let msg = format!(
+                "coupling `{text}` has unbounded slope {where_} (enclosure {}); {advice}",
+                show(enc)
+            );
+            ctx.error(field, node, msg, None);
+        }
+        Err(e) => {
+            let msg = format!(
+                "coupling `{text}`: its slope cannot be bounded {where_}: {}; {advice}",
+                e.message
+            );
+            ctx.error(field, node, msg, None);
+        }
+    }
+}
+
+/// Checks that tau(t) stays in [0, max] for all t >= 0 by one interval enclosure over
+/// t in [0, inf].
+pub(crate) fn check_delay(ctx: &mut Ctx<'_>, tau: &Written, node: &Node, max: f64) {
+    let field = "protocol.delay.expr";
+    let text = &tau.text;
+    let times = Interval::new(0.0, f64::INFINITY);
+    match tau.expr.eval_interval(Interval::ENTIRE, times) {
+        Ok(enc) if enc.lo() >= 0.0 && enc.hi() <= max => {}
+        Ok(enc) => {
+            let msg = format!(
+                "delay `{text}` is not shown to stay in [0, {max}] for t >= 0: its enclosure over t in [0, inf] is {}",
+                show(enc)
+            );
+            let hint = if enc.lo() >= 0.0 && enc.is_finite() {
+                format!("raise protocol.delay.max to at least {}", enc.hi())
+            } else {
+                "a delay must be >= 0 and bounded; write tau(t) so that its interval enclosure shows it".to_string()
+            };
+            ctx.error(field, node, msg, Some(hint));
+        }
+        Err(e) => {
+            let msg = format!("delay `{text}` cannot be bounded for t >= 0: {}", e.message);
+            ctx.error(field, node, msg, None);
+        }
+    }
+}

@@ -1,0 +1,190 @@
+//! `[protocol]`: the number of layers q, the delay tau(t), the gain vectors a, b, c and the
+//! coupling psi.
+
+use super::expression::{self, Written};
+use super::reader::Ctx;
+use super::tree::{Node, Table, Value};
+use super::types::{Delay, Protocol, MAX_LAYERS};
+use crate::expr::Var;
+
+const FIELDS: &[&str] = &[
+    "layers",
+    "delay",
+    "leader_gains",
+    "delayed_gains",
+    "instant_gains",
+    "coupling",
+];
+const LABEL: &str = "in [protocol]";
+
+/// Default number of layers q (the seed's protocol).
+pub const DEFAULT_LAYERS: usize = 2;
+
+const DELAY_HINT: &str = "a delay is a number of seconds >= 0, or { expr = \"...\", max = ... }";
+
+/// The protocol and, for the later slope check, the coupling as written and its node.
+pub(crate) struct Read<'n> {
+    pub protocol: Protocol,
+    pub coupling: Option<(Written, &'n Node)>,
+}
+
+/// Reads `[protocol]` (`node` is the table).
+pub(crate) fn read<'n>(ctx: &mut Ctx<'_>, node: &'n Node) -> Option<Read<'n>> {
+    let table = ctx.table("protocol", node, "a table ([protocol])")?;
+    ctx.check_fields("protocol", LABEL, table, FIELDS);
+
+    let layers = match table.get("layers") {
+        Some(n) => ctx.count("protocol.layers", n, 0).and_then(|q| {
+            if q <= MAX_LAYERS as u64 {
+                usize::try_from(q).ok()
+            } else {
+                let msg = format!("protocol.layers must be at most {MAX_LAYERS}, found {q}");
+                ctx.error(
+                    "protocol.layers",
+                    n,
+                    msg,
+                    Some(format!("q is 0..={MAX_LAYERS}")),
+                );
+                None
+            }
+        }),
+        None => Some(DEFAULT_LAYERS),
+    };
+    let delay = match ctx.require("protocol", LABEL, table, node, "delay", DELAY_HINT) {
+        Some(n) => delay(ctx, n),
+        None => None,
+    };
+    let leader_gains = gains(ctx, table, node, "leader_gains", 'a', layers, true);
+    let delayed_gains = gains(ctx, table, node, "delayed_gains", 'c', layers, true);
+    let instant_gains = gains(ctx, table, node, "instant_gains", 'b', layers, false);
+    let coupling = match table.get("coupling") {
+        Some(n) => expression::read(ctx, "protocol.coupling", n, &[Var::X]).map(|w| (w, Some(n))),
+        None => default_coupling(ctx, node).map(|w| (w, None)),
+    };
+    let (coupling, coupling_node) = coupling?;
+    Some(Read {
+        protocol: Protocol {
+            layers: layers?,
+            delay: delay?,
+            leader_gains: leader_gains?,
+            delayed_gains: delayed_gains?,
+            instant_gains: instant_gains?,
+            coupling: coupling.expr.clone(),
+        },
+        coupling: coupling_node.map(|n| (coupling, n)),
+    })
+}
+
+/// psi(x) = x, the default coupling.
+fn default_coupling(ctx: &mut Ctx<'_>, at: &Node) -> Option<Written> {
+    match crate::expr::parse("x", &[Var::X]) {
+        Ok(expr) => Some(Written {
+            expr,
+            text: "x".to_string(),
+        }),
+        Err(e) => {
+            let msg = format!(
+                "internal error, please report: the default coupling `x` does not parse: {}",
+                e.message
+            );
+            ctx.error("protocol.coupling", at, msg, None);
+            None
+        }
+    }
+}
+
+/// `delay = 0.33` or `delay = { expr = "...", max = ... }`.
+fn delay(ctx: &mut Ctx<'_>, node: &Node) -> Option<Delay> {
+    match &node.value {
+        Value::Int(_) | Value::Float(_) => {
+            let v = ctx.number_where(
+                "protocol.delay",
+                node,
+                ">= 0",
+                |v| v >= 0.0,
+                Some(DELAY_HINT.into()),
+            )?;
+            Some(Delay::Constant(v))
+        }
+        Value::Table(t) => {
+            let label = "in protocol.delay";
+            ctx.check_fields("protocol.delay", label, t, &["expr", "max"]);
+            let expr_node = ctx.require(
+                "protocol.delay",
+                label,
+                t,
+                node,
+                "expr",
+                "expr = \"tau(t)\", an expression in t",
+            );
+            let max_node = ctx.require(
+                "protocol.delay",
+                label,
+                t,
+                node,
+                "max",
+                "max = tau_max, a bound on tau(t) for t >= 0",
+            );
+            let tau =
+                expr_node.and_then(|n| expression::read(ctx, "protocol.delay.expr", n, &[Var::T]));
+            let max = max_node.and_then(|n| {
+                ctx.number_where("protocol.delay.max", n, ">= 0", |v| v >= 0.0, None)
+            });
+            let (tau, max, expr_node) = (tau?, max?, expr_node?);
+            let errors = ctx.diags.len();
+            expression::check_delay(ctx, &tau, expr_node, max);
+            (ctx.diags.len() == errors).then_some(Delay::Varying {
+                expr: tau.expr,
+                max,
+            })
+        }
+        _ => {
+            let msg = "protocol.delay must be a number of seconds or a table { expr, max }";
+            ctx.error(
+                "protocol.delay",
+                node,
+                format!("{msg}, found {}", node.value.type_name()),
+                Some(DELAY_HINT.into()),
+            );
+            None
+        }
+    }
+}
+
+/// A gain vector `name` = [s_0, ..., s_q] of length q + 1 (zeros when optional and absent).
+fn gains(
+    ctx: &mut Ctx<'_>,
+    table: &Table,
+    at: &Node,
+    name: &str,
+    symbol: char,
+    layers: Option<usize>,
+    required: bool,
+) -> Option<Vec<f64>> {
+    let field = format!("protocol.{name}");
+    let shape = match layers {
+        Some(q) => format!("q + 1 = {} numbers ({symbol}_0..{symbol}_{q})", q + 1),
+        None => format!("q + 1 numbers ({symbol}_0..{symbol}_q)"),
+    };
+    let Some(node) = table.get(name) else {
+        if required {
+            let hint = format!("{name} = [{symbol}_0, ..., {symbol}_q], {shape}");
+            ctx.require("protocol", LABEL, table, at, name, &hint);
+            return None;
+        }
+        return layers.map(|q| vec![0.0; q + 1]);
+    };
+    let values = ctx.numbers(&field, node)?;
+    let q = layers?;
+    if values.len() != q + 1 {
+        let msg = format!("{field} must have {shape}, found {}", values.len());
+        ctx.error(
+            &field,
+            node,
+            msg,
+            Some(format!("protocol.layers = {q} sets q")),
+        );
+        return None;
+    }
+    Some(values)
+}

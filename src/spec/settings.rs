@@ -1,0 +1,318 @@
+//! `[agent]`, `[certificate]`, `[simulation]` and `[design]`: small tables with defaults.
+
+use super::reader::Ctx;
+use super::tree::{Node, Value};
+use super::types::{
+    AgentModel, CertificateSettings, DesignObjective, DesignSettings, GainKind, Norm, Objective,
+    SimulationSettings, TransformChoice,
+};
+
+/// Default distance l_i of the unicycle's hand to its wheel axis, metres.
+pub const DEFAULT_HAND_OFFSET: f64 = 0.1;
+/// Default simulation horizon, seconds.
+pub const DEFAULT_HORIZON: f64 = 80.0;
+/// Default relative tolerance of the integrator.
+pub const DEFAULT_RTOL: f64 = 1e-8;
+
+/// `[agent]`; absent means hand-position.
+pub(crate) fn agent(
+    ctx: &mut Ctx<'_>,
+    node: Option<&Node>,
+    dimension: Option<usize>,
+) -> Option<AgentModel> {
+    let Some(node) = node else {
+        return Some(AgentModel::HandPosition);
+    };
+    let table = ctx.table("agent", node, "a table ([agent])")?;
+    ctx.check_fields("agent", "in [agent]", table, &["model", "hand_offset"]);
+    let unicycle = match table.get("model") {
+        Some(n) => ctx.choice(
+            "agent.model",
+            n,
+            &[("hand-position", false), ("unicycle", true)],
+        )?,
+        None => false,
+    };
+    let offset = table.get("hand_offset");
+    if !unicycle {
+        if let Some((key, _)) = table.entry("hand_offset") {
+            let msg = "agent.hand_offset applies only to model = \"unicycle\"";
+            ctx.error_key("agent.hand_offset", key, msg, None);
+            return None;
+        }
+        return Some(AgentModel::HandPosition);
+    }
+    if let Some(n) = dimension.filter(|&n| n != 2) {
+        let msg = format!(
+            "agent.model = \"unicycle\" moves in the plane and needs dimension = 2, found {n}"
+        );
+        ctx.error("agent.model", table.get("model")?, msg, None);
+        return None;
+    }
+    let hand_offset = match offset {
+        Some(n) => ctx.number_where("agent.hand_offset", n, "> 0 (metres)", |v| v > 0.0, None)?,
+        None => DEFAULT_HAND_OFFSET,
+    };
+    Some(AgentModel::Unicycle { hand_offset })
+}
+
+/// `[certificate]`; every field has a default.
+pub(crate) fn certificate(
+    ctx: &mut Ctx<'_>,
+    node: Option<&Node>,
+    layers: Option<usize>,
+) -> Option<CertificateSettings> {
+    let defaults = CertificateSettings {
+        norm: Norm::Two,
+        transform: TransformChoice::Auto,
+        objective: Objective::Gain,
+        coupling_box: None,
+    };
+    let Some(node) = node else {
+        return Some(defaults);
+    };
+    let table = ctx.table("certificate", node, "a table ([certificate])")?;
+    let fields = ["norm", "transform", "objective", "coupling_box"];
+    ctx.check_fields("certificate", "in [certificate]", table, &fields);
+    let norm = table
+        .get("norm")
+        .map_or(Some(defaults.norm), |n| norm(ctx, n));
+    let transform = table
+        .get("transform")
+        .map_or(Some(TransformChoice::Auto), |n| transform(ctx, n, layers));
+    let objectives = [
+        ("gain", Objective::Gain),
+        ("margin", Objective::Margin),
+        ("rate", Objective::Rate),
+    ];
+    let objective = table
+        .get("objective")
+        .map_or(Some(defaults.objective), |n| {
+            ctx.choice("certificate.objective", n, &objectives)
+        });
+    let coupling_box = match table.get("coupling_box") {
+        Some(n) => ctx
+            .number_where("certificate.coupling_box", n, "> 0", |v| v > 0.0, None)
+            .map(Some),
+        None => Some(None),
+    };
+    Some(CertificateSettings {
+        norm: norm?,
+        transform: transform?,
+        objective: objective?,
+        coupling_box: coupling_box?,
+    })
+}
+
+fn norm(ctx: &mut Ctx<'_>, node: &Node) -> Option<Norm> {
+    let found = match &node.value {
+        Value::Int(1) => return Some(Norm::One),
+        Value::Int(2) => return Some(Norm::Two),
+        Value::Str(s) if s == "1" => return Some(Norm::One),
+        Value::Str(s) if s == "2" => return Some(Norm::Two),
+        Value::Str(s) if s == "inf" => return Some(Norm::Inf),
+        // An infinite float was reported by the pass over all numbers.
+        Value::Float(f) if !f.is_finite() => return None,
+        Value::Int(i) => i.to_string(),
+        Value::Str(s) => format!("\"{s}\""),
+        other => other.type_name().to_string(),
+    };
+    let msg = format!("certificate.norm must be 1, 2 or \"inf\", found {found}");
+    ctx.error("certificate.norm", node, msg, None);
+    None
+}
+
+fn transform(ctx: &mut Ctx<'_>, node: &Node, layers: Option<usize>) -> Option<TransformChoice> {
+    let expected = "\"auto\" or an array [alpha_1, ..., alpha_q]";
+    match &node.value {
+        Value::Str(s) if s == "auto" => Some(TransformChoice::Auto),
+        Value::Str(s) => {
+            ctx.error(
+                "certificate.transform",
+                node,
+                format!("certificate.transform must be {expected}, found \"{s}\""),
+                None,
+            );
+            None
+        }
+        Value::Array(_) => {
+            let alphas = ctx.numbers("certificate.transform", node)?;
+            let q = layers?;
+            if alphas.len() != q {
+                let msg = format!("certificate.transform must have q = {q} numbers (alpha_1..alpha_{q}), found {}", alphas.len());
+                ctx.error(
+                    "certificate.transform",
+                    node,
+                    msg,
+                    Some(format!("protocol.layers = {q} sets q")),
+                );
+                return None;
+            }
+            Some(TransformChoice::Fixed(alphas))
+        }
+        _ => {
+            ctx.wrong_type("certificate.transform", node, expected);
+            None
+        }
+    }
+}
+
+/// `[simulation]`; every field has a default.
+pub(crate) fn simulation(
+    ctx: &mut Ctx<'_>,
+    node: Option<&Node>,
+    dimension: Option<usize>,
+) -> Option<SimulationSettings> {
+    let empty = super::tree::Table::default();
+    let table = match node {
+        Some(n) => ctx.table("simulation", n, "a table ([simulation])")?,
+        None => &empty,
+    };
+    ctx.check_fields(
+        "simulation",
+        "in [simulation]",
+        table,
+        &["horizon", "leader_velocity", "rtol"],
+    );
+    let horizon = match table.get("horizon") {
+        Some(n) => ctx.number_where("simulation.horizon", n, "> 0 (seconds)", |v| v > 0.0, None),
+        None => Some(DEFAULT_HORIZON),
+    };
+    let leader_velocity = match table.get("leader_velocity") {
+        Some(n) => ctx.numbers("simulation.leader_velocity", n).and_then(|v| {
+            let dim = dimension?;
+            if v.len() == dim {
+                Some(v)
+            } else {
+                let msg = format!(
+                    "simulation.leader_velocity must have dimension = {dim} entries, found {}",
+                    v.len()
+                );
+                ctx.error("simulation.leader_velocity", n, msg, None);
+                None
+            }
+        }),
+        None => dimension.map(|n| vec![0.0; n]),
+    };
+    let rtol = match table.get("rtol") {
+        Some(n) => ctx.number_where(
+            "simulation.rtol",
+            n,
+            "in (0, 1)",
+            |v| v > 0.0 && v < 1.0,
+            None,
+        ),
+        None => Some(DEFAULT_RTOL),
+    };
+    Some(SimulationSettings {
+        horizon: horizon?,
+        leader_velocity: leader_velocity?,
+        rtol: rtol?,
+    })
+}
+
+/// `[design]`, optional; its fields have defaults.
+pub(crate) fn design(ctx: &mut Ctx<'_>, node: &Node) -> Option<DesignSettings> {
+    let table = ctx.table("design", node, "a table ([design])")?;
+    let fields = ["free", "bounds", "min_margin", "transform_box", "objective"];
+    ctx.check_fields("design", "in [design]", table, &fields);
+    let free = match table.get("free") {
+        Some(n) => free(ctx, n),
+        None => Some(vec![GainKind::Leader, GainKind::Delayed]),
+    };
+    let bounds = match table.get("bounds") {
+        Some(n) => bounds(ctx, n),
+        None => Some((0.0, 10.0)),
+    };
+    let min_margin = match table.get("min_margin") {
+        Some(n) => ctx.number_where("design.min_margin", n, "> 0", |v| v > 0.0, None),
+        None => Some(1e-6),
+    };
+    let transform_box = match table.get("transform_box") {
+        Some(n) => ctx.number_where("design.transform_box", n, "> 0", |v| v > 0.0, None),
+        None => Some(10.0),
+    };
+    let objectives = [
+        ("coupling", DesignObjective::Coupling),
+        ("margin", DesignObjective::Margin),
+        ("gain", DesignObjective::Gain),
+    ];
+    let objective = match table.get("objective") {
+        Some(n) => ctx.choice("design.objective", n, &objectives),
+        None => Some(DesignObjective::Coupling),
+    };
+    Some(DesignSettings {
+        free: free?,
+        bounds: bounds?,
+        min_margin: min_margin?,
+        transform_box: transform_box?,
+        objective: objective?,
+    })
+}
+
+fn free(ctx: &mut Ctx<'_>, node: &Node) -> Option<Vec<GainKind>> {
+    let items = ctx.array(
+        "design.free",
+        node,
+        "an array of \"leader\", \"delayed\", \"instant\"",
+    )?;
+    let kinds = [
+        ("leader", GainKind::Leader),
+        ("delayed", GainKind::Delayed),
+        ("instant", GainKind::Instant),
+    ];
+    let mut out = Vec::new();
+    let mut ok = true;
+    for (k, item) in items.iter().enumerate() {
+        let field = format!("design.free[{k}]");
+        match ctx.choice(&field, item, &kinds) {
+            Some(g) if out.contains(&g) => {
+                ctx.error(
+                    &field,
+                    item,
+                    "design.free lists the same gain vector twice",
+                    None,
+                );
+                ok = false;
+            }
+            Some(g) => out.push(g),
+            None => ok = false,
+        }
+    }
+    if ok && out.is_empty() {
+        let hint = "e.g. free = [\"leader\", \"delayed\"]".to_string();
+        ctx.error(
+            "design.free",
+            node,
+            "design.free is empty; name at least one gain vector to design",
+            Some(hint),
+        );
+        return None;
+    }
+    out.sort();
+    ok.then_some(out)
+}
+
+fn bounds(ctx: &mut Ctx<'_>, node: &Node) -> Option<(f64, f64)> {
+    let v = ctx.numbers("design.bounds", node)?;
+    match v[..] {
+        [lo, hi] if lo <= hi => Some((lo, hi)),
+        [lo, hi] => {
+            ctx.error(
+                "design.bounds",
+                node,
+                format!("design.bounds [{lo}, {hi}] has lo > hi"),
+                None,
+            );
+            None
+        }
+        _ => {
+            let msg = format!(
+                "design.bounds must be [lo, hi], two numbers, found {} entries",
+                v.len()
+            );
+            ctx.error("design.bounds", node, msg, None);
+            None
+        }
+    }
+}
