@@ -34,7 +34,10 @@ fn million(c: &mut Criterion) {
     let mut g = c.benchmark_group("explicit 10^6 agents");
     g.sample_size(10);
     for (name, sets) in [
-        ("grid 1000 x 1000", vec!["topology.rows=1000", "topology.cols=1000"]),
+        (
+            "grid 1000 x 1000",
+            vec!["topology.rows=1000", "topology.cols=1000"],
+        ),
         ("ring 10^6", vec![]),
     ] {
         let spec = if sets.is_empty() {

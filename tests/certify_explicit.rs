@@ -15,7 +15,8 @@ coupling = "tanh(0.1*x)"
 "#;
 
 fn certify_src(src: &str) -> Certificate {
-    let spec = spec::parse(src, "test.toml", &[]).unwrap_or_else(|d| panic!("{}", d.render("test.toml", src)));
+    let spec = spec::parse(src, "test.toml", &[])
+        .unwrap_or_else(|d| panic!("{}", d.render("test.toml", src)));
     let net = Network::build(&spec.topology).expect("network");
     certify(&spec, &net, &CertifyOptions::from_spec(&spec)).expect("certify")
 }
@@ -35,7 +36,10 @@ fn circles_as_an_edge_list_give_the_family_numbers() {
     );
     let family = certify_src(&family_src);
     let spec = spec::parse(&family_src, "f.toml", &[]).unwrap();
-    assert!(matches!(spec.topology.kind, TopologyKind::Circles { circles: 10 }));
+    assert!(matches!(
+        spec.topology.kind,
+        TopologyKind::Circles { circles: 10 }
+    ));
     let net = Network::build(&spec.topology).unwrap();
     let edges_src = format!(
         "[topology]\nkind = \"edges\"\n{}\n{PROTOCOL}\n[certificate]\ntransform = [-0.6, -1.5]\n",
@@ -49,7 +53,10 @@ fn circles_as_an_edge_list_give_the_family_numbers() {
     assert_eq!(family.sigma_bar.to_bits(), explicit.sigma_bar.to_bits());
     assert_eq!(family.sigma_under.to_bits(), explicit.sigma_under.to_bits());
     assert_eq!(family.kappa.to_bits(), explicit.kappa.to_bits());
-    assert_eq!(family.gamma.map(f64::to_bits), explicit.gamma.map(f64::to_bits));
+    assert_eq!(
+        family.gamma.map(f64::to_bits),
+        explicit.gamma.map(f64::to_bits)
+    );
     assert_eq!(family.c3.worst_agent, explicit.c3.worst_agent);
     // The explicit per-agent check agrees with the per-class values.
     let e = explicit.explicit.as_ref().expect("explicit check ran");
@@ -93,11 +100,18 @@ fn an_agent_without_leader_or_instant_coupling_fails_c2_and_is_named() {
             assert_eq!(failing.condition.name(), "C2");
             assert_eq!(failing.agent, Some(2));
             assert!(failing.amount > 0.0);
-            assert!(failing.message.contains("C2 fails at agent 2"), "{}", failing.message);
+            assert!(
+                failing.message.contains("C2 fails at agent 2"),
+                "{}",
+                failing.message
+            );
         }
         v => panic!("expected C2 to fail, got {v:?}"),
     }
     assert_eq!(c.c2.worst_agent, Some(2));
     let s = c.search.as_ref().unwrap();
-    assert!(s.complete && s.gap.is_none(), "the search must prove no transform certifies: {s:?}");
+    assert!(
+        s.complete && s.gap.is_none(),
+        "the search must prove no transform certifies: {s:?}"
+    );
 }

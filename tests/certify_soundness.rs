@@ -50,18 +50,20 @@ fn case() -> impl Strategy<Value = Case> {
             prop::collection::vec(-3.0f64..3.0, q),
             prop::collection::vec((any::<bool>(), 0usize..=3), 1..=3),
         )
-            .prop_map(move |(leader, instant, delayed, s_lo, w, alpha, classes)| Case {
-                q,
-                n,
-                leader,
-                instant,
-                delayed,
-                s_lo,
-                s_hi: s_lo + w,
-                alpha,
-                p,
-                classes,
-            })
+            .prop_map(
+                move |(leader, instant, delayed, s_lo, w, alpha, classes)| Case {
+                    q,
+                    n,
+                    leader,
+                    instant,
+                    delayed,
+                    s_lo,
+                    s_hi: s_lo + w,
+                    alpha,
+                    p,
+                    classes,
+                },
+            )
     })
 }
 
@@ -88,7 +90,10 @@ fn setup(c: &Case) -> (Model, Problem) {
         classes: c
             .classes
             .iter()
-            .map(|&(hears_leader, in_degree)| AgentClass { hears_leader, in_degree })
+            .map(|&(hears_leader, in_degree)| AgentClass {
+                hears_leader,
+                in_degree,
+            })
             .collect(),
         tau_max: 0.3,
     };

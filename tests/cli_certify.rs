@@ -23,7 +23,14 @@ fn seed_certifies_with_norm_two_and_prints_one_json_object() {
     assert_eq!(v["agents"], 220);
     assert_eq!(v["uniform_in_n"], true);
     assert_eq!(v["max_in_degree"], 3);
-    for k in ["sigma_bar", "sigma_under", "margin", "lambda_hat", "kappa", "gamma"] {
+    for k in [
+        "sigma_bar",
+        "sigma_under",
+        "margin",
+        "lambda_hat",
+        "kappa",
+        "gamma",
+    ] {
         assert!(v[k].as_f64().is_some_and(|x| x > 0.0), "{k} = {}", v[k]);
     }
     assert_eq!(v["transform"].as_array().map(|a| a.len()), Some(2));
@@ -65,7 +72,12 @@ fn seed_is_not_certified_in_the_one_norm_json_names_condition_agent_amount() {
 #[test]
 fn fixed_transform_from_the_command_line_is_used() {
     let out = scalecert()
-        .args(["certify", "examples/seed.toml", "--json", "--transform=-0.6,-1.5"])
+        .args([
+            "certify",
+            "examples/seed.toml",
+            "--json",
+            "--transform=-0.6,-1.5",
+        ])
         .assert()
         .code(0)
         .get_output()
@@ -81,7 +93,9 @@ fn transform_of_the_wrong_length_is_bad_input() {
         .args(["certify", "examples/seed.toml", "--transform", "0.5"])
         .assert()
         .code(2)
-        .stderr(predicate::str::contains("certificate.transform has 1 values but the protocol has 2 layers"));
+        .stderr(predicate::str::contains(
+            "certificate.transform has 1 values but the protocol has 2 layers",
+        ));
 }
 
 #[test]
@@ -90,7 +104,9 @@ fn missing_spec_file_is_bad_input() {
         .args(["certify", "does-not-exist.toml"])
         .assert()
         .code(2)
-        .stderr(predicate::str::contains("cannot read spec file `does-not-exist.toml`"));
+        .stderr(predicate::str::contains(
+            "cannot read spec file `does-not-exist.toml`",
+        ));
 }
 
 #[test]

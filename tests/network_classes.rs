@@ -75,14 +75,15 @@ fn family_sets_by_hand() {
     );
     let none = family_classes(&topo(TopologyKind::Ring { agents: 9 }, LeaderLinks::None));
     assert_eq!(none, Some(set(&[(false, 2)])));
-    // Circles with agent 5 (circle 2, degree 3) hearing the leader.
+    // Circles with only agent 5 (circle 2, degree 3) hearing the leader: a listed agent may
+    // have any of the family's degrees in some instance, so both flags cover every degree.
     let listed = topo(
         TopologyKind::Circles { circles: 3 },
         LeaderLinks::Agents(vec![5]),
     );
     assert_eq!(
         family_classes(&listed),
-        Some(set(&[(false, 2), (false, 3), (true, 3)]))
+        Some(set(&[(false, 2), (false, 3), (true, 2), (true, 3)]))
     );
     let edges = topo(
         TopologyKind::Edges {

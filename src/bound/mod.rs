@@ -25,7 +25,9 @@ use crate::measure::IMat;
 /// Why the slopes of the coupling could not be bounded.
 #[derive(Debug, thiserror::Error)]
 pub enum BoundError {
-    #[error("the slope of the coupling psi = {psi} is unbounded on {domain} (enclosure {enclosure})")]
+    #[error(
+        "the slope of the coupling psi = {psi} is unbounded on {domain} (enclosure {enclosure})"
+    )]
     Unbounded {
         psi: String,
         domain: String,

@@ -10,7 +10,11 @@ fn tanh_slopes_over_the_real_line_are_zero_to_k() {
     // psi' = 0.1 (1 - tanh(0.1 x)^2) takes every value in (0, 0.1]; the closure is [0, 0.1].
     let s = coupling_slopes(&psi("tanh(0.1*x)"), None).unwrap();
     assert!(s.lo() <= 0.0 && s.lo() >= -1e-300, "lo = {}", s.lo());
-    assert!(s.hi() >= 0.1 && s.hi() <= 0.1 * (1.0 + 4.0 * f64::EPSILON), "hi = {}", s.hi());
+    assert!(
+        s.hi() >= 0.1 && s.hi() <= 0.1 * (1.0 + 4.0 * f64::EPSILON),
+        "hi = {}",
+        s.hi()
+    );
 }
 
 #[test]
@@ -18,7 +22,11 @@ fn tanh_slopes_on_a_box_start_at_sech_squared() {
     // On |x| <= 5 the smallest slope is 0.1 sech^2(0.5) = 0.1 / cosh(0.5)^2.
     let s = coupling_slopes(&psi("tanh(0.1*x)"), Some(5.0)).unwrap();
     let exact = 0.1 / 0.5f64.cosh().powi(2);
-    assert!(s.lo() <= exact && exact - s.lo() < 1e-14, "lo = {} vs {exact}", s.lo());
+    assert!(
+        s.lo() <= exact && exact - s.lo() < 1e-14,
+        "lo = {} vs {exact}",
+        s.lo()
+    );
     assert!(s.hi() >= 0.1 && s.hi() - 0.1 < 1e-15);
 }
 
@@ -50,7 +58,10 @@ fn a_ii_is_the_shift_plus_the_gain_column() {
     let expect = [[-2.0, 1.0, 0.0], [-2.5, 0.0, 1.0], [-3.25, 0.0, 0.0]];
     for (i, row) in expect.iter().enumerate() {
         for (j, &v) in row.iter().enumerate() {
-            assert!(m.get(i, j).is_point() && m.get(i, j).contains(v), "({i},{j})");
+            assert!(
+                m.get(i, j).is_point() && m.get(i, j).contains(v),
+                "({i},{j})"
+            );
         }
     }
     // Without the leader link only the instant coupling remains in the first column.

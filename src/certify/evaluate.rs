@@ -153,8 +153,14 @@ pub fn evaluate(p: &Problem, alpha: &[Interval], mode: Mode) -> Result<Evaluatio
     let ti = t_inverse(alpha);
     let row1 = t_inverse_first_row(alpha);
     let row1_norm = mode.vec_norm(&row1, p.norm.dual());
-    let beta = mode.mul(mode.vec_norm(&t_times(alpha, &instant_column(&p.gains)), p.norm), row1_norm);
-    let gamma_c = mode.mul(mode.vec_norm(&t_times(alpha, &delayed_column(&p.gains)), p.norm), row1_norm);
+    let beta = mode.mul(
+        mode.vec_norm(&t_times(alpha, &instant_column(&p.gains)), p.norm),
+        row1_norm,
+    );
+    let gamma_c = mode.mul(
+        mode.vec_norm(&t_times(alpha, &delayed_column(&p.gains)), p.norm),
+        row1_norm,
+    );
     let kappa = mode.mul(mode.norm(&t, p.norm)?, mode.norm(&ti, p.norm)?);
     let (s_lo, s_hi) = (p.slopes.lo(), p.slopes.hi());
     let smag = p.slopes.mag();
@@ -182,7 +188,13 @@ pub fn evaluate(p: &Problem, alpha: &[Interval], mode: Mode) -> Result<Evaluatio
             let diagonal = lo.max(hi);
             let link = mode.mul(beta, smag);
             let value = mode.add(diagonal, mode.mul(d as f64, link));
-            C2Row { diagonal, off_high: link, off_low: link, count_high: d, value }
+            C2Row {
+                diagonal,
+                off_high: link,
+                off_low: link,
+                count_high: d,
+                value,
+            }
         } else {
             let (lo_mag, hi_mag) = (s_lo.abs(), s_hi.abs());
             let (off_high, off_low) = (mode.mul(beta, hi_mag), mode.mul(beta, lo_mag));
@@ -191,10 +203,19 @@ pub fn evaluate(p: &Problem, alpha: &[Interval], mode: Mode) -> Result<Evaluatio
                 let s_sum = Interval::point(m as f64) * Interval::point(s_hi)
                     + Interval::point((d - m) as f64) * Interval::point(s_lo);
                 let diagonal = mu_of(class.hears_leader, s_sum)?;
-                let off = mode.add(mode.mul(m as f64, off_high), mode.mul((d - m) as f64, off_low));
+                let off = mode.add(
+                    mode.mul(m as f64, off_high),
+                    mode.mul((d - m) as f64, off_low),
+                );
                 let value = mode.add(diagonal, off);
                 if best.is_none_or(|b| value > b.value) {
-                    best = Some(C2Row { diagonal, off_high, off_low, count_high: m, value });
+                    best = Some(C2Row {
+                        diagonal,
+                        off_high,
+                        off_low,
+                        count_high: m,
+                        value,
+                    });
                 }
             }
             best.expect("internal: at least one vertex")
@@ -202,7 +223,11 @@ pub fn evaluate(p: &Problem, alpha: &[Interval], mode: Mode) -> Result<Evaluatio
         c2.push(row);
         let per_link = mode.mul(gamma_c, smag);
         let diagonal = mode.mul(d as f64, per_link);
-        c3.push(C3Row { diagonal, per_link, value: mode.mul(2.0, diagonal) });
+        c3.push(C3Row {
+            diagonal,
+            per_link,
+            value: mode.mul(2.0, diagonal),
+        });
     }
     let argmax = |v: &mut dyn Iterator<Item = f64>| {
         let mut best = (0, f64::NEG_INFINITY);
@@ -215,5 +240,12 @@ pub fn evaluate(p: &Problem, alpha: &[Interval], mode: Mode) -> Result<Evaluatio
     };
     let c2_worst = argmax(&mut c2.iter().map(|r| r.value));
     let c3_worst = argmax(&mut c3.iter().map(|r| r.value));
-    Ok(Evaluation { mode, c2, c3, c2_worst, c3_worst, kappa })
+    Ok(Evaluation {
+        mode,
+        c2,
+        c3,
+        c2_worst,
+        c3_worst,
+        kappa,
+    })
 }

@@ -46,9 +46,16 @@ impl ExplicitCheck {
 }
 
 /// Build A_hat and B_hat for the instance at transform `alpha` (point intervals).
-pub fn reduced_matrices(p: &Problem, net: &Network, alpha: &[Interval]) -> Option<(ReducedMatrix, ReducedMatrix, (f64, f64))> {
+pub fn reduced_matrices(
+    p: &Problem,
+    net: &Network,
+    alpha: &[Interval],
+) -> Option<(ReducedMatrix, ReducedMatrix, (f64, f64))> {
     let classes: Vec<AgentClass> = net.classes().keys().copied().collect();
-    let local = Problem { classes: classes.clone(), ..p.clone() };
+    let local = Problem {
+        classes: classes.clone(),
+        ..p.clone()
+    };
     let ev = evaluate(&local, alpha, Mode::Upper).ok()?;
     let g = net.graph();
     let n = net.agents();
@@ -62,14 +69,22 @@ pub fn reduced_matrices(p: &Problem, net: &Network, alpha: &[Interval]) -> Optio
         off_a.clear();
         off_b.clear();
         for (t, &j) in g.neighbours(i).iter().enumerate() {
-            let v = if t < r2.count_high { r2.off_high } else { r2.off_low };
+            let v = if t < r2.count_high {
+                r2.off_high
+            } else {
+                r2.off_low
+            };
             off_a.push((j as usize, v));
             off_b.push((j as usize, r3.per_link));
         }
         a_hat.push_row(r2.diagonal, &off_a).ok()?;
         b_hat.push_row(r3.diagonal, &off_b).ok()?;
     }
-    Some((a_hat.finish().ok()?, b_hat.finish().ok()?, (ev.c2_max(), ev.c3_max())))
+    Some((
+        a_hat.finish().ok()?,
+        b_hat.finish().ok()?,
+        (ev.c2_max(), ev.c3_max()),
+    ))
 }
 
 /// The explicit check; `None` when a verified bound fails (the verdict is then inconclusive).

@@ -105,13 +105,20 @@ fn condition_c1(spec: &Spec) -> (bool, f64, bool) {
 }
 
 /// Certify `spec` on the network `net`.
-pub fn certify(spec: &Spec, net: &Network, opts: &CertifyOptions) -> Result<Certificate, CertifyError> {
+pub fn certify(
+    spec: &Spec,
+    net: &Network,
+    opts: &CertifyOptions,
+) -> Result<Certificate, CertifyError> {
     let (p, uniform) = problem(spec, net, opts.norm)?;
     let q = p.gains.layers();
     let (alpha, outcome) = match &opts.transform {
         TransformChoice::Fixed(a) => {
             if a.len() != q {
-                return Err(CertifyError::TransformLength { given: a.len(), layers: q });
+                return Err(CertifyError::TransformLength {
+                    given: a.len(),
+                    layers: q,
+                });
             }
             (a.clone(), None)
         }
@@ -127,6 +134,12 @@ pub fn certify(spec: &Spec, net: &Network, opts: &CertifyOptions) -> Result<Cert
     let approx = evaluate(&p, &point, Mode::Approx).ok();
     let (c1_holds, c1_value, c1_decided) = condition_c1(spec);
     let explicit = explicit_check(&p, net, &point);
+    let culprit = match (&opts.transform, &rigorous) {
+        (TransformChoice::Auto, Ok(ev)) if ev.sigma_bar() <= 0.0 => {
+            c2_culprit(&p, ev, net, &opts.search)
+        }
+        _ => None,
+    };
     Ok(report::assemble(report::Inputs {
         spec,
         net,
@@ -139,7 +152,42 @@ pub fn certify(spec: &Spec, net: &Network, opts: &CertifyOptions) -> Result<Cert
         explicit,
         search: outcome,
         opts,
+        culprit,
     }))
+}
+
+/// When C2 fails at the best transform, find an agent class that fails C2 on its own for
+/// every transform in the search box (proven by the branch and bound on that class alone,
+/// with the delayed gains set to zero so that only C2 counts): the structural cause, e.g. an
+/// agent with neither a leader link nor a delay-free coupling. Classes are tried from the
+/// worst at the best transform down; only classes present in the instance are named.
+fn c2_culprit(
+    p: &Problem,
+    ev: &Evaluation,
+    net: &Network,
+    s: &SearchSettings,
+) -> Option<AgentClass> {
+    let present = net.classes();
+    let mut order: Vec<usize> = (0..p.classes.len())
+        .filter(|&k| ev.c2[k].value >= 0.0)
+        .collect();
+    order.sort_by(|&a, &b| ev.c2[b].value.total_cmp(&ev.c2[a].value).then(a.cmp(&b)));
+    for k in order {
+        let class = p.classes[k];
+        if !present.contains_key(&class) {
+            continue;
+        }
+        let mut alone = p.clone();
+        alone.classes = vec![class];
+        alone.gains.delayed = vec![0.0; alone.gains.delayed.len()];
+        let mut settings = s.clone();
+        settings.objective = Objective::Margin;
+        let o = search(&alone, &settings);
+        if !o.score.feasible && o.complete {
+            return Some(class);
+        }
+    }
+    None
 }
 
 /// gamma = kappa / (sigma_bar - sigma_under), rounded up; `None` when the margin is not positive.

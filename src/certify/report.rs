@@ -131,6 +131,8 @@ pub(super) struct Inputs<'a> {
     pub explicit: Option<ExplicitCheck>,
     pub search: Option<SearchOutcome>,
     pub opts: &'a CertifyOptions,
+    /// A class that fails C2 for every transform of the search box on its own.
+    pub culprit: Option<AgentClass>,
 }
 
 fn topology_text(spec: &Spec) -> String {
@@ -149,7 +151,12 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
     let instance = inp.net.classes();
     let first_of = |c: &AgentClass| instance.get(c).map(|info| info.first_agent);
     let (c1_holds, c1_value, c1_decided) = inp.c1;
-    let c1 = ConditionReport { holds: c1_holds, value: c1_value, worst_agent: None, worst_class: None };
+    let c1 = ConditionReport {
+        holds: c1_holds,
+        value: c1_value,
+        worst_agent: None,
+        worst_class: None,
+    };
     let search = inp.search.as_ref().map(|o| SearchReport {
         objective: inp.opts.objective,
         half_width: inp.opts.search.half_width,
@@ -168,13 +175,28 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         let certified = matches!(verdict, Verdict::Certified);
         let c2 = ev.map(|e| {
             let cl = p.classes[e.c2_worst];
-            ConditionReport { holds: sb > 0.0, value: e.c2_max(), worst_agent: first_of(&cl), worst_class: Some(cl) }
+            ConditionReport {
+                holds: sb > 0.0,
+                value: e.c2_max(),
+                worst_agent: first_of(&cl),
+                worst_class: Some(cl),
+            }
         });
         let c3 = ev.map(|e| {
             let cl = p.classes[e.c3_worst];
-            ConditionReport { holds: su < sb, value: e.c3_max(), worst_agent: first_of(&cl), worst_class: Some(cl) }
+            ConditionReport {
+                holds: su < sb,
+                value: e.c3_max(),
+                worst_agent: first_of(&cl),
+                worst_class: Some(cl),
+            }
         });
-        let empty = ConditionReport { holds: false, value: nan, worst_agent: None, worst_class: None };
+        let empty = ConditionReport {
+            holds: false,
+            value: nan,
+            worst_agent: None,
+            worst_class: None,
+        };
         let classes = ev
             .map(|e| {
                 p.classes
@@ -201,9 +223,17 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             sigma_bar: sb,
             sigma_under: su,
             margin,
-            lambda_hat: if certified { lambda_lower(sb, su, p.tau_max) } else { None },
+            lambda_hat: if certified {
+                lambda_lower(sb, su, p.tau_max)
+            } else {
+                None
+            },
             kappa,
-            gamma: if certified { gamma_upper(kappa, margin) } else { None },
+            gamma: if certified {
+                gamma_upper(kappa, margin)
+            } else {
+                None
+            },
             uniform_in_n: inp.uniform,
             max_in_degree: inp.net.max_in_degree(),
             local: inp.spec.certificate.coupling_box.is_some(),
@@ -224,7 +254,9 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         Ok(e) => e,
         Err(e) => {
             return base(
-                Verdict::Inconclusive { reason: format!("a verified bound could not be computed: {e}") },
+                Verdict::Inconclusive {
+                    reason: format!("a verified bound could not be computed: {e}"),
+                },
                 inp.approx.as_ref(),
             )
         }
@@ -244,17 +276,30 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             },
         }
     } else if ev.sigma_bar() <= 0.0 {
-        let cl = p.classes[ev.c2_worst];
+        let k = inp
+            .culprit
+            .and_then(|c| p.classes.iter().position(|x| *x == c))
+            .unwrap_or(ev.c2_worst);
+        let cl = p.classes[k];
         let agent = first_of(&cl);
+        let value = ev.c2[k].value;
+        let why = if inp.culprit.is_some() {
+            format!(
+                "; no transform in [-{0}, {0}]^q makes it negative for this agent alone (proven)",
+                inp.opts.search.half_width
+            )
+        } else {
+            String::new()
+        };
         Verdict::NotCertified {
             failing: Failure {
                 condition: Condition::C2,
                 agent,
                 class: Some(cl),
-                amount: ev.c2_max(),
+                amount: value,
                 message: format!(
-                    "C2 fails at {}: mu_{}(T_i A_bar_ii T_i^-1) + sum_j ||T_i A_bar_ij T_j^-1|| = {:.6e} >= 0, so no sigma_bar > 0 exists (exceeds by {:.6e})",
-                    agent_text(agent, &cl), p.norm.as_str(), ev.c2_max(), ev.c2_max()
+                    "C2 fails at {}: mu_{}(T_i A_bar_ii T_i^-1) + sum_j ||T_i A_bar_ij T_j^-1|| = {:.6e} >= 0, so no sigma_bar > 0 exists (exceeds by {:.6e}){why}",
+                    agent_text(agent, &cl), p.norm.as_str(), value, value
                 ),
             },
         }
@@ -283,14 +328,40 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
     } else {
         Verdict::Certified
     };
-    base(verdict, Some(ev))
+    let mut cert = base(verdict, Some(ev));
+    // The condition's worst agent is the one the verdict names.
+    if let Verdict::NotCertified { failing } = &cert.verdict {
+        let named = ConditionReport {
+            holds: false,
+            value: if failing.condition == Condition::C3 {
+                cert.c3.value
+            } else {
+                failing.amount
+            },
+            worst_agent: failing.agent,
+            worst_class: failing.class,
+        };
+        match failing.condition {
+            Condition::C2 => cert.c2 = named,
+            Condition::C3 => cert.c3 = named,
+            Condition::C1 => {}
+        }
+    }
+    cert
 }
 
 fn agent_text(agent: Option<usize>, cl: &AgentClass) -> String {
-    let lead = if cl.hears_leader { "hears the leader" } else { "no leader link" };
+    let lead = if cl.hears_leader {
+        "hears the leader"
+    } else {
+        "no leader link"
+    };
     match agent {
         Some(a) => format!("agent {a} (in-degree {}, {lead})", cl.in_degree),
-        None => format!("agents of in-degree {} ({lead}) in larger instances of the family", cl.in_degree),
+        None => format!(
+            "agents of in-degree {} ({lead}) in larger instances of the family",
+            cl.in_degree
+        ),
     }
 }
 
@@ -407,7 +478,12 @@ impl Certificate {
             "  coupling psi(x) = {}, slopes in [{}, {}] over {}",
             self.coupling, self.slopes.0, self.slopes.1, domain
         );
-        let alphas = self.transform.iter().map(|a| format!("{a:.6}")).collect::<Vec<_>>().join(", ");
+        let alphas = self
+            .transform
+            .iter()
+            .map(|a| format!("{a:.6}"))
+            .collect::<Vec<_>>()
+            .join(", ");
         let how = match (transform_choice, &self.search) {
             (TransformChoice::Auto, Some(sr)) => {
                 let gap = match sr.gap {
@@ -422,26 +498,68 @@ impl Certificate {
         };
         let _ = writeln!(s, "  transform alpha = ({alphas})  [{how}]");
         let _ = writeln!(s);
-        let _ = writeln!(s, "  {:<28} {:>8} {:>14} {:>14}", "class", "agents", "C2_i", "C3_i");
+        let _ = writeln!(
+            s,
+            "  {:<28} {:>8} {:>14} {:>14}",
+            "class", "agents", "C2_i", "C3_i"
+        );
         for c in &self.classes {
             let name = format!(
                 "in-degree {}, {}",
                 c.class.in_degree,
-                if c.class.hears_leader { "leader" } else { "no leader" }
+                if c.class.hears_leader {
+                    "leader"
+                } else {
+                    "no leader"
+                }
             );
-            let _ = writeln!(s, "  {:<28} {:>8} {:>14.6e} {:>14.6e}", name, c.agents, c.c2, c.c3);
+            let _ = writeln!(
+                s,
+                "  {:<28} {:>8} {:>14.6e} {:>14.6e}",
+                name, c.agents, c.c2, c.c3
+            );
         }
         let _ = writeln!(s);
         let row = |s: &mut String, k: &str, v: Option<f64>, note: &str| {
             let v = v.map_or("-".to_string(), |v| format!("{v:.9}"));
             let _ = writeln!(s, "  {k:<12} {v:>14}   {note}");
         };
-        row(&mut s, "sigma_bar", Some(self.sigma_bar), "lower bound of -max_i C2_i");
-        row(&mut s, "sigma_under", Some(self.sigma_under), "upper bound of max_i C3_i");
-        row(&mut s, "margin", Some(self.margin), "sigma_bar - sigma_under, lower bound");
-        row(&mut s, "lambda_hat", self.lambda_hat, "convergence rate, lower bound");
-        row(&mut s, "kappa", Some(self.kappa), "||T||_G ||T^-1||_G, upper bound");
-        row(&mut s, "gamma", self.gamma, "kappa / margin: gain on max_i ||w_i||, upper bound");
+        row(
+            &mut s,
+            "sigma_bar",
+            Some(self.sigma_bar),
+            "lower bound of -max_i C2_i",
+        );
+        row(
+            &mut s,
+            "sigma_under",
+            Some(self.sigma_under),
+            "upper bound of max_i C3_i",
+        );
+        row(
+            &mut s,
+            "margin",
+            Some(self.margin),
+            "sigma_bar - sigma_under, lower bound",
+        );
+        row(
+            &mut s,
+            "lambda_hat",
+            self.lambda_hat,
+            "convergence rate, lower bound",
+        );
+        row(
+            &mut s,
+            "kappa",
+            Some(self.kappa),
+            "||T||_G ||T^-1||_G, upper bound",
+        );
+        row(
+            &mut s,
+            "gamma",
+            self.gamma,
+            "kappa / margin: gain on max_i ||w_i||, upper bound",
+        );
         if let Some(e) = &self.explicit {
             let _ = writeln!(
                 s,
@@ -462,7 +580,10 @@ impl Certificate {
                 } else {
                     ""
                 };
-                let _ = writeln!(s, "CERTIFIED {scope}{local}: C1-C3 hold with sigma_bar > sigma_under.");
+                let _ = writeln!(
+                    s,
+                    "CERTIFIED {scope}{local}: C1-C3 hold with sigma_bar > sigma_under."
+                );
             }
             Verdict::NotCertified { failing } => {
                 let _ = writeln!(s, "NOT CERTIFIED: {}", failing.message);

@@ -60,7 +60,11 @@ pub fn score(ev: &Evaluation, objective: Objective, tau: f64) -> Score {
     if margin.is_nan() || margin <= 0.0 {
         return Score {
             feasible: false,
-            value: if margin.is_nan() { f64::NEG_INFINITY } else { margin },
+            value: if margin.is_nan() {
+                f64::NEG_INFINITY
+            } else {
+                margin
+            },
         };
     }
     let upper = ev.mode == Mode::Lower;
@@ -174,7 +178,11 @@ fn nelder_mead(
     simplex.push((start.to_vec(), f(start)));
     for k in 0..q {
         let mut v = start.to_vec();
-        v[k] += if v[k] + step <= s.half_width { step } else { -step };
+        v[k] += if v[k] + step <= s.half_width {
+            step
+        } else {
+            -step
+        };
         clamp(&mut v);
         let sc = f(&v);
         simplex.push((v, sc));
@@ -185,7 +193,12 @@ fn nelder_mead(
         let worst = simplex[q].1;
         let size: f64 = simplex[1..]
             .iter()
-            .map(|(v, _)| v.iter().zip(&simplex[0].0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max))
+            .map(|(v, _)| {
+                v.iter()
+                    .zip(&simplex[0].0)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max)
+            })
             .fold(0.0, f64::max);
         if size < 1e-11 * (1.0 + simplex[0].0.iter().fold(0.0_f64, |m, x| m.max(x.abs()))) {
             break;
@@ -206,7 +219,11 @@ fn nelder_mead(
         if fr.cmp(&simplex[0].1) == Ordering::Greater {
             let e = along(-2.0);
             let fe = f(&e);
-            simplex[q] = if fe.cmp(&fr) == Ordering::Greater { (e, fe) } else { (r, fr) };
+            simplex[q] = if fe.cmp(&fr) == Ordering::Greater {
+                (e, fe)
+            } else {
+                (r, fr)
+            };
             continue;
         }
         if fr.cmp(&simplex[q - 1].1) == Ordering::Greater {
@@ -223,7 +240,12 @@ fn nelder_mead(
         }
         let b0 = simplex[0].0.clone();
         for item in simplex.iter_mut().skip(1) {
-            let mut v: Vec<f64> = item.0.iter().zip(&b0).map(|(x, b)| b + 0.5 * (x - b)).collect();
+            let mut v: Vec<f64> = item
+                .0
+                .iter()
+                .zip(&b0)
+                .map(|(x, b)| b + 0.5 * (x - b))
+                .collect();
             clamp(&mut v);
             let sc = f(&v);
             *item = (v, sc);
@@ -257,7 +279,10 @@ impl Ord for Node {
 }
 
 fn as_box(lo: &[f64], hi: &[f64]) -> Vec<Interval> {
-    lo.iter().zip(hi).map(|(&a, &b)| Interval::new(a, b)).collect()
+    lo.iter()
+        .zip(hi)
+        .map(|(&a, &b)| Interval::new(a, b))
+        .collect()
 }
 
 /// Search alpha in [-B, B]^q for the best score.
@@ -314,7 +339,13 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
     let mut best = refined
         .iter()
         .cloned()
-        .reduce(|a, b| if b.1.cmp(&a.1) == Ordering::Greater { b } else { a })
+        .reduce(|a, b| {
+            if b.1.cmp(&a.1) == Ordering::Greater {
+                b
+            } else {
+                a
+            }
+        })
         .expect("internal: at least one start");
 
     // Branch and bound over boxes of alphas.
@@ -352,12 +383,26 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
             heap.push(node);
             break;
         }
-        let mid: Vec<f64> = node.lo.iter().zip(&node.hi).map(|(a, b)| 0.5 * (a + b)).collect();
+        let mid: Vec<f64> = node
+            .lo
+            .iter()
+            .zip(&node.hi)
+            .map(|(a, b)| 0.5 * (a + b))
+            .collect();
         let ms = point_score(p, &mid, s.objective);
         if ms.cmp(&best.1) == Ordering::Greater {
-            let w = node.lo.iter().zip(&node.hi).map(|(a, b)| b - a).fold(0.0, f64::max);
+            let w = node
+                .lo
+                .iter()
+                .zip(&node.hi)
+                .map(|(a, b)| b - a)
+                .fold(0.0, f64::max);
             let r = nelder_mead(p, &mid, 0.25 * w, s, 200 * q);
-            best = if r.1.cmp(&ms) == Ordering::Greater { r } else { (mid.clone(), ms) };
+            best = if r.1.cmp(&ms) == Ordering::Greater {
+                r
+            } else {
+                (mid.clone(), ms)
+            };
         }
         let k = (0..q)
             .max_by(|&i, &j| {

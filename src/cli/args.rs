@@ -63,12 +63,17 @@ pub fn parse_transform(s: &str) -> Result<TransformChoice, String> {
     }
     let mut v = Vec::new();
     for part in s.split(',') {
-        let x: f64 = part
-            .trim()
-            .parse()
-            .map_err(|_| format!("`{}` is not a number; expected `auto` or alphas like `-0.6,-1.5`", part.trim()))?;
+        let x: f64 = part.trim().parse().map_err(|_| {
+            format!(
+                "`{}` is not a number; expected `auto` or alphas like `-0.6,-1.5`",
+                part.trim()
+            )
+        })?;
         if !x.is_finite() {
-            return Err(format!("`{}` is not finite; alphas must be finite numbers", part.trim()));
+            return Err(format!(
+                "`{}` is not finite; alphas must be finite numbers",
+                part.trim()
+            ));
         }
         v.push(x);
     }

@@ -8,7 +8,7 @@ use crate::certify::{certify, CertifyOptions};
 use crate::network;
 use crate::spec::{self, Override};
 use anyhow::Result;
-use args::{Cli, Command, CertifyArgs};
+use args::{CertifyArgs, Cli, Command};
 use clap::Parser;
 use std::path::Path;
 use std::process::ExitCode;
@@ -89,8 +89,12 @@ pub fn run(args: Vec<std::ffi::OsString>) -> Result<u8> {
 
 /// Read and parse a spec file with overrides; errors are rendered with file, line, column.
 fn load_spec(path: &Path, sets: &[String]) -> Result<spec::Spec> {
-    let source = std::fs::read_to_string(path)
-        .map_err(|e| input_error(format!("error: cannot read spec file `{}`: {e}", path.display())))?;
+    let source = std::fs::read_to_string(path).map_err(|e| {
+        input_error(format!(
+            "error: cannot read spec file `{}`: {e}",
+            path.display()
+        ))
+    })?;
     let mut overrides = Vec::with_capacity(sets.len());
     for s in sets {
         let o: Override = s
@@ -104,13 +108,15 @@ fn load_spec(path: &Path, sets: &[String]) -> Result<spec::Spec> {
 
 fn run_certify(a: CertifyArgs) -> Result<u8> {
     let spec = load_spec(&a.spec, &a.set)?;
-    let net = network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
+    let net =
+        network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
     let mut opts = CertifyOptions::from_spec(&spec);
     if let Some(n) = a.norm {
         opts.norm = n.into();
     }
     if let Some(t) = &a.transform {
-        opts.transform = args::parse_transform(t).map_err(|e| input_error(format!("error: --transform {t}: {e}")))?;
+        opts.transform = args::parse_transform(t)
+            .map_err(|e| input_error(format!("error: --transform {t}: {e}")))?;
     }
     let cert = certify(&spec, &net, &opts).map_err(|e| input_error(format!("error: {e}")))?;
     if a.json {

@@ -17,7 +17,6 @@
 //! and C3 are maxima over the classes present, so a certificate checked on a set of classes
 //! holds for every network whose classes lie in that set, whatever its number of agents.
 
-use super::families::circle_offset;
 use super::Network;
 use crate::spec::{LeaderLinks, Topology, TopologyKind};
 use std::collections::{BTreeMap, BTreeSet};
@@ -137,4 +136,3 @@ fn line_degrees(n: usize) -> BTreeSet<usize> {
         _ => BTreeSet::from([1, 2]),
     }
 }
-

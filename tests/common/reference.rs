@@ -34,7 +34,13 @@ pub fn mu(m: &DMatrix<f64>, p: P) -> f64 {
             s.symmetric_eigenvalues().max()
         }
         P::Inf => (0..m.nrows())
-            .map(|i| m[(i, i)] + (0..m.ncols()).filter(|&j| j != i).map(|j| m[(i, j)].abs()).sum::<f64>())
+            .map(|i| {
+                m[(i, i)]
+                    + (0..m.ncols())
+                        .filter(|&j| j != i)
+                        .map(|j| m[(i, j)].abs())
+                        .sum::<f64>()
+            })
             .fold(f64::NEG_INFINITY, f64::max),
         P::One => mu(&m.transpose(), P::Inf),
     }
@@ -43,7 +49,9 @@ pub fn mu(m: &DMatrix<f64>, p: P) -> f64 {
 pub fn norm(m: &DMatrix<f64>, p: P) -> f64 {
     match p {
         P::Two => m.clone().svd(false, false).singular_values.max(),
-        P::Inf => (0..m.nrows()).map(|i| m.row(i).iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max),
+        P::Inf => (0..m.nrows())
+            .map(|i| m.row(i).iter().map(|x| x.abs()).sum::<f64>())
+            .fold(0.0, f64::max),
         P::One => norm(&m.transpose(), P::Inf),
     }
 }
@@ -105,7 +113,13 @@ impl Model {
             let s: Vec<Vec<f64>> = (0..d)
                 .map(|j| {
                     (0..n)
-                        .map(|c| if mask >> (j * n + c) & 1 == 1 { self.s_hi } else { self.s_lo })
+                        .map(|c| {
+                            if mask >> (j * n + c) & 1 == 1 {
+                                self.s_hi
+                            } else {
+                                self.s_lo
+                            }
+                        })
                         .collect()
                 })
                 .collect();
@@ -113,7 +127,9 @@ impl Model {
             for sj in &s {
                 v2 += norm(&(&t * self.col(&self.instant, sj) * &ti), self.p);
             }
-            let sum: Vec<f64> = (0..n).map(|c| -s.iter().map(|sj| sj[c]).sum::<f64>()).collect();
+            let sum: Vec<f64> = (0..n)
+                .map(|c| -s.iter().map(|sj| sj[c]).sum::<f64>())
+                .collect();
             let mut v3 = norm(&(&t * self.col(&self.delayed, &sum) * &ti), self.p);
             for sj in &s {
                 v3 += norm(&(&t * self.col(&self.delayed, sj) * &ti), self.p);
@@ -137,7 +153,10 @@ impl Model {
         let c2 = mu(&(&t * self.a_ii(leader, &zero) * &ti), self.p);
         let m = self.s_lo.abs().max(self.s_hi.abs());
         let one = norm(&(&t * self.col(&self.delayed, &vec![m; n]) * &ti), self.p);
-        let diag = norm(&(&t * self.col(&self.delayed, &vec![d as f64 * m; n]) * &ti), self.p);
+        let diag = norm(
+            &(&t * self.col(&self.delayed, &vec![d as f64 * m; n]) * &ti),
+            self.p,
+        );
         (c2, diag + d as f64 * one)
     }
 
@@ -146,7 +165,11 @@ impl Model {
         let fast = self.instant.iter().all(|&b| b == 0.0);
         let (mut c2, mut c3) = (f64::NEG_INFINITY, 0.0_f64);
         for &(l, d) in classes {
-            let (a, b) = if fast { self.class_fast(alpha, l, d) } else { self.class(alpha, l, d) };
+            let (a, b) = if fast {
+                self.class_fast(alpha, l, d)
+            } else {
+                self.class(alpha, l, d)
+            };
             c2 = c2.max(a);
             c3 = c3.max(b);
         }
@@ -173,7 +196,13 @@ pub fn lambda_hat(sb: f64, su: f64, tau: f64) -> f64 {
 
 /// Brute-force maximisation of `f` over [-b, b]^q: a grid, then successively finer grids
 /// around the best point (each level shrinks the window by `levels` factor).
-pub fn grid_max(q: usize, b: f64, f: &dyn Fn(&[f64]) -> f64, per_dim: usize, levels: usize) -> (Vec<f64>, f64) {
+pub fn grid_max(
+    q: usize,
+    b: f64,
+    f: &dyn Fn(&[f64]) -> f64,
+    per_dim: usize,
+    levels: usize,
+) -> (Vec<f64>, f64) {
     let mut center = vec![0.0; q];
     let mut half = b;
     let mut best = (center.clone(), f64::NEG_INFINITY);
@@ -196,6 +225,54 @@ pub fn grid_max(q: usize, b: f64, f: &dyn Fn(&[f64]) -> f64, per_dim: usize, lev
         }
         center = best.0.clone();
         half = 2.0 * step;
+    }
+    // Polish with a compass search (axis and diagonal moves, halving the step): slow but
+    // sure on the narrow ridges a grid can straddle.
+    let mut step = half;
+    let mut dirs: Vec<Vec<f64>> = (0..3usize.pow(q as u32))
+        .map(|mut k| {
+            (0..q)
+                .map(|_| {
+                    let d = (k % 3) as f64 - 1.0;
+                    k /= 3;
+                    d
+                })
+                .collect()
+        })
+        .filter(|d: &Vec<f64>| d.iter().any(|&x| x != 0.0))
+        .collect();
+    // Plus fixed pseudo-random directions (a seeded LCG), which find the way along ridges
+    // where the maximum eigenvalue is not smooth.
+    let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+    for _ in 0..64 {
+        let d: Vec<f64> = (0..q)
+            .map(|_| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+            })
+            .collect();
+        dirs.push(d);
+    }
+    while step > 1e-10 {
+        let mut moved = false;
+        for d in &dirs {
+            let a: Vec<f64> = best
+                .0
+                .iter()
+                .zip(d)
+                .map(|(x, u)| (x + step * u).clamp(-b, b))
+                .collect();
+            let v = f(&a);
+            if v > best.1 {
+                best = (a, v);
+                moved = true;
+            }
+        }
+        if !moved {
+            step *= 0.5;
+        }
     }
     best
 }
