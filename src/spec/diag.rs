@@ -69,16 +69,9 @@ impl Diagnostic {
             Origin::Override { text, .. } => Some(text.as_str()),
         };
         let line_text = snippet_text.and_then(|s| s.split('\n').nth(self.line - 1));
-        let gutter = match line_text {
-            Some(_) => self.line.to_string().len(),
-            None => 1,
-        };
+        let gutter = self.line.to_string().len();
         let pad = " ".repeat(gutter);
-        let mut out = format!(
-            "{}\n{pad} --> {}\n",
-            self.header(),
-            self.location(file_name)
-        );
+        let mut out = format!("{}\n{pad}--> {}\n", self.header(), self.location(file_name));
         if let Some(text) = line_text {
             let text = text.strip_suffix('\r').unwrap_or(text);
             out.push_str(&format!("{pad} |\n{} | {text}\n", self.line));
@@ -171,9 +164,11 @@ mod tests {
         assert_eq!(line_col(text, 0), (1, 1));
         assert_eq!(line_col(text, 2), (1, 3));
         assert_eq!(line_col(text, 3), (2, 1));
-        // 'é' is two bytes: byte 8 is the newline after it, 3 characters into line 2.
-        assert_eq!(line_col(text, 8), (2, 4));
-        assert_eq!(line_col(text, 9), (3, 1));
+        // 'é' is bytes 5..7: byte 7 is the newline after it, 3 characters into line 2.
+        assert_eq!(line_col(text, 7), (2, 4));
+        // Byte 6 is inside 'é': clamped back to its start.
+        assert_eq!(line_col(text, 6), (2, 3));
+        assert_eq!(line_col(text, 8), (3, 1));
         assert_eq!(line_col(text, 100), (3, 2));
     }
 

@@ -72,10 +72,27 @@ fn content_start(source: &str, node: &Node, decoded: &str) -> Option<usize> {
     })
 }
 
-/// `[lo, hi]` with Rust's shortest float formatting (`[0, inf]`).
+/// `[lo, hi]`, numbers as [`num`] writes them (`[0, inf]`).
 pub(crate) fn show(i: Interval) -> String {
-    format!("[{}, {}]", i.lo(), i.hi())
+    format!("[{}, {}]", num(i.lo()), num(i.hi()))
 }
+
+/// A number for a message: Rust's shortest form, in scientific notation when that is
+/// shorter to read (|v| < 1e-4 or >= 1e15).
+pub(crate) fn num(v: f64) -> String {
+    let a = v.abs();
+    if v.classify() == std::num::FpCategory::Zero || !v.is_finite() || (1e-4..1e15).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Relative slack, on the scale max(1, tau_max), allowed between a delay's enclosure and
+/// [0, tau_max]: decimal literals such as 0.1 are enclosed by two doubles, so an expression
+/// that is exactly 0 or exactly tau_max somewhere gets an enclosure that pokes out by a few
+/// ulps.
+pub(crate) const DELAY_SLACK: f64 = 1e-12;
 
 /// Checks psi: psi(0) = 0 (the desired formation is an equilibrium) and psi' bounded on the
 /// coupling box [-box, box] (all of R without a box), the bound C1-C3 need.
@@ -101,7 +118,7 @@ pub(crate) fn check_coupling(
     let (domain, where_) = match coupling_box {
         Some(b) => (
             Interval::symmetric(b),
-            format!("on the coupling box [-{b}, {b}]"),
+            format!("on the coupling box [-{0}, {0}]", num(b)),
         ),
         None => (Interval::ENTIRE, "over all of R".to_string()),
     };
@@ -129,28 +146,33 @@ pub(crate) fn check_coupling(
 }
 
 /// Checks that tau(t) stays in [0, max] for all t >= 0 by one interval enclosure over
-/// t in [0, inf].
-pub(crate) fn check_delay(ctx: &mut Ctx<'_>, tau: &Written, node: &Node, max: f64) {
+/// t in [0, inf], up to [`DELAY_SLACK`]. Returns the rigorous tau_max to store: the larger
+/// of `max` and the enclosure's upper end.
+pub(crate) fn check_delay(ctx: &mut Ctx<'_>, tau: &Written, node: &Node, max: f64) -> Option<f64> {
     let field = "protocol.delay.expr";
     let text = &tau.text;
     let times = Interval::new(0.0, f64::INFINITY);
+    let slack = DELAY_SLACK * max.max(1.0);
     match tau.expr.eval_interval(Interval::ENTIRE, times) {
-        Ok(enc) if enc.lo() >= 0.0 && enc.hi() <= max => {}
+        Ok(enc) if enc.lo() >= -slack && enc.hi() <= max + slack => Some(max.max(enc.hi())),
         Ok(enc) => {
             let msg = format!(
-                "delay `{text}` is not shown to stay in [0, {max}] for t >= 0: its enclosure over t in [0, inf] is {}",
+                "delay `{text}` is not shown to stay in [0, {}] for t >= 0: its enclosure over t in [0, inf] is {}",
+                num(max),
                 show(enc)
             );
-            let hint = if enc.lo() >= 0.0 && enc.is_finite() {
-                format!("raise protocol.delay.max to at least {}", enc.hi())
+            let hint = if enc.lo() >= -slack && enc.is_finite() {
+                format!("raise protocol.delay.max to at least {}", num(enc.hi()))
             } else {
                 "a delay must be >= 0 and bounded; write tau(t) so that its interval enclosure shows it".to_string()
             };
             ctx.error(field, node, msg, Some(hint));
+            None
         }
         Err(e) => {
             let msg = format!("delay `{text}` cannot be bounded for t >= 0: {}", e.message);
             ctx.error(field, node, msg, None);
+            None
         }
     }
 }

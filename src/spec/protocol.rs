@@ -131,9 +131,8 @@ fn delay(ctx: &mut Ctx<'_>, node: &Node) -> Option<Delay> {
                 ctx.number_where("protocol.delay.max", n, ">= 0", |v| v >= 0.0, None)
             });
             let (tau, max, expr_node) = (tau?, max?, expr_node?);
-            let errors = ctx.diags.len();
-            expression::check_delay(ctx, &tau, expr_node, max);
-            (ctx.diags.len() == errors).then_some(Delay::Varying {
+            let max = expression::check_delay(ctx, &tau, expr_node, max)?;
+            Some(Delay::Varying {
                 expr: tau.expr,
                 max,
             })

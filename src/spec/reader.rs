@@ -4,6 +4,7 @@
 use std::ops::Range;
 
 use super::diag::{line_col, Diagnostic, Origin};
+use super::expression::num;
 use super::overrides::Override;
 use super::tree::{join, Key, Node, Src, Table, Value};
 
@@ -127,7 +128,7 @@ impl<'a> Ctx<'a> {
             self.error(
                 field,
                 node,
-                format!("{field} must be {rule}, found {v}"),
+                format!("{field} must be {rule}, found {}", num(v)),
                 hint,
             );
             None

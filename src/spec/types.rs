@@ -33,7 +33,10 @@ pub enum TopologyKind {
     Grid { rows: usize, cols: usize },
     /// Explicit edges `(i, j)`: agent i hears agent j. Validated: indices < agents, no
     /// self-loops, no duplicates.
-    Edges { agents: usize, edges: Vec<(usize, usize)> },
+    Edges {
+        agents: usize,
+        edges: Vec<(usize, usize)>,
+    },
 }
 
 /// Which agents hear the (virtual) leader.
