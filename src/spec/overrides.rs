@@ -128,6 +128,17 @@ fn apply_one(root: &mut Node, index: usize, ov: &Override, ctx: &mut Ctx<'_>) {
                     set(table, key, value);
                     return;
                 }
+                let next = segments[i + 1].0;
+                if table.get(name).is_none() && next.chars().all(|c| c.is_ascii_digit()) {
+                    ctx.error_at(
+                        &here,
+                        src,
+                        span.clone(),
+                        format!("`{here}` is not in the spec, so it has no entry {next}"),
+                        Some(format!("add `{here}` to the file first")),
+                    );
+                    return;
+                }
                 node = child_table(table, key);
             }
             Value::Array(items) => {
