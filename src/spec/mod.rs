@@ -92,9 +92,25 @@ pub fn parse(source: &str, origin: &str, overrides: &[Override]) -> Result<Spec,
 
 /// Diagnostics in source order: the file's by position, then each override's.
 fn finish(ctx: Ctx<'_>) -> Diagnostics {
+    let suppressed = ctx.suppressed;
+    let file_name = ctx.file_name.to_string();
     let mut diags = ctx.diags;
     diags.sort_by_key(|(src, d)| (*src, d.span.start));
-    Diagnostics(diags.into_iter().map(|(_, d)| d).collect())
+    let mut out: Vec<Diagnostic> = diags.into_iter().map(|(_, d)| d).collect();
+    if suppressed > 0 {
+        out.push(Diagnostic {
+            field: String::new(),
+            line: 1,
+            column: 1,
+            span: 0..0,
+            message: format!(
+                "{suppressed} more errors not shown; fix the ones above and run again"
+            ),
+            hint: None,
+            origin: Origin::File { name: file_name },
+        });
+    }
+    Diagnostics(out)
 }
 
 fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {

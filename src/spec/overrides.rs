@@ -13,7 +13,9 @@ use super::tree::{from_toml_value, Key, Node, Src, Table, Value};
 /// `protocol.leader_gains.1`), `value` a TOML value (`0.5`, `"inf"`, `[0.1, 0.2]`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Override {
+    /// Dotted path of the field, e.g. `protocol.delay`.
     pub key: String,
+    /// The new value in TOML syntax, e.g. `0.5` or `"inf"`.
     pub value: String,
 }
 

@@ -1,6 +1,7 @@
 //! Typed reading of tree values: every extractor either returns the value or records a
 //! diagnostic naming the field and what was expected, so one pass collects every error.
 
+use std::borrow::Cow;
 use std::ops::Range;
 
 use super::diag::{line_col, Diagnostic, Origin};
@@ -8,12 +9,18 @@ use super::expression::num;
 use super::overrides::Override;
 use super::tree::{join, Key, Node, Src, Table, Value};
 
+/// Most diagnostics kept from one pass; a file with more errors than this (a long edge list
+/// full of mistakes) gets a count of the rest instead, so reporting stays linear.
+pub(crate) const MAX_DIAGNOSTICS: usize = 100;
+
 /// Collects diagnostics; knows the texts spans refer to.
 pub(crate) struct Ctx<'a> {
     pub file_name: &'a str,
     pub file: &'a str,
     pub overrides: &'a [Override],
     pub diags: Vec<(Src, Diagnostic)>,
+    /// Errors found beyond [`MAX_DIAGNOSTICS`].
+    pub suppressed: usize,
 }
 
 impl<'a> Ctx<'a> {
@@ -23,14 +30,17 @@ impl<'a> Ctx<'a> {
             file,
             overrides,
             diags: Vec::new(),
+            suppressed: 0,
         }
     }
 
     /// The text `src` spans refer to: the file, or the override's `KEY=VALUE`.
-    pub fn text(&self, src: Src) -> String {
+    pub fn text(&self, src: Src) -> Cow<'a, str> {
         match src {
-            Src::File => self.file.to_string(),
-            Src::Override(i) => self.overrides.get(i).map_or(String::new(), Override::text),
+            Src::File => Cow::Borrowed(self.file),
+            Src::Override(i) => {
+                Cow::Owned(self.overrides.get(i).map_or(String::new(), Override::text))
+            }
         }
     }
 
@@ -43,13 +53,20 @@ impl<'a> Ctx<'a> {
         message: impl Into<String>,
         hint: Option<String>,
     ) {
+        if self.diags.len() >= MAX_DIAGNOSTICS {
+            self.suppressed += 1;
+            return;
+        }
         let text = self.text(src);
         let (line, column) = line_col(&text, span.start);
         let origin = match src {
             Src::File => Origin::File {
                 name: self.file_name.to_string(),
             },
-            Src::Override(index) => Origin::Override { index, text },
+            Src::Override(index) => Origin::Override {
+                index,
+                text: text.into_owned(),
+            },
         };
         let diag = Diagnostic {
             field: field.to_string(),
