@@ -34,12 +34,12 @@ pub struct OverrideSyntaxError(pub String);
 impl FromStr for Override {
     type Err = OverrideSyntaxError;
 
-    /// Splits at the first `=`; the key must not be empty.
+    /// Splits at the first `=` and trims both sides; the key must not be empty.
     fn from_str(s: &str) -> Result<Override, OverrideSyntaxError> {
         match s.split_once('=') {
             Some((key, value)) if !key.trim().is_empty() => Ok(Override {
                 key: key.trim().to_string(),
-                value: value.to_string(),
+                value: value.trim().to_string(),
             }),
             _ => Err(OverrideSyntaxError(s.to_string())),
         }
@@ -236,5 +236,7 @@ mod tests {
             "expected KEY=VALUE (e.g. protocol.delay=0.5), found `protocol.delay`"
         );
         assert!("=0.5".parse::<Override>().is_err());
+        let spaced: Override = " protocol.delay = 0.5 ".parse().expect("valid");
+        assert_eq!(spaced.text(), "protocol.delay=0.5");
     }
 }
