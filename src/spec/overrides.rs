@@ -13,7 +13,9 @@ use super::tree::{from_toml_value, Key, Node, Src, Table, Value};
 /// `protocol.leader_gains.1`), `value` a TOML value (`0.5`, `"inf"`, `[0.1, 0.2]`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Override {
+    /// Dotted path of the field, e.g. `protocol.delay`.
     pub key: String,
+    /// The new value in TOML syntax, e.g. `0.5` or `"inf"`.
     pub value: String,
 }
 
@@ -32,12 +34,12 @@ pub struct OverrideSyntaxError(pub String);
 impl FromStr for Override {
     type Err = OverrideSyntaxError;
 
-    /// Splits at the first `=`; the key must not be empty.
+    /// Splits at the first `=` and trims both sides; the key must not be empty.
     fn from_str(s: &str) -> Result<Override, OverrideSyntaxError> {
         match s.split_once('=') {
             Some((key, value)) if !key.trim().is_empty() => Ok(Override {
                 key: key.trim().to_string(),
-                value: value.to_string(),
+                value: value.trim().to_string(),
             }),
             _ => Err(OverrideSyntaxError(s.to_string())),
         }
@@ -126,6 +128,17 @@ fn apply_one(root: &mut Node, index: usize, ov: &Override, ctx: &mut Ctx<'_>) {
                 };
                 if is_last {
                     set(table, key, value);
+                    return;
+                }
+                let next = segments[i + 1].0;
+                if table.get(name).is_none() && next.chars().all(|c| c.is_ascii_digit()) {
+                    ctx.error_at(
+                        &here,
+                        src,
+                        span.clone(),
+                        format!("`{here}` is not in the spec, so it has no entry {next}"),
+                        Some(format!("add `{here}` to the file first")),
+                    );
                     return;
                 }
                 node = child_table(table, key);
@@ -223,5 +236,7 @@ mod tests {
             "expected KEY=VALUE (e.g. protocol.delay=0.5), found `protocol.delay`"
         );
         assert!("=0.5".parse::<Override>().is_err());
+        let spaced: Override = " protocol.delay = 0.5 ".parse().expect("valid");
+        assert_eq!(spaced.text(), "protocol.delay=0.5");
     }
 }
