@@ -16,7 +16,12 @@ const C: [f64; 3] = [0.321, 0.436, 0.213];
 
 fn certify_scaled(s: f64) -> scalecert::certify::Certificate {
     let src = std::fs::read_to_string("examples/seed.toml").unwrap();
-    let gains = format!("protocol.delayed_gains=[{}, {}, {}]", s * C[0], s * C[1], s * C[2]);
+    let gains = format!(
+        "protocol.delayed_gains=[{}, {}, {}]",
+        s * C[0],
+        s * C[1],
+        s * C[2]
+    );
     let ov: Vec<Override> = [gains.as_str(), "certificate.objective=\"margin\""]
         .iter()
         .map(|x| x.parse().unwrap())
@@ -46,11 +51,19 @@ fn a_formation_within_a_tenth_of_a_percent_of_its_limit_is_found_both_ways() {
     assert!(s_star > 1.5 && s_star < 3.0, "s* = {s_star}");
 
     let below = certify_scaled(s_star * (1.0 - 1e-3));
-    assert!(below.certified(), "0.1% below the limit: {:?}", below.verdict);
+    assert!(
+        below.certified(),
+        "0.1% below the limit: {:?}",
+        below.verdict
+    );
     assert!(below.margin > 0.0 && below.margin < 2e-3 * below.sigma_under);
 
     let above = certify_scaled(s_star * (1.0 + 1e-3));
-    assert!(matches!(above.verdict, Verdict::NotCertified { .. }), "{:?}", above.verdict);
+    assert!(
+        matches!(above.verdict, Verdict::NotCertified { .. }),
+        "{:?}",
+        above.verdict
+    );
     let s = above.search.as_ref().unwrap();
     assert!(s.complete && s.gap.is_none(), "not proven: {s:?}");
 }

@@ -113,3 +113,23 @@ fn missing_spec_file_is_bad_input() {
 fn unknown_subcommand_is_a_usage_error() {
     scalecert().args(["certifyy"]).assert().code(2);
 }
+
+#[test]
+fn a_coupling_that_does_not_vanish_at_zero_fails_c1() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = std::fs::read_to_string("examples/seed.toml")
+        .unwrap()
+        .replace(
+            "coupling = \"tanh(0.1*x)\"",
+            "coupling = \"tanh(0.1*x) + 0.01\"",
+        );
+    let path = dir.path().join("c1.toml");
+    std::fs::write(&path, src).unwrap();
+    scalecert()
+        .args(["certify", path.to_str().unwrap()])
+        .assert()
+        .code(1)
+        .stdout(predicate::str::contains(
+            "NOT CERTIFIED: C1 fails: psi(0) != 0",
+        ));
+}

@@ -259,15 +259,14 @@ fn coupling_with_cubic_slope_is_accepted_on_a_box() {
 }
 
 #[test]
-fn coupling_that_does_not_vanish_at_zero() {
-    let d = only(&with_line("coupling", "coupling = \"x + 1\""));
-    check(
-        &d,
-        "protocol.coupling",
-        9,
-        12,
-        "coupling `x + 1` does not vanish at 0 (psi(0) in [1, 1]); psi(0) = 0 is needed for the desired formation to be an equilibrium",
+fn coupling_that_does_not_vanish_at_zero_is_valid_input() {
+    // psi(0) = 0 is condition C1: the certifier reports it as not certified (exit 1).
+    let spec = parse(
+        &with_line("coupling", "coupling = \"x + 1\""),
+        "test.toml",
+        &[],
     );
+    assert!(spec.is_ok());
 }
 
 #[test]

@@ -22,8 +22,8 @@ pub fn t_inverse(alpha: &[Interval]) -> IMat {
     let mut ti = IMat::identity(m);
     for k in 0..m {
         let mut p = Interval::ONE;
-        for l in k..alpha.len() {
-            p = p * (-alpha[l]);
+        for (l, &a) in alpha.iter().enumerate().skip(k) {
+            p *= -a;
             ti.set(k, l + 1, p);
         }
     }
@@ -36,7 +36,7 @@ pub fn t_inverse_first_row(alpha: &[Interval]) -> Vec<Interval> {
     let mut p = Interval::ONE;
     row.push(p);
     for &a in alpha {
-        p = p * (-a);
+        p *= -a;
         row.push(p);
     }
     row

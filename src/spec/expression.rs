@@ -94,8 +94,8 @@ pub(crate) fn num(v: f64) -> String {
 /// ulps.
 pub(crate) const DELAY_SLACK: f64 = 1e-12;
 
-/// Checks psi: psi(0) = 0 (the desired formation is an equilibrium) and psi' bounded on the
-/// coupling box [-box, box] (all of R without a box), the bound C1-C3 need.
+/// Checks psi' bounded on the coupling box [-box, box] (all of R without a box), which C2 and
+/// C3 need. psi(0) = 0 is condition C1, a verdict of the certifier rather than bad input.
 pub(crate) fn check_coupling(
     ctx: &mut Ctx<'_>,
     psi: &Written,
@@ -104,16 +104,6 @@ pub(crate) fn check_coupling(
 ) {
     let field = "protocol.coupling";
     let text = &psi.text;
-    if let Ok(at_zero) = psi.expr.eval_interval(Interval::ZERO, Interval::ZERO) {
-        if !at_zero.contains(0.0) {
-            let msg = format!(
-                "coupling `{text}` does not vanish at 0 (psi(0) in {}); psi(0) = 0 is needed for the desired formation to be an equilibrium",
-                show(at_zero)
-            );
-            ctx.error(field, node, msg, None);
-            return;
-        }
-    }
     let slope = psi.expr.derivative(Var::X);
     let (domain, where_) = match coupling_box {
         Some(b) => (
