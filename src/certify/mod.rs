@@ -134,11 +134,18 @@ pub fn certify(
     let approx = evaluate(&p, &point, Mode::Approx).ok();
     let (c1_holds, c1_value, c1_decided) = condition_c1(spec);
     let explicit = explicit_check(&p, net, &point);
-    let culprit = match (&opts.transform, &rigorous) {
+    // When C2 fails at the best transform, find out whether C2 alone could hold (then the
+    // delayed couplings, C3, are what no transform can accommodate) or which agent makes
+    // C2 fail for every transform.
+    let (c2_fixable, culprit) = match (&opts.transform, &rigorous) {
         (TransformChoice::Auto, Ok(ev)) if ev.sigma_bar() <= 0.0 => {
-            c2_culprit(&p, ev, net, &opts.search)
+            if c2_alone_feasible(&p, &opts.search) {
+                (true, None)
+            } else {
+                (false, c2_culprit(&p, ev, net, &opts.search))
+            }
         }
-        _ => None,
+        _ => (false, None),
     };
     Ok(report::assemble(report::Inputs {
         spec,
@@ -153,14 +160,33 @@ pub fn certify(
         search: outcome,
         opts,
         culprit,
+        c2_fixable,
     }))
 }
 
-/// When C2 fails at the best transform, find an agent class that fails C2 on its own for
-/// every transform in the search box (proven by the branch and bound on that class alone,
-/// with the delayed gains set to zero so that only C2 counts): the structural cause, e.g. an
-/// agent with neither a leader link nor a delay-free coupling. Classes are tried from the
-/// worst at the best transform down; only classes present in the instance are named.
+/// The problem with zero delayed gains (C3 = 0) over `classes`: its margin is sigma_bar.
+fn c2_only(p: &Problem, classes: Vec<AgentClass>) -> Problem {
+    let mut alone = p.clone();
+    alone.classes = classes;
+    alone.gains.delayed = vec![0.0; alone.gains.delayed.len()];
+    alone
+}
+
+/// Whether some transform in the search box makes C2 hold (sigma_bar > 0) for every class,
+/// ignoring C3.
+fn c2_alone_feasible(p: &Problem, s: &SearchSettings) -> bool {
+    let mut settings = s.clone();
+    settings.objective = Objective::Margin;
+    search(&c2_only(p, p.classes.clone()), &settings)
+        .score
+        .feasible
+}
+
+/// When C2 fails for every transform, find an agent class that fails C2 on its own for
+/// every transform in the search box (proven by the branch and bound on that class alone):
+/// the structural cause, e.g. an agent with neither a leader link nor a delay-free coupling.
+/// Classes are tried from the worst at the best transform down; only classes present in the
+/// instance are named.
 fn c2_culprit(
     p: &Problem,
     ev: &Evaluation,
@@ -168,26 +194,20 @@ fn c2_culprit(
     s: &SearchSettings,
 ) -> Option<AgentClass> {
     let present = net.classes();
+    let mut settings = s.clone();
+    settings.objective = Objective::Margin;
     let mut order: Vec<usize> = (0..p.classes.len())
         .filter(|&k| ev.c2[k].value >= 0.0)
         .collect();
     order.sort_by(|&a, &b| ev.c2[b].value.total_cmp(&ev.c2[a].value).then(a.cmp(&b)));
-    for k in order {
-        let class = p.classes[k];
-        if !present.contains_key(&class) {
-            continue;
-        }
-        let mut alone = p.clone();
-        alone.classes = vec![class];
-        alone.gains.delayed = vec![0.0; alone.gains.delayed.len()];
-        let mut settings = s.clone();
-        settings.objective = Objective::Margin;
-        let o = search(&alone, &settings);
-        if !o.score.feasible && o.complete {
-            return Some(class);
-        }
-    }
-    None
+    order
+        .into_iter()
+        .map(|k| p.classes[k])
+        .filter(|c| present.contains_key(c))
+        .find(|&c| {
+            let o = search(&c2_only(p, vec![c]), &settings);
+            !o.score.feasible && o.complete
+        })
 }
 
 /// gamma = kappa / (sigma_bar - sigma_under), rounded up; `None` when the margin is not positive.

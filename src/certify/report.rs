@@ -133,6 +133,9 @@ pub(super) struct Inputs<'a> {
     pub opts: &'a CertifyOptions,
     /// A class that fails C2 for every transform of the search box on its own.
     pub culprit: Option<AgentClass>,
+    /// C2 fails at the best transform, but some transform makes C2 alone hold: the delayed
+    /// couplings (C3) are what fails.
+    pub c2_fixable: bool,
 }
 
 fn topology_text(spec: &Spec) -> String {
@@ -275,7 +278,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                 message: format!("C1 fails: psi(0) != 0 (|psi(0)| >= {c1_value:e}), so the desired formation is not an equilibrium of the couplings"),
             },
         }
-    } else if ev.sigma_bar() <= 0.0 {
+    } else if ev.sigma_bar() <= 0.0 && !inp.c2_fixable {
         let k = inp
             .culprit
             .and_then(|c| p.classes.iter().position(|x| *x == c))
@@ -319,8 +322,17 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                     class: Some(cl),
                     amount: ev.sigma_under() - ev.sigma_bar(),
                     message: format!(
-                        "C3 fails at {}: sum_j ||T_i B_bar_ij T_j^-1||_{} = {:.6e} >= sigma_bar = {:.6e} (exceeds by {:.6e})",
-                        agent_text(agent, &cl), p.norm.as_str(), ev.sigma_under(), ev.sigma_bar(), ev.sigma_under() - ev.sigma_bar()
+                        "C3 fails at {}: sum_j ||T_i B_bar_ij T_j^-1||_{} = {:.6e} >= sigma_bar = {:.6e} (exceeds by {:.6e}){}",
+                        agent_text(agent, &cl),
+                        p.norm.as_str(),
+                        ev.sigma_under(),
+                        ev.sigma_bar(),
+                        ev.sigma_under() - ev.sigma_bar(),
+                        if inp.c2_fixable {
+                            "; transforms that make C2 hold exist, but none leaves room for the delayed couplings"
+                        } else {
+                            ""
+                        }
                     ),
                 },
             }
