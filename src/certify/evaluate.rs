@@ -149,6 +149,17 @@ impl Evaluation {
 
 /// Evaluate every class at the transform box `alpha` (q intervals).
 pub fn evaluate(p: &Problem, alpha: &[Interval], mode: Mode) -> Result<Evaluation, MeasureError> {
+    evaluate_with(p, alpha, mode, true)
+}
+
+/// [`evaluate`], skipping kappa (left NaN) when `with_kappa` is false: the transform search
+/// needs it only for the gain objective, and the two norms cost as much as C2 and C3.
+pub fn evaluate_with(
+    p: &Problem,
+    alpha: &[Interval],
+    mode: Mode,
+    with_kappa: bool,
+) -> Result<Evaluation, MeasureError> {
     let t = t_matrix(alpha);
     let ti = t_inverse(alpha);
     let row1 = t_inverse_first_row(alpha);
@@ -161,7 +172,11 @@ pub fn evaluate(p: &Problem, alpha: &[Interval], mode: Mode) -> Result<Evaluatio
         mode.vec_norm(&t_times(alpha, &delayed_column(&p.gains)), p.norm),
         row1_norm,
     );
-    let kappa = mode.mul(mode.norm(&t, p.norm)?, mode.norm(&ti, p.norm)?);
+    let kappa = if with_kappa {
+        mode.mul(mode.norm(&t, p.norm)?, mode.norm(&ti, p.norm)?)
+    } else {
+        f64::NAN
+    };
     let (s_lo, s_hi) = (p.slopes.lo(), p.slopes.hi());
     let smag = p.slopes.mag();
     let instant_free = p.gains.instant.iter().all(|&b| b == 0.0);

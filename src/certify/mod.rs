@@ -14,7 +14,7 @@ mod report;
 mod search;
 mod transform;
 
-pub use evaluate::{evaluate, C2Row, C3Row, Evaluation, Mode, Problem};
+pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, ExplicitCheck};
 pub use rate::{lambda_approx, lambda_lower};
 pub use report::{Certificate, ClassReport, ConditionReport, Failure, SearchReport, Verdict};

@@ -11,7 +11,7 @@
 //!
 //! Every step is deterministic: the parallel grid keeps its order and ties break by index.
 
-use super::evaluate::{evaluate, Evaluation, Mode, Problem};
+use super::evaluate::{evaluate_with, Evaluation, Mode, Problem};
 use super::rate::lambda_approx;
 use crate::interval::{div_down, Interval};
 use crate::spec::Objective;
@@ -133,14 +133,14 @@ pub struct SearchOutcome {
 
 fn point_score(p: &Problem, a: &[f64], objective: Objective) -> Score {
     let iv: Vec<Interval> = a.iter().map(|&x| Interval::point(x)).collect();
-    match evaluate(p, &iv, Mode::Approx) {
+    match evaluate_with(p, &iv, Mode::Approx, objective == Objective::Gain) {
         Ok(ev) => score(&ev, objective, p.tau_max),
         Err(_) => Score::WORST,
     }
 }
 
 fn box_upper(p: &Problem, b: &[Interval], objective: Objective) -> Score {
-    match evaluate(p, b, Mode::Lower) {
+    match evaluate_with(p, b, Mode::Lower, objective == Objective::Gain) {
         Ok(ev) => score(&ev, objective, p.tau_max),
         Err(_) => Score {
             feasible: true,

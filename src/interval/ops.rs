@@ -1,6 +1,8 @@
 //! Arithmetic operators on intervals.
 
-use super::round::{add_down, add_up, div_down, div_up, mul_down, mul_up, sqrt_down, sqrt_up};
+use super::round::{
+    add_down, add_up, div_down, div_up, mul_bounds, mul_down, mul_up, sqrt_down, sqrt_up,
+};
 use super::Interval;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -33,22 +35,39 @@ impl Sub for Interval {
 
 impl Mul for Interval {
     type Output = Interval;
+    /// Product by sign cases: at most two endpoint products (four when both operands
+    /// straddle zero), each rounded both ways from a single FMA residual.
     fn mul(self, o: Interval) -> Interval {
         let (a, b, c, d) = (self.lo, self.hi, o.lo, o.hi);
-        if a >= 0.0 && c >= 0.0 {
-            return Interval {
-                lo: mul_down(a, c),
-                hi: mul_up(b, d),
-            };
+        let lo_of = |x: f64, y: f64| mul_down(x, y);
+        let hi_of = |x: f64, y: f64| mul_up(x, y);
+        if a == b && c == d {
+            let (lo, hi) = mul_bounds(a, c);
+            return Interval { lo, hi };
         }
-        let lo = mul_down(a, c)
-            .min(mul_down(a, d))
-            .min(mul_down(b, c))
-            .min(mul_down(b, d));
-        let hi = mul_up(a, c)
-            .max(mul_up(a, d))
-            .max(mul_up(b, c))
-            .max(mul_up(b, d));
+        let (lo, hi) = if a >= 0.0 {
+            if c >= 0.0 {
+                (lo_of(a, c), hi_of(b, d))
+            } else if d <= 0.0 {
+                (lo_of(b, c), hi_of(a, d))
+            } else {
+                (lo_of(b, c), hi_of(b, d))
+            }
+        } else if b <= 0.0 {
+            if c >= 0.0 {
+                (lo_of(a, d), hi_of(b, c))
+            } else if d <= 0.0 {
+                (lo_of(b, d), hi_of(a, c))
+            } else {
+                (lo_of(a, d), hi_of(a, c))
+            }
+        } else if c >= 0.0 {
+            (lo_of(a, d), hi_of(b, d))
+        } else if d <= 0.0 {
+            (lo_of(b, c), hi_of(a, c))
+        } else {
+            (lo_of(a, d).min(lo_of(b, c)), hi_of(a, c).max(hi_of(b, d)))
+        };
         Interval { lo, hi }
     }
 }

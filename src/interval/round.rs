@@ -104,6 +104,12 @@ fn up_from(v: f64, dir: i8) -> f64 {
     }
 }
 
+/// Lower and upper bounds of a * b from one rounded product (0 * inf = 0).
+pub fn mul_bounds(a: f64, b: f64) -> (f64, f64) {
+    let (p, d) = mul_dir(a, b);
+    (down_from(p, d), up_from(p, d))
+}
+
 /// A lower bound of a * b (0 * inf = 0).
 pub fn mul_down(a: f64, b: f64) -> f64 {
     let (p, d) = mul_dir(a, b);
