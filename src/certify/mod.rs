@@ -7,6 +7,7 @@
 //! max_i sum_j ||T_i B_bar_ij T_j^-1||_p, and the verdict is `Certified` only when
 //! sigma_bar > sigma_under >= 0 holds for these bounds and C1 holds exactly.
 
+mod centered;
 mod evaluate;
 mod explicit;
 mod rate;

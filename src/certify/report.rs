@@ -498,9 +498,19 @@ impl Certificate {
             .join(", ");
         let how = match (transform_choice, &self.search) {
             (TransformChoice::Auto, Some(sr)) => {
+                let best = match sr.objective {
+                    Objective::Margin => self.margin,
+                    Objective::Gain => self.gamma.unwrap_or(f64::NAN),
+                    Objective::Rate => self.lambda_hat.unwrap_or(f64::NAN),
+                };
+                let rel = |g: f64| format!("{g:.1e}, {:.1e} relative", g / best.abs());
                 let gap = match sr.gap {
-                    Some(g) if sr.complete => format!("proven optimal within {g:.1e}"),
-                    Some(g) => format!("best found; optimality gap {g:.1e} not closed"),
+                    Some(g) if sr.complete => format!("proven optimal within {}", rel(g)),
+                    Some(g) => format!(
+                        "best found; optimality gap {} not closed within {} boxes",
+                        rel(g),
+                        sr.boxes
+                    ),
                     None if sr.complete => "proven: no transform in the box certifies".to_string(),
                     None => "no certifying transform found; search budget exhausted".to_string(),
                 };

@@ -11,6 +11,7 @@
 //!
 //! Every step is deterministic: the parallel grid keeps its order and ties break by index.
 
+use super::centered;
 use super::evaluate::{evaluate_with, Evaluation, Mode, Problem};
 use super::rate::lambda_approx;
 use crate::interval::{div_down, Interval};
@@ -109,8 +110,8 @@ impl SearchSettings {
         SearchSettings {
             half_width: 10.0,
             objective,
-            rel_tol: 1e-3,
-            max_boxes: 60_000,
+            rel_tol: 1e-6,
+            max_boxes: 20_000,
         }
     }
 }
@@ -139,13 +140,29 @@ fn point_score(p: &Problem, a: &[f64], objective: Objective) -> Score {
     }
 }
 
+/// An upper bound of the score over the box: the plain interval bound, tightened by the
+/// centred form where it applies (second order near a smooth optimum).
 fn box_upper(p: &Problem, b: &[Interval], objective: Objective) -> Score {
-    match evaluate_with(p, b, Mode::Lower, objective == Objective::Gain) {
+    let naive = match evaluate_with(p, b, Mode::Lower, objective == Objective::Gain) {
         Ok(ev) => score(&ev, objective, p.tau_max),
         Err(_) => Score {
             feasible: true,
             value: f64::INFINITY,
         },
+    };
+    if !naive.feasible {
+        return naive;
+    }
+    match centered::upper(p, b, objective) {
+        Some((margin, _)) if margin <= 0.0 => Score {
+            feasible: false,
+            value: margin,
+        },
+        Some((_, value)) => Score {
+            feasible: true,
+            value: naive.value.min(value),
+        },
+        None => naive,
     }
 }
 

@@ -34,6 +34,22 @@ pub use bounds::{mu_lower, mu_upper, norm_lower, norm_upper, vec_norm_lower, vec
 pub use imat::{IMat, Mat};
 pub use reduced::{ReducedBuilder, ReducedMatrix, RowBound};
 
+/// An approximate unit eigenvector for the largest eigenvalue of the symmetric part
+/// (M + M^T)/2 of the square matrix `m`: a direction v in which v^T M v / v^T v is close to
+/// mu_2(M), for minorants of mu_2 that are exact at the point where v was taken.
+pub fn top_eigenvector_of_symmetric_part(m: &Mat) -> Option<Vec<f64>> {
+    let n = m.rows();
+    let sym: Vec<f64> = (0..n * n)
+        .map(|k| 0.5 * (m.get(k / n, k % n) + m.get(k % n, k / n)))
+        .collect();
+    eig::top_eigen(n, &sym).map(|(_, v)| v)
+}
+
+/// Approximate top singular vectors (u, v) of `m`: u^T M v is close to ||M||_2.
+pub fn top_singular_vectors(m: &Mat) -> Option<(Vec<f64>, Vec<f64>)> {
+    eig::top_singular(m).map(|(_, u, v)| (u, v))
+}
+
 /// Why a rigorous bound could not be produced.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum MeasureError {
