@@ -147,3 +147,41 @@ proptest! {
         prop_assert!(up.kappa >= kappa * (1.0 - 1e-12));
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// The centred-form bounds prune the transform search, so they must hold at every point
+    /// of the box: margin and objective (margin, -gamma, lambda_hat) at sampled points never
+    /// exceed them.
+    #[test]
+    fn centred_bounds_hold_over_the_box(
+        c in case(),
+        w in 0.0f64..0.3,
+        u in prop::collection::vec(prop::collection::vec(0.0f64..1.0, 2), 8),
+        obj in 0u8..3,
+    ) {
+        use scalecert::certify::centred_upper;
+        use scalecert::spec::Objective;
+        let (model, problem) = setup(&c);
+        let objective = [Objective::Margin, Objective::Gain, Objective::Rate][obj as usize];
+        let bx: Vec<Interval> = c.alpha.iter().map(|&a| Interval::new(a - w, a + w)).collect();
+        if let Some((m_up, o_up)) = centred_upper(&problem, &bx, objective) {
+            for t in &u {
+                let pt: Vec<f64> = c.alpha.iter().zip(t).map(|(&a, &s)| a - w + 2.0 * w * s).collect();
+                let (sb, su, kappa) = model.constants(&pt, &c.classes);
+                let m = sb - su;
+                let tol = 1e-10 * (1.0 + sb.abs() + su.abs());
+                prop_assert!(m <= m_up + tol, "margin {m} above centred bound {m_up} at {pt:?}");
+                if m > tol {
+                    let o = match objective {
+                        Objective::Margin => m,
+                        Objective::Gain => -kappa / m,
+                        Objective::Rate => common::reference::lambda_hat(sb, su, problem.tau_max),
+                    };
+                    prop_assert!(o <= o_up + 1e-9 * (1.0 + o.abs()), "{objective:?} {o} above centred bound {o_up} at {pt:?}");
+                }
+            }
+        }
+    }
+}

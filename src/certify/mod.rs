@@ -15,6 +15,7 @@ mod report;
 mod search;
 mod transform;
 
+pub use centered::upper as centred_upper;
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, ExplicitCheck};
 pub use rate::{lambda_approx, lambda_lower};
