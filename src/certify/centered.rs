@@ -156,8 +156,8 @@ fn transforms(alpha: &[Interval]) -> (AdMat, AdMat, Vec<Ad>) {
         .collect();
     let mut t = AdMat::identity(m);
     let mut ti = AdMat::identity(m);
-    for k in 0..alpha.len() {
-        t.set(k, k + 1, a[k]);
+    for (k, &ak) in a.iter().enumerate() {
+        t.set(k, k + 1, ak);
     }
     for k in 0..m {
         let mut p = Ad::constant(Interval::ONE);

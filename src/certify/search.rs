@@ -206,8 +206,6 @@ fn nelder_mead(
     }
     for _ in 0..iters {
         simplex.sort_by(|a, b| b.1.cmp(&a.1));
-        let best = simplex[0].1;
-        let worst = simplex[q].1;
         let size: f64 = simplex[1..]
             .iter()
             .map(|(v, _)| {
@@ -220,7 +218,6 @@ fn nelder_mead(
         if size < 1e-11 * (1.0 + simplex[0].0.iter().fold(0.0_f64, |m, x| m.max(x.abs()))) {
             break;
         }
-        let _ = (best, worst);
         let centroid: Vec<f64> = (0..q)
             .map(|k| simplex[..q].iter().map(|(v, _)| v[k]).sum::<f64>() / q as f64)
             .collect();

@@ -41,7 +41,7 @@ impl Mul for Interval {
         let (a, b, c, d) = (self.lo, self.hi, o.lo, o.hi);
         let lo_of = |x: f64, y: f64| mul_down(x, y);
         let hi_of = |x: f64, y: f64| mul_up(x, y);
-        if a == b && c == d {
+        if self.is_point() && o.is_point() {
             let (lo, hi) = mul_bounds(a, c);
             return Interval { lo, hi };
         }
