@@ -133,3 +133,19 @@ fn a_coupling_that_does_not_vanish_at_zero_fails_c1() {
             "NOT CERTIFIED: C1 fails: psi(0) != 0",
         ));
 }
+
+#[test]
+fn json_output_is_identical_across_runs_and_thread_counts() {
+    let run = |threads: &str| {
+        scalecert()
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["certify", "examples/three-layers.toml", "--json"])
+            .output()
+            .unwrap()
+            .stdout
+    };
+    let one = run("1");
+    assert!(!one.is_empty());
+    assert_eq!(one, run("2"), "1 vs 2 threads");
+    assert_eq!(one, run("2"), "two runs with 2 threads");
+}
