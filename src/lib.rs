@@ -14,4 +14,5 @@ pub mod expr;
 pub mod interval;
 pub mod measure;
 pub mod network;
+pub mod sim;
 pub mod spec;
