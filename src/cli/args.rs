@@ -16,6 +16,67 @@ pub struct Cli {
 pub enum Command {
     /// Certify conditions C1-C3 and compute the constants of the bound (5).
     Certify(CertifyArgs),
+    /// Simulate the delayed closed loop and check the bound (5) along the trajectory.
+    Simulate(SimulateArgs),
+    /// Simulate the circles family for every number of circles and flag amplification.
+    Sweep(SweepArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    /// The formation spec (TOML).
+    pub spec: PathBuf,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Simulated time in seconds (overrides simulation.horizon).
+    #[arg(long)]
+    pub horizon: Option<f64>,
+    /// Number of circles (overrides topology.circles).
+    #[arg(long)]
+    pub circles: Option<usize>,
+    /// Write `deviations.csv` (|x_i - x_i*|_2 per agent every 0.05 s) into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// The formation spec (TOML), topology.kind = "circles".
+    pub spec: PathBuf,
+    /// The numbers of circles: `1..=K`, `A..=B` or `K`.
+    #[arg(long)]
+    pub circles: String,
+    /// Print exactly one JSON object on stdout (no progress bar).
+    #[arg(long)]
+    pub json: bool,
+    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// `A..=B`, `A..B` or a single `K`.
+pub fn parse_range(s: &str) -> Result<Vec<usize>, String> {
+    let bad = || format!("`{s}` is not a range of circles; expected e.g. `1..=10`");
+    let num = |t: &str| t.trim().parse::<usize>().map_err(|_| bad());
+    let (a, b) = if let Some((a, b)) = s.split_once("..=") {
+        (num(a)?, num(b)?)
+    } else if let Some((a, b)) = s.split_once("..") {
+        (num(a)?, num(b)?.checked_sub(1).ok_or_else(bad)?)
+    } else {
+        let k = num(s)?;
+        (k, k)
+    };
+    if a == 0 || a > b {
+        return Err(format!("`{s}`: the range must be non-empty and start at 1 or more"));
+    }
+    if b > 1000 {
+        return Err(format!("`{s}`: at most 1000 circles"));
+    }
+    Ok((a..=b).collect())
 }
 
 #[derive(Debug, clap::Args)]

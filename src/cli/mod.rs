@@ -84,6 +84,8 @@ pub fn run(args: Vec<std::ffi::OsString>) -> Result<u8> {
     };
     match cli.command {
         Command::Certify(a) => run_certify(a),
+        Command::Simulate(a) => run_simulate(a),
+        Command::Sweep(a) => run_sweep(a),
     }
 }
 
@@ -125,4 +127,93 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
         print!("{}", cert.render(&opts.transform));
     }
     Ok(if cert.certified() { EXIT_OK } else { EXIT_FAIL })
+}
+
+/// Write `bytes` to `path` atomically: a temporary file in the same directory, then rename.
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    std::fs::write(&tmp, bytes).map_err(|e| input_error(format!("error: cannot write `{}`: {e}", tmp.display())))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        input_error(format!("error: cannot write `{}`: {e}", path.display()))
+    })
+}
+
+/// Spec + network + certificate (the spec's own settings) for simulate and sweep.
+fn load_certified(path: &Path, sets: &[String]) -> Result<(spec::Spec, network::Network, crate::certify::Certificate)> {
+    let spec = load_spec(path, sets)?;
+    let net = network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).map_err(|e| input_error(format!("error: {e}")))?;
+    Ok((spec, net, cert))
+}
+
+fn run_simulate(a: SimulateArgs) -> Result<u8> {
+    let mut sets = a.set.clone();
+    if let Some(k) = a.circles {
+        sets.push(format!("topology.circles={k}"));
+    }
+    if let Some(h) = a.horizon {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(input_error(format!("error: --horizon {h}: the horizon must be a positive number of seconds")));
+        }
+        sets.push(format!("simulation.horizon={h:?}"));
+    }
+    if let Some(dir) = &a.out {
+        if !dir.is_dir() {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| input_error(format!("error: cannot create output directory `{}`: {e}", dir.display())))?;
+        }
+    }
+    let (spec, net, cert) = load_certified(&a.spec, &sets)?;
+    let mut opts = crate::sim::SimOptions::from_spec(&spec);
+    if a.out.is_some() {
+        opts.record_every = Some(0.05);
+    }
+    let sim = crate::sim::simulate(&spec, &net, &cert, &opts, None).map_err(|e| anyhow::anyhow!("{e}"))?;
+    if let (Some(dir), Some(csv)) = (&a.out, sim.trajectory_csv()) {
+        write_atomic(&dir.join("deviations.csv"), csv.as_bytes())?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&sim.to_json())?);
+    } else {
+        println!("{}", spec.name);
+        print!("{}", sim.render());
+    }
+    let ok = cert.certified() && matches!(&sim.bound, Ok(b) if b.holds);
+    Ok(if ok { EXIT_OK } else { EXIT_FAIL })
+}
+
+fn run_sweep(a: SweepArgs) -> Result<u8> {
+    let ks = args::parse_range(&a.circles).map_err(|e| input_error(format!("error: --circles {e}")))?;
+    let (spec, _net, cert) = load_certified(&a.spec, &a.set)?;
+    let opts = crate::sim::SimOptions::from_spec(&spec);
+    use std::io::IsTerminal;
+    let bar = if !a.json && std::io::stderr().is_terminal() {
+        let b = indicatif::ProgressBar::new(ks.len() as u64);
+        b.set_message("simulations");
+        Some(b)
+    } else {
+        None
+    };
+    let done = || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    let result = crate::sim::sweep(&spec, &cert, &ks, &opts, &done).map_err(|e| match e {
+        crate::sim::SweepError::NotCircles | crate::sim::SweepError::Empty => input_error(format!("error: {e}")),
+        other => anyhow::anyhow!("{other}"),
+    })?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&result.to_json())?);
+    } else {
+        println!("{}", spec.name);
+        print!("{}", result.render());
+    }
+    Ok(if result.amplified || !result.bound_holds { EXIT_FAIL } else { EXIT_OK })
 }

@@ -1,6 +1,14 @@
 //! Simulation of the delayed closed loop: the delay-differential integrator, the closed-loop
 //! models, and the check of the bound (5) along the trajectory.
 
+pub mod bound5;
+pub mod dde;
+pub mod model;
+mod output;
+mod run;
+mod sweep;
 mod system;
 
+pub use run::{simulate, BoundCheck, RunError, SimOptions, Simulation, Trajectory};
+pub use sweep::{sweep, Sweep, SweepError};
 pub use system::DdeSystem;

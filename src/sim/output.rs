@@ -1,0 +1,137 @@
+//! Simulation and sweep results as JSON, human text and CSV (returned as values; the CLI
+//! writes them).
+
+use super::run::Simulation;
+use super::sweep::Sweep;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+
+fn num(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        Value::Null
+    }
+}
+
+impl Simulation {
+    /// The object of `simulate --json` (DESIGN.md contract plus evidence).
+    pub fn to_json(&self) -> Value {
+        let bound = match &self.bound {
+            Ok(b) => json!({
+                "applicable": true,
+                "holds": b.holds,
+                "tightness": num(b.tightness),
+                "worst": { "t": num(b.worst.0), "deviation": num(b.worst.1), "bound": num(b.worst.2) },
+                "norm": b.terms.norm.as_str(),
+                "kappa": num(b.terms.kappa),
+                "lambda_hat": num(b.terms.lambda_hat),
+                "gamma": num(b.terms.gamma),
+                "history": num(b.terms.history),
+                "residual_sup": num(b.terms.residual),
+            }),
+            Err(why) => json!({ "applicable": false, "holds": false, "tightness": Value::Null, "reason": why.to_string() }),
+        };
+        json!({
+            "agents": self.agents,
+            "horizon": self.horizon,
+            "max_deviation": self.max_deviation.iter().map(|&x| num(x)).collect::<Vec<_>>(),
+            "max_deviation_per_circle": self.max_deviation_per_circle.as_ref().map(|v| v.iter().map(|&x| num(x)).collect::<Vec<_>>()),
+            "final_deviation": num(self.final_deviation),
+            "bound": bound,
+            "stayed_in_box": self.stayed_in_box,
+            "steps": self.steps,
+            "rejected_steps": self.rejected_steps,
+            "rhs_evaluations": self.rhs_evaluations,
+            "history_peak_bytes": self.history_peak_bytes,
+        })
+    }
+
+    /// A short human summary.
+    pub fn render(&self) -> String {
+        let mut s = String::new();
+        let peak = self.max_deviation.iter().fold(0.0_f64, |m, &x| m.max(x));
+        let _ = writeln!(s, "  {} agents, horizon {} s: {} steps ({} rejected), {} right-hand-side evaluations",
+            self.agents, self.horizon, self.steps, self.rejected_steps, self.rhs_evaluations);
+        let _ = writeln!(s, "  peak deviation max_i sup_t |x_i - x_i*|_2 = {peak:.6e}; at the horizon {:.3e}", self.final_deviation);
+        if let Some(pc) = &self.max_deviation_per_circle {
+            let _ = writeln!(s, "  per circle: {}", pc.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" "));
+        }
+        if let Some(inside) = self.stayed_in_box {
+            let _ = writeln!(s, "  coupling arguments {} the coupling box", if inside { "stayed inside" } else { "LEFT" });
+        }
+        match &self.bound {
+            Ok(b) if b.holds => {
+                let _ = writeln!(s, "BOUND (5) HOLDS: max deviation / bound <= {:.3} (largest at t = {:.3} s)", b.tightness, b.worst.0);
+            }
+            Ok(b) => {
+                let _ = writeln!(s, "BOUND (5) VIOLATED at t = {:.4} s: deviation {:.6e} > bound {:.6e}", b.worst.0, b.worst.1, b.worst.2);
+            }
+            Err(why) => {
+                let _ = writeln!(s, "BOUND (5) NOT APPLICABLE: {why}");
+            }
+        }
+        s
+    }
+
+    /// The recorded deviation norms as CSV: `t,agent_0,agent_1,...`; `None` when nothing was
+    /// recorded.
+    pub fn trajectory_csv(&self) -> Option<String> {
+        let tr = self.trajectory.as_ref()?;
+        let mut s = String::from("t");
+        for i in 0..self.agents {
+            let _ = write!(s, ",agent_{i}");
+        }
+        s.push('\n');
+        for (r, t) in tr.times.iter().enumerate() {
+            let _ = write!(s, "{t}");
+            for v in &tr.deviations[r * self.agents..(r + 1) * self.agents] {
+                let _ = write!(s, ",{v:e}");
+            }
+            s.push('\n');
+        }
+        Some(s)
+    }
+}
+
+impl Sweep {
+    /// The object of `sweep --json`.
+    pub fn to_json(&self) -> Value {
+        json!({
+            "circles": self.circles,
+            "per_circle_max": self.per_circle_max.iter().map(|&x| num(x)).collect::<Vec<_>>(),
+            "amplified": self.amplified,
+            "amplification": self.amplification.map(|(near, far)| json!({ "nearer_circle": near, "farther_circle": far })),
+            "bound_holds": self.bound_holds,
+            "tolerance": { "relative": super::sweep::REL_TOL, "absolute": super::sweep::ABS_TOL },
+            "runs": self.runs.iter().zip(&self.circles).map(|(r, k)| json!({
+                "circles": k,
+                "agents": r.agents,
+                "max_deviation_per_circle": r.max_deviation_per_circle.as_ref().map(|v| v.iter().map(|&x| num(x)).collect::<Vec<_>>()),
+                "bound_holds": matches!(&r.bound, Ok(b) if b.holds),
+                "steps": r.steps,
+                "rhs_evaluations": r.rhs_evaluations,
+            })).collect::<Vec<_>>(),
+        })
+    }
+
+    pub fn render(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "  circles {}..={}: largest deviation on each circle over all simulations", self.circles.first().unwrap_or(&0), self.circles.last().unwrap_or(&0));
+        for (c, v) in self.per_circle_max.iter().enumerate() {
+            let _ = writeln!(s, "  circle {:>3}: {v:.6e}", c + 1);
+        }
+        match self.amplification {
+            Some((near, far)) => {
+                let _ = writeln!(s, "AMPLIFIED: circle {far} has a larger maximum than the nearer circle {near}");
+            }
+            None => {
+                let _ = writeln!(s, "NOT AMPLIFIED: no circle exceeds a circle nearer the disturbance (relative tolerance {:e})", super::sweep::REL_TOL);
+            }
+        }
+        if !self.bound_holds {
+            let _ = writeln!(s, "BOUND (5) did not hold (or does not apply) in at least one simulation");
+        }
+        s
+    }
+}
