@@ -1,0 +1,383 @@
+//! One Dormand-Prince step with its retries: the [`Integrator`].
+
+use super::breakpoints::breakpoints;
+use super::controller::{error_norm, initial_step, Controller};
+use super::history::History;
+use super::tableau::{dense_coefficients, A, C, E};
+use super::{DdeSettings, SimError, Stats, StepView};
+use crate::sim::DdeSystem;
+
+/// From which side a stage reads the delayed value when s = t - tau(t) falls on t0, where
+/// phi may jump (phi(t0-) != phi(t0) = y(t0)).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Side {
+    /// A stage at the end of a step: the limit from the left, phi(t0-).
+    Left,
+    /// The first stage of a step: the limit from the right, y(t0).
+    Right,
+    /// Any other stage: s as computed.
+    Inside,
+}
+
+/// The right-hand side with its delayed argument: f(t, y, y_D(t - tau(t))).
+struct Rhs<'a, S: ?Sized> {
+    sys: &'a S,
+    delayed: &'a [usize],
+    history: History,
+    t0: f64,
+    tau_max: f64,
+    /// Distance below which s counts as t0 (a few ulps of the time scale).
+    snap: f64,
+    /// phi(s), all components, and z = y_D(s).
+    full: Vec<f64>,
+    z: Vec<f64>,
+    evaluations: usize,
+}
+
+impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
+    fn eval(&mut self, t: f64, y: &[f64], side: Side, dy: &mut [f64]) -> Result<(), SimError> {
+        let tau = self.sys.delay(t);
+        if !(tau >= 0.0 && tau <= self.tau_max + 1e-12 * self.tau_max.max(1.0)) {
+            return Err(SimError::Settings(format!(
+                "the delay tau(t) = {tau} at t = {t} is outside [0, tau_max = {}]",
+                self.tau_max
+            )));
+        }
+        let mut s = t - tau;
+        if (s - self.t0).abs() <= self.snap {
+            match side {
+                Side::Left => s = self.t0 - self.snap,
+                Side::Right => s = self.t0,
+                Side::Inside => {}
+            }
+        }
+        if s <= self.t0 {
+            self.sys.history(s, &mut self.full);
+            for (z, &i) in self.z.iter_mut().zip(self.delayed) {
+                *z = self.full[i];
+            }
+        } else {
+            self.history.eval(s, &mut self.z);
+        }
+        self.sys.rhs(t, y, &self.z, dy);
+        self.evaluations += 1;
+        Ok(())
+    }
+}
+
+/// The step-level integrator: [`Integrator::step`] makes one accepted step (retrying
+/// rejected attempts) and shows it; [`integrate`](super::integrate) drives it.
+pub struct Integrator<'a, S: DdeSystem + ?Sized> {
+    rhs: Rhs<'a, S>,
+    settings: DdeSettings,
+    t: f64,
+    t_prev: f64,
+    /// Next step size to try.
+    h: f64,
+    y: Vec<f64>,
+    y_prev: Vec<f64>,
+    y_new: Vec<f64>,
+    stage: Vec<f64>,
+    /// Stages k_1..k_7; after an accepted step k_7 = f(t, y) becomes the next k_1.
+    k: [Vec<f64>; 7],
+    controller: Controller,
+    breakpoints: Vec<f64>,
+    next_breakpoint: usize,
+    /// Smallest step that still advances t: a few ulps of the time scale.
+    min_step: f64,
+    /// A step has been accepted and its k_7 not yet moved to k_1.
+    stepped: bool,
+    /// The last step landed on a breakpoint: the next k_1 is evaluated afresh from the right.
+    landed: bool,
+    steps: usize,
+    rejected_steps: usize,
+}
+
+impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
+    /// Checks the settings and the system, evaluates y(t0) = phi(t0) and f there, and picks
+    /// the first step.
+    pub fn new(sys: &'a S, settings: &DdeSettings) -> Result<Self, SimError> {
+        settings.validate()?;
+        let dim = sys.dim();
+        let delayed = sys.delayed_components();
+        check_system(dim, delayed, sys.max_delay())?;
+        let t0 = settings.t0;
+        let scale = settings.t0.abs().max(settings.t_end.abs()).max(1.0);
+        let snap = 16.0 * f64::EPSILON * scale;
+        let mut rhs = Rhs {
+            sys,
+            delayed,
+            history: History::new(delayed.len(), t0),
+            t0,
+            tau_max: sys.max_delay(),
+            snap,
+            full: vec![0.0; dim],
+            z: vec![0.0; delayed.len()],
+            evaluations: 0,
+        };
+        let mut y = vec![0.0; dim];
+        sys.history(t0, &mut y);
+        let mut k: [Vec<f64>; 7] = std::array::from_fn(|_| vec![0.0; dim]);
+        rhs.eval(t0, &y, Side::Right, &mut k[0])?;
+        if !y.iter().chain(&k[0]).all(|v| v.is_finite()) {
+            return Err(SimError::NonFinite { t: t0 });
+        }
+        rhs.history.set_start(
+            delayed.iter().map(|&i| y[i]),
+            delayed.iter().map(|&i| k[0][i]),
+        );
+        let mut stage = vec![0.0; dim];
+        let h = match settings.h_init {
+            Some(h) => h.min(settings.h_max),
+            None => {
+                let (f0, rest) = k.split_at_mut(1);
+                initial_step(
+                    &y,
+                    &f0[0],
+                    settings,
+                    &mut stage,
+                    &mut rest[0],
+                    |h0, y1, f1| rhs.eval(t0 + h0, y1, Side::Inside, f1),
+                )?
+            }
+        };
+        let breakpoints = breakpoints(sys, t0, settings.t_end - snap);
+        Ok(Integrator {
+            rhs,
+            settings: *settings,
+            t: t0,
+            t_prev: t0,
+            h,
+            y_prev: y.clone(),
+            y_new: vec![0.0; dim],
+            y,
+            stage,
+            k,
+            controller: Controller::new(),
+            breakpoints,
+            next_breakpoint: 0,
+            min_step: snap,
+            stepped: false,
+            landed: false,
+            steps: 0,
+            rejected_steps: 0,
+        })
+    }
+
+    /// Current time (the end of the last accepted step).
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state y(t).
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Whether t_end has been reached.
+    pub fn finished(&self) -> bool {
+        self.t >= self.settings.t_end
+    }
+
+    /// The derivative discontinuities the steps land on, ascending, in (t0, t_end).
+    pub fn breakpoints(&self) -> &[f64] {
+        &self.breakpoints
+    }
+
+    /// Work done so far.
+    pub fn stats(&self) -> Stats {
+        Stats {
+            steps: self.steps,
+            rejected_steps: self.rejected_steps,
+            rhs_evaluations: self.rhs.evaluations,
+            history_peak_steps: self.rhs.history.peak_steps(),
+            history_peak_bytes: self.rhs.history.peak_bytes(),
+        }
+    }
+
+    /// Makes one accepted step, retrying with smaller steps while the error estimate exceeds
+    /// the tolerance; `Ok(None)` once t_end is reached.
+    pub fn step(&mut self) -> Result<Option<StepView<'_>>, SimError> {
+        if self.finished() {
+            return Ok(None);
+        }
+        if self.stepped {
+            self.k.swap(0, 6);
+            self.stepped = false;
+            if self.landed {
+                let (k1, _) = self.k.split_at_mut(1);
+                self.rhs.eval(self.t, &self.y, Side::Right, &mut k1[0])?;
+                if !k1[0].iter().all(|v| v.is_finite()) {
+                    return Err(SimError::NonFinite { t: self.t });
+                }
+            }
+        }
+        let mut non_finite = false;
+        loop {
+            let (h, t_new, landing) = self.limit_step(self.h);
+            if h < self.min_step {
+                return Err(if non_finite {
+                    SimError::NonFinite { t: self.t }
+                } else {
+                    SimError::StepTooSmall { t: self.t, h }
+                });
+            }
+            self.attempt(h, t_new)?;
+            let err = self.error(h);
+            if !err.is_finite() {
+                non_finite = true;
+                self.rejected_steps += 1;
+                self.controller.reject_non_finite();
+                self.h = 0.1 * h;
+                continue;
+            }
+            non_finite = false;
+            let decision = self.controller.decide(h, err);
+            self.h = decision.h_next;
+            if !decision.accept {
+                self.rejected_steps += 1;
+                continue;
+            }
+            self.accept(h, t_new, landing);
+            return Ok(Some(StepView {
+                t_prev: self.t_prev,
+                t: self.t,
+                y_prev: &self.y_prev,
+                y: &self.y,
+                k: &self.k,
+            }));
+        }
+    }
+
+    /// The step to attempt from t: at most h_max, landing exactly on the next breakpoint or
+    /// t_end when it would pass it (or stop short of it by less than 1% of the step).
+    /// Returns (h, t + h, whether t + h is a breakpoint).
+    fn limit_step(&self, h: f64) -> (f64, f64, bool) {
+        let h = h.min(self.settings.h_max);
+        let (target, is_breakpoint) = match self.breakpoints.get(self.next_breakpoint) {
+            Some(&bp) => (bp, true),
+            None => (self.settings.t_end, false),
+        };
+        let gap = target - self.t;
+        if h >= gap || (1.01 * h >= gap && gap <= self.settings.h_max) {
+            (gap, target, is_breakpoint)
+        } else {
+            (h, self.t + h, false)
+        }
+    }
+
+    /// Stages k_2..k_7 and the 5th-order solution y_new of a step of size h to t_new.
+    fn attempt(&mut self, h: f64, t_new: f64) -> Result<(), SimError> {
+        for i in 1..7 {
+            let (done, rest) = self.k.split_at_mut(i);
+            let out = if i == 6 {
+                &mut self.y_new
+            } else {
+                &mut self.stage
+            };
+            out.copy_from_slice(&self.y);
+            for (j, kj) in done.iter().enumerate() {
+                let a = h * A[i][j];
+                if a.abs() > 0.0 {
+                    for (o, kv) in out.iter_mut().zip(kj) {
+                        *o += a * kv;
+                    }
+                }
+            }
+            // c_6 = c_7 = 1: both last stages sit at the step's end.
+            let (t_stage, side) = if i >= 5 {
+                (t_new, Side::Left)
+            } else {
+                (self.t + C[i] * h, Side::Inside)
+            };
+            self.rhs.eval(t_stage, out, side, &mut rest[0])?;
+        }
+        Ok(())
+    }
+
+    /// The error norm of the step just attempted.
+    fn error(&self, h: f64) -> f64 {
+        let n = self.y.len();
+        let k = &self.k;
+        let (k1, k3, k4, k5, k6, k7) = (
+            &k[0][..n],
+            &k[2][..n],
+            &k[3][..n],
+            &k[4][..n],
+            &k[5][..n],
+            &k[6][..n],
+        );
+        let e = (0..n).map(|i| {
+            h * (E[0] * k1[i]
+                + E[2] * k3[i]
+                + E[3] * k4[i]
+                + E[4] * k5[i]
+                + E[5] * k6[i]
+                + E[6] * k7[i])
+        });
+        error_norm(
+            e,
+            &self.y,
+            &self.y_new,
+            self.settings.rtol,
+            self.settings.atol,
+        )
+    }
+
+    /// Moves to t_new: state, the history of y_D, the next breakpoint.
+    fn accept(&mut self, h: f64, t_new: f64, landing: bool) {
+        std::mem::swap(&mut self.y_prev, &mut self.y);
+        std::mem::swap(&mut self.y, &mut self.y_new);
+        self.t_prev = self.t;
+        self.t = t_new;
+        self.steps += 1;
+        self.stepped = true;
+        self.landed = landing;
+        let n_d = self.rhs.delayed.len();
+        let coeffs = self.rhs.history.push(self.t_prev, t_new);
+        let k = &self.k;
+        for (j, &i) in self.rhs.delayed.iter().enumerate() {
+            let ki = [
+                k[0][i], k[1][i], k[2][i], k[3][i], k[4][i], k[5][i], k[6][i],
+            ];
+            let r = dense_coefficients(h, self.y_prev[i], self.y[i], ki);
+            for (m, rm) in r.into_iter().enumerate() {
+                coeffs[m * n_d + j] = rm;
+            }
+        }
+        self.rhs.history.drop_before(t_new - self.rhs.tau_max);
+        while self
+            .breakpoints
+            .get(self.next_breakpoint)
+            .is_some_and(|&bp| bp <= t_new + self.min_step)
+        {
+            self.next_breakpoint += 1;
+        }
+    }
+}
+
+/// The system's shape: dim > 0, delayed components ascending, distinct and < dim, tau_max
+/// finite and >= 0.
+fn check_system(dim: usize, delayed: &[usize], tau_max: f64) -> Result<(), SimError> {
+    if dim == 0 {
+        return Err(SimError::Settings("the system has dimension 0".to_string()));
+    }
+    if delayed.windows(2).any(|w| w[0] >= w[1]) {
+        return Err(SimError::Settings(
+            "delayed_components must be ascending and distinct".to_string(),
+        ));
+    }
+    if let Some(&last) = delayed.last() {
+        if last >= dim {
+            return Err(SimError::Settings(format!(
+                "delayed component {last} is not below the dimension {dim}"
+            )));
+        }
+    }
+    if !(tau_max >= 0.0 && tau_max.is_finite()) {
+        return Err(SimError::Settings(format!(
+            "max_delay = {tau_max} must be finite and non-negative"
+        )));
+    }
+    Ok(())
+}

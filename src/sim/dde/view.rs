@@ -1,0 +1,70 @@
+//! What an observer sees of one accepted step.
+
+use super::tableau::{dense_coefficients, dense_eval};
+
+/// One accepted step [t_prev, t] with its continuous extension, borrowed from the integrator
+/// until its next step.
+pub struct StepView<'a> {
+    pub(super) t_prev: f64,
+    pub(super) t: f64,
+    pub(super) y_prev: &'a [f64],
+    pub(super) y: &'a [f64],
+    /// The stages k_1..k_7 of the step (k_7 = f(t, y)).
+    pub(super) k: &'a [Vec<f64>; 7],
+}
+
+impl StepView<'_> {
+    /// Start of the step.
+    pub fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
+    /// End of the step.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// The step size t - t_prev.
+    pub fn h(&self) -> f64 {
+        self.t - self.t_prev
+    }
+
+    /// y(t), all components.
+    pub fn y(&self) -> &[f64] {
+        self.y
+    }
+
+    /// y(t_prev), all components.
+    pub fn y_prev(&self) -> &[f64] {
+        self.y_prev
+    }
+
+    /// The 4th-order continuous extension y(s), all components, for s in [t_prev, t]
+    /// (outside, it extrapolates). `out` has `y().len()` entries.
+    ///
+    /// # Panics
+    /// If `out` is shorter than the state.
+    pub fn dense(&self, s: f64, out: &mut [f64]) {
+        assert!(
+            out.len() >= self.y.len(),
+            "dense: output shorter than the state"
+        );
+        for (i, o) in out[..self.y.len()].iter_mut().enumerate() {
+            *o = self.dense_component(s, i);
+        }
+    }
+
+    /// Component i of the continuous extension at s in [t_prev, t].
+    ///
+    /// # Panics
+    /// If i is not a component index.
+    pub fn dense_component(&self, s: f64, i: usize) -> f64 {
+        let h = self.h();
+        let theta = (s - self.t_prev) / h;
+        let k = self.k;
+        let ki = [
+            k[0][i], k[1][i], k[2][i], k[3][i], k[4][i], k[5][i], k[6][i],
+        ];
+        dense_eval(theta, dense_coefficients(h, self.y_prev[i], self.y[i], ki))
+    }
+}
