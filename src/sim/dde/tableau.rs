@@ -55,7 +55,7 @@ pub const D: [f64; 7] = [
     -10690763975.0 / 1880347072.0,
     701980252875.0 / 199316789632.0,
     -1453857185.0 / 822651844.0,
-    69997945.0 / 33212316.0,
+    69997945.0 / 29380423.0,
 ];
 
 /// The 4th-order continuous extension at theta in [0, 1] from its coefficients
@@ -76,4 +76,34 @@ pub fn dense_coefficients(h: f64, y_prev: f64, y: f64, k: [f64; 7]) -> [f64; 5] 
     let r5 =
         h * (D[0] * k[0] + D[2] * k[2] + D[3] * k[3] + D[4] * k[4] + D[5] * k[5] + D[6] * k[6]);
     [y_prev, r2, r3, r4, r5]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_are_consistent() {
+        // Rows of A sum to c; the error weights and the dense weights d sum to 0 (both
+        // annihilate a constant k, so a linear solution is reproduced exactly).
+        for (row, c) in A.iter().zip(C) {
+            assert!((row.iter().sum::<f64>() - c).abs() < 1e-14);
+        }
+        assert!(E.iter().sum::<f64>().abs() < 1e-15);
+        assert!(D.iter().sum::<f64>().abs() < 1e-14);
+    }
+
+    #[test]
+    fn dense_output_reproduces_a_quartic_solution() {
+        // y' = 4 t^3 with y = t^4: the stages are exact, the 4th-order continuous extension
+        // reproduces polynomials of degree 4 up to rounding.
+        let h = 0.5;
+        let k: [f64; 7] = std::array::from_fn(|j| 4.0 * (C[j] * h).powi(3));
+        let r = dense_coefficients(h, 0.0, h.powi(4), k);
+        for q in 0..=10 {
+            let theta = q as f64 / 10.0;
+            let exact = (theta * h).powi(4);
+            assert!((dense_eval(theta, r) - exact).abs() < 1e-14, "theta {theta}");
+        }
+    }
 }
