@@ -165,7 +165,11 @@ fn run(
 fn unit_delay_constant_history_matches_the_method_of_steps_at_every_integer() {
     let pieces = method_of_steps(&[1], Q(1, 1), Q(1, 1), 10);
     let exact = grid_values(&pieces);
-    let sys = Linear { a: 1.0, tau: 1.0, jump: false };
+    let sys = Linear {
+        a: 1.0,
+        tau: 1.0,
+        jump: false,
+    };
     let settings = DdeSettings::new(0.0, 10.0).with_tolerances(1e-10, 1e-12);
     let (ends, dense_err) = run(&sys, &settings, &|t| exact_at(&pieces, 1.0, t));
     // Breakpoints 1..6 and t_end are step ends; 7..9 need not be, compare those by dense output.
@@ -190,14 +194,25 @@ fn jump_of_the_history_at_t0_is_integrated_exactly() {
     let exact = grid_values(&pieces);
     assert_eq!(exact[1], Q(2, 3));
     assert_eq!(exact[2], Q(7, 18));
-    let sys = Linear { a: 1.0, tau: 1.0 / 3.0, jump: true };
+    let sys = Linear {
+        a: 1.0,
+        tau: 1.0 / 3.0,
+        jump: true,
+    };
     let settings = DdeSettings::new(0.0, 3.0).with_tolerances(1e-10, 1e-12);
     let (ends, dense_err) = run(&sys, &settings, &|t| exact_at(&pieces, 1.0 / 3.0, t));
     for (k, value) in exact.iter().enumerate().take(6) {
         let tk = (k + 1) as f64 * (1.0 / 3.0);
-        let &(_, y) = ends.iter().find(|(t, _)| *t == tk).expect("breakpoint is a step end");
+        let &(_, y) = ends
+            .iter()
+            .find(|(t, _)| *t == tk)
+            .expect("breakpoint is a step end");
         // As above; a wrong side of the jump at a breakpoint would be an O(h) error instead.
-        assert!((y - value.f64()).abs() < 1e-9, "u({tk}) = {y}, exact {}", value.f64());
+        assert!(
+            (y - value.f64()).abs() < 1e-9,
+            "u({tk}) = {y}, exact {}",
+            value.f64()
+        );
     }
     let last = ends.last().expect("steps").1;
     assert!((last - exact[8].f64()).abs() < 1e-9);
@@ -235,7 +250,10 @@ fn periodic_solution_of_the_critical_delay_equation_stays_accurate_over_a_long_h
     let exact = |t: f64| (std::f64::consts::FRAC_PI_2 * t).sin();
     let settings = DdeSettings::new(0.0, 100.0).with_tolerances(1e-10, 1e-12);
     let (ends, dense_err) = run(&Critical, &settings, &exact);
-    let worst = ends.iter().map(|&(t, y)| (y - exact(t)).abs()).fold(0.0, f64::max);
+    let worst = ends
+        .iter()
+        .map(|&(t, y)| (y - exact(t)).abs())
+        .fold(0.0, f64::max);
     assert!(worst < 1e-7, "max error {worst:e}");
     assert!(dense_err < 1e-7, "dense output error {dense_err:e}");
 }

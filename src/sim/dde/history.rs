@@ -80,6 +80,13 @@ impl History {
             .coeffs
     }
 
+    /// Removes the last step pushed (a provisional one), keeping its buffer for reuse.
+    pub fn pop_back(&mut self) {
+        if let Some(seg) = self.segments.pop_back() {
+            self.spare.push(seg);
+        }
+    }
+
     /// Drops the steps that end before t_keep, keeping at least the last one (it is the one
     /// extrapolated when the delay is shorter than a step).
     pub fn drop_before(&mut self, t_keep: f64) {

@@ -21,13 +21,15 @@
 //!   horizon. For s <= t0 the value is phi(s) from [`DdeSystem::history`](crate::sim::DdeSystem::history).
 //!   A delayed value is found by binary search on the steps' start times.
 //! - **Delayed argument inside the current step.** When s = t - tau(t) lies beyond the last
-//!   accepted point (a step longer than the delay, or tau(t) near 0), the continuous extension
-//!   of the last accepted step is extrapolated (theta > 1), as in Hairer's `RETARD`; before the
-//!   first accepted step the first-order Taylor polynomial y_D(t0) + (s - t0) y_D'(t0) is used.
-//!   Steps are also capped at `h_max`, which bounds the extrapolation distance. No iteration
-//!   is made on these implicit stages: the error of the extrapolation is of the order of the
-//!   dense output's and the error estimate then sees it only partly, so with delays much
-//!   shorter than the natural step size, `h_max` below the delay is the safe choice.
+//!   accepted point (a step longer than the delay, or tau(t) near 0), the first attempt
+//!   extrapolates the continuous extension of the last accepted step (theta > 1), as in
+//!   Hairer's `RETARD`; before the first accepted step, the Taylor polynomial
+//!   y_D(t0) + (s - t0) y_D'(t0) is used. The error estimate does not see the extrapolation
+//!   error (measured: 100x the tolerance at tau = 1e-3), so such an attempt is then repeated
+//!   with its own continuous extension as the history inside the step (a fixed-point
+//!   iteration, as in dde23), until y_new moves by less than 0.1 in the error norm, at most 4
+//!   more sweeps (6 rhs evaluations each). A delay exactly 0 reads the stage's own state.
+//!   Steps are also capped at `h_max`; `h_max` below the smallest delay avoids the iteration.
 //! - **Discontinuities.** Derivative discontinuities propagate from t0. For a constant delay
 //!   tau > 0 they are t0 + k tau, k = 1..=6; for a time-varying delay they are the points
 //!   xi_{k+1} with xi_{k+1} - tau(xi_{k+1}) = xi_k, xi_0 = t0, up to 6 levels (found by

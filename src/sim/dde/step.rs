@@ -32,6 +32,9 @@ struct Rhs<'a, S: ?Sized> {
     full: Vec<f64>,
     z: Vec<f64>,
     evaluations: usize,
+    /// Start of the step being attempted, and whether a delayed argument passed it.
+    step_start: f64,
+    overlap: bool,
 }
 
 impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
@@ -42,6 +45,15 @@ impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
                 "the delay tau(t) = {tau} at t = {t} is outside [0, tau_max = {}]",
                 self.tau_max
             )));
+        }
+        if tau <= 0.0 {
+            // A vanishing delay reads the stage's own state: exact, no extrapolation.
+            for (z, &i) in self.z.iter_mut().zip(self.delayed) {
+                *z = y[i];
+            }
+            self.sys.rhs(t, y, &self.z, dy);
+            self.evaluations += 1;
+            return Ok(());
         }
         let mut s = t - tau;
         if (s - self.t0).abs() <= self.snap {
@@ -57,6 +69,7 @@ impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
                 *z = self.full[i];
             }
         } else {
+            self.overlap |= s > self.step_start;
             self.history.eval(s, &mut self.z);
         }
         self.sys.rhs(t, y, &self.z, dy);
@@ -78,6 +91,8 @@ pub struct Integrator<'a, S: DdeSystem + ?Sized> {
     y_prev: Vec<f64>,
     y_new: Vec<f64>,
     stage: Vec<f64>,
+    /// y_new of the previous overlap sweep.
+    y_sweep: Vec<f64>,
     /// Stages k_1..k_7; after an accepted step k_7 = f(t, y) becomes the next k_1.
     k: [Vec<f64>; 7],
     controller: Controller,
@@ -114,6 +129,8 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             full: vec![0.0; dim],
             z: vec![0.0; delayed.len()],
             evaluations: 0,
+            step_start: t0,
+            overlap: false,
         };
         let mut y = vec![0.0; dim];
         sys.history(t0, &mut y);
@@ -150,6 +167,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             h,
             y_prev: y.clone(),
             y_new: vec![0.0; dim],
+            y_sweep: vec![0.0; dim],
             y,
             stage,
             k,
@@ -222,7 +240,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
                     SimError::StepTooSmall { t: self.t, h }
                 });
             }
-            self.attempt(h, t_new)?;
+            self.attempt_with_overlap(h, t_new)?;
             let err = self.error(h);
             if !err.is_finite() {
                 non_finite = true;
@@ -264,6 +282,39 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
         } else {
             (h, self.t + h, false)
         }
+    }
+
+    /// An attempt; when a delayed argument fell inside the step (it was extrapolated from the
+    /// last step), the attempt is repeated with the step's own continuous extension as the
+    /// history inside it, a fixed-point iteration that gains one order per sweep, until y_new
+    /// changes by less than 10% of the tolerance (at most `OVERLAP_SWEEPS` more sweeps).
+    fn attempt_with_overlap(&mut self, h: f64, t_new: f64) -> Result<(), SimError> {
+        const OVERLAP_SWEEPS: usize = 4;
+        self.rhs.step_start = self.t;
+        self.rhs.overlap = false;
+        self.attempt(h, t_new)?;
+        if !self.rhs.overlap {
+            return Ok(());
+        }
+        for _ in 0..OVERLAP_SWEEPS {
+            let coeffs = self.rhs.history.push(self.t, t_new);
+            fill_segment(coeffs, self.rhs.delayed, h, &self.y, &self.y_new, &self.k);
+            self.y_sweep.copy_from_slice(&self.y_new);
+            let attempt = self.attempt(h, t_new);
+            self.rhs.history.pop_back();
+            attempt?;
+            let change = error_norm(
+                self.y_sweep.iter().zip(&self.y_new).map(|(a, b)| a - b),
+                &self.y,
+                &self.y_new,
+                self.settings.rtol,
+                self.settings.atol,
+            );
+            if change.is_nan() || change <= 0.1 {
+                break;
+            }
+        }
+        Ok(())
     }
 
     /// Stages k_2..k_7 and the 5th-order solution y_new of a step of size h to t_new.
@@ -333,18 +384,8 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
         self.steps += 1;
         self.stepped = true;
         self.landed = landing;
-        let n_d = self.rhs.delayed.len();
         let coeffs = self.rhs.history.push(self.t_prev, t_new);
-        let k = &self.k;
-        for (j, &i) in self.rhs.delayed.iter().enumerate() {
-            let ki = [
-                k[0][i], k[1][i], k[2][i], k[3][i], k[4][i], k[5][i], k[6][i],
-            ];
-            let r = dense_coefficients(h, self.y_prev[i], self.y[i], ki);
-            for (m, rm) in r.into_iter().enumerate() {
-                coeffs[m * n_d + j] = rm;
-            }
-        }
+        fill_segment(coeffs, self.rhs.delayed, h, &self.y_prev, &self.y, &self.k);
         self.rhs.history.drop_before(t_new - self.rhs.tau_max);
         while self
             .breakpoints
@@ -352,6 +393,28 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             .is_some_and(|&bp| bp <= t_new + self.min_step)
         {
             self.next_breakpoint += 1;
+        }
+    }
+}
+
+/// The dense-output coefficients of the delayed components of a step of size h from y_start
+/// to y_end with stages k, into a history buffer (five blocks of n_d values).
+fn fill_segment(
+    coeffs: &mut [f64],
+    delayed: &[usize],
+    h: f64,
+    y_start: &[f64],
+    y_end: &[f64],
+    k: &[Vec<f64>; 7],
+) {
+    let n_d = delayed.len();
+    for (j, &i) in delayed.iter().enumerate() {
+        let ki = [
+            k[0][i], k[1][i], k[2][i], k[3][i], k[4][i], k[5][i], k[6][i],
+        ];
+        let r = dense_coefficients(h, y_start[i], y_end[i], ki);
+        for (m, rm) in r.into_iter().enumerate() {
+            coeffs[m * n_d + j] = rm;
         }
     }
 }

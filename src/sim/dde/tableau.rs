@@ -103,7 +103,10 @@ mod tests {
         for q in 0..=10 {
             let theta = q as f64 / 10.0;
             let exact = (theta * h).powi(4);
-            assert!((dense_eval(theta, r) - exact).abs() < 1e-14, "theta {theta}");
+            assert!(
+                (dense_eval(theta, r) - exact).abs() < 1e-14,
+                "theta {theta}"
+            );
         }
     }
 }
