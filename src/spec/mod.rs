@@ -12,13 +12,14 @@
 //! `agent.hand_offset` = 0.1 m (unicycle only), `protocol.layers` = 2,
 //! `protocol.instant_gains` = zeros, `protocol.coupling` = "x", no disturbance,
 //! `certificate` = { norm = 2, transform = "auto", objective = "gain", no coupling box },
-//! `simulation` = { horizon = 80 s, leader_velocity = zeros, rtol = 1e-8 }, and when
+//! `simulation` = { horizon = 80 s, leader_velocity = zeros, rtol = 1e-8, no offsets }, and when
 //! `[design]` is present, { free = ["leader", "delayed"], bounds = [0, 10],
 //! min_margin = 1e-6, transform_box = 10, objective = "coupling" }.
 
 mod diag;
 mod disturbance;
 mod expression;
+mod offsets;
 mod overrides;
 mod protocol;
 mod reader;
@@ -176,7 +177,7 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
         None => Some(Vec::new()),
     };
     let certificate = settings::certificate(ctx, top.get("certificate"), layers);
-    let simulation = settings::simulation(ctx, top.get("simulation"), dimension);
+    let simulation = settings::simulation(ctx, top.get("simulation"), dimension, agents);
     let design = match top.get("design") {
         Some(n) => settings::design(ctx, n).map(Some),
         None => Some(None),

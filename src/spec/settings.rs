@@ -157,11 +157,13 @@ fn transform(ctx: &mut Ctx<'_>, node: &Node, layers: Option<usize>) -> Option<Tr
     }
 }
 
-/// `[simulation]`; every field has a default.
+/// `[simulation]`; every field has a default. `agents` is `None` when the topology was
+/// invalid (then offsets cannot be checked and count as invalid).
 pub(crate) fn simulation(
     ctx: &mut Ctx<'_>,
     node: Option<&Node>,
     dimension: Option<usize>,
+    agents: Option<usize>,
 ) -> Option<SimulationSettings> {
     let empty = super::tree::Table::default();
     let table = match node {
@@ -172,7 +174,7 @@ pub(crate) fn simulation(
         "simulation",
         "in [simulation]",
         table,
-        &["horizon", "leader_velocity", "rtol"],
+        &["horizon", "leader_velocity", "rtol", "offsets"],
     );
     let horizon = match table.get("horizon") {
         Some(n) => ctx.number_where("simulation.horizon", n, "> 0 (seconds)", |v| v > 0.0, None),
@@ -204,10 +206,15 @@ pub(crate) fn simulation(
         ),
         None => Some(DEFAULT_RTOL),
     };
+    let offsets = match table.get("offsets") {
+        Some(n) => super::offsets::read(ctx, n, dimension, agents),
+        None => Some(Vec::new()),
+    };
     Some(SimulationSettings {
         horizon: horizon?,
         leader_velocity: leader_velocity?,
         rtol: rtol?,
+        offsets: offsets?,
     })
 }
 

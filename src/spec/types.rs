@@ -174,6 +174,10 @@ pub struct SimulationSettings {
     /// v_l, length `dimension`.
     pub leader_velocity: Vec<f64>,
     pub rtol: f64,
+    /// Initial deviations `(i, x_i - x_i*)` of the history, one vector of length `dimension`
+    /// per listed agent, sorted by agent, at most one per agent; empty by default (the
+    /// history starts at the desired formation).
+    pub offsets: Vec<(usize, Vec<f64>)>,
 }
 
 /// Which gain vectors `design` may change.
