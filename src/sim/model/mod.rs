@@ -1,0 +1,457 @@
+//! The closed-loop models: agents with the multiplex protocol of the seed's eq. (9)-(10),
+//! as a [`DdeSystem`] for the integrator.
+//!
+//! With d_i = w_i + sum_m dbar_{i,m} t^m, agent i with q layers follows
+//!
+//! ```text
+//! x_i'     = f_i + h_{i,0} + h_{i,0}^tau + r_{i,1} + d_i
+//! r_{i,k}' = h_{i,k} + h_{i,k}^tau + r_{i,k+1}          (k < q)
+//! r_{i,q}' = h_{i,q} + h_{i,q}^tau
+//! h_{i,k}      = a_k l_i (x_l - x_i - delta_li) + b_k sum_{j in N_i} psi(x_j - x_i - delta_ji)
+//! h_{i,k}^tau  = c_k sum_{j in N_i} psi(x_j - x_i - delta_ji)   evaluated at t - tau(t)
+//! ```
+//!
+//! (q = 0: u_i = h_{i,0} + h_{i,0}^tau). The leader moves as x_l(t) = v_l t from the origin,
+//! the desired positions are x_i*(t) = x_l(t) + p_i* with p_i* the network's positions, so
+//! delta_li = -p_i* and delta_ji = p_j* - p_i*.
+//!
+//! * Hand-position ([`AgentModel::HandPosition`]): f_i = v_l, integrated in error coordinates
+//!   e_i = x_i - x_i*(t), where v_l cancels and the offsets drop out exactly. State per agent
+//!   `[e_i (n), r_{i,1} (n), ..., r_{i,q} (n)]`; the delayed components are the e_i.
+//! * Unicycle ([`AgentModel::Unicycle`], n = 2): state per agent
+//!   `[p_x, p_y, theta, r_{i,1} (2), ..., r_{i,q} (2)]`, hand eta_i = p_i + l (cos theta,
+//!   sin theta), control nu_i = v_l + h_{i,0} + h_{i,0}^tau + r_{i,1} on the hands,
+//!   (v_i, Omega_i) = M(theta)^-1 nu_i with M = [[cos, -l sin], [sin, l cos]],
+//!   p_i' = v_i (cos theta, sin theta) + d_i, theta' = Omega_i. The hand then follows
+//!   eta_i' = nu_i + d_i, the hand-position model. The delayed components are p and theta.
+//!
+//! History: every agent (its hand, for the unicycle, with theta = 0) at x_i*(s) + offset_i
+//! (the spec's `simulation.offsets`, 0 by default), every r = 0.
+
+mod coupling;
+mod disturbance;
+mod hand;
+mod psi;
+mod unicycle;
+
+use std::cell::RefCell;
+
+use coupling::Gains;
+use disturbance::Disturbances;
+use psi::Psi;
+
+use super::DdeSystem;
+use crate::expr::Compiled;
+use crate::network::{Csr, Network};
+use crate::spec::{AgentModel, Delay, Spec};
+
+/// Which parts of the disturbances the model applies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ModelOptions {
+    /// Apply the residuals w_i(t).
+    pub residual: bool,
+    /// Apply the polynomial parts sum_m dbar_{i,m} t^m.
+    pub polynomial: bool,
+}
+
+impl Default for ModelOptions {
+    /// Both parts on.
+    fn default() -> ModelOptions {
+        ModelOptions {
+            residual: true,
+            polynomial: true,
+        }
+    }
+}
+
+/// A spec and a network that do not fit together. Specs that passed validation with the
+/// network built from their own topology never produce these; a network of another size
+/// (a sweep over circles) may.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// The unicycle moves in the plane.
+    #[error("the unicycle model needs dimension = 2, found {dimension}")]
+    UnicycleDimension {
+        /// n as given.
+        dimension: usize,
+    },
+    /// A gain vector or the leader velocity has the wrong length.
+    #[error("{what} has {found} entries, expected {expected}")]
+    Length {
+        /// Which vector ("protocol.leader_gains", ...).
+        what: String,
+        /// Its length.
+        found: usize,
+        /// q + 1 for gains, n for vectors of the state space.
+        expected: usize,
+    },
+    /// A disturbance or an offset names an agent the network does not have.
+    #[error("{what} names agent {agent}, but the network has {agents} agents")]
+    AgentOutOfRange {
+        /// "a disturbance" or "an offset".
+        what: &'static str,
+        /// The index given.
+        agent: usize,
+        /// N.
+        agents: usize,
+    },
+}
+
+/// The agent dynamics the closed loop integrates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Kind {
+    HandPosition,
+    Unicycle { hand_offset: f64 },
+}
+
+/// tau(t), evaluated.
+#[derive(Clone, Debug)]
+enum DelayFn {
+    Constant(f64),
+    Varying { tau: Compiled, max: f64 },
+}
+
+/// The closed loop of a spec on a network, as a delay-differential system.
+///
+/// `rhs` makes one pass over the in-neighbour lists and allocates nothing; it is linear in
+/// N + E. The unicycle keeps a scratch buffer of hand errors in a `RefCell`, so a
+/// `ClosedLoop` is `Send` but not `Sync`: give each thread its own.
+#[derive(Clone, Debug)]
+pub struct ClosedLoop {
+    kind: Kind,
+    agents: usize,
+    n: usize,
+    q: usize,
+    /// Entries of y per agent.
+    block: usize,
+    graph: Csr,
+    leader: Vec<bool>,
+    gains: Gains,
+    psi: Psi,
+    delay: DelayFn,
+    /// v_l, length n.
+    leader_velocity: Vec<f64>,
+    /// p_i*, n entries per agent (the network's positions, padded with zeros or cut to n).
+    desired: Vec<f64>,
+    /// (i, offset_i), sorted by agent.
+    offsets: Vec<(usize, Vec<f64>)>,
+    disturbances: Disturbances,
+    delayed: Vec<usize>,
+    /// Unicycle: [hand errors now (2N) | delayed hand errors (2N) | cos, sin of theta (2N)].
+    scratch: RefCell<Vec<f64>>,
+}
+
+impl ClosedLoop {
+    /// The closed loop of `spec`'s agent model and protocol on `network` (built from
+    /// `spec.topology`, or from another instance of its family), with `spec`'s disturbances
+    /// as `options` select them, leader velocity and initial offsets.
+    ///
+    /// # Errors
+    /// When the spec and the network do not fit: see [`ModelError`].
+    pub fn new(
+        spec: &Spec,
+        network: &Network,
+        options: &ModelOptions,
+    ) -> Result<ClosedLoop, ModelError> {
+        let n = spec.dimension;
+        let agents = network.agents();
+        let p = &spec.protocol;
+        let q = p.layers;
+        for (what, v) in [
+            ("protocol.leader_gains", &p.leader_gains),
+            ("protocol.instant_gains", &p.instant_gains),
+            ("protocol.delayed_gains", &p.delayed_gains),
+        ] {
+            check_len(what, v.len(), q + 1)?;
+        }
+        check_len(
+            "simulation.leader_velocity",
+            spec.simulation.leader_velocity.len(),
+            n,
+        )?;
+        for d in &spec.disturbances {
+            check_agent("a disturbance", d.agent, agents)?;
+            for (m, dbar) in d.polynomial.iter().enumerate() {
+                check_len(&format!("disturbance polynomial dbar_{m}"), dbar.len(), n)?;
+            }
+            if !d.residual.is_empty() {
+                check_len("disturbance residual", d.residual.len(), n)?;
+            }
+        }
+        for (i, v) in &spec.simulation.offsets {
+            check_agent("an offset", *i, agents)?;
+            check_len("simulation.offsets value", v.len(), n)?;
+        }
+        let kind = match spec.agent {
+            AgentModel::HandPosition => Kind::HandPosition,
+            AgentModel::Unicycle { .. } if n != 2 => {
+                return Err(ModelError::UnicycleDimension { dimension: n })
+            }
+            AgentModel::Unicycle { hand_offset } => Kind::Unicycle { hand_offset },
+        };
+        let block = match kind {
+            Kind::HandPosition => n * (q + 1),
+            Kind::Unicycle { .. } => 3 + 2 * q,
+        };
+        let desired = network
+            .positions()
+            .iter()
+            .flat_map(|pos| (0..n).map(move |c| pos.get(c).copied().unwrap_or(0.0)))
+            .collect();
+        // e_i for the hand-position model; p_i and theta_i for the unicycle.
+        let width = match kind {
+            Kind::HandPosition => n,
+            Kind::Unicycle { .. } => 3,
+        };
+        let delayed = (0..agents)
+            .flat_map(|i| i * block..i * block + width)
+            .collect();
+        let delay = match &p.delay {
+            Delay::Constant(v) => DelayFn::Constant(*v),
+            Delay::Varying { expr, max } => DelayFn::Varying {
+                tau: expr.compile(),
+                max: *max,
+            },
+        };
+        let scratch = match kind {
+            Kind::HandPosition => Vec::new(),
+            Kind::Unicycle { .. } => vec![0.0; 6 * agents],
+        };
+        let mut offsets = spec.simulation.offsets.clone();
+        offsets.sort_by_key(|(i, _)| *i);
+        Ok(ClosedLoop {
+            kind,
+            agents,
+            n,
+            q,
+            block,
+            graph: network.graph().clone(),
+            leader: (0..agents).map(|i| network.hears_leader(i)).collect(),
+            gains: Gains::new(&p.leader_gains, &p.instant_gains, &p.delayed_gains),
+            psi: Psi::new(&p.coupling),
+            delay,
+            leader_velocity: spec.simulation.leader_velocity.clone(),
+            desired,
+            offsets,
+            disturbances: Disturbances::new(
+                &spec.disturbances,
+                options.residual,
+                options.polynomial,
+            ),
+            delayed,
+            scratch: RefCell::new(scratch),
+        })
+    }
+
+    /// N, the number of agents.
+    pub fn agents(&self) -> usize {
+        self.agents
+    }
+
+    /// n, the dimension of x_i (2 for the unicycle: its hand).
+    pub fn dimension(&self) -> usize {
+        self.n
+    }
+
+    /// q, the number of multiplex layers.
+    pub fn layers(&self) -> usize {
+        self.q
+    }
+
+    /// l_i of the unicycle model, `None` for the hand-position model.
+    pub fn hand_offset(&self) -> Option<f64> {
+        match self.kind {
+            Kind::HandPosition => None,
+            Kind::Unicycle { hand_offset } => Some(hand_offset),
+        }
+    }
+
+    /// Which specialised form psi runs in: "linear" (k x), "tanh" (tanh(k x)) or "general".
+    pub fn coupling_form(&self) -> &'static str {
+        self.psi.form()
+    }
+
+    /// x_i*(t) = v_l t + p_i*, the desired position (of the hand, for the unicycle).
+    ///
+    /// # Panics
+    /// If `i >= agents()` or `out.len() != dimension()`.
+    pub fn desired(&self, t: f64, i: usize, out: &mut [f64]) {
+        assert_eq!(out.len(), self.n, "desired: out must have n entries");
+        let p = &self.desired[i * self.n..(i + 1) * self.n];
+        for ((o, v), p) in out.iter_mut().zip(&self.leader_velocity).zip(p) {
+            *o = v * t + p;
+        }
+    }
+
+    /// The deviation x_i - x_i*(t) at state y (for the unicycle, of the hand eta_i).
+    ///
+    /// # Panics
+    /// If `i >= agents()`, `y.len() != dim()` or `out.len() != dimension()`.
+    pub fn deviation(&self, t: f64, y: &[f64], i: usize, out: &mut [f64]) {
+        assert_eq!(y.len(), self.dim(), "deviation: y must have dim() entries");
+        assert_eq!(out.len(), self.n, "deviation: out must have n entries");
+        match self.kind {
+            Kind::HandPosition => out.copy_from_slice(&y[i * self.block..][..self.n]),
+            Kind::Unicycle { .. } => {
+                let s = &y[i * self.block..][..3];
+                out.copy_from_slice(&self.hand_error(t, i, s));
+            }
+        }
+    }
+
+    /// The position x_i (for the unicycle, the hand eta_i) at state y and time t.
+    ///
+    /// # Panics
+    /// As [`ClosedLoop::deviation`].
+    pub fn position(&self, t: f64, y: &[f64], i: usize, out: &mut [f64]) {
+        self.deviation(t, y, i, out);
+        let p = &self.desired[i * self.n..(i + 1) * self.n];
+        for ((o, v), p) in out.iter_mut().zip(&self.leader_velocity).zip(p) {
+            *o += v * t + p;
+        }
+    }
+
+    /// r_{i,k} at state y, k = 1..q (n entries).
+    ///
+    /// # Panics
+    /// If k is 0 or > q, `i >= agents()`, or y is too short.
+    pub fn layer_state<'y>(&self, y: &'y [f64], i: usize, k: usize) -> &'y [f64] {
+        assert!(
+            (1..=self.q).contains(&k),
+            "layer_state: layer {k} outside 1..={}",
+            self.q
+        );
+        &y[i * self.block + self.first_layer() + (k - 1) * self.n..][..self.n]
+    }
+
+    /// dbar_{i,0}, dbar_{i,1}, ... as applied (empty when agent i is not disturbed or the
+    /// polynomial parts are switched off).
+    pub fn disturbance_polynomial(&self, i: usize) -> &[Vec<f64>] {
+        self.disturbances
+            .get(i)
+            .map_or(&[][..], |d| d.polynomial.as_slice())
+    }
+
+    /// w_i(t) as applied (zeros when agent i has no residual or residuals are off).
+    ///
+    /// # Panics
+    /// If `out.len() != dimension()`.
+    pub fn residual(&self, i: usize, t: f64, out: &mut [f64]) {
+        assert_eq!(out.len(), self.n, "residual: out must have n entries");
+        match self.disturbances.get(i) {
+            Some(d) => out
+                .iter_mut()
+                .enumerate()
+                .for_each(|(c, o)| *o = d.residual(c, t)),
+            None => out.fill(0.0),
+        }
+    }
+
+    /// d_i(t) = w_i(t) + sum_m dbar_{i,m} t^m as applied.
+    ///
+    /// # Panics
+    /// If `out.len() != dimension()`.
+    pub fn disturbance(&self, i: usize, t: f64, out: &mut [f64]) {
+        assert_eq!(out.len(), self.n, "disturbance: out must have n entries");
+        match self.disturbances.get(i) {
+            Some(d) => out
+                .iter_mut()
+                .enumerate()
+                .for_each(|(c, o)| *o = d.value(c, t)),
+            None => out.fill(0.0),
+        }
+    }
+
+    /// Offset of r_{i,1} inside an agent's block.
+    fn first_layer(&self) -> usize {
+        match self.kind {
+            Kind::HandPosition => self.n,
+            Kind::Unicycle { .. } => 3,
+        }
+    }
+
+    /// Adds d_i(t) to the first n entries of every disturbed agent's block of dy.
+    fn add_disturbances(&self, t: f64, dy: &mut [f64]) {
+        for d in self.disturbances.iter() {
+            let base = d.agent * self.block;
+            for c in 0..self.n {
+                dy[base + c] += d.value(c, t);
+            }
+        }
+    }
+}
+
+impl DdeSystem for ClosedLoop {
+    fn dim(&self) -> usize {
+        self.agents * self.block
+    }
+
+    fn delayed_components(&self) -> &[usize] {
+        &self.delayed
+    }
+
+    fn delay(&self, t: f64) -> f64 {
+        match &self.delay {
+            DelayFn::Constant(v) => *v,
+            DelayFn::Varying { tau, max } => tau.eval(0.0, t).clamp(0.0, *max),
+        }
+    }
+
+    fn max_delay(&self) -> f64 {
+        match &self.delay {
+            DelayFn::Constant(v) => *v,
+            DelayFn::Varying { max, .. } => *max,
+        }
+    }
+
+    fn constant_delay(&self) -> bool {
+        matches!(self.delay, DelayFn::Constant(_))
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], z: &[f64], dy: &mut [f64]) {
+        assert_eq!(y.len(), self.dim(), "rhs: y must have dim() entries");
+        assert_eq!(dy.len(), self.dim(), "rhs: dy must have dim() entries");
+        assert_eq!(
+            z.len(),
+            self.delayed.len(),
+            "rhs: z must have delayed_components().len() entries"
+        );
+        match self.kind {
+            Kind::HandPosition => self.hand_rhs(y, z, dy),
+            Kind::Unicycle { hand_offset } => self.unicycle_rhs(t, hand_offset, y, z, dy),
+        }
+        self.add_disturbances(t, dy);
+    }
+
+    fn history(&self, t: f64, y: &mut [f64]) {
+        assert_eq!(y.len(), self.dim(), "history: y must have dim() entries");
+        match self.kind {
+            Kind::HandPosition => self.hand_history(y),
+            Kind::Unicycle { hand_offset } => self.unicycle_history(t, hand_offset, y),
+        }
+    }
+}
+
+fn check_len(what: &str, found: usize, expected: usize) -> Result<(), ModelError> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(ModelError::Length {
+            what: what.to_string(),
+            found,
+            expected,
+        })
+    }
+}
+
+fn check_agent(what: &'static str, agent: usize, agents: usize) -> Result<(), ModelError> {
+    if agent < agents {
+        Ok(())
+    } else {
+        Err(ModelError::AgentOutOfRange {
+            what,
+            agent,
+            agents,
+        })
+    }
+}
