@@ -61,14 +61,16 @@ fn three_agent_path_with_tanh_coupling() {
     let mut dy = [0.0; 12];
     model.rhs(7.0, &y, &z, &mut dy);
     let p = |v: f64| (0.5 * v).tanh();
+    // lead = -e_0 = (-1, 0) for agent 0, which alone hears the leader.
+    let lead0 = -1.0;
     // As above with psi applied to every neighbour difference.
     let (s0, st0) = ([p(-1.0), p(2.0)], [p(1.0), p(0.0)]);
     let (s1, st1) = ([p(1.0) + p(-1.0), p(-2.0) + p(-1.0)], [2.0 * p(-1.0), 0.0]);
     let (s2, st2) = ([p(1.0), p(1.0)], [p(1.0), 0.0]);
     let want = [
-        2.0 * -1.0 + 0.3 * s0[0] + 0.7 * st0[0] + 0.5,
+        2.0 * lead0 + 0.3 * s0[0] + 0.7 * st0[0] + 0.5,
         0.3 * s0[1] + 0.7 * st0[1],
-        0.5 * -1.0 + 0.1 * s0[0] + 0.2 * st0[0],
+        0.5 * lead0 + 0.1 * s0[0] + 0.2 * st0[0],
         0.1 * s0[1] + 0.2 * st0[1],
         0.3 * s1[0] + 0.7 * st1[0],
         0.3 * s1[1] + 0.7 * st1[1],
