@@ -11,7 +11,7 @@ impl ClosedLoop {
         let l = self
             .hand_offset()
             .expect("internal: hand_error of a unicycle");
-        let (sin, cos) = (core_math::sin(s[2]), core_math::cos(s[2]));
+        let (sin, cos) = core_math::sincos(s[2]);
         let hand = [s[0] + l * cos, s[1] + l * sin];
         let mut star = [0.0; 2];
         self.desired(t, i, &mut star);
@@ -30,7 +30,7 @@ impl ClosedLoop {
         let past = t - self.delay(t);
         for i in 0..agents {
             let s = &y[i * self.block..][..3];
-            let (sin, cos) = (core_math::sin(s[2]), core_math::cos(s[2]));
+            let (sin, cos) = core_math::sincos(s[2]);
             trig[2 * i] = cos;
             trig[2 * i + 1] = sin;
             let star = self.desired_pair(t, i);
