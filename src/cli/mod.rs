@@ -8,7 +8,7 @@ use crate::certify::{certify, CertifyOptions};
 use crate::network;
 use crate::spec::{self, Override};
 use anyhow::Result;
-use args::{CertifyArgs, Cli, Command};
+use args::{CertifyArgs, Cli, Command, SimulateArgs, SweepArgs};
 use clap::Parser;
 use std::path::Path;
 use std::process::ExitCode;

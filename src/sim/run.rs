@@ -92,6 +92,9 @@ pub enum RunError {
 
 struct Recorder<'a> {
     model: &'a ClosedLoop,
+    net: &'a Network,
+    /// Deviations of all agents at the current sample (n per agent).
+    all_dev: Vec<f64>,
     p: Norm,
     max_dev: Vec<f64>,
     final_dev: f64,
@@ -115,17 +118,27 @@ fn norm_of(v: &[f64], p: Norm) -> f64 {
     }
 }
 
+/// The state entries the deviation of agent i depends on: its position error (hand-position
+/// model) or its position and heading (unicycle), at the start of its block.
+fn deviation_support(model: &ClosedLoop, i: usize) -> std::ops::Range<usize> {
+    let block = crate::sim::DdeSystem::dim(model) / model.agents();
+    let len = if model.hand_offset().is_some() { 3 } else { model.dimension() };
+    i * block..i * block + len
+}
+
 impl Recorder<'_> {
     /// Evaluate all agents at a state y(t): update maxima, the bound ratio, the box check.
     fn sample(&mut self, t: f64, y: &[f64]) -> Vec<f64> {
         let agents = self.model.agents();
         let mut d2 = Vec::with_capacity(agents);
         let mut dp_max = 0.0_f64;
+        let n = self.dev.len();
         for i in 0..agents {
             self.model.deviation(t, y, i, &mut self.dev);
             let d = norm_of(&self.dev, Norm::Two);
             d2.push(d);
             dp_max = dp_max.max(norm_of(&self.dev, self.p));
+            self.all_dev[i * n..(i + 1) * n].copy_from_slice(&self.dev);
         }
         if let Some(b) = self.bound {
             let bt = b.at(t);
@@ -135,8 +148,18 @@ impl Recorder<'_> {
             }
         }
         if let Some(limit) = self.box_limit {
-            if self.model.max_coupling_argument(t, y) > limit {
-                self.left_box = true;
+            // The argument of psi on link i <- j is x_j - x_i - delta_ji = e_j - e_i.
+            let g = self.net.graph();
+            'agents: for i in 0..agents {
+                for &j in g.neighbours(i) {
+                    let j = j as usize;
+                    for c in 0..n {
+                        if (self.all_dev[j * n + c] - self.all_dev[i * n + c]).abs() > limit {
+                            self.left_box = true;
+                            break 'agents;
+                        }
+                    }
+                }
             }
         }
         d2
@@ -144,7 +167,7 @@ impl Recorder<'_> {
 
     /// |dev_i|_2 at time s from the step's continuous extension.
     fn dev_at(&mut self, view: &StepView<'_>, i: usize, s: f64) -> f64 {
-        for &c in self.model.deviation_support(i) {
+        for c in deviation_support(self.model, i) {
             self.full[c] = view.dense_component(s, c);
         }
         self.model.deviation(s, &self.full, i, &mut self.dev);
@@ -290,12 +313,16 @@ pub fn simulate(
         &dist,
     );
     let agents = net.agents();
+    let bound_copy = bound_terms.clone();
+    let bound_ref = bound_copy.as_ref().ok();
     let mut rec = Recorder {
         model: &model,
+        net,
+        all_dev: vec![0.0; agents * n],
         p: cert.norm,
         max_dev: vec![0.0; agents],
         final_dev: 0.0,
-        bound: bound_terms.as_ref().ok(),
+        bound: bound_ref,
         worst: (f64::NAN, 0.0, 0.0, 0.0),
         box_limit: spec.certificate.coupling_box,
         left_box: false,
