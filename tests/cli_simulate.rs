@@ -11,7 +11,15 @@ fn scalecert() -> Command {
 fn simulate_json_has_the_contract_fields_and_writes_the_csv() {
     let dir = tempfile::tempdir().unwrap();
     let out = scalecert()
-        .args(["simulate", "examples/seed.toml", "--json", "--circles", "2", "--horizon", "20"])
+        .args([
+            "simulate",
+            "examples/seed.toml",
+            "--json",
+            "--circles",
+            "2",
+            "--horizon",
+            "20",
+        ])
         .arg("--out")
         .arg(dir.path())
         .assert()
@@ -27,7 +35,12 @@ fn simulate_json_has_the_contract_fields_and_writes_the_csv() {
     assert_eq!(v["bound"]["holds"], true);
     let t = v["bound"]["tightness"].as_f64().unwrap();
     assert!(t > 0.0 && t <= 1.0);
-    for k in ["final_deviation", "steps", "rejected_steps", "rhs_evaluations"] {
+    for k in [
+        "final_deviation",
+        "steps",
+        "rejected_steps",
+        "rhs_evaluations",
+    ] {
         assert!(v[k].is_number(), "{k}");
     }
     let csv = std::fs::read_to_string(dir.path().join("deviations.csv")).unwrap();
@@ -36,14 +49,23 @@ fn simulate_json_has_the_contract_fields_and_writes_the_csv() {
     // 0, 0.05, ..., 20: 401 rows.
     assert_eq!(lines.count(), 401);
     // No temporary files left behind.
-    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(names.len(), 1, "{names:?}");
 }
 
 #[test]
 fn sweep_json_reports_per_circle_maxima() {
     let out = scalecert()
-        .args(["sweep", "examples/seed.toml", "--circles", "1..=3", "--json"])
+        .args([
+            "sweep",
+            "examples/seed.toml",
+            "--circles",
+            "1..=3",
+            "--json",
+        ])
         .assert()
         .code(0)
         .get_output()
@@ -61,7 +83,9 @@ fn sweep_needs_circles_and_a_valid_range() {
         .args(["sweep", "examples/ring.toml", "--circles", "1..=3"])
         .assert()
         .code(2)
-        .stderr(predicate::str::contains("sweep needs topology.kind = \"circles\""));
+        .stderr(predicate::str::contains(
+            "sweep needs topology.kind = \"circles\"",
+        ));
     scalecert()
         .args(["sweep", "examples/seed.toml", "--circles", "3..=1"])
         .assert()
@@ -75,5 +99,7 @@ fn simulate_rejects_a_bad_horizon() {
         .args(["simulate", "examples/seed.toml", "--horizon=-1"])
         .assert()
         .code(2)
-        .stderr(predicate::str::contains("the horizon must be a positive number of seconds"));
+        .stderr(predicate::str::contains(
+            "the horizon must be a positive number of seconds",
+        ));
 }

@@ -38,18 +38,33 @@ fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
     assert_eq!(a.len(), 10);
     for c in 0..4 {
         let rel = (a[c] - b[c]).abs() / b[c];
-        assert!(rel < 1e-5, "circle {}: {} vs reference {} (rel {rel:e})", c + 1, a[c], b[c]);
+        assert!(
+            rel < 1e-5,
+            "circle {}: {} vs reference {} (rel {rel:e})",
+            c + 1,
+            a[c],
+            b[c]
+        );
     }
     // The disturbed robot's peak is near 0.06 (the seed's Fig. 4), the ramp is rejected.
     let peak = sim.max_deviation.iter().fold(0.0_f64, |m, &x| m.max(x));
     assert!(peak > 0.03 && peak < 0.12, "peak {peak}");
-    assert!(sim.final_deviation < 1e-6, "final deviation {}", sim.final_deviation);
+    assert!(
+        sim.final_deviation < 1e-6,
+        "final deviation {}",
+        sim.final_deviation
+    );
     let bound = sim.bound.as_ref().expect("bound applies");
     assert!(bound.holds, "bound violated: {:?}", bound.worst);
     assert!(bound.tightness > 0.0 && bound.tightness <= 1.0);
     // Fig. 3's shape: the maxima decrease away from the disturbed circle.
     for c in 1..10 {
-        assert!(a[c] <= a[c - 1] * (1.0 + 1e-3), "circle {} above circle {}", c + 1, c);
+        assert!(
+            a[c] <= a[c - 1] * (1.0 + 1e-3),
+            "circle {} above circle {}",
+            c + 1,
+            c
+        );
     }
 }
 
@@ -69,10 +84,19 @@ fn unicycle_and_hand_position_models_agree() {
     let hand = run(&spec, &net, &cert, 1e-10);
     let (uspec, unet, ucert) = load(
         "examples/seed.toml",
-        &["topology.circles=3", "agent.model=\"unicycle\"", "agent.hand_offset=0.1"],
+        &[
+            "topology.circles=3",
+            "agent.model=\"unicycle\"",
+            "agent.hand_offset=0.1",
+        ],
     );
     let uni = run(&uspec, &unet, &ucert, 1e-10);
-    for (i, (a, b)) in hand.max_deviation.iter().zip(&uni.max_deviation).enumerate() {
+    for (i, (a, b)) in hand
+        .max_deviation
+        .iter()
+        .zip(&uni.max_deviation)
+        .enumerate()
+    {
         assert!((a - b).abs() < 1e-7, "agent {i}: hand {a} vs unicycle {b}");
     }
 }
@@ -83,25 +107,52 @@ fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
     let quad = "disturbance.0.polynomial=[[0.07, 0.06], [0.02, -0.04], [0.001, 0.002]]";
     let (spec, net, cert) = load("examples/seed.toml", &["topology.circles=2", quad]);
     let sim = run(&spec, &net, &cert, 1e-8);
-    assert!(sim.bound.is_err(), "(5) must not apply to a degree-2 disturbance with q = 2");
-    assert!(sim.final_deviation > 1e-3, "q = 2 should not reject t^2: {}", sim.final_deviation);
+    assert!(
+        sim.bound.is_err(),
+        "(5) must not apply to a degree-2 disturbance with q = 2"
+    );
+    assert!(
+        sim.final_deviation > 1e-3,
+        "q = 2 should not reject t^2: {}",
+        sim.final_deviation
+    );
     // Three layers (examples/three-layers.toml carries the same quadratic term).
     let (spec, net, cert) = load("examples/three-layers.toml", &["topology.circles=2"]);
     let sim = run(&spec, &net, &cert, 1e-8);
-    assert!(sim.final_deviation < 1e-5, "q = 3 rejects t^2: {}", sim.final_deviation);
+    assert!(
+        sim.final_deviation < 1e-5,
+        "q = 3 rejects t^2: {}",
+        sim.final_deviation
+    );
     assert!(sim.bound.as_ref().is_ok_and(|b| b.holds));
 }
 
 #[test]
 fn delayed_gains_far_past_c3_destabilise_the_formation() {
-    // Delayed gains x 8: C3 fails badly; the delayed loop becomes unstable and the deviation
-    // grows instead of decaying.
+    // Delayed gains x 40: C3 fails badly; the delayed loop becomes unstable and the deviation
+    // does not decay (the saturating tanh coupling keeps it stable up to about x 20).
     let (spec, net, cert) = load(
         "examples/seed.toml",
-        &["topology.circles=3", "protocol.delayed_gains=[2.568, 3.488, 1.704]", "simulation.horizon=40"],
+        &[
+            "topology.circles=3",
+            "protocol.delayed_gains=[12.84, 17.44, 8.52]",
+            "simulation.horizon=40",
+        ],
     );
     assert!(!cert.certified());
     let sim = run(&spec, &net, &cert, 1e-8);
     let peak = sim.max_deviation.iter().fold(0.0_f64, |m, &x| m.max(x));
-    assert!(sim.final_deviation > 0.5 * peak, "deviation should not decay: final {} peak {peak}", sim.final_deviation);
+    assert!(
+        sim.final_deviation > 0.5 * peak,
+        "deviation should not decay: final {} peak {peak}",
+        sim.final_deviation
+    );
+    assert!(
+        peak > 1.0,
+        "the disturbance is amplified far beyond its size: peak {peak}"
+    );
+    // ... and the sweep flags it: not certified, so the bound cannot hold.
+    let ks = [1usize, 2, 3];
+    let s = sweep(&spec, &cert, &ks, &SimOptions::from_spec(&spec), &|| {}).expect("sweep runs");
+    assert!(!s.bound_holds);
 }

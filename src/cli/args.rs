@@ -71,7 +71,9 @@ pub fn parse_range(s: &str) -> Result<Vec<usize>, String> {
         (k, k)
     };
     if a == 0 || a > b {
-        return Err(format!("`{s}`: the range must be non-empty and start at 1 or more"));
+        return Err(format!(
+            "`{s}`: the range must be non-empty and start at 1 or more"
+        ));
     }
     if b > 1000 {
         return Err(format!("`{s}`: at most 1000 circles"));

@@ -132,9 +132,13 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
 /// Write `bytes` to `path` atomically: a temporary file in the same directory, then rename.
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, bytes).map_err(|e| input_error(format!("error: cannot write `{}`: {e}", tmp.display())))?;
+    std::fs::write(&tmp, bytes)
+        .map_err(|e| input_error(format!("error: cannot write `{}`: {e}", tmp.display())))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         input_error(format!("error: cannot write `{}`: {e}", path.display()))
@@ -142,10 +146,15 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 /// Spec + network + certificate (the spec's own settings) for simulate and sweep.
-fn load_certified(path: &Path, sets: &[String]) -> Result<(spec::Spec, network::Network, crate::certify::Certificate)> {
+fn load_certified(
+    path: &Path,
+    sets: &[String],
+) -> Result<(spec::Spec, network::Network, crate::certify::Certificate)> {
     let spec = load_spec(path, sets)?;
-    let net = network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
-    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).map_err(|e| input_error(format!("error: {e}")))?;
+    let net =
+        network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec))
+        .map_err(|e| input_error(format!("error: {e}")))?;
     Ok((spec, net, cert))
 }
 
@@ -156,14 +165,20 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
     }
     if let Some(h) = a.horizon {
         if !(h.is_finite() && h > 0.0) {
-            return Err(input_error(format!("error: --horizon {h}: the horizon must be a positive number of seconds")));
+            return Err(input_error(format!(
+                "error: --horizon {h}: the horizon must be a positive number of seconds"
+            )));
         }
         sets.push(format!("simulation.horizon={h:?}"));
     }
     if let Some(dir) = &a.out {
         if !dir.is_dir() {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| input_error(format!("error: cannot create output directory `{}`: {e}", dir.display())))?;
+            std::fs::create_dir_all(dir).map_err(|e| {
+                input_error(format!(
+                    "error: cannot create output directory `{}`: {e}",
+                    dir.display()
+                ))
+            })?;
         }
     }
     let (spec, net, cert) = load_certified(&a.spec, &sets)?;
@@ -171,7 +186,8 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
     if a.out.is_some() {
         opts.record_every = Some(0.05);
     }
-    let sim = crate::sim::simulate(&spec, &net, &cert, &opts, None).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let sim = crate::sim::simulate(&spec, &net, &cert, &opts, None)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
     if let (Some(dir), Some(csv)) = (&a.out, sim.trajectory_csv()) {
         write_atomic(&dir.join("deviations.csv"), csv.as_bytes())?;
     }
@@ -186,7 +202,8 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
 }
 
 fn run_sweep(a: SweepArgs) -> Result<u8> {
-    let ks = args::parse_range(&a.circles).map_err(|e| input_error(format!("error: --circles {e}")))?;
+    let ks =
+        args::parse_range(&a.circles).map_err(|e| input_error(format!("error: --circles {e}")))?;
     let (spec, _net, cert) = load_certified(&a.spec, &a.set)?;
     let opts = crate::sim::SimOptions::from_spec(&spec);
     use std::io::IsTerminal;
@@ -203,7 +220,9 @@ fn run_sweep(a: SweepArgs) -> Result<u8> {
         }
     };
     let result = crate::sim::sweep(&spec, &cert, &ks, &opts, &done).map_err(|e| match e {
-        crate::sim::SweepError::NotCircles | crate::sim::SweepError::Empty => input_error(format!("error: {e}")),
+        crate::sim::SweepError::NotCircles | crate::sim::SweepError::Empty => {
+            input_error(format!("error: {e}"))
+        }
         other => anyhow::anyhow!("{other}"),
     })?;
     if let Some(b) = &bar {
@@ -215,5 +234,9 @@ fn run_sweep(a: SweepArgs) -> Result<u8> {
         println!("{}", spec.name);
         print!("{}", result.render());
     }
-    Ok(if result.amplified || !result.bound_holds { EXIT_FAIL } else { EXIT_OK })
+    Ok(if result.amplified || !result.bound_holds {
+        EXIT_FAIL
+    } else {
+        EXIT_OK
+    })
 }

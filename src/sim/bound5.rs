@@ -34,7 +34,9 @@ pub struct BoundTerms {
 impl BoundTerms {
     /// The bound at time t (t0 = 0), rounded up.
     pub fn at(&self, t: f64) -> f64 {
-        let decay = (Interval::point(-self.lambda_hat) * Interval::point(t)).exp().hi();
+        let decay = (Interval::point(-self.lambda_hat) * Interval::point(t))
+            .exp()
+            .hi();
         add_up(
             mul_up(mul_up(self.kappa, decay), self.history),
             mul_up(self.gamma, self.residual),
@@ -47,9 +49,16 @@ impl BoundTerms {
 pub enum NotApplicable {
     NotCertified,
     /// A disturbance's polynomial part has degree >= q (agent, degree).
-    PolynomialDegree { agent: usize, degree: usize, layers: usize },
+    PolynomialDegree {
+        agent: usize,
+        degree: usize,
+        layers: usize,
+    },
     /// The residual could not be bounded on [0, T].
-    Residual { agent: usize, reason: String },
+    Residual {
+        agent: usize,
+        reason: String,
+    },
 }
 
 impl std::fmt::Display for NotApplicable {
@@ -123,7 +132,11 @@ pub fn terms(
         // `degree` counts coefficients up to the last non-zero one: q layers reject
         // polynomials of degree < q, i.e. at most q coefficients.
         if degree > layers {
-            return Err(NotApplicable::PolynomialDegree { agent: d.agent, degree: degree - 1, layers });
+            return Err(NotApplicable::PolynomialDegree {
+                agent: d.agent,
+                degree: degree - 1,
+                layers,
+            });
         }
         let mut sum = 0.0;
         for k in 1..=layers {
@@ -144,9 +157,12 @@ pub fn terms(
                 let t = Interval::new(a, b);
                 let mut v = Vec::with_capacity(dimension);
                 for e in d.residual {
-                    let x = e
-                        .eval_interval(Interval::ZERO, t)
-                        .map_err(|err| NotApplicable::Residual { agent: d.agent, reason: err.message })?;
+                    let x = e.eval_interval(Interval::ZERO, t).map_err(|err| {
+                        NotApplicable::Residual {
+                            agent: d.agent,
+                            reason: err.message,
+                        }
+                    })?;
                     v.push(x);
                 }
                 w = w.max(norm_up(&v, p));

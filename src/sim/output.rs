@@ -30,7 +30,9 @@ impl Simulation {
                 "history": num(b.terms.history),
                 "residual_sup": num(b.terms.residual),
             }),
-            Err(why) => json!({ "applicable": false, "holds": false, "tightness": Value::Null, "reason": why.to_string() }),
+            Err(why) => {
+                json!({ "applicable": false, "holds": false, "tightness": Value::Null, "reason": why.to_string() })
+            }
         };
         json!({
             "agents": self.agents,
@@ -51,21 +53,47 @@ impl Simulation {
     pub fn render(&self) -> String {
         let mut s = String::new();
         let peak = self.max_deviation.iter().fold(0.0_f64, |m, &x| m.max(x));
-        let _ = writeln!(s, "  {} agents, horizon {} s: {} steps ({} rejected), {} right-hand-side evaluations",
-            self.agents, self.horizon, self.steps, self.rejected_steps, self.rhs_evaluations);
-        let _ = writeln!(s, "  peak deviation max_i sup_t |x_i - x_i*|_2 = {peak:.6e}; at the horizon {:.3e}", self.final_deviation);
+        let _ = writeln!(
+            s,
+            "  {} agents, horizon {} s: {} steps ({} rejected), {} right-hand-side evaluations",
+            self.agents, self.horizon, self.steps, self.rejected_steps, self.rhs_evaluations
+        );
+        let _ = writeln!(
+            s,
+            "  peak deviation max_i sup_t |x_i - x_i*|_2 = {peak:.6e}; at the horizon {:.3e}",
+            self.final_deviation
+        );
         if let Some(pc) = &self.max_deviation_per_circle {
-            let _ = writeln!(s, "  per circle: {}", pc.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" "));
+            let _ = writeln!(
+                s,
+                "  per circle: {}",
+                pc.iter()
+                    .map(|x| format!("{x:.3e}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
         }
         if let Some(inside) = self.stayed_in_box {
-            let _ = writeln!(s, "  coupling arguments {} the coupling box", if inside { "stayed inside" } else { "LEFT" });
+            let _ = writeln!(
+                s,
+                "  coupling arguments {} the coupling box",
+                if inside { "stayed inside" } else { "LEFT" }
+            );
         }
         match &self.bound {
             Ok(b) if b.holds => {
-                let _ = writeln!(s, "BOUND (5) HOLDS: max deviation / bound <= {:.3} (largest at t = {:.3} s)", b.tightness, b.worst.0);
+                let _ = writeln!(
+                    s,
+                    "BOUND (5) HOLDS: max deviation / bound <= {:.3} (largest at t = {:.3} s)",
+                    b.tightness, b.worst.0
+                );
             }
             Ok(b) => {
-                let _ = writeln!(s, "BOUND (5) VIOLATED at t = {:.4} s: deviation {:.6e} > bound {:.6e}", b.worst.0, b.worst.1, b.worst.2);
+                let _ = writeln!(
+                    s,
+                    "BOUND (5) VIOLATED at t = {:.4} s: deviation {:.6e} > bound {:.6e}",
+                    b.worst.0, b.worst.1, b.worst.2
+                );
             }
             Err(why) => {
                 let _ = writeln!(s, "BOUND (5) NOT APPLICABLE: {why}");
@@ -117,20 +145,31 @@ impl Sweep {
 
     pub fn render(&self) -> String {
         let mut s = String::new();
-        let _ = writeln!(s, "  circles {}..={}: largest deviation on each circle over all simulations", self.circles.first().unwrap_or(&0), self.circles.last().unwrap_or(&0));
+        let _ = writeln!(
+            s,
+            "  circles {}..={}: largest deviation on each circle over all simulations",
+            self.circles.first().unwrap_or(&0),
+            self.circles.last().unwrap_or(&0)
+        );
         for (c, v) in self.per_circle_max.iter().enumerate() {
             let _ = writeln!(s, "  circle {:>3}: {v:.6e}", c + 1);
         }
         match self.amplification {
             Some((near, far)) => {
-                let _ = writeln!(s, "AMPLIFIED: circle {far} has a larger maximum than the nearer circle {near}");
+                let _ = writeln!(
+                    s,
+                    "AMPLIFIED: circle {far} has a larger maximum than the nearer circle {near}"
+                );
             }
             None => {
                 let _ = writeln!(s, "NOT AMPLIFIED: no circle exceeds a circle nearer the disturbance (relative tolerance {:e})", super::sweep::REL_TOL);
             }
         }
         if !self.bound_holds {
-            let _ = writeln!(s, "BOUND (5) did not hold (or does not apply) in at least one simulation");
+            let _ = writeln!(
+                s,
+                "BOUND (5) did not hold (or does not apply) in at least one simulation"
+            );
         }
         s
     }

@@ -22,6 +22,8 @@ pub struct SimOptions {
     pub horizon: f64,
     pub rtol: f64,
     pub atol: f64,
+    /// Largest step (seconds).
+    pub h_max: f64,
     /// Record deviation norms on a uniform grid of this spacing (for CSV output and figures).
     pub record_every: Option<f64>,
     pub model: ModelOptions,
@@ -34,6 +36,7 @@ impl SimOptions {
             horizon: spec.simulation.horizon,
             rtol: spec.simulation.rtol,
             atol: spec.simulation.rtol * 1e-3,
+            h_max: f64::INFINITY,
             record_every: None,
             model: ModelOptions::default(),
         }
@@ -122,7 +125,11 @@ fn norm_of(v: &[f64], p: Norm) -> f64 {
 /// model) or its position and heading (unicycle), at the start of its block.
 fn deviation_support(model: &ClosedLoop, i: usize) -> std::ops::Range<usize> {
     let block = crate::sim::DdeSystem::dim(model) / model.agents();
-    let len = if model.hand_offset().is_some() { 3 } else { model.dimension() };
+    let len = if model.hand_offset().is_some() {
+        3
+    } else {
+        model.dimension()
+    };
     i * block..i * block + len
 }
 
@@ -226,7 +233,11 @@ impl Observer for Recorder<'_> {
         }
         let mut full = std::mem::take(&mut self.full);
         for j in 1..=SAMPLES {
-            let s = if j == SAMPLES { t1 } else { t0 + h * j as f64 / SAMPLES as f64 };
+            let s = if j == SAMPLES {
+                t1
+            } else {
+                t0 + h * j as f64 / SAMPLES as f64
+            };
             if j == SAMPLES {
                 full.copy_from_slice(view.y());
             } else {
@@ -247,11 +258,18 @@ impl Observer for Recorder<'_> {
         for i in 0..agents {
             let (v, j) = self.sample_max[i];
             let mut best = v;
-            if j < SAMPLES && v >= self.max_dev[i] * (1.0 - 1e-9) {
-                // A maximum inside the step: locate it on the continuous extension.
-                let a = t0 + h * j.saturating_sub(1) as f64 / SAMPLES as f64;
-                let b = t0 + h * (j + 1) as f64 / SAMPLES as f64;
-                best = best.max(self.refine(view, i, a, b.min(t1)));
+            if v >= self.max_dev[i] * (1.0 - 1e-9) {
+                if j < SAMPLES {
+                    // A maximum inside the step: locate it on the continuous extension.
+                    let a = t0 + h * j.saturating_sub(1) as f64 / SAMPLES as f64;
+                    let b = t0 + h * (j + 1) as f64 / SAMPLES as f64;
+                    best = best.max(self.refine(view, i, a, b.min(t1)));
+                } else if self.dev_at(view, i, t1 - h / 64.0) > v {
+                    // Largest at the end but falling there: the peak lies in the last
+                    // sample interval (the next step cannot see it).
+                    let a = t0 + h * (SAMPLES - 1) as f64 / SAMPLES as f64;
+                    best = best.max(self.refine(view, i, a, t1));
+                }
             }
             if best > self.max_dev[i] {
                 self.max_dev[i] = best;
@@ -292,15 +310,30 @@ pub fn simulate(
         .simulation
         .offsets
         .iter()
-        .map(|(_, v)| crate::measure::vec_norm_upper(&v.iter().map(|&x| crate::interval::Interval::point(x)).collect::<Vec<_>>(), cert.norm))
+        .map(|(_, v)| {
+            crate::measure::vec_norm_upper(
+                &v.iter()
+                    .map(|&x| crate::interval::Interval::point(x))
+                    .collect::<Vec<_>>(),
+                cert.norm,
+            )
+        })
         .fold(0.0, f64::max);
     let dist: Vec<DisturbanceTerms<'_>> = spec
         .disturbances
         .iter()
         .map(|d| DisturbanceTerms {
             agent: d.agent,
-            polynomial: if opts.model.polynomial { &d.polynomial } else { &[] },
-            residual: if opts.model.residual { &d.residual } else { &[] },
+            polynomial: if opts.model.polynomial {
+                &d.polynomial
+            } else {
+                &[]
+            },
+            residual: if opts.model.residual {
+                &d.residual
+            } else {
+                &[]
+            },
         })
         .collect();
     let bound_terms = terms(
@@ -326,7 +359,16 @@ pub fn simulate(
         worst: (f64::NAN, 0.0, 0.0, 0.0),
         box_limit: spec.certificate.coupling_box,
         left_box: false,
-        record: opts.record_every.map(|dt| (dt, 0usize, Trajectory { times: vec![], deviations: vec![] })),
+        record: opts.record_every.map(|dt| {
+            (
+                dt,
+                0usize,
+                Trajectory {
+                    times: vec![],
+                    deviations: vec![],
+                },
+            )
+        }),
         full: vec![0.0; crate::sim::DdeSystem::dim(&model)],
         dev: vec![0.0; n],
         sample_max: vec![(0.0, 0); agents],
@@ -337,14 +379,18 @@ pub fn simulate(
         t_end: opts.horizon,
         rtol: opts.rtol,
         atol: opts.atol,
-        h_max: f64::INFINITY,
+        h_max: opts.h_max,
         h_init: None,
         max_steps: 10_000_000,
     };
     let stats = integrate(&model, &settings, &mut rec, cancel)?;
     let bound = bound_terms.map(|t| BoundCheck {
         holds: !(rec.worst.0 > 1.0),
-        tightness: if rec.worst.0.is_nan() { 0.0 } else { rec.worst.0 },
+        tightness: if rec.worst.0.is_nan() {
+            0.0
+        } else {
+            rec.worst.0
+        },
         worst: (rec.worst.1, rec.worst.2, rec.worst.3),
         terms: t,
     });

@@ -73,7 +73,10 @@ pub fn sweep(
             let mut s = spec.clone();
             s.topology.kind = TopologyKind::Circles { circles: k };
             let net = Network::build(&s.topology)?;
-            let sim = simulate(&s, &net, cert, opts, None).map_err(|e| SweepError::Run { circles: k, source: e })?;
+            let sim = simulate(&s, &net, cert, opts, None).map_err(|e| SweepError::Run {
+                circles: k,
+                source: e,
+            })?;
             let dist = disturbed_circles(&s, &net);
             done();
             Ok((sim, dist))
@@ -97,7 +100,13 @@ pub fn sweep(
             }
         }
     }
-    let dist = |c: usize| disturbed.iter().map(|&d| c.abs_diff(d)).min().unwrap_or(c - 1);
+    let dist = |c: usize| {
+        disturbed
+            .iter()
+            .map(|&d| c.abs_diff(d))
+            .min()
+            .unwrap_or(c - 1)
+    };
     let mut worst: Option<(usize, usize, f64)> = None;
     for near in 1..=kmax {
         for far in 1..=kmax {
