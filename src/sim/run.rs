@@ -385,7 +385,7 @@ pub fn simulate(
     };
     let stats = integrate(&model, &settings, &mut rec, cancel)?;
     let bound = bound_terms.map(|t| BoundCheck {
-        holds: !(rec.worst.0 > 1.0),
+        holds: rec.worst.0.is_nan() || rec.worst.0 <= 1.0,
         tightness: if rec.worst.0.is_nan() {
             0.0
         } else {
