@@ -9,6 +9,8 @@ mod run;
 mod sweep;
 mod system;
 
+pub use dde::{integrate, DdeSettings, Integrator, Observer, SimError, Stats, StepView};
+pub use model::{ClosedLoop, ModelError, ModelOptions};
 pub use run::{simulate, BoundCheck, RunError, SimOptions, Simulation, Trajectory};
 pub use sweep::{sweep, Sweep, SweepError};
 pub use system::DdeSystem;
