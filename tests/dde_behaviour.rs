@@ -5,7 +5,8 @@
 use std::ops::ControlFlow;
 use std::sync::atomic::AtomicBool;
 
-use scalecert::sim::{integrate, DdeSettings, DdeSystem, SimError, StepView};
+use scalecert::sim::dde::{integrate, DdeSettings, SimError, StepView};
+use scalecert::sim::DdeSystem;
 
 /// n copies of y_i' = -(pi/2) y_i(t - tau) with histories
 /// sin(pi t / 2 + i): for tau = 1 the exact solution is sin(pi t / 2 + i), periodic, so the
@@ -54,7 +55,7 @@ impl DdeSystem for Oscillators {
     }
 }
 
-fn run_to_end(sys: &dyn DdeSystem, settings: &DdeSettings) -> scalecert::sim::Stats {
+fn run_to_end(sys: &dyn DdeSystem, settings: &DdeSettings) -> scalecert::sim::dde::Stats {
     let mut obs = |_: &StepView<'_>| ControlFlow::Continue(());
     integrate(sys, settings, &mut obs, None).expect("integration succeeds")
 }
@@ -110,7 +111,7 @@ fn observer_sees_consecutive_steps_with_consistent_dense_output() {
         last: Option<(f64, Vec<f64>)>,
         steps: usize,
     }
-    impl scalecert::sim::Observer for Check {
+    impl scalecert::sim::dde::Observer for Check {
         fn start(&mut self, t0: f64, y0: &[f64]) {
             self.started = Some((t0, y0.to_vec()));
             self.last = Some((t0, y0.to_vec()));

@@ -1,9 +1,11 @@
 //! The delay-differential integrator against exact solutions: the method of steps in exact
-//! rational arithmetic for y' = -y(t - tau), and manufactured smooth solutions.
+//! rational arithmetic for y' = -y(t - tau) and u' = -u(t - 1/3) - u(t - 1/5), and
+//! manufactured smooth solutions.
 
 use std::ops::ControlFlow;
 
-use scalecert::sim::{integrate, DdeSettings, DdeSystem, StepView};
+use scalecert::sim::dde::{integrate, DdeSettings, StepView};
+use scalecert::sim::DdeSystem;
 
 // ---------------------------------------------------------------------------------------------
 // Exact rationals and the method of steps.
@@ -100,7 +102,7 @@ fn lead_values_for_unit_delay_with_constant_history_are_the_method_of_steps_valu
 #[test]
 fn lead_value_for_two_delays_with_a_jump_is_the_method_of_steps_value() {
     // u' = -u(t - 1/3) - u(t - 1/5), u = 0 before 0, u(0) = 1: grid 1/15, lags 5 and 3.
-    // (Not integrable by DdeSystem, which has one delay; checked here as arithmetic.)
+    // (Integrated in two_delays_with_a_jump_match_the_method_of_steps below.)
     let values = grid_values(&method_of_steps(&[5, 3], Q(1, 15), Q(0, 1), 15));
     assert_eq!(values[2], Q(1, 1)); // u = 1 until the first delayed jump arrives at 1/5
     assert_eq!(values[14], Q(-8407, 243000));
@@ -256,4 +258,72 @@ fn periodic_solution_of_the_critical_delay_equation_stays_accurate_over_a_long_h
         .fold(0.0, f64::max);
     assert!(worst < 1e-7, "max error {worst:e}");
     assert!(dense_err < 1e-7, "dense output error {dense_err:e}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// u' = -u(t - 1/3) - u(t - 1/5): two delays.
+
+/// u' = -u(t - 1/3) - u(t - 1/5), u = 0 before 0 and u(0) = 1.
+struct TwoDelays;
+
+impl DdeSystem for TwoDelays {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delayed_components(&self) -> &[usize] {
+        &[0]
+    }
+    fn delay(&self, _t: f64) -> f64 {
+        unreachable!("a system with several delays is asked for `delays`")
+    }
+    fn delay_count(&self) -> usize {
+        2
+    }
+    fn delays(&self, _t: f64, out: &mut [f64]) {
+        out[0] = 1.0 / 3.0;
+        out[1] = 1.0 / 5.0;
+    }
+    fn max_delay(&self) -> f64 {
+        1.0 / 3.0
+    }
+    fn constant_delay(&self) -> bool {
+        true
+    }
+    fn rhs(&self, _t: f64, _y: &[f64], z: &[f64], dy: &mut [f64]) {
+        dy[0] = -z[0] - z[1];
+    }
+    fn history(&self, t: f64, y: &mut [f64]) {
+        y[0] = if t < 0.0 { 0.0 } else { 1.0 };
+    }
+}
+
+#[test]
+fn two_delays_with_a_jump_match_the_method_of_steps() {
+    // On the grid 1/15 the delays are lags 5 and 3; u(1) = -8407/243000 (checked above).
+    let pieces = method_of_steps(&[5, 3], Q(1, 15), Q(0, 1), 30);
+    let exact = grid_values(&pieces);
+    let settings = DdeSettings::new(0.0, 2.0).with_tolerances(1e-10, 1e-12);
+    let (ends, dense_err) = run(&TwoDelays, &settings, &|t| exact_at(&pieces, 1.0 / 15.0, t));
+    // The breakpoints below 1 are k/15 for k in {3, 5, 6, 8, 9, 10, 11, 12, 13, 14} (sums
+    // i/3 + j/5); at each, a step ends and the value is the exact one. A jump read from the
+    // wrong side, or a missed breakpoint, would be an O(h) or O(h^2) error instead of ~1e-11.
+    for k in [3, 5, 6, 8, 9, 10, 11, 12, 13, 14] {
+        let tk = k as f64 / 15.0;
+        let &(_, y) = ends
+            .iter()
+            .find(|(t, _)| (t - tk).abs() < 1e-14)
+            .expect("breakpoint is a step end");
+        let value = exact[k - 1].f64();
+        assert!((y - value).abs() < 1e-9, "u({k}/15) = {y}, exact {value}");
+    }
+    let u1 = ends
+        .iter()
+        .find(|(t, _)| (t - 1.0).abs() < 1e-14)
+        .map(|&(_, y)| y)
+        .expect("1 = 3 (1/3) = 5 (1/5) is a breakpoint and a step end");
+    let err1 = (u1 - (-8407.0 / 243000.0)).abs();
+    assert!(err1 < 1e-9, "u(1) = {u1}, error {err1:e}");
+    let last = ends.last().expect("steps").1;
+    assert!((last - exact[29].f64()).abs() < 1e-9, "u(2) = {last}");
+    assert!(dense_err < 1e-9, "dense output error {dense_err:e}");
 }

@@ -3,7 +3,8 @@
 
 use std::ops::ControlFlow;
 
-use scalecert::sim::{integrate, DdeSettings, DdeSystem, Integrator, StepView};
+use scalecert::sim::dde::{integrate, DdeSettings, Integrator, StepView};
+use scalecert::sim::DdeSystem;
 
 /// y_0 = cos t (not delayed), y_1 = sin t (delayed), tau(t) = 0.5 + 0.25 sin t:
 /// y_0' = -sin t + (z - sin(t - tau)),

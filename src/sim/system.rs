@@ -1,25 +1,42 @@
 //! The interface between the delay-differential integrator and the models it integrates.
 
-/// A system of delay differential equations with one, possibly time-varying, delay:
+/// A system of delay differential equations with m >= 1, possibly time-varying, delays:
 ///
 /// ```text
-/// y'(t) = f(t, y(t), y_D(t - tau(t)))      t >= t0,      y(t) = phi(t) for t <= t0,
+/// y'(t) = f(t, y(t), y_D(t - tau_1(t)), ..., y_D(t - tau_m(t)))      t >= t0,
+/// y(t) = phi(t)                                                         t <= t0,
 /// ```
 ///
 /// where y_D are the components of y listed by [`DdeSystem::delayed_components`]: the only
 /// ones the integrator keeps a history of (in the closed loop, the agents' positions).
+///
+/// A system with one delay implements [`DdeSystem::delay`] only; one with several delays
+/// also overrides [`DdeSystem::delay_count`] and [`DdeSystem::delays`] (the integrator then
+/// calls `delays`, never `delay`).
 pub trait DdeSystem {
     /// Dimension of y.
     fn dim(&self) -> usize;
     /// Indices, ascending and distinct, of the components whose delayed values f reads.
     fn delayed_components(&self) -> &[usize];
-    /// tau(t), in [0, max_delay()].
+    /// tau(t), in [0, max_delay()]: the delay of a one-delay system (tau_1 by default).
     fn delay(&self, t: f64) -> f64;
-    /// tau_max >= tau(t) for all t.
+    /// tau_max >= tau_k(t) for all t and k.
     fn max_delay(&self) -> f64;
-    /// Whether tau is constant: derivative discontinuities then sit exactly at t0 + k tau.
+    /// Whether every delay is constant: derivative discontinuities then sit exactly at
+    /// t0 + sum_k j_k tau_k (j_k >= 0 integers).
     fn constant_delay(&self) -> bool;
-    /// dy = f(t, y, z) with z = y_D(t - tau(t)) (length `delayed_components().len()`).
+    /// The number m >= 1 of delays; 1 unless overridden.
+    fn delay_count(&self) -> usize {
+        1
+    }
+    /// tau_1(t), ..., tau_m(t) into `out` (length `delay_count()`), each in
+    /// [0, max_delay()]; by default the single delay [`DdeSystem::delay`].
+    fn delays(&self, t: f64, out: &mut [f64]) {
+        out[0] = self.delay(t);
+    }
+    /// dy = f(t, y, z) with z the concatenation of `delay_count()` blocks of length
+    /// `delayed_components().len()`, block k being y_D(t - tau_k(t)) (for one delay,
+    /// z = y_D(t - tau(t))).
     fn rhs(&self, t: f64, y: &[f64], z: &[f64], dy: &mut [f64]);
     /// The initial function phi(t) for t in [t0 - tau_max, t0] (all `dim()` components).
     fn history(&self, t: f64, y: &mut [f64]);

@@ -19,7 +19,8 @@ enum Side {
     Inside,
 }
 
-/// The right-hand side with its delayed argument: f(t, y, y_D(t - tau(t))).
+/// The right-hand side with its delayed arguments: f(t, y, y_D(t - tau_1(t)), ...,
+/// y_D(t - tau_m(t))).
 struct Rhs<'a, S: ?Sized> {
     sys: &'a S,
     delayed: &'a [usize],
@@ -28,7 +29,10 @@ struct Rhs<'a, S: ?Sized> {
     tau_max: f64,
     /// Distance below which s counts as t0 (a few ulps of the time scale).
     snap: f64,
-    /// phi(s), all components, and z = y_D(s).
+    /// tau_1(t), ..., tau_m(t) at the stage being evaluated.
+    taus: Vec<f64>,
+    /// phi(s), all components, and z = (y_D(t - tau_1(t)), ..., y_D(t - tau_m(t))), m blocks
+    /// of `delayed.len()` values.
     full: Vec<f64>,
     z: Vec<f64>,
     evaluations: usize,
@@ -39,38 +43,45 @@ struct Rhs<'a, S: ?Sized> {
 
 impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
     fn eval(&mut self, t: f64, y: &[f64], side: Side, dy: &mut [f64]) -> Result<(), SimError> {
-        let tau = self.sys.delay(t);
-        if !(tau >= 0.0 && tau <= self.tau_max + 1e-12 * self.tau_max.max(1.0)) {
-            return Err(SimError::Settings(format!(
-                "the delay tau(t) = {tau} at t = {t} is outside [0, tau_max = {}]",
-                self.tau_max
-            )));
-        }
-        if tau <= 0.0 {
-            // A vanishing delay reads the stage's own state: exact, no extrapolation.
-            for (z, &i) in self.z.iter_mut().zip(self.delayed) {
-                *z = y[i];
+        self.sys.delays(t, &mut self.taus);
+        let n_d = self.delayed.len();
+        for (k, &tau) in self.taus.iter().enumerate() {
+            if !(tau >= 0.0 && tau <= self.tau_max + 1e-12 * self.tau_max.max(1.0)) {
+                let name = if self.taus.len() == 1 {
+                    "tau".to_string()
+                } else {
+                    format!("tau_{}", k + 1)
+                };
+                return Err(SimError::Settings(format!(
+                    "the delay {name}(t) = {tau} at t = {t} is outside [0, tau_max = {}]",
+                    self.tau_max
+                )));
             }
-            self.sys.rhs(t, y, &self.z, dy);
-            self.evaluations += 1;
-            return Ok(());
-        }
-        let mut s = t - tau;
-        if (s - self.t0).abs() <= self.snap {
-            match side {
-                Side::Left => s = self.t0 - self.snap,
-                Side::Right => s = self.t0,
-                Side::Inside => {}
+            let block = &mut self.z[k * n_d..(k + 1) * n_d];
+            if tau <= 0.0 {
+                // A vanishing delay reads the stage's own state: exact, no extrapolation.
+                for (z, &i) in block.iter_mut().zip(self.delayed) {
+                    *z = y[i];
+                }
+                continue;
             }
-        }
-        if s <= self.t0 {
-            self.sys.history(s, &mut self.full);
-            for (z, &i) in self.z.iter_mut().zip(self.delayed) {
-                *z = self.full[i];
+            let mut s = t - tau;
+            if (s - self.t0).abs() <= self.snap {
+                match side {
+                    Side::Left => s = self.t0 - self.snap,
+                    Side::Right => s = self.t0,
+                    Side::Inside => {}
+                }
             }
-        } else {
-            self.overlap |= s > self.step_start;
-            self.history.eval(s, &mut self.z);
+            if s <= self.t0 {
+                self.sys.history(s, &mut self.full);
+                for (z, &i) in block.iter_mut().zip(self.delayed) {
+                    *z = self.full[i];
+                }
+            } else {
+                self.overlap |= s > self.step_start;
+                self.history.eval(s, block);
+            }
         }
         self.sys.rhs(t, y, &self.z, dy);
         self.evaluations += 1;
@@ -115,7 +126,8 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
         settings.validate()?;
         let dim = sys.dim();
         let delayed = sys.delayed_components();
-        check_system(dim, delayed, sys.max_delay())?;
+        let m = sys.delay_count();
+        check_system(dim, delayed, m, sys.max_delay())?;
         let t0 = settings.t0;
         let scale = settings.t0.abs().max(settings.t_end.abs()).max(1.0);
         let snap = 16.0 * f64::EPSILON * scale;
@@ -126,8 +138,9 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             t0,
             tau_max: sys.max_delay(),
             snap,
+            taus: vec![0.0; m],
             full: vec![0.0; dim],
-            z: vec![0.0; delayed.len()],
+            z: vec![0.0; m * delayed.len()],
             evaluations: 0,
             step_start: t0,
             overlap: false,
@@ -419,11 +432,21 @@ fn fill_segment(
     }
 }
 
-/// The system's shape: dim > 0, delayed components ascending, distinct and < dim, tau_max
-/// finite and >= 0.
-fn check_system(dim: usize, delayed: &[usize], tau_max: f64) -> Result<(), SimError> {
+/// The system's shape: dim > 0, delayed components ascending, distinct and < dim, at least
+/// one delay, tau_max finite and >= 0.
+fn check_system(
+    dim: usize,
+    delayed: &[usize],
+    delay_count: usize,
+    tau_max: f64,
+) -> Result<(), SimError> {
     if dim == 0 {
         return Err(SimError::Settings("the system has dimension 0".to_string()));
+    }
+    if delay_count == 0 {
+        return Err(SimError::Settings(
+            "delay_count must be at least 1".to_string(),
+        ));
     }
     if delayed.windows(2).any(|w| w[0] >= w[1]) {
         return Err(SimError::Settings(
