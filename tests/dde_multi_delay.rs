@@ -124,7 +124,10 @@ fn breakpoints_of_two_constant_delays_are_their_sums_up_to_order_six() {
         assert!((bp - n as f64 / 15.0).abs() < 1e-14, "{bp} vs {n}/15");
     }
     // And each is an exact step end.
-    let ends = step_ends(&sys, &DdeSettings::new(0.0, 3.0).with_tolerances(1e-8, 1e-10));
+    let ends = step_ends(
+        &sys,
+        &DdeSettings::new(0.0, 3.0).with_tolerances(1e-8, 1e-10),
+    );
     for bp in bps {
         assert!(
             ends.iter().any(|&(t, _)| t == bp),
@@ -198,8 +201,8 @@ fn breakpoints_of_many_delays_are_capped_at_the_earliest_two_thousand() {
     // 20 such delays: C(26, 6) - 1 = 230229 sums, so the enumeration has to discard points
     // on the way; the reference lists every count vector by recursion, without pruning.
     let primes = [
-        2.0_f64, 3.0, 5.0, 7.0, 11.0, 13.0, 17.0, 19.0, 23.0, 29.0, 31.0, 37.0, 41.0, 43.0,
-        47.0, 53.0, 59.0, 61.0, 67.0, 71.0,
+        2.0_f64, 3.0, 5.0, 7.0, 11.0, 13.0, 17.0, 19.0, 23.0, 29.0, 31.0, 37.0, 41.0, 43.0, 47.0,
+        53.0, 59.0, 61.0, 67.0, 71.0,
     ];
     let taus: Vec<f64> = primes.iter().map(|p| 0.5 + 0.01 * p.sqrt()).collect();
     fn every_sum(taus: &[f64], offset: f64, order: usize, out: &mut Vec<f64>) {
@@ -287,7 +290,8 @@ fn time_varying_delays_propagate_breakpoints_along_each_delay() {
     assert!(bps.iter().any(|&t| (t - tau_1(t) - 0.3).abs() < 1e-13));
     // Every breakpoint comes from an earlier one (or t0) along one of the delays.
     for (n, &t) in bps.iter().enumerate() {
-        let from_earlier = |s: f64| s.abs() < 1e-13 || bps[..n].iter().any(|&p| (s - p).abs() < 1e-12);
+        let from_earlier =
+            |s: f64| s.abs() < 1e-13 || bps[..n].iter().any(|&p| (s - p).abs() < 1e-12);
         assert!(
             from_earlier(t - tau_1(t)) || from_earlier(t - 0.3),
             "{t} has no parent"

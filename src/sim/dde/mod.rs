@@ -1,10 +1,13 @@
 //! Delay-differential integrator: Dormand-Prince 5(4) with dense output, a bounded history
-//! ring and discontinuity tracking, for systems with one, possibly time-varying, delay
+//! ring and discontinuity tracking, for systems with m >= 1, possibly time-varying, delays
 //! ([`DdeSystem`](crate::sim::DdeSystem)):
 //!
 //! ```text
-//! y'(t) = f(t, y(t), y_D(t - tau(t)))      t >= t0,      y(t) = phi(t) for t <= t0.
+//! y'(t) = f(t, y(t), y_D(t - tau_1(t)), ..., y_D(t - tau_m(t)))   t >= t0,   y = phi, t <= t0.
 //! ```
+//!
+//! Each stage reads the history once per delay, into block k of z; with one delay this is
+//! the same work as before (the delays are written into a buffer allocated once).
 //!
 //! # Method
 //! - **Step.** The explicit Runge-Kutta pair of Dormand and Prince, order 5 with an embedded
@@ -20,7 +23,7 @@
 //!   older steps are dropped and their buffers reused, so memory does not grow with the
 //!   horizon. For s <= t0 the value is phi(s) from [`DdeSystem::history`](crate::sim::DdeSystem::history).
 //!   A delayed value is found by binary search on the steps' start times.
-//! - **Delayed argument inside the current step.** When s = t - tau(t) lies beyond the last
+//! - **Delayed argument inside the current step.** When some s = t - tau_k(t) lies beyond the last
 //!   accepted point (a step longer than the delay, or tau(t) near 0), the first attempt
 //!   extrapolates the continuous extension of the last accepted step (theta > 1), as in
 //!   Hairer's `RETARD`; before the first accepted step, the Taylor polynomial
@@ -30,12 +33,15 @@
 //!   iteration, as in dde23), until y_new moves by less than 0.1 in the error norm, at most 4
 //!   more sweeps (6 rhs evaluations each). A delay exactly 0 reads the stage's own state.
 //!   Steps are also capped at `h_max`; `h_max` below the smallest delay avoids the iteration.
-//! - **Discontinuities.** Derivative discontinuities propagate from t0. For a constant delay
-//!   tau > 0 they are t0 + k tau, k = 1..=6; for a time-varying delay they are the points
-//!   xi_{k+1} with xi_{k+1} - tau(xi_{k+1}) = xi_k, xi_0 = t0, up to 6 levels (found by
-//!   bracketing and bisection, the first crossing after xi_k, which is the only one when
-//!   t - tau(t) is increasing, i.e. tau' < 1). Beyond level 6 the discontinuity is in y^(7),
-//!   past the method's order. Steps are shortened to land exactly on them (or stretched by
+//! - **Discontinuities.** Derivative discontinuities propagate from t0. For constant delays
+//!   tau_k > 0 they are t0 + sum_k j_k tau_k with 1 <= sum_k j_k <= 6 (one delay: t0 + j tau,
+//!   j = 1..=6); for time-varying delays they are the levels of the tree xi -> xi' with
+//!   xi' - tau_k(xi') = xi for some k, from xi_0 = t0, up to 6 levels (one delay: the chain
+//!   xi_{j+1} - tau(xi_{j+1}) = xi_j; each found by bracketing and bisection, the first
+//!   crossing after xi, which is the only one when t - tau_k(t) is increasing, i.e.
+//!   tau_k' < 1). Beyond level 6 the discontinuity is in y^(7), past the method's order.
+//!   Points closer than a few ulps are merged and only the earliest 2000 are kept (with many
+//!   delays the sums number C(m + 6, 6)). Steps are shortened to land exactly on them (or stretched by
 //!   at most 1% when that avoids a sliver step). At a breakpoint the step's last stages read
 //!   the delayed value from the left and the next step starts with a fresh derivative from
 //!   the right, so a jump of phi at t0 (phi(t0) != phi(t0-)) is integrated exactly.
