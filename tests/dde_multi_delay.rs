@@ -349,7 +349,9 @@ fn a_short_second_delay_triggers_the_iteration_inside_the_step() {
         .iter()
         .map(|&(t, y)| (y - t.sin()).abs())
         .fold(0.0, f64::max);
-    assert!(worst < 1e-6, "max error {worst:e}");
+    // Measured: 2.2e-8 (60 steps); with the iteration switched off the extrapolated value of
+    // y(t - tau_2) inside the step is not seen by the error estimate and the error is 1.0e-5.
+    assert!(worst < 2e-7, "max error {worst:e}");
 }
 
 #[test]
