@@ -107,8 +107,19 @@ fn simulate_rejects_a_bad_horizon() {
 #[test]
 fn sweep_exits_one_when_c3_is_broken() {
     scalecert()
-        .args(["sweep", "examples/seed.toml", "--circles", "1..=2", "--json"])
-        .args(["--set", "protocol.delayed_gains=[12.84, 17.44, 8.52]", "--set", "simulation.horizon=30"])
+        .args([
+            "sweep",
+            "examples/seed.toml",
+            "--circles",
+            "1..=2",
+            "--json",
+        ])
+        .args([
+            "--set",
+            "protocol.delayed_gains=[12.84, 17.44, 8.52]",
+            "--set",
+            "simulation.horizon=30",
+        ])
         .assert()
         .code(1)
         .stdout(predicate::str::contains("\"bound_holds\": false"));
@@ -117,7 +128,15 @@ fn sweep_exits_one_when_c3_is_broken() {
 #[test]
 fn a_local_certificate_reports_whether_the_trajectory_stayed_in_the_box() {
     let out = scalecert()
-        .args(["simulate", "examples/seed.toml", "--json", "--circles", "2", "--horizon", "20"])
+        .args([
+            "simulate",
+            "examples/seed.toml",
+            "--json",
+            "--circles",
+            "2",
+            "--horizon",
+            "20",
+        ])
         .args(["--set", "certificate.coupling_box=1.0"])
         .assert()
         .code(0)
@@ -128,7 +147,15 @@ fn a_local_certificate_reports_whether_the_trajectory_stayed_in_the_box() {
     // Deviations stay below 0.06 m, so every coupling argument e_j - e_i stays within 1 m.
     assert_eq!(v["stayed_in_box"], true);
     let out = scalecert()
-        .args(["simulate", "examples/seed.toml", "--json", "--circles", "2", "--horizon", "20"])
+        .args([
+            "simulate",
+            "examples/seed.toml",
+            "--json",
+            "--circles",
+            "2",
+            "--horizon",
+            "20",
+        ])
         .args(["--set", "certificate.coupling_box=0.001"])
         .output()
         .unwrap()
