@@ -156,3 +156,33 @@ fn delayed_gains_far_past_c3_destabilise_the_formation() {
     let s = sweep(&spec, &cert, &ks, &SimOptions::from_spec(&spec), &|| {}).expect("sweep runs");
     assert!(!s.bound_holds);
 }
+
+#[test]
+fn an_initial_offset_decays_below_the_bound_with_its_history_term() {
+    // No disturbance (examples/grid.toml has none); agent 5 starts 0.1 m off its place. The
+    // bound (5) is then kappa e^{-lambda_hat t} * 0.1: its history term must be |offset|_2.
+    let (spec, net, cert) = load(
+        "examples/grid.toml",
+        &[
+            "topology.rows=4",
+            "topology.cols=4",
+            "simulation.offsets=[{ agent = 5, value = [0.1, 0.0] }]",
+        ],
+    );
+    let sim = run(&spec, &net, &cert, 1e-8);
+    let b = sim.bound.as_ref().expect("bound applies");
+    assert!(
+        b.terms.history >= 0.1 && b.terms.history <= 0.1 * (1.0 + 1e-15),
+        "{}",
+        b.terms.history
+    );
+    assert!(b.terms.residual.abs() < 1e-300);
+    assert!(b.holds && b.tightness > 0.0 && b.tightness <= 1.0);
+    // At t = 0 the deviation is the offset itself.
+    assert!(
+        sim.max_deviation[5] >= 0.1 - 1e-12,
+        "{}",
+        sim.max_deviation[5]
+    );
+    assert!(sim.final_deviation < 1e-6 * 0.1, "{}", sim.final_deviation);
+}
