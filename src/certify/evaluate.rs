@@ -26,6 +26,11 @@ use crate::measure::{self, IMat, MeasureError};
 use crate::network::AgentClass;
 use crate::spec::Norm;
 
+/// x > 0, false for NaN: a condition is taken to hold only when its bound says so.
+pub(crate) fn positive(x: f64) -> bool {
+    x > 0.0
+}
+
 /// Which bound an evaluation produces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
@@ -134,7 +139,13 @@ impl Evaluation {
     }
     /// sigma_under = max_i C3_i (>= 0).
     pub fn sigma_under(&self) -> f64 {
-        self.c3_max().max(0.0)
+        // NaN stays NaN (f64::max would drop it), so it can never pass as a small value.
+        let c3 = self.c3_max();
+        if c3.is_nan() {
+            c3
+        } else {
+            c3.max(0.0)
+        }
     }
     /// sigma_bar - sigma_under, rounded in the direction of the mode (a rigorous lower bound
     /// in `Upper` mode, where C2 and C3 are upper bounds; an upper bound in `Lower` mode).
@@ -244,9 +255,11 @@ pub fn evaluate_with(
             value: mode.mul(2.0, diagonal),
         });
     }
+    // A NaN value counts as the worst (+inf), so it surfaces instead of being skipped.
     let argmax = |v: &mut dyn Iterator<Item = f64>| {
         let mut best = (0, f64::NEG_INFINITY);
         for (i, x) in v.enumerate() {
+            let x = if x.is_nan() { f64::INFINITY } else { x };
             if x > best.1 {
                 best = (i, x);
             }

@@ -140,7 +140,7 @@ pub fn certify(
     // delayed couplings, C3, are what no transform can accommodate) or which agent makes
     // C2 fail for every transform.
     let (c2_fixable, culprit) = match (&opts.transform, &rigorous) {
-        (TransformChoice::Auto, Ok(ev)) if ev.sigma_bar() <= 0.0 => {
+        (TransformChoice::Auto, Ok(ev)) if !evaluate::positive(ev.sigma_bar()) => {
             if c2_alone_feasible(&p, &opts.search) {
                 (true, None)
             } else {

@@ -1,6 +1,6 @@
 //! The certificate as a value: verdict, evidence, and its JSON and human renderings.
 
-use super::evaluate::{Evaluation, Problem};
+use super::evaluate::{positive, Evaluation, Problem};
 use super::explicit::ExplicitCheck;
 use super::rate::lambda_lower;
 use super::search::SearchOutcome;
@@ -278,7 +278,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                 message: format!("C1 fails: psi(0) != 0 (|psi(0)| >= {c1_value:e}), so the desired formation is not an equilibrium of the couplings"),
             },
         }
-    } else if ev.sigma_bar() <= 0.0 && !inp.c2_fixable {
+    } else if !positive(ev.sigma_bar()) && !inp.c2_fixable {
         let k = inp
             .culprit
             .and_then(|c| p.classes.iter().position(|x| *x == c))
@@ -306,7 +306,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                 ),
             },
         }
-    } else if ev.margin() <= 0.0 {
+    } else if !positive(ev.margin()) {
         let cl = p.classes[ev.c3_worst];
         let agent = first_of(&cl);
         let approx_margin = inp.approx.as_ref().map_or(f64::NAN, |a| a.margin());

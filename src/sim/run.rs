@@ -102,7 +102,12 @@ struct Recorder<'a> {
     max_dev: Vec<f64>,
     final_dev: f64,
     bound: Option<&'a BoundTerms>,
+    /// (ratio, t, deviation, bound) at the sample with the largest deviation / bound.
     worst: (f64, f64, f64, f64),
+    /// A sample where deviation / bound was NaN: counts as a violation.
+    nan: bool,
+    /// (t, deviation, bound) of a step whose peak exceeded the bound at the step's end.
+    step_violation: Option<(f64, f64, f64)>,
     box_limit: Option<f64>,
     left_box: bool,
     record: Option<(f64, usize, Trajectory)>,
@@ -150,7 +155,9 @@ impl Recorder<'_> {
         if let Some(b) = self.bound {
             let bt = b.at(t);
             let ratio = dp_max / bt;
-            if ratio > self.worst.0 || self.worst.0.is_nan() {
+            if ratio.is_nan() {
+                self.nan = true;
+            } else if ratio > self.worst.0 {
                 self.worst = (ratio, t, dp_max, bt);
             }
         }
@@ -207,6 +214,41 @@ impl Recorder<'_> {
             }
         }
         fc.max(fd)
+    }
+}
+
+impl Recorder<'_> {
+    /// Between samples: the bound (5) decreases in t, so a step's peak deviation (the refined
+    /// peak of the agent largest in this step, the sampled maxima of the others; in the
+    /// p-norm through |v|_inf <= |v|_2 <= |v|_1 <= sqrt(n) |v|_2) must stay below the bound
+    /// at the step's end.
+    fn check_step(&mut self, view: &StepView<'_>, b: &BoundTerms) {
+        let (t0, t1) = (view.t_prev(), view.t());
+        let h = t1 - t0;
+        let Some((top, j)) = self
+            .sample_max
+            .iter()
+            .enumerate()
+            .max_by(|a, c| a.1 .0.total_cmp(&c.1 .0))
+            .map(|(i, v)| (i, v.1))
+        else {
+            return;
+        };
+        let mut peak = self.sample_max.iter().fold(0.0_f64, |m, v| m.max(v.0));
+        if j < SAMPLES {
+            let a = t0 + h * j.saturating_sub(1) as f64 / SAMPLES as f64;
+            let c = (t0 + h * (j + 1) as f64 / SAMPLES as f64).min(t1);
+            peak = peak.max(self.refine(view, top, a, c));
+        }
+        let scale = match self.p {
+            Norm::One => (self.dev.len() as f64).sqrt(),
+            Norm::Two | Norm::Inf => 1.0,
+        };
+        let dev = peak * scale;
+        let bound = b.at(t1);
+        if dev.is_nan() || dev > bound {
+            self.step_violation.get_or_insert((t1, dev, bound));
+        }
     }
 }
 
@@ -274,6 +316,10 @@ impl Observer for Recorder<'_> {
             if best > self.max_dev[i] {
                 self.max_dev[i] = best;
             }
+            self.sample_max[i].0 = best;
+        }
+        if let Some(b) = self.bound {
+            self.check_step(view, b);
         }
         if let Some((every, next, traj)) = &mut self.record {
             while (*next as f64) * *every <= t1 + 1e-12 * t1.abs() {
@@ -356,7 +402,9 @@ pub fn simulate(
         max_dev: vec![0.0; agents],
         final_dev: 0.0,
         bound: bound_ref,
-        worst: (f64::NAN, 0.0, 0.0, 0.0),
+        worst: (0.0, 0.0, 0.0, 0.0),
+        nan: false,
+        step_violation: None,
         box_limit: spec.certificate.coupling_box,
         left_box: false,
         record: opts.record_every.map(|dt| {
@@ -385,13 +433,11 @@ pub fn simulate(
     };
     let stats = integrate(&model, &settings, &mut rec, cancel)?;
     let bound = bound_terms.map(|t| BoundCheck {
-        holds: rec.worst.0.is_nan() || rec.worst.0 <= 1.0,
-        tightness: if rec.worst.0.is_nan() {
-            0.0
-        } else {
-            rec.worst.0
-        },
-        worst: (rec.worst.1, rec.worst.2, rec.worst.3),
+        holds: !rec.nan && rec.worst.0 <= 1.0 && rec.step_violation.is_none(),
+        tightness: rec.worst.0,
+        worst: rec
+            .step_violation
+            .unwrap_or((rec.worst.1, rec.worst.2, rec.worst.3)),
         terms: t,
     });
     let per_circle = net.circle_indices().map(|circ| {
