@@ -14,5 +14,6 @@ pub mod expr;
 pub mod interval;
 pub mod measure;
 pub mod network;
+pub mod report;
 pub mod sim;
 pub mod spec;
