@@ -42,16 +42,7 @@ pub(crate) fn read(
                 "agent = i, the index of the disturbed agent",
             )
             .and_then(|n| {
-                let i = ctx.index(&agent_field, n)?;
-                if let Some(count) = agents.filter(|&c| i >= c) {
-                    ctx.error(
-                        &agent_field,
-                        n,
-                        format!("agent {i} does not exist; agents are 0..={}", count - 1),
-                        None,
-                    );
-                    return None;
-                }
+                let i = ctx.agent(&agent_field, n, agents)?;
                 if let Some(first) = agent_seen.insert(i, k) {
                     let msg = format!("agent {i} already has a disturbance (disturbance[{first}])");
                     ctx.error(

@@ -41,12 +41,7 @@ pub(crate) fn read(
                 "agent = i, the index of the agent that starts off its desired position",
             )
             .and_then(|n| {
-                let i = ctx.index(&agent_field, n)?;
-                if let Some(count) = agents.filter(|&c| i >= c) {
-                    let msg = format!("agent {i} does not exist; agents are 0..={}", count - 1);
-                    ctx.error(&agent_field, n, msg, None);
-                    return None;
-                }
+                let i = ctx.agent(&agent_field, n, agents)?;
                 if let Some(first) = seen.insert(i, k) {
                     let msg =
                         format!("agent {i} already has an offset (simulation.offsets[{first}])");

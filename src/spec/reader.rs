@@ -192,6 +192,17 @@ impl<'a> Ctx<'a> {
         }
     }
 
+    /// An agent index that exists: < `agents` when the agent count is known.
+    pub fn agent(&mut self, field: &str, node: &Node, agents: Option<usize>) -> Option<usize> {
+        let i = self.index(field, node)?;
+        if let Some(count) = agents.filter(|&c| i >= c) {
+            let msg = format!("agent {i} does not exist; agents are 0..={}", count - 1);
+            self.error(field, node, msg, None);
+            return None;
+        }
+        Some(i)
+    }
+
     pub fn string<'n>(&mut self, field: &str, node: &'n Node, expected: &str) -> Option<&'n str> {
         match &node.value {
             Value::Str(s) => Some(s),

@@ -318,19 +318,11 @@ fn leader(ctx: &mut Ctx<'_>, node: &Node, agents: Option<usize>) -> Option<Leade
             let mut ok = true;
             for (k, item) in items.iter().enumerate() {
                 let field = format!("topology.leader[{k}]");
-                let Some(i) = ctx.index(&field, item) else {
+                let Some(i) = ctx.agent(&field, item, agents) else {
                     ok = false;
                     continue;
                 };
-                if let Some(n) = agents.filter(|&n| i >= n) {
-                    ctx.error(
-                        &field,
-                        item,
-                        format!("agent {i} does not exist; agents are 0..={}", n - 1),
-                        None,
-                    );
-                    ok = false;
-                } else if !seen.insert(i) {
+                if !seen.insert(i) {
                     ctx.error(
                         &field,
                         item,
