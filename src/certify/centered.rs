@@ -252,102 +252,91 @@ fn mat_minorant(d: &MatDir, m: &AdMat) -> Ad {
         })
 }
 
-/// Weights w with mu_p(M) >= sum w_ij M_ij, exact at the centre matrix `m`.
-fn mu_dir(m: &Mat, p: Norm) -> MatDir {
+/// For p in {1, inf}: weights on the worst row (p = inf) or column (p = 1) of `m`, the signs
+/// of its entries, so that sum w_ij M_ij equals the row's |.|-sum at `m` and is below it
+/// everywhere. With `measure` the diagonal entry counts with its sign (mu_p), otherwise with
+/// its magnitude (||.||_p).
+fn line_weights(m: &Mat, p: Norm, measure: bool) -> Vec<Interval> {
     let n = m.rows();
+    let at = |i: usize, j: usize| {
+        if p == Norm::Inf {
+            m.get(i, j)
+        } else {
+            m.get(j, i)
+        }
+    };
+    let term = |i: usize, j: usize| {
+        if measure && j == i {
+            at(i, i)
+        } else {
+            at(i, j).abs()
+        }
+    };
+    let line = |i: usize| (0..n).map(|j| term(i, j)).sum::<f64>();
+    let i = (0..n)
+        .max_by(|&a, &b| line(a).total_cmp(&line(b)).then(b.cmp(&a)))
+        .unwrap_or(0);
     let mut w = vec![Interval::ZERO; n * n];
-    match p {
-        Norm::Two => {
-            if let Some(v) = measure::top_eigenvector_of_symmetric_part(m) {
-                let vv = v
-                    .iter()
-                    .map(|&x| Interval::point(x).sqr())
-                    .sum::<Interval>();
-                if vv.lo() > 0.0 {
-                    for i in 0..n {
-                        for j in 0..n {
-                            w[i * n + j] = Interval::point(v[i]) * Interval::point(v[j]) / vv;
-                        }
-                    }
-                }
-            }
-        }
-        Norm::Inf | Norm::One => {
-            let at = |i: usize, j: usize| {
-                if p == Norm::Inf {
-                    m.get(i, j)
-                } else {
-                    m.get(j, i)
-                }
-            };
-            let row = |i: usize| {
-                at(i, i)
-                    + (0..n)
-                        .filter(|&j| j != i)
-                        .map(|j| at(i, j).abs())
-                        .sum::<f64>()
-            };
-            let i = (0..n)
-                .max_by(|&a, &b| row(a).total_cmp(&row(b)).then(b.cmp(&a)))
-                .unwrap_or(0);
-            for j in 0..n {
-                let s = if j == i { 1.0 } else { sign(at(i, j)) };
-                let idx = if p == Norm::Inf { i * n + j } else { j * n + i };
-                w[idx] = Interval::point(s);
-            }
-        }
+    for j in 0..n {
+        let s = if measure && j == i {
+            1.0
+        } else {
+            sign(at(i, j))
+        };
+        let idx = if p == Norm::Inf { i * n + j } else { j * n + i };
+        w[idx] = Interval::point(s);
     }
-    MatDir(w)
+    w
 }
 
-/// Weights w with ||M||_p >= sum w_ij M_ij, exact at the centre matrix `m`.
-fn norm_dir(m: &Mat, p: Norm) -> MatDir {
-    let n = m.rows();
-    let mut w = vec![Interval::ZERO; n * n];
-    match p {
-        Norm::Two => {
-            if let Some((x, y)) = measure::top_singular_vectors(m) {
-                let nx = x
-                    .iter()
-                    .map(|&v| Interval::point(v).sqr())
-                    .sum::<Interval>()
-                    .sqrt();
-                let ny = y
-                    .iter()
-                    .map(|&v| Interval::point(v).sqr())
-                    .sum::<Interval>()
-                    .sqrt();
-                if let (Some(nx), Some(ny)) = (nx, ny) {
-                    let d = nx * ny;
-                    if d.lo() > 0.0 {
-                        for i in 0..n {
-                            for j in 0..n {
-                                w[i * n + j] = Interval::point(x[i]) * Interval::point(y[j]) / d;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        Norm::Inf | Norm::One => {
-            let at = |i: usize, j: usize| {
-                if p == Norm::Inf {
-                    m.get(i, j)
-                } else {
-                    m.get(j, i)
-                }
-            };
-            let row = |i: usize| (0..n).map(|j| at(i, j).abs()).sum::<f64>();
-            let i = (0..n)
-                .max_by(|&a, &b| row(a).total_cmp(&row(b)).then(b.cmp(&a)))
-                .unwrap_or(0);
-            for j in 0..n {
-                let idx = if p == Norm::Inf { i * n + j } else { j * n + i };
-                w[idx] = Interval::point(sign(at(i, j)));
+/// sum of squares of `v` as an interval.
+fn sum_sq(v: &[f64]) -> Interval {
+    v.iter()
+        .map(|&x| Interval::point(x).sqr())
+        .sum::<Interval>()
+}
+
+/// Weights x_i y_j / d on all entries; zeros unless d > 0.
+fn outer_weights(x: &[f64], y: &[f64], d: Interval) -> Vec<Interval> {
+    let n = x.len();
+    let mut w = vec![Interval::ZERO; n * y.len()];
+    if d.lo() > 0.0 {
+        for i in 0..n {
+            for j in 0..y.len() {
+                w[i * y.len() + j] = Interval::point(x[i]) * Interval::point(y[j]) / d;
             }
         }
     }
-    MatDir(w)
+    w
+}
+
+/// Weights w with mu_p(M) >= sum w_ij M_ij, exact at the centre matrix `m`
+/// (p = 2: v v^T / v^T v with v the top eigenvector of the symmetric part).
+fn mu_dir(m: &Mat, p: Norm) -> MatDir {
+    let n = m.rows();
+    MatDir(match p {
+        Norm::Two => match measure::top_eigenvector_of_symmetric_part(m) {
+            Some(v) => outer_weights(&v, &v, sum_sq(&v)),
+            None => vec![Interval::ZERO; n * n],
+        },
+        Norm::Inf | Norm::One => line_weights(m, p, true),
+    })
+}
+
+/// Weights w with ||M||_p >= sum w_ij M_ij, exact at the centre matrix `m`
+/// (p = 2: x y^T / (|x| |y|) with the top singular vectors).
+fn norm_dir(m: &Mat, p: Norm) -> MatDir {
+    let n = m.rows();
+    MatDir(match p {
+        Norm::Two => match measure::top_singular_vectors(m) {
+            Some((x, y)) => match (sum_sq(&x).sqrt(), sum_sq(&y).sqrt()) {
+                (Some(nx), Some(ny)) => outer_weights(&x, &y, nx * ny),
+                _ => vec![Interval::ZERO; n * n],
+            },
+            None => vec![Interval::ZERO; n * n],
+        },
+        Norm::Inf | Norm::One => line_weights(m, p, false),
+    })
 }
 
 /// The pieces of the majorant, chosen at the centre of a box.
