@@ -8,6 +8,9 @@ use std::sync::atomic::AtomicBool;
 use scalecert::sim::dde::{integrate, DdeSettings, SimError, StepView};
 use scalecert::sim::DdeSystem;
 
+mod dde_support;
+use dde_support::Scalar;
+
 /// n copies of y_i' = -(pi/2) y_i(t - tau) with histories
 /// sin(pi t / 2 + i): for tau = 1 the exact solution is sin(pi t / 2 + i), periodic, so the
 /// step sizes do not grow along the horizon.
@@ -289,32 +292,13 @@ fn bad_systems_are_named_in_the_message() {
 
 #[test]
 fn delay_beyond_its_declared_maximum_is_reported() {
-    struct Liar;
-    impl DdeSystem for Liar {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn delayed_components(&self) -> &[usize] {
-            &[0]
-        }
-        fn delay(&self, _t: f64) -> f64 {
-            2.0
-        }
-        fn max_delay(&self) -> f64 {
-            1.0
-        }
-        fn constant_delay(&self) -> bool {
-            true
-        }
-        fn rhs(&self, _t: f64, _y: &[f64], z: &[f64], dy: &mut [f64]) {
-            dy[0] = -z[0];
-        }
-        fn history(&self, _t: f64, y: &mut [f64]) {
-            y[0] = 1.0;
-        }
-    }
     let mut obs = |_: &StepView<'_>| ControlFlow::Continue(());
-    let err = integrate(&Liar, &DdeSettings::new(0.0, 1.0), &mut obs, None).unwrap_err();
+    // Declares tau_max = 1 but delays by 2.
+    let liar = Scalar {
+        max: 1.0,
+        ..Scalar::linear(1.0, 2.0, |_| 1.0)
+    };
+    let err = integrate(&liar, &DdeSettings::new(0.0, 1.0), &mut obs, None).unwrap_err();
     assert_eq!(
         err.to_string(),
         "invalid integration setup: the delay tau(t) = 2 at t = 0 is outside [0, tau_max = 1]"
@@ -364,37 +348,17 @@ fn delay_much_shorter_than_the_step_stays_within_tolerance() {
     // solution is sin t. Steps (~0.1) are 100x the delay, so every delayed argument falls in
     // the current step; the overlap iteration makes it implicit, and the error stays at the
     // tolerance level (measured ~1.5e-9 at rtol 1e-8; extrapolation alone gave ~1e-6).
-    struct Short;
-    impl DdeSystem for Short {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn delayed_components(&self) -> &[usize] {
-            &[0]
-        }
-        fn delay(&self, _t: f64) -> f64 {
-            1e-3
-        }
-        fn max_delay(&self) -> f64 {
-            1e-3
-        }
-        fn constant_delay(&self) -> bool {
-            true
-        }
-        fn rhs(&self, t: f64, _y: &[f64], z: &[f64], dy: &mut [f64]) {
-            dy[0] = t.cos() - 2.0 * (z[0] - (t - 1e-3).sin());
-        }
-        fn history(&self, t: f64, y: &mut [f64]) {
-            y[0] = t.sin();
-        }
-    }
     let settings = DdeSettings::new(0.0, 10.0).with_tolerances(1e-8, 1e-10);
     let mut worst: f64 = 0.0;
     let mut obs = |v: &StepView<'_>| {
         worst = worst.max((v.y()[0] - v.t().sin()).abs());
         ControlFlow::Continue(())
     };
-    let stats = integrate(&Short, &settings, &mut obs, None).expect("integration succeeds");
+    let short = Scalar {
+        f: Box::new(|t, _, z| t.cos() - 2.0 * (z - (t - 1e-3).sin())),
+        ..Scalar::linear(0.0, 1e-3, f64::sin)
+    };
+    let stats = integrate(&short, &settings, &mut obs, None).expect("integration succeeds");
     assert!(worst < 2e-8, "error {worst:e}");
     // The steps are not limited by the delay.
     assert!(stats.steps < 200, "{stats:?}");

@@ -7,6 +7,9 @@ use std::ops::ControlFlow;
 use scalecert::sim::dde::{integrate, DdeSettings, StepView};
 use scalecert::sim::DdeSystem;
 
+mod dde_support;
+use dde_support::Scalar;
+
 // ---------------------------------------------------------------------------------------------
 // Exact rationals and the method of steps.
 
@@ -111,37 +114,6 @@ fn lead_value_for_two_delays_with_a_jump_is_the_method_of_steps_value() {
 // ---------------------------------------------------------------------------------------------
 // y' = -a y(t - tau).
 
-/// y' = -a y(t - tau) with history 1 for t <= 0, or (jump) 0 for t < 0 and 1 at 0.
-struct Linear {
-    a: f64,
-    tau: f64,
-    jump: bool,
-}
-
-impl DdeSystem for Linear {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn delayed_components(&self) -> &[usize] {
-        &[0]
-    }
-    fn delay(&self, _t: f64) -> f64 {
-        self.tau
-    }
-    fn max_delay(&self) -> f64 {
-        self.tau
-    }
-    fn constant_delay(&self) -> bool {
-        true
-    }
-    fn rhs(&self, _t: f64, _y: &[f64], z: &[f64], dy: &mut [f64]) {
-        dy[0] = -self.a * z[0];
-    }
-    fn history(&self, t: f64, y: &mut [f64]) {
-        y[0] = if self.jump && t < 0.0 { 0.0 } else { 1.0 };
-    }
-}
-
 /// (t, y) at every accepted step end, and the largest dense-output error against `exact`
 /// at 4 interior points of every step.
 fn run(
@@ -167,11 +139,7 @@ fn run(
 fn unit_delay_constant_history_matches_the_method_of_steps_at_every_integer() {
     let pieces = method_of_steps(&[1], Q(1, 1), Q(1, 1), 10);
     let exact = grid_values(&pieces);
-    let sys = Linear {
-        a: 1.0,
-        tau: 1.0,
-        jump: false,
-    };
+    let sys = Scalar::linear(1.0, 1.0, |_| 1.0);
     let settings = DdeSettings::new(0.0, 10.0).with_tolerances(1e-10, 1e-12);
     let (ends, dense_err) = run(&sys, &settings, &|t| exact_at(&pieces, 1.0, t));
     // Breakpoints 1..6 and t_end are step ends; 7..9 need not be, compare those by dense output.
@@ -196,11 +164,7 @@ fn jump_of_the_history_at_t0_is_integrated_exactly() {
     let exact = grid_values(&pieces);
     assert_eq!(exact[1], Q(2, 3));
     assert_eq!(exact[2], Q(7, 18));
-    let sys = Linear {
-        a: 1.0,
-        tau: 1.0 / 3.0,
-        jump: true,
-    };
+    let sys = Scalar::linear(1.0, 1.0 / 3.0, Scalar::jump);
     let settings = DdeSettings::new(0.0, 3.0).with_tolerances(1e-10, 1e-12);
     let (ends, dense_err) = run(&sys, &settings, &|t| exact_at(&pieces, 1.0 / 3.0, t));
     for (k, value) in exact.iter().enumerate().take(6) {
@@ -225,33 +189,10 @@ fn jump_of_the_history_at_t0_is_integrated_exactly() {
 fn periodic_solution_of_the_critical_delay_equation_stays_accurate_over_a_long_horizon() {
     // y' = -(pi/2) y(t - 1) has the solution sin(pi t / 2) (its characteristic roots +-i pi/2
     // are simple, so errors grow at most linearly): at rtol 1e-10 over 100 delays, < 1e-7.
-    struct Critical;
-    impl DdeSystem for Critical {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn delayed_components(&self) -> &[usize] {
-            &[0]
-        }
-        fn delay(&self, _t: f64) -> f64 {
-            1.0
-        }
-        fn max_delay(&self) -> f64 {
-            1.0
-        }
-        fn constant_delay(&self) -> bool {
-            true
-        }
-        fn rhs(&self, _t: f64, _y: &[f64], z: &[f64], dy: &mut [f64]) {
-            dy[0] = -std::f64::consts::FRAC_PI_2 * z[0];
-        }
-        fn history(&self, t: f64, y: &mut [f64]) {
-            y[0] = (std::f64::consts::FRAC_PI_2 * t).sin();
-        }
-    }
     let exact = |t: f64| (std::f64::consts::FRAC_PI_2 * t).sin();
     let settings = DdeSettings::new(0.0, 100.0).with_tolerances(1e-10, 1e-12);
-    let (ends, dense_err) = run(&Critical, &settings, &exact);
+    let critical = Scalar::linear(std::f64::consts::FRAC_PI_2, 1.0, exact);
+    let (ends, dense_err) = run(&critical, &settings, &exact);
     let worst = ends
         .iter()
         .map(|&(t, y)| (y - exact(t)).abs())

@@ -6,6 +6,9 @@ use std::ops::ControlFlow;
 use scalecert::sim::dde::{integrate, DdeSettings, Integrator, StepView};
 use scalecert::sim::DdeSystem;
 
+mod dde_support;
+use dde_support::Scalar;
+
 /// u' = -sum_k a_k u(t - tau_k) with constant delays, u = 0 before 0 and u(0) = 1.
 struct Constant {
     a: Vec<f64>,
@@ -36,36 +39,6 @@ impl DdeSystem for Constant {
     }
     fn rhs(&self, _t: f64, _y: &[f64], z: &[f64], dy: &mut [f64]) {
         dy[0] = -self.a.iter().zip(z).map(|(a, z)| a * z).sum::<f64>();
-    }
-    fn history(&self, t: f64, y: &mut [f64]) {
-        y[0] = if t < 0.0 { 0.0 } else { 1.0 };
-    }
-}
-
-/// u' = -a u(t - tau), the same history, written with the one-delay defaults of the trait.
-struct OneDelay {
-    a: f64,
-    tau: f64,
-}
-
-impl DdeSystem for OneDelay {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn delayed_components(&self) -> &[usize] {
-        &[0]
-    }
-    fn delay(&self, _t: f64) -> f64 {
-        self.tau
-    }
-    fn max_delay(&self) -> f64 {
-        self.tau
-    }
-    fn constant_delay(&self) -> bool {
-        true
-    }
-    fn rhs(&self, _t: f64, _y: &[f64], z: &[f64], dy: &mut [f64]) {
-        dy[0] = -self.a * z[0];
     }
     fn history(&self, t: f64, y: &mut [f64]) {
         y[0] = if t < 0.0 { 0.0 } else { 1.0 };
@@ -145,7 +118,8 @@ fn two_equal_delays_are_the_one_delay_problem_with_the_doubled_coefficient() {
         a: vec![1.0, 1.0],
         taus: vec![0.3, 0.3],
     };
-    let one = OneDelay { a: 2.0, tau: 0.3 };
+    // u' = -2 u(t - 0.3), the same history, written with the one-delay defaults of the trait.
+    let one = Scalar::linear(2.0, 0.3, Scalar::jump);
     assert_eq!(breakpoints(&two, 0.7, 5.0), breakpoints(&one, 0.7, 5.0));
     let settings = DdeSettings::new(0.0, 3.0).with_tolerances(1e-10, 1e-12);
     let ends_two = step_ends(&two, &settings);

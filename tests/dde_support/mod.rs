@@ -1,0 +1,62 @@
+//! A scalar delay equation y' = f(t, y(t), y(t - tau)) with one constant delay and a history
+//! function: the shape most integrator tests need, written once.
+
+#![allow(dead_code)]
+
+use scalecert::sim::DdeSystem;
+
+pub struct Scalar {
+    /// The delay tau(t) returned (constant).
+    pub tau: f64,
+    /// The declared tau_max (normally `tau`; larger or smaller to test the checks).
+    pub max: f64,
+    /// (t, y(t), y(t - tau)) -> y'(t).
+    pub f: Box<dyn Fn(f64, f64, f64) -> f64>,
+    /// y(t) for t <= t0.
+    pub history: Box<dyn Fn(f64) -> f64>,
+}
+
+impl Scalar {
+    /// y' = -a y(t - tau) with the given history.
+    pub fn linear(a: f64, tau: f64, history: impl Fn(f64) -> f64 + 'static) -> Scalar {
+        Scalar {
+            tau,
+            max: tau,
+            f: Box::new(move |_, _, z| -a * z),
+            history: Box::new(history),
+        }
+    }
+
+    /// History 0 before t0 = 0 and 1 at 0 (a jump at t0).
+    pub fn jump(t: f64) -> f64 {
+        if t < 0.0 {
+            0.0
+        } else {
+            1.0
+        }
+    }
+}
+
+impl DdeSystem for Scalar {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn delayed_components(&self) -> &[usize] {
+        &[0]
+    }
+    fn delay(&self, _t: f64) -> f64 {
+        self.tau
+    }
+    fn max_delay(&self) -> f64 {
+        self.max
+    }
+    fn constant_delay(&self) -> bool {
+        true
+    }
+    fn rhs(&self, t: f64, y: &[f64], z: &[f64], dy: &mut [f64]) {
+        dy[0] = (self.f)(t, y[0], z[0]);
+    }
+    fn history(&self, t: f64, y: &mut [f64]) {
+        y[0] = (self.history)(t);
+    }
+}
