@@ -46,9 +46,10 @@ fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
             b[c]
         );
     }
-    // The disturbed robot's peak is near 0.06 (the seed's Fig. 4), the ramp is rejected.
+    // The disturbed robot's peak is near 0.06 m (the seed's Fig. 4, read off the published
+    // plot to about 10%), the ramp is rejected.
     let peak = sim.max_deviation.iter().fold(0.0_f64, |m, &x| m.max(x));
-    assert!(peak > 0.03 && peak < 0.12, "peak {peak}");
+    assert!(peak > 0.05 && peak < 0.066, "peak {peak}");
     assert!(
         sim.final_deviation < 1e-6,
         "final deviation {}",
