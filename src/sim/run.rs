@@ -60,6 +60,8 @@ pub struct Trajectory {
     pub times: Vec<f64>,
     /// Row-major: one row per time, one column per agent: |x_i - x_i*|_2.
     pub deviations: Vec<f64>,
+    /// Per time: max_i |x_i - x_i*|_p in the certificate's norm p, the left side of (5).
+    pub max_norm: Vec<f64>,
 }
 
 /// The outcome of one simulation.
@@ -262,6 +264,13 @@ impl Observer for Recorder<'_> {
         if let Some((_, _, traj)) = &mut self.record {
             traj.times.push(t0);
             traj.deviations.extend_from_slice(&d);
+            // `sample` left every agent's deviation vector in `all_dev`.
+            let n = self.dev.len();
+            let dp = self
+                .all_dev
+                .chunks_exact(n)
+                .fold(0.0_f64, |m, v| m.max(norm_of(v, self.p)));
+            traj.max_norm.push(dp);
         }
     }
 
@@ -331,10 +340,13 @@ impl Observer for Recorder<'_> {
                 let mut y = vec![0.0; view.y().len()];
                 view.dense(s.min(t1), &mut y);
                 traj.times.push(s);
+                let mut dp = 0.0_f64;
                 for i in 0..agents {
                     self.model.deviation(s, &y, i, &mut self.dev);
                     traj.deviations.push(norm_of(&self.dev, Norm::Two));
+                    dp = dp.max(norm_of(&self.dev, self.p));
                 }
+                traj.max_norm.push(dp);
             }
         }
         ControlFlow::Continue(())
@@ -414,6 +426,7 @@ pub fn simulate(
                 Trajectory {
                     times: vec![],
                     deviations: vec![],
+                    max_norm: vec![],
                 },
             )
         }),

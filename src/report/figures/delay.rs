@@ -1,0 +1,137 @@
+//! The delay trade-off of Remark 5: lambda_hat against tau_max.
+
+use super::{
+    colour, draw_err, draw_mark, legend_row, nice_ticks, render, stroke, tick_label, Figure,
+    FigureError, Mark, Width, FONT_FAMILY,
+};
+use crate::report::delay::{DelayTradeoff, NotCertified};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+const SPEC: RGBColor = RGBColor(214, 39, 40);
+const GUIDE: RGBColor = RGBColor(130, 130, 130);
+
+impl From<NotCertified> for FigureError {
+    fn from(e: NotCertified) -> FigureError {
+        FigureError::Data(e.to_string())
+    }
+}
+
+/// lambda_hat against tau_max (log x), the dashed delay-free limit sigma_bar - sigma_under,
+/// the spec's delay marked with its lambda_hat, and gamma (independent of the delay) as a
+/// note in the plot.
+///
+/// # Errors
+/// [`FigureError::Data`] when the trade-off holds no positive delays.
+pub fn delay_figure(d: &DelayTradeoff, width: Width) -> Result<Figure, FigureError> {
+    if d.taus.is_empty() || d.taus.len() != d.lambda_hat.len() || d.taus[0] <= 0.0 {
+        return Err(FigureError::Data(
+            "the delay trade-off needs positive delays and one lambda_hat per delay".into(),
+        ));
+    }
+    let size = width.points(0.62);
+    render(size, &|r, s| plot(r, s, d), &|r, s| plot(r, s, d))
+}
+
+fn plot<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    s: f64,
+    d: &DelayTradeoff,
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let m = (5.0 * s) as u32;
+    let inner = root.margin(m, m, m, (10.0 * s) as u32);
+    let (top, body) = inner.split_vertically((12.0 * s) as u32);
+    let mut items = vec![
+        (Mark::Line(colour(0), 1.0), "λ̂(τ)".to_string()),
+        (Mark::Dashed(GUIDE, 0.8), "σ̄ − σ̲ (τ = 0)".to_string()),
+        (Mark::Dot(SPEC), format!("spec τ = {} s", d.tau_spec)),
+    ];
+    if d.tau_half.is_some() {
+        items.push((Mark::Ring(GUIDE), "λ̂ halved".to_string()));
+    }
+    legend_row(&top, s, 36.0, &items)?;
+    let tau = (d.taus[0], d.taus[d.taus.len() - 1]);
+    let ymax = d.lambda_zero * 1.12;
+    let mut chart = ChartBuilder::on(&body)
+        .x_label_area_size((22.0 * s) as u32)
+        .y_label_area_size((36.0 * s) as u32)
+        .build_cartesian_2d((tau.0..tau.1).log_scale(), 0.0..ymax)
+        .map_err(draw_err)?;
+    let yt = nice_ticks(0.0, ymax, 5);
+    let ys = if yt.len() >= 2 { yt[1] - yt[0] } else { 0.1 };
+    chart
+        .configure_mesh()
+        .x_desc("delay τ_max (s)")
+        .y_desc("rate λ̂ (1/s)")
+        .label_style(font(7.0))
+        .axis_desc_style(font(8.0))
+        .x_label_formatter(&|x| format_tau(*x))
+        .y_labels(yt.len() + 1)
+        .y_label_formatter(&|y| tick_label(*y, ys))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(225, 225, 225))
+        .draw()
+        .map_err(draw_err)?;
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(tau.0, d.lambda_zero), (tau.1, d.lambda_zero)],
+            (3.0 * s) as u32,
+            (2.0 * s) as u32,
+            ShapeStyle::from(&GUIDE).stroke_width(stroke(0.8, s)),
+        ))
+        .map_err(draw_err)?;
+    chart
+        .draw_series(LineSeries::new(
+            d.taus.iter().copied().zip(d.lambda_hat.iter().copied()),
+            ShapeStyle::from(&colour(0)).stroke_width(stroke(1.0, s)),
+        ))
+        .map_err(draw_err)?;
+    if let Some(th) = d.tau_half.filter(|t| *t > tau.0 && *t < tau.1) {
+        let at = chart.backend_coord(&(th, 0.5 * d.lambda_zero));
+        draw_mark(root, Mark::Ring(GUIDE), at, 4.5, s)?;
+    }
+    if d.tau_spec > tau.0 {
+        let at = chart.backend_coord(&(d.tau_spec, d.lambda_spec));
+        draw_mark(root, Mark::Dot(SPEC), at, 6.0, s)?;
+        let label = format!("λ̂ = {:.4}", d.lambda_spec);
+        root.draw(&Text::new(
+            label,
+            (at.0 + (5.0 * s) as i32, at.1 - (3.0 * s) as i32),
+            font(7.0).color(&SPEC).pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Bottom,
+            )),
+        ))
+        .map_err(draw_err)?;
+    }
+    // gamma does not depend on the delay: one note, bottom left of the plot.
+    let corner = chart.backend_coord(&(tau.0, 0.0));
+    let note = format!("γ = {:.3} and the certificate hold for every delay", d.gamma);
+    root.draw(&Text::new(
+        note,
+        (corner.0 + (5.0 * s) as i32, corner.1 - (5.0 * s) as i32),
+        TextStyle::from(font(7.0)).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Left,
+            plotters::style::text_anchor::VPos::Bottom,
+        )),
+    ))
+    .map_err(draw_err)?;
+    Ok(())
+}
+
+/// Decade labels: 0.001, 0.01, 0.1, 1, 10, ... (plain numbers read better than 1e-3 here).
+fn format_tau(x: f64) -> String {
+    let e = x.log10().round();
+    if (x.log10() - e).abs() > 1e-6 {
+        return String::new();
+    }
+    if e >= 0.0 {
+        format!("{:.0}", 10f64.powf(e))
+    } else {
+        format!("{:.*}", (-e) as usize, 10f64.powf(e))
+    }
+}

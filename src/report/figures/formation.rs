@@ -1,0 +1,222 @@
+//! The seed's Fig. 2: the desired formation at t = 0 and the leader's reference trajectory.
+
+use super::{
+    colour, draw_err, draw_mark, legend_row, nice_ticks, render, stroke, tick_label, Figure,
+    FigureError, Mark, Width, FONT_FAMILY,
+};
+use crate::network::Network;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Layout in points: outer margin, legend strip, y label area, x label area.
+const MARGIN: f64 = 5.0;
+const LEGEND: f64 = 12.0;
+const LEFT: f64 = 30.0;
+const BOTTOM: f64 = 22.0;
+const RIGHT: f64 = 8.0;
+
+const LINK: RGBColor = RGBColor(175, 175, 175);
+const REFERENCE: RGBColor = RGBColor(40, 40, 40);
+
+struct Scene<'a> {
+    positions: &'a [[f64; 2]],
+    links: Vec<(usize, usize)>,
+    circle: Option<&'a [u32]>,
+    end: [f64; 2],
+    horizon: f64,
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+/// The desired formation (agents coloured by circle, links of N_i as thin grey segments, the
+/// leader at the origin) and the leader's reference trajectory over [0, horizon] with
+/// constant `leader_velocity`, in metres with equal aspect. Links are directed (i hears j)
+/// but drawn as plain segments: on the seed formation and the families every link but the
+/// inner-circle ones is mutual, and an arrow per link would clutter the figure. Leader links
+/// are not drawn (the caption should say which agents hear the leader).
+///
+/// # Errors
+/// [`FigureError::Data`] unless the formation is planar (`leader_velocity` has 2 entries).
+pub fn formation_figure(
+    net: &Network,
+    leader_velocity: &[f64],
+    horizon: f64,
+    width: Width,
+) -> Result<Figure, FigureError> {
+    let &[vx, vy] = leader_velocity else {
+        return Err(FigureError::Data(format!(
+            "the formation figure is drawn for planar formations only (dimension 2), this one has dimension {}",
+            leader_velocity.len()
+        )));
+    };
+    if !(horizon.is_finite() && horizon >= 0.0 && vx.is_finite() && vy.is_finite()) {
+        return Err(FigureError::Data(
+            "the reference trajectory needs a finite horizon >= 0 and a finite leader velocity"
+                .into(),
+        ));
+    }
+    let positions = net.positions();
+    let end = [vx * horizon, vy * horizon];
+    let g = net.graph();
+    let links: Vec<(usize, usize)> = (0..net.agents())
+        .flat_map(|i| g.neighbours(i).iter().map(move |&j| (i, j as usize)))
+        .filter(|&(i, j)| i < j || !g.hears(j, i))
+        .collect();
+    // Data extent: agents, leader, trajectory end.
+    let (mut x0, mut x1, mut y0, mut y1) = (0.0_f64, end[0].max(0.0), 0.0_f64, end[1].max(0.0));
+    x0 = x0.min(end[0]);
+    y0 = y0.min(end[1]);
+    for p in positions {
+        x0 = x0.min(p[0]);
+        x1 = x1.max(p[0]);
+        y0 = y0.min(p[1]);
+        y1 = y1.max(p[1]);
+    }
+    let span = (x1 - x0).max(y1 - y0).max(1e-3);
+    let pad = 0.06 * span;
+    let (mut x, mut y) = ((x0 - pad, x1 + pad), (y0 - pad, y1 + pad));
+    // Equal aspect: metres per point the same on both axes; the height follows the data
+    // within [0.45, 1.0] of the width, and the shorter axis range grows to fill.
+    let w = width.points(1.0).0 as f64;
+    let pw = w - 2.0 * MARGIN - LEFT - RIGHT;
+    let ph = (pw * (y.1 - y.0) / (x.1 - x.0)).clamp(0.45 * w, 1.0 * w);
+    let want_dy = (x.1 - x.0) * ph / pw;
+    if want_dy > y.1 - y.0 {
+        let grow = 0.5 * (want_dy - (y.1 - y.0));
+        y = (y.0 - grow, y.1 + grow);
+    } else {
+        let want_dx = (y.1 - y.0) * pw / ph;
+        let grow = 0.5 * (want_dx - (x.1 - x.0));
+        x = (x.0 - grow, x.1 + grow);
+    }
+    let height = ph + 2.0 * MARGIN + LEGEND + BOTTOM;
+    let size = (w as u32, height.round() as u32);
+    let scene = Scene {
+        positions,
+        links,
+        circle: net.circle_indices(),
+        end,
+        horizon,
+        x,
+        y,
+    };
+    render(size, &|r, s| plot(r, s, &scene), &|r, s| plot(r, s, &scene))
+}
+
+fn plot<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    s: f64,
+    sc: &Scene<'_>,
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let inner = root.margin(
+        (MARGIN * s) as u32,
+        (MARGIN * s) as u32,
+        (MARGIN * s) as u32,
+        (MARGIN * s) as u32,
+    );
+    let (top, body) = inner.split_vertically((LEGEND * s) as u32);
+    let mut legend = vec![
+        (Mark::Triangle(BLACK), "leader".to_string()),
+        (
+            Mark::Line(REFERENCE, 1.0),
+            format!("reference, {:.0} s", sc.horizon),
+        ),
+    ];
+    match sc.circle {
+        Some(c) if c.iter().copied().max().unwrap_or(0) <= 4 => {
+            let k = c.iter().copied().max().unwrap_or(0);
+            for j in 1..=k {
+                legend.push((Mark::Dot(colour(j as usize - 1)), format!("circle {j}")));
+            }
+        }
+        Some(_) => legend.push((Mark::Dot(colour(0)), "robots by circle".into())),
+        None => legend.push((Mark::Dot(colour(0)), "agents".into())),
+    }
+    legend_row(&top, s, LEFT, &legend)?;
+    let mut chart = ChartBuilder::on(&body)
+        .margin_right((RIGHT * s) as u32)
+        .x_label_area_size((BOTTOM * s) as u32)
+        .y_label_area_size((LEFT * s) as u32)
+        .build_cartesian_2d(sc.x.0..sc.x.1, sc.y.0..sc.y.1)
+        .map_err(draw_err)?;
+    let xt = nice_ticks(sc.x.0, sc.x.1, 6);
+    let yt = nice_ticks(sc.y.0, sc.y.1, 5);
+    let (xs, ys) = (step_of(&xt), step_of(&yt));
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .label_style(font(7.0))
+        .axis_desc_style(font(8.0))
+        .disable_mesh()
+        .x_labels(xt.len() + 1)
+        .y_labels(yt.len() + 1)
+        .x_label_formatter(&|v| tick_label(*v, xs))
+        .y_label_formatter(&|v| tick_label(*v, ys))
+        .draw()
+        .map_err(draw_err)?;
+    let thin = ShapeStyle::from(&LINK).stroke_width(stroke(0.4, s));
+    let p = sc.positions;
+    chart
+        .draw_series(
+            sc.links
+                .iter()
+                .map(|&(i, j)| PathElement::new(vec![tuple(p[i]), tuple(p[j])], thin)),
+        )
+        .map_err(draw_err)?;
+    // Reference trajectory with an arrow head at its end.
+    let line = ShapeStyle::from(&REFERENCE).stroke_width(stroke(1.0, s));
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, 0.0), tuple(sc.end)],
+            line,
+        )))
+        .map_err(draw_err)?;
+    let len = (sc.end[0].hypot(sc.end[1])).max(f64::MIN_POSITIVE);
+    let plot_w = chart.plotting_area().dim_in_pixel().0 as f64 / s;
+    let metres_per_pt = (sc.x.1 - sc.x.0) / plot_w;
+    if len > 6.0 * metres_per_pt {
+        let (ux, uy) = (sc.end[0] / len, sc.end[1] / len);
+        let (a, b) = (6.0 * metres_per_pt, 2.6 * metres_per_pt);
+        let base = (sc.end[0] - a * ux, sc.end[1] - a * uy);
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                vec![
+                    tuple(sc.end),
+                    (base.0 - b * uy, base.1 + b * ux),
+                    (base.0 + b * uy, base.1 - b * ux),
+                ],
+                REFERENCE.filled(),
+            )))
+            .map_err(draw_err)?;
+    }
+    let r = (1.7 * s).round() as i32;
+    chart
+        .draw_series(p.iter().enumerate().map(|(i, &q)| {
+            let c = match sc.circle {
+                Some(ci) => colour(ci[i] as usize - 1),
+                None => colour(0),
+            };
+            Circle::new(tuple(q), r, c.filled())
+        }))
+        .map_err(draw_err)?;
+    let origin = chart.backend_coord(&(0.0, 0.0));
+    draw_mark(root, Mark::Triangle(BLACK), origin, 5.0, s)?;
+    Ok(())
+}
+
+fn tuple(p: [f64; 2]) -> (f64, f64) {
+    (p[0], p[1])
+}
+
+fn step_of(t: &[f64]) -> f64 {
+    if t.len() >= 2 {
+        t[1] - t[0]
+    } else {
+        1.0
+    }
+}

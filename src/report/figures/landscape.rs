@@ -1,0 +1,427 @@
+//! The certificate landscape: the margin sigma_bar - sigma_under over the transform.
+
+use super::{
+    colour, draw_err, draw_mark, legend_row, nice_ticks, render, stroke, tick_label, viridis,
+    Figure, FigureError, Mark, Width, FONT_FAMILY,
+};
+use crate::report::landscape::{Landscape, LandscapeKind};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Colour levels of the map (and its colour bar) over (0, max margin].
+const LEVELS: usize = 64;
+const UNCERTIFIED: RGBColor = RGBColor(222, 222, 222);
+const CONTOUR: RGBColor = RGBColor(0, 0, 0);
+const MARGIN_LABEL: &str = "margin σ̄ − σ̲";
+
+/// q = 2: heat map of the margin over (alpha_1, alpha_2) in viridis where it is positive,
+/// light grey where it is not, the boundary margin = 0 as a black contour (marching
+/// squares), the certificate's transform as a labelled cross, and a colour bar. Otherwise:
+/// margin against each alpha_k with the others at the optimum, a line at 0 and the
+/// optimum marked.
+///
+/// # Errors
+/// [`FigureError::Data`] when the landscape holds no finite margin.
+pub fn landscape_figure(l: &Landscape, width: Width) -> Result<Figure, FigureError> {
+    match &l.kind {
+        LandscapeKind::Map {
+            alpha1,
+            alpha2,
+            margin,
+        } => {
+            let map = Map::new(alpha1, alpha2, margin)?;
+            let size = width.points(0.78);
+            render(size, &|r, s| plot_map(r, s, l, &map), &|r, s| {
+                plot_map(r, s, l, &map)
+            })
+        }
+        LandscapeKind::Slices(slices) => {
+            let all = slices.iter().flat_map(|c| c.margin.iter().copied());
+            let (lo, hi) = all
+                .filter(|m| m.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), m| {
+                    (a.min(m), b.max(m))
+                });
+            if !lo.is_finite() {
+                return Err(FigureError::Data(
+                    "the landscape holds no finite margin".into(),
+                ));
+            }
+            let size = width.points(0.62);
+            let y = (lo.min(0.0), hi.max(0.0));
+            render(size, &|r, s| plot_slices(r, s, l, y), &|r, s| {
+                plot_slices(r, s, l, y)
+            })
+        }
+    }
+}
+
+/// The map's cells, colours and contour, computed once for both renderings.
+struct Map {
+    /// Runs of equal colour per row: (x0, x1, y0, y1, colour).
+    runs: Vec<(f64, f64, f64, f64, RGBColor)>,
+    /// Segments of margin = 0.
+    contour: Vec<[(f64, f64); 2]>,
+    max: f64,
+}
+
+impl Map {
+    fn new(a1: &[f64], a2: &[f64], m: &[f64]) -> Result<Map, FigureError> {
+        let (n1, n2) = (a1.len(), a2.len());
+        if n1 < 2 || n2 < 2 || m.len() != n1 * n2 {
+            return Err(FigureError::Data(
+                "the landscape map needs at least 2 x 2 samples".into(),
+            ));
+        }
+        let max = m
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(0.0_f64, f64::max);
+        let level = |v: f64| -> Option<usize> {
+            (v > 0.0 && max > 0.0).then(|| ((v / max * LEVELS as f64).ceil() as usize).clamp(1, LEVELS))
+        };
+        let cell = |a: &[f64], k: usize| -> (f64, f64) {
+            let lo = if k == 0 { a[0] } else { 0.5 * (a[k - 1] + a[k]) };
+            let hi = if k + 1 == a.len() {
+                a[k]
+            } else {
+                0.5 * (a[k] + a[k + 1])
+            };
+            (lo, hi)
+        };
+        let mut runs = Vec::new();
+        for r in 0..n2 {
+            let (y0, y1) = cell(a2, r);
+            let mut c = 0;
+            while c < n1 {
+                let lv = level(m[r * n1 + c]);
+                let mut e = c + 1;
+                while e < n1 && level(m[r * n1 + e]) == lv {
+                    e += 1;
+                }
+                let col = match lv {
+                    Some(k) => viridis((k as f64 - 0.5) / LEVELS as f64),
+                    None => UNCERTIFIED,
+                };
+                runs.push((cell(a1, c).0, cell(a1, e - 1).1, y0, y1, col));
+                c = e;
+            }
+        }
+        Ok(Map {
+            runs,
+            contour: zero_contour(a1, a2, m),
+            max,
+        })
+    }
+}
+
+/// Marching squares for margin = 0 on the node grid: in each cell, the edges whose end values
+/// differ in sign (NaN counts as not certified, i.e. negative) get a crossing by linear
+/// interpolation, joined in pairs; a saddle (four crossings) is resolved by the cell mean.
+fn zero_contour(a1: &[f64], a2: &[f64], m: &[f64]) -> Vec<[(f64, f64); 2]> {
+    let n1 = a1.len();
+    let v = |r: usize, c: usize| {
+        let x = m[r * n1 + c];
+        if x.is_nan() {
+            -1.0
+        } else {
+            x
+        }
+    };
+    let cross = |p: (f64, f64), fp: f64, q: (f64, f64), fq: f64| {
+        let t = (fp / (fp - fq)).clamp(0.0, 1.0);
+        (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1))
+    };
+    let mut out = Vec::new();
+    for r in 0..a2.len() - 1 {
+        for c in 0..n1 - 1 {
+            // Corners counter-clockwise from bottom left.
+            let p = [
+                (a1[c], a2[r]),
+                (a1[c + 1], a2[r]),
+                (a1[c + 1], a2[r + 1]),
+                (a1[c], a2[r + 1]),
+            ];
+            let f = [v(r, c), v(r, c + 1), v(r + 1, c + 1), v(r + 1, c)];
+            let mut pts = Vec::with_capacity(4);
+            for e in 0..4 {
+                let (i, j) = (e, (e + 1) % 4);
+                if (f[i] > 0.0) != (f[j] > 0.0) {
+                    pts.push(cross(p[i], f[i], p[j], f[j]));
+                }
+            }
+            match pts.len() {
+                2 => out.push([pts[0], pts[1]]),
+                4 => {
+                    // Edges 0..3 all crossed; corners 0 and 2 share a sign. If the centre has
+                    // their sign, the curves cut off corners 1 and 3, else 0 and 2.
+                    let centre = f.iter().sum::<f64>() / 4.0;
+                    if (centre > 0.0) == (f[0] > 0.0) {
+                        out.push([pts[0], pts[1]]);
+                        out.push([pts[2], pts[3]]);
+                    } else {
+                        out.push([pts[3], pts[0]]);
+                        out.push([pts[1], pts[2]]);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+fn alpha_name(k: usize) -> String {
+    let sub = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
+    let digits: String = (k + 1)
+        .to_string()
+        .chars()
+        .map(|d| sub[d.to_digit(10).unwrap_or(0) as usize])
+        .collect();
+    format!("α{digits}")
+}
+
+fn plot_map<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    s: f64,
+    l: &Landscape,
+    map: &Map,
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let m = (5.0 * s) as u32;
+    let inner = root.margin(m, m, m, m);
+    let (top, body) = inner.split_vertically((12.0 * s) as u32);
+    let (w, _) = body.dim_in_pixel();
+    let bar_w = (48.0 * s) as u32;
+    let (left, right) = body.split_horizontally(w - bar_w);
+    legend_row(
+        &top,
+        s,
+        34.0,
+        &[
+            (Mark::Line(CONTOUR, 0.9), "margin = 0".into()),
+            (Mark::Dot(UNCERTIFIED), "not certified".into()),
+            (Mark::Cross(BLACK), format!("T ({})", l.objective_label)),
+        ],
+    )?;
+    let (x, y) = (l.axes[0], l.axes[1]);
+    let mut chart = ChartBuilder::on(&left)
+        .margin_right((6.0 * s) as u32)
+        .x_label_area_size((22.0 * s) as u32)
+        .y_label_area_size((34.0 * s) as u32)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(draw_err)?;
+    chart
+        .draw_series(
+            map.runs
+                .iter()
+                .map(|&(x0, x1, y0, y1, c)| Rectangle::new([(x0, y0), (x1, y1)], c.filled())),
+        )
+        .map_err(draw_err)?;
+    let xt = nice_ticks(x.0, x.1, 6);
+    let yt = nice_ticks(y.0, y.1, 6);
+    let (xs, ys) = (step(&xt), step(&yt));
+    chart
+        .configure_mesh()
+        .x_desc(alpha_name(0))
+        .y_desc(alpha_name(1))
+        .label_style(font(7.0))
+        .axis_desc_style(font(8.0))
+        .disable_mesh()
+        .x_labels(xt.len() + 1)
+        .y_labels(yt.len() + 1)
+        .x_label_formatter(&|v| tick_label(*v, xs))
+        .y_label_formatter(&|v| tick_label(*v, ys))
+        .draw()
+        .map_err(draw_err)?;
+    let line = ShapeStyle::from(&CONTOUR).stroke_width(stroke(0.9, s));
+    chart
+        .draw_series(
+            map.contour
+                .iter()
+                .map(|seg| PathElement::new(vec![seg[0], seg[1]], line)),
+        )
+        .map_err(draw_err)?;
+    let at = chart.backend_coord(&(l.optimum[0], l.optimum[1]));
+    draw_mark(root, Mark::Cross(WHITE), (at.0 + 1, at.1 + 1), 6.0, s)?;
+    draw_mark(root, Mark::Cross(BLACK), at, 6.0, s)?;
+    let label = format!(
+        "T = ({}, {}), margin {:.3}",
+        fmt3(l.optimum[0]),
+        fmt3(l.optimum[1]),
+        l.optimum_margin
+    );
+    let f7 = TextStyle::from(font(7.0));
+    let (tw, th) = root.estimate_text_size(&label, &f7).map_err(draw_err)?;
+    let plot = chart.plotting_area().get_pixel_range();
+    let gap = (5.0 * s) as i32;
+    // Right of the cross unless that leaves the plot; above it unless that leaves the plot.
+    let tx = if at.0 + gap + tw as i32 <= plot.0.end {
+        at.0 + gap
+    } else {
+        at.0 - gap - tw as i32
+    };
+    let ty = if at.1 - gap - (th as i32) >= plot.1.start {
+        at.1 - gap - th as i32
+    } else {
+        at.1 + gap
+    };
+    let pad = (1.5 * s) as i32;
+    root.draw(&Rectangle::new(
+        [
+            (tx - pad, ty - pad),
+            (tx + tw as i32 + pad, ty + th as i32 + pad),
+        ],
+        RGBAColor(255, 255, 255, 0.8).filled(),
+    ))
+    .map_err(draw_err)?;
+    root.draw(&Text::new(
+        label,
+        (tx, ty),
+        f7.pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Left,
+            plotters::style::text_anchor::VPos::Top,
+        )),
+    ))
+    .map_err(draw_err)?;
+    colour_bar(&right, s, map.max)
+}
+
+fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    s: f64,
+    max: f64,
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let top = if max > 0.0 { max } else { 1.0 };
+    let mut bar = ChartBuilder::on(area)
+        .margin_top((4.0 * s) as u32)
+        .margin_right((2.0 * s) as u32)
+        .x_label_area_size((22.0 * s) as u32)
+        .right_y_label_area_size((34.0 * s) as u32)
+        .build_cartesian_2d(0.0..1.0, 0.0..top)
+        .map_err(draw_err)?;
+    bar.draw_series((0..LEVELS).map(|k| {
+        let (a, b) = (
+            top * k as f64 / LEVELS as f64,
+            top * (k + 1) as f64 / LEVELS as f64,
+        );
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            viridis((k as f64 + 0.5) / LEVELS as f64).filled(),
+        )
+    }))
+    .map_err(draw_err)?;
+    let yt = nice_ticks(0.0, top, 5);
+    let ys = step(&yt);
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(MARGIN_LABEL)
+        .label_style(font(7.0))
+        .axis_desc_style(font(8.0))
+        .y_labels(yt.len() + 1)
+        .y_label_formatter(&|v| tick_label(*v, ys))
+        .draw()
+        .map_err(draw_err)?;
+    Ok(())
+}
+
+fn plot_slices<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    s: f64,
+    l: &Landscape,
+    y: (f64, f64),
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let LandscapeKind::Slices(slices) = &l.kind else {
+        return Ok(());
+    };
+    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let m = (5.0 * s) as u32;
+    let inner = root.margin(m, m, m, (10.0 * s) as u32);
+    let (top, body) = inner.split_vertically((12.0 * s) as u32);
+    let mut items: Vec<(Mark, String)> = slices
+        .iter()
+        .map(|c| (Mark::Line(colour(c.k), 1.0), alpha_name(c.k)))
+        .collect();
+    items.push((Mark::Cross(BLACK), format!("T ({})", l.objective_label)));
+    legend_row(&top, s, 40.0, &items)?;
+    let x = l.axes.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, w| {
+        (a.0.min(w.0), a.1.max(w.1))
+    });
+    let pad = 0.06 * (y.1 - y.0).max(1e-12);
+    let mut chart = ChartBuilder::on(&body)
+        .x_label_area_size((22.0 * s) as u32)
+        .y_label_area_size((40.0 * s) as u32)
+        .build_cartesian_2d(x.0..x.1, y.0 - pad..y.1 + pad)
+        .map_err(draw_err)?;
+    let xt = nice_ticks(x.0, x.1, 6);
+    let yt = nice_ticks(y.0 - pad, y.1 + pad, 5);
+    let (xs, ys) = (step(&xt), step(&yt));
+    chart
+        .configure_mesh()
+        .x_desc(if slices.len() == 1 {
+            alpha_name(0)
+        } else {
+            "αₖ (others at T)".to_string()
+        })
+        .y_desc(MARGIN_LABEL)
+        .label_style(font(7.0))
+        .axis_desc_style(font(8.0))
+        .x_labels(xt.len() + 1)
+        .y_labels(yt.len() + 1)
+        .x_label_formatter(&|v| tick_label(*v, xs))
+        .y_label_formatter(&|v| tick_label(*v, ys))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(225, 225, 225))
+        .draw()
+        .map_err(draw_err)?;
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(x.0, 0.0), (x.1, 0.0)],
+            ShapeStyle::from(&BLACK).stroke_width(stroke(0.6, s)),
+        )))
+        .map_err(draw_err)?;
+    for c in slices {
+        // Break the curve where the evaluation failed.
+        let style = ShapeStyle::from(&colour(c.k)).stroke_width(stroke(1.0, s));
+        let mut run: Vec<(f64, f64)> = Vec::new();
+        for (&a, &v) in c.alpha.iter().zip(&c.margin) {
+            if v.is_finite() {
+                run.push((a, v));
+            } else if !run.is_empty() {
+                chart
+                    .draw_series(LineSeries::new(std::mem::take(&mut run), style))
+                    .map_err(draw_err)?;
+            }
+        }
+        chart
+            .draw_series(LineSeries::new(run, style))
+            .map_err(draw_err)?;
+        let at = chart.backend_coord(&(l.optimum[c.k], l.optimum_margin));
+        draw_mark(root, Mark::Cross(BLACK), at, 6.0, s)?;
+    }
+    Ok(())
+}
+
+fn step(t: &[f64]) -> f64 {
+    if t.len() >= 2 {
+        t[1] - t[0]
+    } else {
+        1.0
+    }
+}
+
+fn fmt3(v: f64) -> String {
+    format!("{v:.3}")
+}

@@ -1,0 +1,294 @@
+//! Figures for papers, drawn with plotters into SVG and into 300 dpi PNG, with DejaVu Sans
+//! embedded in the binary (registered once), so no system font is needed. Sizes: one IEEE
+//! column (3.5 in) or the double-column width (7.16 in); type at 8 pt. The same drawing
+//! code renders both outputs; the PNG is the SVG's geometry scaled by 300/72. Output bytes
+//! depend only on the data (no timestamps).
+
+mod bound;
+mod delay;
+mod deviations;
+mod formation;
+mod landscape;
+mod per_circle;
+
+pub use bound::bound_figure;
+pub use delay::delay_figure;
+pub use deviations::deviations_figure;
+pub use formation::formation_figure;
+pub use landscape::landscape_figure;
+pub use per_circle::per_circle_figure;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::sync::Once;
+
+/// The embedded font and the family name figures use.
+static DEJAVU: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+pub const FONT_FAMILY: &str = "DejaVu Sans";
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, DEJAVU)
+            .unwrap_or_else(|_| panic!("internal: the embedded DejaVu Sans font does not load"));
+    });
+}
+
+/// Figure width.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Width {
+    /// 3.5 in, one IEEE column.
+    Column,
+    /// 7.16 in, the full page width of a two-column paper.
+    Double,
+}
+
+impl Width {
+    /// (width, height) in points (1/72 in).
+    pub(crate) fn points(self, aspect: f64) -> (u32, u32) {
+        let w = match self {
+            Width::Column => 252.0,
+            Width::Double => 515.5,
+        };
+        (w as u32, (w * aspect) as u32)
+    }
+}
+
+/// One figure in both formats.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    pub svg: String,
+    pub png: Vec<u8>,
+    /// Size in points.
+    pub size: (u32, u32),
+}
+
+/// Why a figure could not be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    #[error("drawing failed: {0}")]
+    Draw(String),
+    #[error("{0}")]
+    Data(String),
+}
+
+pub(crate) fn draw_err<E: std::fmt::Debug>(e: E) -> FigureError {
+    FigureError::Draw(format!("{e:?}"))
+}
+
+/// Circle colours: a fixed qualitative palette (Tableau 10), repeated.
+const PALETTE: [(u8, u8, u8); 10] = [
+    (31, 119, 180),
+    (255, 127, 14),
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (140, 86, 75),
+    (227, 119, 194),
+    (127, 127, 127),
+    (188, 189, 34),
+    (23, 190, 207),
+];
+
+pub(crate) fn colour(k: usize) -> RGBColor {
+    let (r, g, b) = PALETTE[k % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+/// Render `draw` (which works in points, scaled by `s`) to SVG and PNG.
+// The closures must be higher-ranked over the backends' buffer lifetimes, which a type
+// alias cannot express without naming them; hence the long types.
+#[allow(clippy::type_complexity)]
+pub(crate) fn render(
+    size: (u32, u32),
+    draw: &dyn Fn(&DrawingArea<SVGBackend<'_>, Shift>, f64) -> Result<(), FigureError>,
+    draw_png: &dyn Fn(&DrawingArea<BitMapBackend<'_>, Shift>, f64) -> Result<(), FigureError>,
+) -> Result<Figure, FigureError> {
+    register_font();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        draw(&root, 1.0)?;
+        root.present().map_err(draw_err)?;
+    }
+    let s = 300.0 / 72.0;
+    let px = ((size.0 as f64 * s) as u32, (size.1 as f64 * s) as u32);
+    let mut buf = vec![0u8; (px.0 * px.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, px).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        draw_png(&root, s)?;
+        root.present().map_err(draw_err)?;
+    }
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&buf, px.0, px.1, image::ColorType::Rgb8)
+        .map_err(draw_err)?;
+    Ok(Figure { svg, png, size })
+}
+
+use image::ImageEncoder;
+
+
+/// Stroke width in backend pixels for a line of `pt` points at scale `s` (at least 1 px).
+pub(crate) fn stroke(pt: f64, s: f64) -> u32 {
+    (pt * s).round().max(1.0) as u32
+}
+
+/// Viridis, the perceptually uniform sequential colour map of matplotlib (van der Walt and
+/// Smith), at v in [0, 1]: the entries 0, 32, ..., 224 and 255 of its 256-entry table,
+/// interpolated linearly in sRGB (the table is smooth; the interpolant stays within a few
+/// units of 255 of it).
+pub(crate) fn viridis(v: f64) -> RGBColor {
+    const V: [(f64, (u8, u8, u8)); 9] = [
+        (0.0, (68, 1, 84)),
+        (32.0, (72, 36, 117)),
+        (64.0, (59, 82, 139)),
+        (96.0, (44, 114, 142)),
+        (128.0, (33, 145, 140)),
+        (160.0, (40, 174, 128)),
+        (192.0, (94, 201, 98)),
+        (224.0, (173, 220, 48)),
+        (255.0, (253, 231, 37)),
+    ];
+    let x = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) } * 255.0;
+    let k = V.iter().rposition(|e| e.0 <= x).unwrap_or(0).min(V.len() - 2);
+    let ((x0, a), (x1, b)) = (V[k], V[k + 1]);
+    let f = ((x - x0) / (x1 - x0)).clamp(0.0, 1.0);
+    let mix = |p: u8, q: u8| (p as f64 + f * (q as f64 - p as f64)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// "Nice" tick values covering [lo, hi]: about `target` steps of 1, 2 or 5 times a power of 10.
+pub(crate) fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
+    if !(hi > lo) || !lo.is_finite() || !hi.is_finite() {
+        return vec![lo];
+    }
+    let raw = (hi - lo) / target.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|st| *st >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// How one legend entry is drawn.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Mark {
+    /// A solid line of this colour and width (points).
+    Line(RGBColor, f64),
+    /// A dashed line.
+    Dashed(RGBColor, f64),
+    /// A filled dot of this colour.
+    Dot(RGBColor),
+    /// A filled upward triangle.
+    Triangle(RGBColor),
+    /// A cross (x).
+    Cross(RGBColor),
+    /// An open circle.
+    Ring(RGBColor),
+}
+
+/// Draw `mark` centred at (x, y) in backend pixels, `r` points across, scale `s`.
+pub(crate) fn draw_mark<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    mark: Mark,
+    (x, y): (i32, i32),
+    r: f64,
+    s: f64,
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let h = (r * s / 2.0).round() as i32;
+    match mark {
+        Mark::Line(c, w) => area
+            .draw(&PathElement::new(
+                vec![(x - 2 * h, y), (x + 2 * h, y)],
+                ShapeStyle::from(&c).stroke_width(stroke(w, s)),
+            ))
+            .map_err(draw_err),
+        Mark::Dashed(c, w) => {
+            let style = ShapeStyle::from(&c).stroke_width(stroke(w, s));
+            let seg = (h as f64 * 0.9).round() as i32;
+            for k in 0..2 {
+                let x0 = x - 2 * h + k * (2 * h + seg / 2);
+                area.draw(&PathElement::new(vec![(x0, y), (x0 + seg + h / 2, y)], style))
+                    .map_err(draw_err)?;
+            }
+            Ok(())
+        }
+        Mark::Dot(c) => area
+            .draw(&Circle::new((x, y), (h as f64 * 0.7) as i32, c.filled()))
+            .map_err(draw_err),
+        Mark::Triangle(c) => area
+            .draw(&Polygon::new(
+                vec![(x - h, y + h), (x + h, y + h), (x, y - h)],
+                c.filled(),
+            ))
+            .map_err(draw_err),
+        Mark::Cross(c) => {
+            let style = ShapeStyle::from(&c).stroke_width(stroke(1.0, s));
+            area.draw(&PathElement::new(vec![(x - h, y - h), (x + h, y + h)], style))
+                .map_err(draw_err)?;
+            area.draw(&PathElement::new(vec![(x - h, y + h), (x + h, y - h)], style))
+                .map_err(draw_err)
+        }
+        Mark::Ring(c) => area
+            .draw(&Circle::new(
+                (x, y),
+                h,
+                ShapeStyle::from(&c).stroke_width(stroke(0.9, s)),
+            ))
+            .map_err(draw_err),
+    }
+}
+
+/// A one-line legend across the top strip `area`: mark, label, mark, label, ... at 7 pt,
+/// starting at `left` points from the strip's left edge.
+pub(crate) fn legend_row<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    s: f64,
+    left: f64,
+    items: &[(Mark, String)],
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let font = TextStyle::from((FONT_FAMILY, 7.0 * s).into_font());
+    let (_, hgt) = area.dim_in_pixel();
+    let y = hgt as i32 / 2;
+    let mut x = (left * s) as i32;
+    for (mark, text) in items {
+        draw_mark(area, *mark, (x + (6.0 * s) as i32, y), 4.0, s)?;
+        x += (15.0 * s) as i32;
+        let (tw, _) = area.estimate_text_size(text, &font).map_err(draw_err)?;
+        area.draw(&Text::new(
+            text.clone(),
+            (x, y),
+            font.clone().pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            )),
+        ))
+        .map_err(draw_err)?;
+        x += tw as i32 + (10.0 * s) as i32;
+    }
+    Ok(())
+}
+
+/// A tick label with no more digits than the tick spacing `step` needs.
+pub(crate) fn tick_label(v: f64, step: f64) -> String {
+    let digits = if step > 0.0 && step.is_finite() {
+        (-(step.log10().floor())).max(0.0) as usize
+    } else {
+        1
+    };
+    let v = if v.abs() < step * 1e-9 { 0.0 } else { v };
+    format!("{v:.digits$}")
+}
