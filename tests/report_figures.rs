@@ -2,9 +2,14 @@
 //! 300 dpi of the requested width, and ink where the data are. Set SCALECERT_FIGURE_DIR to
 //! keep the PNGs for looking at them.
 
-use scalecert::certify::{certify, CertifyOptions};
+use proptest::prelude::*;
+use scalecert::certify::{certify, evaluate, lambda_lower, CertifyOptions, Mode};
+use scalecert::interval::Interval;
 use scalecert::network::Network;
-use scalecert::report::{deviations_figure, per_circle_figure, Figure, Width};
+use scalecert::report::{
+    bound_figure, delay_figure, delay_tradeoff, deviations_figure, formation_figure, landscape,
+    landscape_figure, per_circle_figure, Figure, FigureError, LandscapeKind, Width,
+};
 use scalecert::sim::{simulate, sweep, SimOptions};
 use scalecert::spec::{self, Override};
 
@@ -15,6 +20,11 @@ fn load(sets: &[&str]) -> spec::Spec {
 }
 
 fn check(fig: &Figure, width_px: u32, name: &str) {
+    check_ink(fig, width_px, name, 0.5);
+}
+
+/// As [`check`], with at most `max_ink` of the pixels inked (a heat map fills most).
+fn check_ink(fig: &Figure, width_px: u32, name: &str, max_ink: f64) {
     assert!(
         fig.svg.contains("DejaVu Sans"),
         "the SVG names the embedded font family"
@@ -26,7 +36,7 @@ fn check(fig: &Figure, width_px: u32, name: &str) {
     let inked = img.pixels().filter(|p| p.0 != [255, 255, 255]).count();
     let total = (img.width() * img.height()) as usize;
     assert!(
-        inked > total / 200 && inked < total / 2,
+        inked > total / 200 && (inked as f64) < max_ink * total as f64,
         "{name}: {inked} of {total} pixels inked"
     );
     if let Ok(dir) = std::env::var("SCALECERT_FIGURE_DIR") {
@@ -64,4 +74,235 @@ fn per_circle_and_deviation_figures_render_deterministically() {
             .unwrap()
             .svg
     );
+}
+
+/// Both widths: 3.5 in and 7.16 in at 300 dpi (252 pt and 515 pt, truncated to whole points,
+/// times 300/72, truncated: 1050 and 2145 px), deterministic bytes.
+fn check_both(make: &dyn Fn(Width) -> Figure, name: &str, max_ink: f64) {
+    let col = make(Width::Column);
+    check_ink(&col, 1050, name, max_ink);
+    let again = make(Width::Column);
+    assert_eq!(col.png, again.png, "{name}: PNG deterministic");
+    assert_eq!(col.svg, again.svg, "{name}: SVG deterministic");
+    check_ink(&make(Width::Double), 2145, &format!("{name}-double"), max_ink);
+}
+
+#[test]
+fn formation_figure_draws_the_seed_formation_and_other_families() {
+    let spec = load(&["topology.circles=3"]);
+    let net = Network::build(&spec.topology).unwrap();
+    let v = &spec.simulation.leader_velocity;
+    check_both(
+        &|w| formation_figure(&net, v, spec.simulation.horizon, w).unwrap(),
+        "fig2-formation",
+        0.5,
+    );
+    let seed = std::fs::read_to_string("examples/seed.toml").unwrap();
+    for (kind, name) in [
+        ("kind = \"ring\"\nagents = 12", "formation-ring"),
+        ("kind = \"grid\"\nrows = 3\ncols = 4", "formation-grid"),
+        ("kind = \"path\"\nagents = 6", "formation-path"),
+    ] {
+        let src = seed.replacen("kind = \"circles\"", kind, 1).replacen("circles = 10 ", "", 1);
+        let sp = spec::parse(&src, "family.toml", &[]).unwrap();
+        let net = Network::build(&sp.topology).unwrap();
+        let f = formation_figure(&net, &[0.04, 0.0], 40.0, Width::Column).unwrap();
+        check(&f, 1050, name);
+    }
+}
+
+#[test]
+fn formation_figure_refuses_other_dimensions_with_a_message() {
+    let spec = load(&["topology.circles=2"]);
+    let net = Network::build(&spec.topology).unwrap();
+    match formation_figure(&net, &[0.04, 0.0, 0.0], 80.0, Width::Column) {
+        Err(FigureError::Data(m)) => assert_eq!(
+            m,
+            "the formation figure is drawn for planar formations only (dimension 2), this one has dimension 3"
+        ),
+        other => panic!("expected a data error, got {other:?}"),
+    }
+}
+
+#[test]
+fn bound_figure_and_the_recorded_p_norm_deviation() {
+    let spec = load(&["topology.circles=3", "simulation.horizon=40"]);
+    let net = Network::build(&spec.topology).unwrap();
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
+    let mut opts = SimOptions::from_spec(&spec);
+    opts.record_every = Some(0.1);
+    let sim = simulate(&spec, &net, &cert, &opts, None).unwrap();
+    let tr = sim.trajectory.as_ref().unwrap();
+    assert_eq!(tr.max_norm.len(), tr.times.len());
+    // p = 2: max_norm is the row maximum of the |x_i - x_i*|_2 columns, computed the same
+    // way on the same state, so equal to rounding.
+    let terms = &sim.bound.as_ref().unwrap().terms;
+    for (r, &t) in tr.times.iter().enumerate() {
+        let row = &tr.deviations[r * sim.agents..(r + 1) * sim.agents];
+        let m = row.iter().fold(0.0_f64, |a, &b| a.max(b));
+        assert!((tr.max_norm[r] - m).abs() <= 1e-15 * m.max(1e-300), "t = {t}");
+        assert!(tr.max_norm[r] <= terms.at(t), "(5) at t = {t}");
+    }
+    check_both(&|w| bound_figure(&sim, w).unwrap(), "bound5", 0.5);
+
+    opts.record_every = None;
+    opts.horizon = 1.0;
+    let short = simulate(&spec, &net, &cert, &opts, None).unwrap();
+    match bound_figure(&short, Width::Column) {
+        Err(FigureError::Data(m)) => assert_eq!(m, "the simulation recorded no trajectory"),
+        other => panic!("expected a data error, got {other:?}"),
+    }
+}
+
+#[test]
+fn bound_figure_max_norm_is_the_inf_norm_for_p_inf() {
+    // Independent of the 2-norm columns: |v|_inf <= |v|_2 <= sqrt(2) |v|_inf for n = 2.
+    let spec = load(&["topology.circles=2", "simulation.horizon=10", "certificate.norm=\"inf\""]);
+    let net = Network::build(&spec.topology).unwrap();
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
+    let mut opts = SimOptions::from_spec(&spec);
+    opts.record_every = Some(0.5);
+    let sim = simulate(&spec, &net, &cert, &opts, None).unwrap();
+    let tr = sim.trajectory.as_ref().unwrap();
+    for r in 0..tr.times.len() {
+        let row = &tr.deviations[r * sim.agents..(r + 1) * sim.agents];
+        let m2 = row.iter().fold(0.0_f64, |a, &b| a.max(b));
+        let mi = tr.max_norm[r];
+        assert!(mi <= m2 * (1.0 + 1e-14) && m2 <= mi * 2f64.sqrt() * (1.0 + 1e-14));
+    }
+}
+
+#[test]
+fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
+    let spec = load(&[]);
+    let net = Network::build(&spec.topology).unwrap();
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
+    assert!(cert.certified());
+    let l = landscape(&spec, &net, &cert).unwrap().expect("q = 2 has a map");
+    let (p, _) = scalecert::certify::problem(&spec, &net, cert.norm).unwrap();
+    let approx = |a: &[f64]| {
+        let iv: Vec<Interval> = a.iter().map(|&x| Interval::point(x)).collect();
+        evaluate(&p, &iv, Mode::Approx).unwrap().margin()
+    };
+    let LandscapeKind::Map {
+        alpha1,
+        alpha2,
+        margin,
+    } = &l.kind
+    else {
+        panic!("q = 2 gives a map");
+    };
+    assert_eq!((alpha1.len(), alpha2.len()), (161, 161));
+    // The window holds the optimum.
+    for k in 0..2 {
+        assert!(l.axes[k].0 < cert.transform[k] && cert.transform[k] < l.axes[k].1);
+    }
+    // Grid values are the Approx margin at their nodes (same evaluation, so equal; kappa,
+    // skipped on the grid, does not enter the margin).
+    for &(r, c) in &[(0, 0), (80, 80), (17, 133), (160, 160)] {
+        let m = approx(&[alpha1[c], alpha2[r]]);
+        assert!((margin[r * 161 + c] - m).abs() <= 1e-14 * (1.0 + m.abs()), "node {r}, {c}");
+    }
+    // The node nearest the optimum is certified, and so is the optimum itself.
+    let near = |a: &[f64], x: f64| {
+        (0..a.len())
+            .min_by(|&i, &j| (a[i] - x).abs().total_cmp(&(a[j] - x).abs()))
+            .unwrap()
+    };
+    let (c, r) = (near(alpha1, cert.transform[0]), near(alpha2, cert.transform[1]));
+    assert!(margin[r * 161 + c] > 0.0);
+    assert!((l.optimum_margin - approx(&cert.transform)).abs() <= 1e-14);
+    // The rigorous margin is a lower bound of the true one; the float estimate differs from
+    // the true margin by rounding only (eigenvalues of 6 x 6 matrices, ~1e-15 relative), the
+    // rigorous one by its verified-eigenvalue slack (~1e-12 here): agree to 1e-9.
+    assert!(cert.margin <= l.optimum_margin + 1e-12);
+    assert!(l.optimum_margin - cert.margin < 1e-9, "{} vs {}", l.optimum_margin, cert.margin);
+    // The window is padded beyond the island: its border is not certified.
+    assert!(margin[0] <= 0.0 && margin[161 * 161 - 1] <= 0.0);
+    check_both(&|w| landscape_figure(&l, w).unwrap(), "landscape", 1.0);
+}
+
+#[test]
+fn landscape_slices_for_one_layer_and_none_for_plain_delays() {
+    let one = load(&[
+        "protocol.layers=1",
+        "protocol.leader_gains=[1.4342, 1.536]",
+        "protocol.delayed_gains=[0.321, 0.436]",
+        "disturbance=[]",
+    ]);
+    let net = Network::build(&one.topology).unwrap();
+    let cert = certify(&one, &net, &CertifyOptions::from_spec(&one)).unwrap();
+    let l = landscape(&one, &net, &cert).unwrap().expect("q = 1 has slices");
+    let LandscapeKind::Slices(sl) = &l.kind else {
+        panic!("q = 1 gives slices");
+    };
+    assert_eq!(sl.len(), 1);
+    assert!(sl[0].alpha.windows(2).all(|w| w[0] < w[1]));
+    check_both(&|w| landscape_figure(&l, w).unwrap(), "landscape-q1", 0.5);
+
+    let zero = load(&[
+        "protocol.layers=0",
+        "protocol.leader_gains=[1.4342]",
+        "protocol.delayed_gains=[0.321]",
+        "disturbance=[]",
+    ]);
+    let net = Network::build(&zero.topology).unwrap();
+    let cert = certify(&zero, &net, &CertifyOptions::from_spec(&zero)).unwrap();
+    assert!(landscape(&zero, &net, &cert).unwrap().is_none());
+}
+
+#[test]
+fn delay_tradeoff_of_the_seed() {
+    let spec = load(&[]);
+    let net = Network::build(&spec.topology).unwrap();
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
+    let d = delay_tradeoff(&cert).unwrap();
+    let (sb, su) = (cert.sigma_bar, cert.sigma_under);
+    assert!((d.lambda_spec - cert.lambda_hat.unwrap()).abs() <= 1e-15);
+    assert!((d.lambda_zero - (sb - su)).abs() <= 1e-15 * sb);
+    assert!(d.largest_certified_delay.is_none());
+    assert!((d.taus[0] - 1e-3).abs() < 1e-15);
+    assert!((d.taus.last().unwrap() - 100.0 * cert.tau_max).abs() < 1e-9);
+    assert!(d.lambda_hat.windows(2).all(|w| w[1] <= w[0]), "decreasing");
+    // Each value is a lower bound of the root of g(l) = l - sb + su e^{l tau}: g < 0 there,
+    // and g > 0 a relative 1e-9 above (g increasing: the root is bracketed tightly).
+    let g = |l: f64, tau: f64| l - sb + su * (l * tau).exp();
+    for (&tau, &l) in d.taus.iter().zip(&d.lambda_hat) {
+        assert!(g(l, tau) <= 0.0, "tau = {tau}");
+        assert!(g(l * (1.0 + 1e-9) + 1e-300, tau) > 0.0, "tau = {tau}");
+    }
+    // tau_half from the closed form: lambda_hat there is half of lambda_hat(0).
+    let th = d.tau_half.unwrap();
+    let half = lambda_lower(sb, su, th).unwrap();
+    assert!((half - 0.5 * (sb - su)).abs() < 1e-9 * sb, "{half}");
+    assert!(d.caption().starts_with("The certificate holds for every delay"));
+    check_both(&|w| delay_figure(&d, w).unwrap(), "delay-tradeoff", 0.5);
+}
+
+#[test]
+fn delay_tradeoff_needs_a_certificate() {
+    let spec = load(&["protocol.delayed_gains=[3.0, 3.0, 3.0]"]);
+    let net = Network::build(&spec.topology).unwrap();
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
+    assert!(!cert.certified());
+    let e = delay_tradeoff(&cert).unwrap_err();
+    assert_eq!(
+        FigureError::from(e).to_string(),
+        "the formation is not certified (sigma_bar <= sigma_under), so there is no convergence rate lambda_hat to trade against the delay"
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    /// Remark 5: lambda_hat decreases as the delay grows, for any sigma_bar > sigma_under.
+    #[test]
+    fn lambda_hat_decreases_with_the_delay(
+        su in 0.0f64..2.0, gap in 1e-3f64..2.0, t1 in 0.0f64..5.0, dt in 0.0f64..5.0,
+    ) {
+        let sb = su + gap;
+        let a = lambda_lower(sb, su, t1).unwrap();
+        let b = lambda_lower(sb, su, t1 + dt).unwrap();
+        // Both are lower bounds within a few ulps of the roots; allow that slack.
+        prop_assert!(b <= a * (1.0 + 1e-12) + 1e-300);
+    }
 }
