@@ -57,8 +57,8 @@ pub fn bound_figure(sim: &Simulation, width: Width) -> Result<Figure, FigureErro
         .iter()
         .chain(&simd)
         .fold(0.0_f64, |m, p| m.max(p.1));
-    // At least a decade above the bound's top, and no more than 6 decades below it.
-    let lo = lo.max(hi * 1e-6);
+    // Some room above the top; at most 8 decades below it.
+    let lo = lo.max(hi * 1e-8);
     let y = (
         10f64.powf(lo.log10().floor()),
         10f64.powf((hi.log10() + 0.15).ceil()),

@@ -1,7 +1,7 @@
 //! The delay trade-off of Remark 5: lambda_hat against tau_max.
 
 use super::{
-    colour, draw_err, draw_mark, legend_row, nice_ticks, render, stroke, tick_label, Figure,
+    colour, draw_err, draw_mark, draw_rich, legend_row, render, stroke, tick_label, Figure,
     FigureError, Mark, Width, FONT_FAMILY,
 };
 use crate::report::delay::{DelayTradeoff, NotCertified};
@@ -46,12 +46,12 @@ where
     let inner = root.margin(m, m, m, (10.0 * s) as u32);
     let (top, body) = inner.split_vertically((12.0 * s) as u32);
     let mut items = vec![
-        (Mark::Line(colour(0), 1.0), "λ̂(τ)".to_string()),
-        (Mark::Dashed(GUIDE, 0.8), "σ̄ − σ̲ (τ = 0)".to_string()),
+        (Mark::Line(colour(0), 1.0), "λ\u{302}(τ)".to_string()),
+        (Mark::Dashed(GUIDE, 0.8), "σ\u{304} − σ\u{332} (τ = 0)".to_string()),
         (Mark::Dot(SPEC), format!("spec τ = {} s", d.tau_spec)),
     ];
     if d.tau_half.is_some() {
-        items.push((Mark::Ring(GUIDE), "λ̂ halved".to_string()));
+        items.push((Mark::Ring(GUIDE), "λ\u{302} halved".to_string()));
     }
     legend_row(&top, s, 36.0, &items)?;
     let tau = (d.taus[0], d.taus[d.taus.len() - 1]);
@@ -61,17 +61,15 @@ where
         .y_label_area_size((36.0 * s) as u32)
         .build_cartesian_2d((tau.0..tau.1).log_scale(), 0.0..ymax)
         .map_err(draw_err)?;
-    let yt = nice_ticks(0.0, ymax, 5);
-    let ys = if yt.len() >= 2 { yt[1] - yt[0] } else { 0.1 };
     chart
         .configure_mesh()
-        .x_desc("delay τ_max (s)")
-        .y_desc("rate λ̂ (1/s)")
+        .x_desc("delay τ (s)")
+        .y_desc("convergence rate (1/s)")
         .label_style(font(7.0))
         .axis_desc_style(font(8.0))
         .x_label_formatter(&|x| format_tau(*x))
-        .y_labels(yt.len() + 1)
-        .y_label_formatter(&|y| tick_label(*y, ys))
+        .y_labels(7)
+        .y_label_formatter(&|y| tick_label(*y))
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(225, 225, 225))
         .draw()
@@ -97,16 +95,16 @@ where
     if d.tau_spec > tau.0 {
         let at = chart.backend_coord(&(d.tau_spec, d.lambda_spec));
         draw_mark(root, Mark::Dot(SPEC), at, 6.0, s)?;
-        let label = format!("λ̂ = {:.4}", d.lambda_spec);
-        root.draw(&Text::new(
-            label,
-            (at.0 + (5.0 * s) as i32, at.1 - (3.0 * s) as i32),
-            font(7.0).color(&SPEC).pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Left,
-                plotters::style::text_anchor::VPos::Bottom,
-            )),
-        ))
-        .map_err(draw_err)?;
+        let label = format!("λ\u{302} = {:.4} 1/s", d.lambda_spec);
+        let f7 = TextStyle::from(font(7.0)).color(&SPEC);
+        draw_rich(
+            root,
+            &label,
+            (at.0 - (4.0 * s) as i32, at.1 + (9.0 * s) as i32),
+            &f7,
+            s,
+        )
+        .map(|_| ())?;
     }
     // gamma does not depend on the delay: one note, bottom left of the plot.
     let corner = chart.backend_coord(&(tau.0, 0.0));

@@ -1,7 +1,7 @@
 //! The seed's Fig. 2: the desired formation at t = 0 and the leader's reference trajectory.
 
 use super::{
-    colour, draw_err, draw_mark, legend_row, nice_ticks, render, stroke, tick_label, Figure,
+    colour, draw_err, draw_mark, legend_row, render, stroke, tick_label, Figure,
     FigureError, Mark, Width, FONT_FAMILY,
 };
 use crate::network::Network;
@@ -123,29 +123,27 @@ where
         (Mark::Triangle(BLACK), "leader".to_string()),
         (
             Mark::Line(REFERENCE, 1.0),
-            format!("reference, {:.0} s", sc.horizon),
+            format!("reference ({:.0} s)", sc.horizon),
         ),
     ];
     match sc.circle {
         Some(c) if c.iter().copied().max().unwrap_or(0) <= 4 => {
             let k = c.iter().copied().max().unwrap_or(0);
             for j in 1..=k {
-                legend.push((Mark::Dot(colour(j as usize - 1)), format!("circle {j}")));
+                let label = if j == 1 { "circle 1".to_string() } else { j.to_string() };
+                legend.push((Mark::Dot(colour(j as usize - 1)), label));
             }
         }
         Some(_) => legend.push((Mark::Dot(colour(0)), "robots by circle".into())),
         None => legend.push((Mark::Dot(colour(0)), "agents".into())),
     }
-    legend_row(&top, s, LEFT, &legend)?;
+    legend_row(&top, s, 0.0, &legend)?;
     let mut chart = ChartBuilder::on(&body)
         .margin_right((RIGHT * s) as u32)
         .x_label_area_size((BOTTOM * s) as u32)
         .y_label_area_size((LEFT * s) as u32)
         .build_cartesian_2d(sc.x.0..sc.x.1, sc.y.0..sc.y.1)
         .map_err(draw_err)?;
-    let xt = nice_ticks(sc.x.0, sc.x.1, 6);
-    let yt = nice_ticks(sc.y.0, sc.y.1, 5);
-    let (xs, ys) = (step_of(&xt), step_of(&yt));
     chart
         .configure_mesh()
         .x_desc("x (m)")
@@ -153,10 +151,10 @@ where
         .label_style(font(7.0))
         .axis_desc_style(font(8.0))
         .disable_mesh()
-        .x_labels(xt.len() + 1)
-        .y_labels(yt.len() + 1)
-        .x_label_formatter(&|v| tick_label(*v, xs))
-        .y_label_formatter(&|v| tick_label(*v, ys))
+        .x_labels(8)
+        .y_labels(8)
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .draw()
         .map_err(draw_err)?;
     let thin = ShapeStyle::from(&LINK).stroke_width(stroke(0.4, s));
@@ -211,12 +209,4 @@ where
 
 fn tuple(p: [f64; 2]) -> (f64, f64) {
     (p[0], p[1])
-}
-
-fn step_of(t: &[f64]) -> f64 {
-    if t.len() >= 2 {
-        t[1] - t[0]
-    } else {
-        1.0
-    }
 }

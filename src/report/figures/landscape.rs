@@ -1,7 +1,7 @@
 //! The certificate landscape: the margin sigma_bar - sigma_under over the transform.
 
 use super::{
-    colour, draw_err, draw_mark, legend_row, nice_ticks, render, stroke, tick_label, viridis,
+    colour, draw_err, draw_mark, draw_rich, legend_row, render, stroke, tick_label, viridis,
     Figure, FigureError, Mark, Width, FONT_FAMILY,
 };
 use crate::report::landscape::{Landscape, LandscapeKind};
@@ -12,7 +12,8 @@ use plotters::prelude::*;
 const LEVELS: usize = 64;
 const UNCERTIFIED: RGBColor = RGBColor(222, 222, 222);
 const CONTOUR: RGBColor = RGBColor(0, 0, 0);
-const MARGIN_LABEL: &str = "margin σ̄ − σ̲";
+/// The margin written as the paper writes it (drawn by `draw_rich`).
+const MARGIN_SYMBOL: &str = "σ\u{304} − σ\u{332}";
 
 /// q = 2: heat map of the margin over (alpha_1, alpha_2) in viridis where it is positive,
 /// light grey where it is not, the boundary margin = 0 as a black contour (marching
@@ -203,7 +204,7 @@ where
         s,
         34.0,
         &[
-            (Mark::Line(CONTOUR, 0.9), "margin = 0".into()),
+            (Mark::Line(CONTOUR, 0.7), "margin = 0".into()),
             (Mark::Dot(UNCERTIFIED), "not certified".into()),
             (Mark::Cross(BLACK), format!("T ({})", l.objective_label)),
         ],
@@ -222,9 +223,6 @@ where
                 .map(|&(x0, x1, y0, y1, c)| Rectangle::new([(x0, y0), (x1, y1)], c.filled())),
         )
         .map_err(draw_err)?;
-    let xt = nice_ticks(x.0, x.1, 6);
-    let yt = nice_ticks(y.0, y.1, 6);
-    let (xs, ys) = (step(&xt), step(&yt));
     chart
         .configure_mesh()
         .x_desc(alpha_name(0))
@@ -232,13 +230,13 @@ where
         .label_style(font(7.0))
         .axis_desc_style(font(8.0))
         .disable_mesh()
-        .x_labels(xt.len() + 1)
-        .y_labels(yt.len() + 1)
-        .x_label_formatter(&|v| tick_label(*v, xs))
-        .y_label_formatter(&|v| tick_label(*v, ys))
+        .x_labels(8)
+        .y_labels(10)
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .draw()
         .map_err(draw_err)?;
-    let line = ShapeStyle::from(&CONTOUR).stroke_width(stroke(0.9, s));
+    let line = ShapeStyle::from(&CONTOUR).stroke_width(stroke(0.7, s));
     chart
         .draw_series(
             map.contour
@@ -259,12 +257,10 @@ where
     let (tw, th) = root.estimate_text_size(&label, &f7).map_err(draw_err)?;
     let plot = chart.plotting_area().get_pixel_range();
     let gap = (5.0 * s) as i32;
-    // Right of the cross unless that leaves the plot; above it unless that leaves the plot.
-    let tx = if at.0 + gap + tw as i32 <= plot.0.end {
-        at.0 + gap
-    } else {
-        at.0 - gap - tw as i32
-    };
+    // Centred above the cross (below it when that leaves the plot), kept inside the plot.
+    let tx = (at.0 - tw as i32 / 2)
+        .min(plot.0.end - gap - tw as i32)
+        .max(plot.0.start + gap);
     let ty = if at.1 - gap - (th as i32) >= plot.1.start {
         at.1 - gap - th as i32
     } else {
@@ -301,8 +297,10 @@ where
 {
     let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
     let top = if max > 0.0 { max } else { 1.0 };
+    let f8 = TextStyle::from(font(8.0));
+    draw_rich(area, MARGIN_SYMBOL, (0, (5.0 * s) as i32), &f8, s)?;
     let mut bar = ChartBuilder::on(area)
-        .margin_top((4.0 * s) as u32)
+        .margin_top((13.0 * s) as u32)
         .margin_right((2.0 * s) as u32)
         .x_label_area_size((22.0 * s) as u32)
         .right_y_label_area_size((34.0 * s) as u32)
@@ -319,16 +317,14 @@ where
         )
     }))
     .map_err(draw_err)?;
-    let yt = nice_ticks(0.0, top, 5);
-    let ys = step(&yt);
     bar.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_desc(MARGIN_LABEL)
+        .y_desc("margin")
         .label_style(font(7.0))
         .axis_desc_style(font(8.0))
-        .y_labels(yt.len() + 1)
-        .y_label_formatter(&|v| tick_label(*v, ys))
+        .y_labels(7)
+        .y_label_formatter(&|v| tick_label(*v))
         .draw()
         .map_err(draw_err)?;
     Ok(())
@@ -365,9 +361,6 @@ where
         .y_label_area_size((40.0 * s) as u32)
         .build_cartesian_2d(x.0..x.1, y.0 - pad..y.1 + pad)
         .map_err(draw_err)?;
-    let xt = nice_ticks(x.0, x.1, 6);
-    let yt = nice_ticks(y.0 - pad, y.1 + pad, 5);
-    let (xs, ys) = (step(&xt), step(&yt));
     chart
         .configure_mesh()
         .x_desc(if slices.len() == 1 {
@@ -375,13 +368,13 @@ where
         } else {
             "αₖ (others at T)".to_string()
         })
-        .y_desc(MARGIN_LABEL)
+        .y_desc("certificate margin")
         .label_style(font(7.0))
         .axis_desc_style(font(8.0))
-        .x_labels(xt.len() + 1)
-        .y_labels(yt.len() + 1)
-        .x_label_formatter(&|v| tick_label(*v, xs))
-        .y_label_formatter(&|v| tick_label(*v, ys))
+        .x_labels(8)
+        .y_labels(7)
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(225, 225, 225))
         .draw()
@@ -412,14 +405,6 @@ where
         draw_mark(root, Mark::Cross(BLACK), at, 6.0, s)?;
     }
     Ok(())
-}
-
-fn step(t: &[f64]) -> f64 {
-    if t.len() >= 2 {
-        t[1] - t[0]
-    } else {
-        1.0
-    }
 }
 
 fn fmt3(v: f64) -> String {

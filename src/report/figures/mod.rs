@@ -160,23 +160,6 @@ pub(crate) fn viridis(v: f64) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
-/// "Nice" tick values covering [lo, hi]: about `target` steps of 1, 2 or 5 times a power of 10.
-pub(crate) fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
-    if !(hi > lo) || !lo.is_finite() || !hi.is_finite() {
-        return vec![lo];
-    }
-    let raw = (hi - lo) / target.max(1) as f64;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|st| *st >= raw)
-        .unwrap_or(10.0 * mag);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
-    (first..=last).map(|k| k as f64 * step).collect()
-}
-
 /// How one legend entry is drawn.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Mark {
@@ -265,30 +248,88 @@ where
     let y = hgt as i32 / 2;
     let mut x = (left * s) as i32;
     for (mark, text) in items {
-        draw_mark(area, *mark, (x + (6.0 * s) as i32, y), 4.0, s)?;
-        x += (15.0 * s) as i32;
-        let (tw, _) = area.estimate_text_size(text, &font).map_err(draw_err)?;
-        area.draw(&Text::new(
-            text.clone(),
-            (x, y),
-            font.clone().pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Left,
-                plotters::style::text_anchor::VPos::Center,
-            )),
-        ))
-        .map_err(draw_err)?;
-        x += tw as i32 + (10.0 * s) as i32;
+        draw_mark(area, *mark, (x + (5.0 * s) as i32, y), 4.0, s)?;
+        x += (12.0 * s) as i32;
+        let tw = draw_rich(area, text, (x, y), &font, s)?;
+        x += tw + (8.0 * s) as i32;
     }
     Ok(())
 }
 
-/// A tick label with no more digits than the tick spacing `step` needs.
-pub(crate) fn tick_label(v: f64, step: f64) -> String {
-    let digits = if step > 0.0 && step.is_finite() {
-        (-(step.log10().floor())).max(0.0) as usize
-    } else {
-        1
+/// A tick label: at most 3 decimals, trailing zeros dropped ("0.5", "1", "-1.25", "0").
+pub(crate) fn tick_label(v: f64) -> String {
+    let t = format!("{v:.3}");
+    let t = t.trim_end_matches('0').trim_end_matches('.');
+    match t {
+        "-0" | "" => "0".to_string(),
+        other => other.to_string(),
+    }
+}
+
+/// Draw `text` with its left edge at x and vertically centred on y, returning its width in
+/// pixels. The renderer places glyphs by advance only, so combining marks would float: a
+/// base letter followed by U+0304 (macron) gets a line above it, by U+0332 (low line) a line
+/// below it, by U+0302 (circumflex) a hat, all drawn as strokes (sigma_bar, sigma_under and
+/// lambda_hat as the paper writes them).
+pub(crate) fn draw_rich<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    (x, y): (i32, i32),
+    style: &TextStyle<'_>,
+    s: f64,
+) -> Result<i32, FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let anchored = style.pos(Pos::new(HPos::Left, VPos::Center));
+    let chars: Vec<char> = text.chars().collect();
+    let mut x = x;
+    let x_start = x;
+    let mut run = String::new();
+    let flush = |run: &mut String, x: &mut i32| -> Result<(), FigureError> {
+        if run.is_empty() {
+            return Ok(());
+        }
+        let (w, _) = area.estimate_text_size(run, style).map_err(draw_err)?;
+        area.draw(&Text::new(run.clone(), (*x, y), anchored.clone()))
+            .map_err(draw_err)?;
+        *x += w as i32;
+        run.clear();
+        Ok(())
     };
-    let v = if v.abs() < step * 1e-9 { 0.0 } else { v };
-    format!("{v:.digits$}")
+    let (_, em) = area.estimate_text_size("σ", style).map_err(draw_err)?;
+    let (r, g, b) = style.color.rgb;
+    let line = ShapeStyle::from(&RGBColor(r, g, b)).stroke_width(stroke(0.5, s));
+    let mut k = 0;
+    while k < chars.len() {
+        let c = chars[k];
+        let mark = chars.get(k + 1).copied();
+        if matches!(mark, Some('\u{304}' | '\u{332}' | '\u{302}')) {
+            flush(&mut run, &mut x)?;
+            let base = c.to_string();
+            let (w, _) = area.estimate_text_size(&base, style).map_err(draw_err)?;
+            area.draw(&Text::new(base, (x, y), anchored.clone()))
+                .map_err(draw_err)?;
+            let (l, r) = (x + (w as f64 * 0.12) as i32, x + (w as f64 * 0.88) as i32);
+            let half = em as i32 / 2;
+            let deco = match mark {
+                Some('\u{304}') => vec![(l, y - half - 1), (r, y - half - 1)],
+                Some('\u{332}') => vec![(l, y + half + 1), (r, y + half + 1)],
+                _ => {
+                    let m = (l + r) / 2;
+                    let top = y - half - (1.5 * s) as i32;
+                    vec![(l, y - half + (0.5 * s) as i32), (m, top), (r, y - half + (0.5 * s) as i32)]
+                }
+            };
+            area.draw(&PathElement::new(deco, line)).map_err(draw_err)?;
+            x += w as i32;
+            k += 2;
+        } else {
+            run.push(c);
+            k += 1;
+        }
+    }
+    flush(&mut run, &mut x)?;
+    Ok(x - x_start)
 }
