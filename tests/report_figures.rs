@@ -84,7 +84,12 @@ fn check_both(make: &dyn Fn(Width) -> Figure, name: &str, max_ink: f64) {
     let again = make(Width::Column);
     assert_eq!(col.png, again.png, "{name}: PNG deterministic");
     assert_eq!(col.svg, again.svg, "{name}: SVG deterministic");
-    check_ink(&make(Width::Double), 2145, &format!("{name}-double"), max_ink);
+    check_ink(
+        &make(Width::Double),
+        2145,
+        &format!("{name}-double"),
+        max_ink,
+    );
 }
 
 #[test]
@@ -103,7 +108,9 @@ fn formation_figure_draws_the_seed_formation_and_other_families() {
         ("kind = \"grid\"\nrows = 3\ncols = 4", "formation-grid"),
         ("kind = \"path\"\nagents = 6", "formation-path"),
     ] {
-        let src = seed.replacen("kind = \"circles\"", kind, 1).replacen("circles = 10 ", "", 1);
+        let src = seed
+            .replacen("kind = \"circles\"", kind, 1)
+            .replacen("circles = 10 ", "", 1);
         let sp = spec::parse(&src, "family.toml", &[]).unwrap();
         let net = Network::build(&sp.topology).unwrap();
         let f = formation_figure(&net, &[0.04, 0.0], 40.0, Width::Column).unwrap();
@@ -140,7 +147,10 @@ fn bound_figure_and_the_recorded_p_norm_deviation() {
     for (r, &t) in tr.times.iter().enumerate() {
         let row = &tr.deviations[r * sim.agents..(r + 1) * sim.agents];
         let m = row.iter().fold(0.0_f64, |a, &b| a.max(b));
-        assert!((tr.max_norm[r] - m).abs() <= 1e-15 * m.max(1e-300), "t = {t}");
+        assert!(
+            (tr.max_norm[r] - m).abs() <= 1e-15 * m.max(1e-300),
+            "t = {t}"
+        );
         assert!(tr.max_norm[r] <= terms.at(t), "(5) at t = {t}");
     }
     check_both(&|w| bound_figure(&sim, w).unwrap(), "bound5", 0.5);
@@ -157,7 +167,11 @@ fn bound_figure_and_the_recorded_p_norm_deviation() {
 #[test]
 fn bound_figure_max_norm_is_the_inf_norm_for_p_inf() {
     // Independent of the 2-norm columns: |v|_inf <= |v|_2 <= sqrt(2) |v|_inf for n = 2.
-    let spec = load(&["topology.circles=2", "simulation.horizon=10", "certificate.norm=\"inf\""]);
+    let spec = load(&[
+        "topology.circles=2",
+        "simulation.horizon=10",
+        "certificate.norm=\"inf\"",
+    ]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let mut opts = SimOptions::from_spec(&spec);
@@ -178,7 +192,9 @@ fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     assert!(cert.certified());
-    let l = landscape(&spec, &net, &cert).unwrap().expect("q = 2 has a map");
+    let l = landscape(&spec, &net, &cert)
+        .unwrap()
+        .expect("q = 2 has a map");
     let (p, _) = scalecert::certify::problem(&spec, &net, cert.norm).unwrap();
     let approx = |a: &[f64]| {
         let iv: Vec<Interval> = a.iter().map(|&x| Interval::point(x)).collect();
@@ -201,7 +217,10 @@ fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
     // skipped on the grid, does not enter the margin).
     for &(r, c) in &[(0, 0), (80, 80), (17, 133), (160, 160)] {
         let m = approx(&[alpha1[c], alpha2[r]]);
-        assert!((margin[r * 161 + c] - m).abs() <= 1e-14 * (1.0 + m.abs()), "node {r}, {c}");
+        assert!(
+            (margin[r * 161 + c] - m).abs() <= 1e-14 * (1.0 + m.abs()),
+            "node {r}, {c}"
+        );
     }
     // The node nearest the optimum is certified, and so is the optimum itself.
     let near = |a: &[f64], x: f64| {
@@ -209,14 +228,22 @@ fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
             .min_by(|&i, &j| (a[i] - x).abs().total_cmp(&(a[j] - x).abs()))
             .unwrap()
     };
-    let (c, r) = (near(alpha1, cert.transform[0]), near(alpha2, cert.transform[1]));
+    let (c, r) = (
+        near(alpha1, cert.transform[0]),
+        near(alpha2, cert.transform[1]),
+    );
     assert!(margin[r * 161 + c] > 0.0);
     assert!((l.optimum_margin - approx(&cert.transform)).abs() <= 1e-14);
     // The rigorous margin is a lower bound of the true one; the float estimate differs from
     // the true margin by rounding only (eigenvalues of 6 x 6 matrices, ~1e-15 relative), the
     // rigorous one by its verified-eigenvalue slack (~1e-12 here): agree to 1e-9.
     assert!(cert.margin <= l.optimum_margin + 1e-12);
-    assert!(l.optimum_margin - cert.margin < 1e-9, "{} vs {}", l.optimum_margin, cert.margin);
+    assert!(
+        l.optimum_margin - cert.margin < 1e-9,
+        "{} vs {}",
+        l.optimum_margin,
+        cert.margin
+    );
     // The window is padded beyond the island: its border is not certified.
     assert!(margin[0] <= 0.0 && margin[161 * 161 - 1] <= 0.0);
     check_both(&|w| landscape_figure(&l, w).unwrap(), "landscape", 1.0);
@@ -232,7 +259,9 @@ fn landscape_slices_for_one_layer_and_none_for_plain_delays() {
     ]);
     let net = Network::build(&one.topology).unwrap();
     let cert = certify(&one, &net, &CertifyOptions::from_spec(&one)).unwrap();
-    let l = landscape(&one, &net, &cert).unwrap().expect("q = 1 has slices");
+    let l = landscape(&one, &net, &cert)
+        .unwrap()
+        .expect("q = 1 has slices");
     let LandscapeKind::Slices(sl) = &l.kind else {
         panic!("q = 1 gives slices");
     };
@@ -275,7 +304,9 @@ fn delay_tradeoff_of_the_seed() {
     let th = d.tau_half.unwrap();
     let half = lambda_lower(sb, su, th).unwrap();
     assert!((half - 0.5 * (sb - su)).abs() < 1e-9 * sb, "{half}");
-    assert!(d.caption().starts_with("The certificate holds for every delay"));
+    assert!(d
+        .caption()
+        .starts_with("The certificate holds for every delay"));
     check_both(&|w| delay_figure(&d, w).unwrap(), "delay-tradeoff", 0.5);
 }
 

@@ -172,10 +172,10 @@ pub fn landscape(
         };
         let mut slices = Vec::with_capacity(q);
         let mut axes = Vec::with_capacity(q);
-        for k in 0..q {
+        for (k, &opt_k) in opt.iter().enumerate() {
             let coarse = linspace(-h, h, COARSE.1);
             let pos: Vec<bool> = along(k, &coarse).iter().map(|&m| m > 0.0).collect();
-            let w = window(&coarse, &pos, opt[k], h);
+            let w = window(&coarse, &pos, opt_k, h);
             let alpha = linspace(w.0, w.1, FINE.1);
             let margin = along(k, &alpha);
             slices.push(Slice { k, alpha, margin });

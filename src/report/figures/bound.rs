@@ -53,10 +53,7 @@ pub fn bound_figure(sim: &Simulation, width: Width) -> Result<Figure, FigureErro
         ));
     }
     let lo = simd.iter().fold(f64::INFINITY, |m, p| m.min(p.1));
-    let hi = bound
-        .iter()
-        .chain(&simd)
-        .fold(0.0_f64, |m, p| m.max(p.1));
+    let hi = bound.iter().chain(&simd).fold(0.0_f64, |m, p| m.max(p.1));
     // Some room above the top; at most 8 decades below it.
     let lo = lo.max(hi * 1e-8);
     let y = (
@@ -102,10 +99,7 @@ where
                 Mark::Line(colour(0), 1.0),
                 format!("max\u{1d62} |x\u{1d62} − x\u{1d62}*|{}", subscript(&norm)),
             ),
-            (
-                Mark::Ring(WORST),
-                format!("worst ratio {:.3}", d.tightness),
-            ),
+            (Mark::Ring(WORST), format!("worst ratio {:.3}", d.tightness)),
         ],
     )?;
     let mut chart = ChartBuilder::on(&body)

@@ -47,7 +47,10 @@ where
     let (top, body) = inner.split_vertically((12.0 * s) as u32);
     let mut items = vec![
         (Mark::Line(colour(0), 1.0), "λ\u{302}(τ)".to_string()),
-        (Mark::Dashed(GUIDE, 0.8), "σ\u{304} − σ\u{332} (τ = 0)".to_string()),
+        (
+            Mark::Dashed(GUIDE, 0.8),
+            "σ\u{304} − σ\u{332} (τ = 0)".to_string(),
+        ),
         (Mark::Dot(SPEC), format!("spec τ = {} s", d.tau_spec)),
     ];
     if d.tau_half.is_some() {
@@ -108,7 +111,10 @@ where
     }
     // gamma does not depend on the delay: one note, bottom left of the plot.
     let corner = chart.backend_coord(&(tau.0, 0.0));
-    let note = format!("γ = {:.3} and the certificate hold for every delay", d.gamma);
+    let note = format!(
+        "γ = {:.3} and the certificate hold for every delay",
+        d.gamma
+    );
     root.draw(&Text::new(
         note,
         (corner.0 + (5.0 * s) as i32, corner.1 - (5.0 * s) as i32),

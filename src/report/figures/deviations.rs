@@ -1,7 +1,7 @@
 //! The seed's Fig. 4: every robot's deviation over time.
 
-use crate::sim::Simulation;
 use super::{colour, draw_err, render, Figure, FigureError, Width, FONT_FAMILY};
+use crate::sim::Simulation;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

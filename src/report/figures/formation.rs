@@ -1,8 +1,8 @@
 //! The seed's Fig. 2: the desired formation at t = 0 and the leader's reference trajectory.
 
 use super::{
-    colour, draw_err, draw_mark, legend_row, render, stroke, tick_label, Figure,
-    FigureError, Mark, Width, FONT_FAMILY,
+    colour, draw_err, draw_mark, legend_row, render, stroke, tick_label, Figure, FigureError, Mark,
+    Width, FONT_FAMILY,
 };
 use crate::network::Network;
 use plotters::coord::Shift;
@@ -130,7 +130,11 @@ where
         Some(c) if c.iter().copied().max().unwrap_or(0) <= 4 => {
             let k = c.iter().copied().max().unwrap_or(0);
             for j in 1..=k {
-                let label = if j == 1 { "circle 1".to_string() } else { j.to_string() };
+                let label = if j == 1 {
+                    "circle 1".to_string()
+                } else {
+                    j.to_string()
+                };
                 legend.push((Mark::Dot(colour(j as usize - 1)), label));
             }
         }

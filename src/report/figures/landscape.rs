@@ -80,10 +80,15 @@ impl Map {
             .filter(|v| v.is_finite())
             .fold(0.0_f64, f64::max);
         let level = |v: f64| -> Option<usize> {
-            (v > 0.0 && max > 0.0).then(|| ((v / max * LEVELS as f64).ceil() as usize).clamp(1, LEVELS))
+            (v > 0.0 && max > 0.0)
+                .then(|| ((v / max * LEVELS as f64).ceil() as usize).clamp(1, LEVELS))
         };
         let cell = |a: &[f64], k: usize| -> (f64, f64) {
-            let lo = if k == 0 { a[0] } else { 0.5 * (a[k - 1] + a[k]) };
+            let lo = if k == 0 {
+                a[0]
+            } else {
+                0.5 * (a[k - 1] + a[k])
+            };
             let hi = if k + 1 == a.len() {
                 a[k]
             } else {
@@ -352,9 +357,12 @@ where
         .collect();
     items.push((Mark::Cross(BLACK), format!("T ({})", l.objective_label)));
     legend_row(&top, s, 40.0, &items)?;
-    let x = l.axes.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, w| {
-        (a.0.min(w.0), a.1.max(w.1))
-    });
+    let x = l
+        .axes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, w| {
+            (a.0.min(w.0), a.1.max(w.1))
+        });
     let pad = 0.06 * (y.1 - y.0).max(1e-12);
     let mut chart = ChartBuilder::on(&body)
         .x_label_area_size((22.0 * s) as u32)

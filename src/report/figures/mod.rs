@@ -130,7 +130,6 @@ pub(crate) fn render(
 
 use image::ImageEncoder;
 
-
 /// Stroke width in backend pixels for a line of `pt` points at scale `s` (at least 1 px).
 pub(crate) fn stroke(pt: f64, s: f64) -> u32 {
     (pt * s).round().max(1.0) as u32
@@ -153,7 +152,11 @@ pub(crate) fn viridis(v: f64) -> RGBColor {
         (255.0, (253, 231, 37)),
     ];
     let x = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) } * 255.0;
-    let k = V.iter().rposition(|e| e.0 <= x).unwrap_or(0).min(V.len() - 2);
+    let k = V
+        .iter()
+        .rposition(|e| e.0 <= x)
+        .unwrap_or(0)
+        .min(V.len() - 2);
     let ((x0, a), (x1, b)) = (V[k], V[k + 1]);
     let f = ((x - x0) / (x1 - x0)).clamp(0.0, 1.0);
     let mix = |p: u8, q: u8| (p as f64 + f * (q as f64 - p as f64)).round() as u8;
@@ -201,8 +204,11 @@ where
             let seg = (h as f64 * 0.9).round() as i32;
             for k in 0..2 {
                 let x0 = x - 2 * h + k * (2 * h + seg / 2);
-                area.draw(&PathElement::new(vec![(x0, y), (x0 + seg + h / 2, y)], style))
-                    .map_err(draw_err)?;
+                area.draw(&PathElement::new(
+                    vec![(x0, y), (x0 + seg + h / 2, y)],
+                    style,
+                ))
+                .map_err(draw_err)?;
             }
             Ok(())
         }
@@ -217,10 +223,16 @@ where
             .map_err(draw_err),
         Mark::Cross(c) => {
             let style = ShapeStyle::from(&c).stroke_width(stroke(1.0, s));
-            area.draw(&PathElement::new(vec![(x - h, y - h), (x + h, y + h)], style))
-                .map_err(draw_err)?;
-            area.draw(&PathElement::new(vec![(x - h, y + h), (x + h, y - h)], style))
-                .map_err(draw_err)
+            area.draw(&PathElement::new(
+                vec![(x - h, y - h), (x + h, y + h)],
+                style,
+            ))
+            .map_err(draw_err)?;
+            area.draw(&PathElement::new(
+                vec![(x - h, y + h), (x + h, y - h)],
+                style,
+            ))
+            .map_err(draw_err)
         }
         Mark::Ring(c) => area
             .draw(&Circle::new(
@@ -318,8 +330,8 @@ where
                 Some('\u{332}') => vec![(l, y + half + 1), (r, y + half + 1)],
                 _ => {
                     let m = (l + r) / 2;
-                    let top = y - half - (1.5 * s) as i32;
-                    vec![(l, y - half + (0.5 * s) as i32), (m, top), (r, y - half + (0.5 * s) as i32)]
+                    let base = y - half - (0.2 * s) as i32;
+                    vec![(l, base), (m, base - (1.4 * s) as i32), (r, base)]
                 }
             };
             area.draw(&PathElement::new(deco, line)).map_err(draw_err)?;

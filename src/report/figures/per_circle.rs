@@ -1,7 +1,7 @@
 //! The seed's Fig. 3: the largest deviation per circle over a sweep.
 
-use crate::sim::Sweep;
 use super::{colour, draw_err, render, Figure, FigureError, Width, FONT_FAMILY};
+use crate::sim::Sweep;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -72,4 +72,3 @@ pub fn per_circle_figure(sweep: &Sweep, width: Width) -> Result<Figure, FigureEr
         plot(r, s, &ys, range)
     })
 }
-
