@@ -20,6 +20,20 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Simulate the circles family for every number of circles and flag amplification.
     Sweep(SweepArgs),
+    /// Write the full report: HTML, PDF, paper figures, LaTeX table and JSON results.
+    Report(ReportArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ReportArgs {
+    /// The formation spec (TOML).
+    pub spec: PathBuf,
+    /// The report directory (created; an earlier report there is replaced atomically).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 #[derive(Debug, clap::Args)]

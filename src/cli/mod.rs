@@ -3,6 +3,7 @@
 //! This is the only module that touches the file system and the terminal.
 
 mod args;
+mod report;
 
 use crate::certify::{certify, CertifyOptions};
 use crate::network;
@@ -86,6 +87,7 @@ pub fn run(args: Vec<std::ffi::OsString>) -> Result<u8> {
         Command::Certify(a) => run_certify(a),
         Command::Simulate(a) => run_simulate(a),
         Command::Sweep(a) => run_sweep(a),
+        Command::Report(a) => report::run(a),
     }
 }
 

@@ -290,7 +290,7 @@ fn leader_bits(agents: usize, links: &LeaderLinks) -> Result<(Vec<u64>, usize), 
     match links {
         LeaderLinks::All => {
             let mut bits = vec![u64::MAX; words];
-            if agents % 64 != 0 {
+            if !agents.is_multiple_of(64) {
                 bits[words - 1] = (1u64 << (agents % 64)) - 1;
             }
             Ok((bits, agents))

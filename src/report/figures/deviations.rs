@@ -87,8 +87,18 @@ pub fn deviations_figure(
                     colour(circle_of.get(*i).copied().unwrap_or(1) as usize - 1)
                 };
                 let style = ShapeStyle::from(&c).stroke_width((0.8 * s).max(1.0) as u32);
+                // Drop points that move the drawn line by less than 0.2 pt: invisible at any
+                // zoom a paper is read at, and it keeps the SVG of 220 robots small.
+                let px: Vec<(f64, f64)> = pts
+                    .iter()
+                    .map(|p| {
+                        let (x, y) = chart.backend_coord(p);
+                        (f64::from(x), f64::from(y))
+                    })
+                    .collect();
+                let keep = super::simplify(&px, 0.2 * s);
                 chart
-                    .draw_series(LineSeries::new(pts.iter().copied(), style))
+                    .draw_series(LineSeries::new(keep.iter().map(|&k| pts[k]), style))
                     .map_err(draw_err)?;
             }
         }

@@ -23,7 +23,7 @@ use plotters::prelude::*;
 use std::sync::Once;
 
 /// The embedded font and the family name figures use.
-static DEJAVU: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+pub(crate) static DEJAVU: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 pub const FONT_FAMILY: &str = "DejaVu Sans";
 
 fn register_font() {
@@ -344,4 +344,79 @@ where
     }
     flush(&mut run, &mut x)?;
     Ok(x - x_start)
+}
+
+/// Ramer-Douglas-Peucker: the indices of the points of the polyline `pts` to keep so that no
+/// dropped point lies farther than `eps` from the simplified line (both in drawing units).
+/// The first and last points are always kept; the result is in order.
+pub(crate) fn simplify(pts: &[(f64, f64)], eps: f64) -> Vec<usize> {
+    let n = pts.len();
+    if n <= 2 {
+        return (0..n).collect();
+    }
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[n - 1] = true;
+    let mut stack = vec![(0usize, n - 1)];
+    while let Some((a, b)) = stack.pop() {
+        let (ax, ay) = pts[a];
+        let (bx, by) = pts[b];
+        let (dx, dy) = (bx - ax, by - ay);
+        let len = (dx * dx + dy * dy).sqrt();
+        let mut worst = (0.0_f64, a);
+        for (k, &(x, y)) in pts.iter().enumerate().take(b).skip(a + 1) {
+            let d = if len > 0.0 {
+                ((x - ax) * dy - (y - ay) * dx).abs() / len
+            } else {
+                ((x - ax).powi(2) + (y - ay).powi(2)).sqrt()
+            };
+            if d > worst.0 {
+                worst = (d, k);
+            }
+        }
+        if worst.0 > eps {
+            keep[worst.1] = true;
+            stack.push((a, worst.1));
+            stack.push((worst.1, b));
+        }
+    }
+    (0..n).filter(|&k| keep[k]).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::simplify;
+
+    #[test]
+    fn simplify_keeps_every_point_farther_than_eps_and_drops_collinear_ones() {
+        // A straight line with one spike: only the ends and the spike (and its neighbours
+        // where the line bends) survive.
+        let mut pts: Vec<(f64, f64)> = (0..101).map(|k| (f64::from(k), 0.0)).collect();
+        pts[50].1 = 5.0;
+        let keep = simplify(&pts, 0.1);
+        assert_eq!(keep, vec![0, 49, 50, 51, 100]);
+        // Every dropped point is within eps of the kept polyline (checked independently
+        // against the segment between its kept neighbours).
+        let wave: Vec<(f64, f64)> = (0..400)
+            .map(|k| (f64::from(k) * 0.5, (f64::from(k) * 0.05).sin() * 20.0))
+            .collect();
+        let keep = simplify(&wave, 0.2);
+        assert!(
+            keep.len() < wave.len() / 2,
+            "{} of {}",
+            keep.len(),
+            wave.len()
+        );
+        for w in keep.windows(2) {
+            let ((ax, ay), (bx, by)) = (wave[w[0]], wave[w[1]]);
+            for &(x, y) in &wave[w[0] + 1..w[1]] {
+                let t = (x - ax) / (bx - ax);
+                let on = ay + t * (by - ay);
+                // Perpendicular distance <= vertical distance; the vertical one bounds it.
+                let dist =
+                    ((y - on) * (bx - ax)).abs() / ((bx - ax).powi(2) + (by - ay).powi(2)).sqrt();
+                assert!(dist <= 0.2 + 1e-12, "{dist}");
+            }
+        }
+    }
 }

@@ -1,0 +1,368 @@
+//! `scalecert report`: the committed seed report is what the README's main command writes,
+//! byte for byte; the HTML works in a real browser; the PDF has its pages, its text and its
+//! fonts; bad output directories are refused; user strings are escaped.
+
+use assert_cmd::Command;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scalecert() -> Command {
+    Command::cargo_bin("scalecert").expect("binary builds")
+}
+
+/// Every file under `dir`, by relative path.
+fn files_under(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    fn walk(base: &Path, dir: &Path, out: &mut BTreeMap<String, Vec<u8>>) {
+        for e in std::fs::read_dir(dir).expect("readable directory") {
+            let p = e.expect("entry").path();
+            if p.is_dir() {
+                walk(base, &p, out);
+            } else {
+                let rel = p.strip_prefix(base).expect("under base");
+                out.insert(
+                    rel.to_string_lossy().replace('\\', "/"),
+                    std::fs::read(&p).expect("readable file"),
+                );
+            }
+        }
+    }
+    let mut out = BTreeMap::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+/// The seed report generated once per test binary, the way the README's main command does
+/// (`report examples/seed.toml --out reports/seed`, run from a checkout's root): a copy of the
+/// example in a scratch directory, so the recorded command and paths are the same.
+fn generated() -> &'static Path {
+    static DIR: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
+    let (_, root) = DIR.get_or_init(|| {
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let root = tmp.path().to_path_buf();
+        std::fs::create_dir_all(root.join("examples")).expect("mkdir");
+        std::fs::copy(
+            repo().join("examples/seed.toml"),
+            root.join("examples/seed.toml"),
+        )
+        .expect("copy seed");
+        scalecert()
+            .current_dir(&root)
+            .args(["report", "examples/seed.toml", "--out", "reports/seed"])
+            .assert()
+            .code(0);
+        (tmp, root)
+    });
+    DIR.get()
+        .map(|(_, r)| r.as_path())
+        .unwrap_or(root.as_path())
+}
+
+fn seed_report() -> PathBuf {
+    generated().join("reports/seed")
+}
+
+#[test]
+fn readme_main_command_regenerates_the_committed_seed_report_byte_for_byte() {
+    let readme = std::fs::read_to_string(repo().join("README.md")).expect("README");
+    let first_block = readme
+        .split("```sh\n")
+        .nth(1)
+        .and_then(|b| b.split("\n```").next())
+        .expect("README opens with a sh block");
+    assert_eq!(
+        first_block.trim(),
+        "cargo run --release -- report examples/seed.toml --out reports/seed",
+        "the README's main command changed; this test regenerates what it writes"
+    );
+    let fresh = files_under(&seed_report());
+    let committed = files_under(&repo().join("reports/seed"));
+    let names = |m: &BTreeMap<String, Vec<u8>>| m.keys().cloned().collect::<Vec<_>>();
+    assert_eq!(names(&fresh), names(&committed), "the same files");
+    for (name, bytes) in &fresh {
+        assert!(
+            committed[name] == *bytes,
+            "reports/seed/{name} differs from a fresh run; regenerate it with the README's main command"
+        );
+    }
+}
+
+#[test]
+fn report_directory_has_every_promised_file() {
+    let files = files_under(&seed_report());
+    for f in [
+        "index.html",
+        "report.pdf",
+        "certificate.json",
+        "certificate.tex",
+        "simulation.json",
+    ] {
+        assert!(files.contains_key(f), "missing {f}");
+    }
+    for id in [
+        "formation",
+        "per-circle",
+        "deviations",
+        "bound",
+        "landscape",
+        "delay",
+    ] {
+        for suffix in ["", "-wide"] {
+            for ext in ["svg", "png", "pdf"] {
+                let name = format!("figures/{id}{suffix}.{ext}");
+                assert!(
+                    files.get(&name).is_some_and(|b| b.len() > 500),
+                    "missing or empty {name}"
+                );
+            }
+        }
+    }
+    let cert: serde_json::Value =
+        serde_json::from_slice(&files["certificate.json"]).expect("certificate.json parses");
+    assert_eq!(cert["certified"], true);
+    let tex = String::from_utf8(files["certificate.tex"].clone()).expect("utf-8");
+    assert!(
+        tex.contains("\\toprule") && tex.contains("\\bottomrule"),
+        "{tex}"
+    );
+    // sigma_bar = 0.44286184..., a lower bound: printed rounded down at 7 digits.
+    assert!(tex.contains("$\\bar\\sigma$ & $0.4428618$"), "{tex}");
+}
+
+#[test]
+fn html_is_self_contained_and_leads_with_the_verdict() {
+    let html = std::fs::read_to_string(seed_report().join("index.html")).expect("index.html");
+    let verdict = html.find("id=\"verdict\"").expect("verdict section");
+    let table = html
+        .find("id=\"certificate\"")
+        .expect("certificate section");
+    assert!(verdict < table, "the verdict comes first");
+    assert!(html.contains("Certified for every number of agents"));
+    assert_eq!(html.matches("<svg").count(), 6, "six inline figures");
+    for forbidden in [
+        "<script",
+        "<link",
+        "src=\"http",
+        "href=\"http",
+        "url(http",
+        "@import",
+    ] {
+        assert!(
+            !html.contains(forbidden),
+            "external or active content: {forbidden}"
+        );
+    }
+    assert!(html.contains("scalecert report examples/seed.toml --out reports/seed"));
+    assert!(html.contains("aria-label="), "figures carry alt text");
+}
+
+#[test]
+fn pdf_has_pages_text_and_embedded_fonts() {
+    let bytes = std::fs::read(seed_report().join("report.pdf")).expect("report.pdf");
+    let doc = lopdf::Document::load_mem(&bytes).expect("the PDF parses");
+    let pages = doc.get_pages();
+    assert!((3..=12).contains(&pages.len()), "{} pages", pages.len());
+    // Text: lopdf cannot read the ToUnicode maps Typst writes, so poppler's pdftotext reads
+    // it (CI installs poppler-utils and requires this part).
+    match std::process::Command::new("pdftotext")
+        .arg(seed_report().join("report.pdf"))
+        .arg("-")
+        .output()
+    {
+        Ok(out) if out.status.success() => {
+            let text = String::from_utf8_lossy(&out.stdout);
+            let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
+            assert!(
+                flat.contains("Certified for every number of agents"),
+                "verdict text: {flat:.400}"
+            );
+            // The certificate's numbers, rounded to their safe side (sigma_bar, the margin
+            // and lambda_hat down; sigma_under, kappa and gamma up).
+            for number in [
+                "0.4428618",
+                "0.2210574",
+                "0.2218044",
+                "0.2062359",
+                "4.831154",
+                "21.78115",
+            ] {
+                assert!(flat.contains(number), "certificate number {number} missing");
+            }
+        }
+        _ => {
+            assert!(
+                std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
+                "SCALECERT_REQUIRE_TOOLS is set but pdftotext is missing"
+            );
+            eprintln!("SKIPPED PDF text check: no pdftotext on PATH (CI installs poppler-utils and requires it)");
+        }
+    }
+    let mut fonts = 0;
+    for (_, obj) in doc.objects.iter() {
+        let Ok(dict) = obj.as_dict() else { continue };
+        if dict.get(b"Type").and_then(|t| t.as_name()).ok() != Some(b"FontDescriptor".as_slice()) {
+            continue;
+        }
+        fonts += 1;
+        let embedded = [b"FontFile".as_slice(), b"FontFile2", b"FontFile3"]
+            .iter()
+            .any(|k| dict.has(k));
+        let name = dict
+            .get(b"FontName")
+            .and_then(|n| n.as_name())
+            .map(|n| String::from_utf8_lossy(n).to_string())
+            .unwrap_or_default();
+        assert!(embedded, "font {name} is not embedded");
+    }
+    assert!(fonts >= 2, "{fonts} font descriptors");
+}
+
+#[test]
+fn browser_renders_the_html_report() {
+    let chromium = ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .find(|c| {
+            std::process::Command::new(c)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success())
+        });
+    let Some(chromium) = chromium else {
+        assert!(
+            std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
+            "SCALECERT_REQUIRE_TOOLS is set but no Chromium was found"
+        );
+        eprintln!(
+            "SKIPPED browser test: no chromium on PATH (CI installs it and requires this test)"
+        );
+        return;
+    };
+    let dir = seed_report();
+    let run = |url: &str, extra: &[&str]| {
+        let profile = tempfile::tempdir().expect("profile dir");
+        let out = std::process::Command::new(chromium)
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-background-networking",
+                "--no-first-run",
+                "--allow-file-access-from-files",
+                "--enable-logging=stderr",
+                "--v=0",
+                "--virtual-time-budget=10000",
+            ])
+            .arg(format!("--user-data-dir={}", profile.path().display()))
+            .args(extra)
+            .arg("--dump-dom")
+            .arg(url)
+            .output()
+            .expect("chromium runs");
+        (
+            String::from_utf8_lossy(&out.stdout).to_string(),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
+    };
+    // 1. The page itself: no console messages or uncaught errors.
+    let (dom, log) = run(&format!("file://{}", dir.join("index.html").display()), &[]);
+    assert!(
+        dom.contains("Certified for every number of agents"),
+        "verdict in the DOM"
+    );
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(console.is_empty(), "console output: {console:?}");
+    // 2. A harness page measures every figure in the laid-out report.
+    let harness = dir.join("harness.html");
+    std::fs::write(
+        &harness,
+        r#"<!DOCTYPE html><html><body><pre id="out">pending</pre>
+<iframe id="f" src="index.html" style="width:1200px;height:900px"></iframe>
+<script>
+document.getElementById('f').addEventListener('load', function () {
+  var d = this.contentDocument;
+  var sizes = Array.prototype.map.call(d.querySelectorAll('figure .plot svg'), function (s) {
+    var r = s.getBoundingClientRect(); return [Math.round(r.width), Math.round(r.height)];
+  });
+  var v = d.getElementById('verdict');
+  document.getElementById('out').textContent =
+    'RESULT ' + JSON.stringify({ sizes: sizes, verdict: v ? v.textContent.trim() : '' }) + ' END';
+});
+</script></body></html>"#,
+    )
+    .expect("write harness");
+    let (dom, _) = run(&format!("file://{}", harness.display()), &[]);
+    let _ = std::fs::remove_file(&harness);
+    let json = dom
+        .split("RESULT ")
+        .nth(1)
+        .and_then(|s| s.split(" END").next())
+        .expect("the harness reported")
+        .replace("&amp;", "&")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">");
+    let v: serde_json::Value = serde_json::from_str(&json).expect("harness JSON");
+    let sizes = v["sizes"].as_array().expect("sizes");
+    assert_eq!(sizes.len(), 6, "six figures laid out: {v}");
+    for s in sizes {
+        let (w, h) = (s[0].as_f64().unwrap_or(0.0), s[1].as_f64().unwrap_or(0.0));
+        assert!(w > 300.0 && h > 150.0, "figure rendered at {w} x {h}");
+    }
+    assert!(
+        v["verdict"].as_str().unwrap_or("").starts_with("Certified"),
+        "{v}"
+    );
+}
+
+#[test]
+fn refuses_a_directory_that_is_not_a_report_and_leaves_it_alone() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let precious = tmp.path().join("notes.txt");
+    std::fs::write(&precious, "keep me").expect("write");
+    scalecert()
+        .args([
+            "report",
+            &repo().join("examples/seed.toml").display().to_string(),
+            "--out",
+        ])
+        .arg(tmp.path())
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("holds no scalecert report"));
+    assert_eq!(
+        std::fs::read_to_string(&precious).expect("still there"),
+        "keep me"
+    );
+    assert_eq!(
+        std::fs::read_dir(tmp.path()).expect("dir").count(),
+        1,
+        "nothing written"
+    );
+}
+
+#[test]
+fn bad_spec_writes_nothing() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let spec = tmp.path().join("bad.toml");
+    std::fs::write(&spec, "name = \"x\"\ndimension = 0\n").expect("write");
+    let out = tmp.path().join("out");
+    scalecert()
+        .args([
+            "report",
+            &spec.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("bad.toml:2"));
+    assert!(!out.exists(), "no output directory on bad input");
+    assert_eq!(
+        std::fs::read_dir(tmp.path()).expect("dir").count(),
+        1,
+        "no staging left"
+    );
+}
