@@ -366,3 +366,73 @@ fn bad_spec_writes_nothing() {
         "no staging left"
     );
 }
+
+/// A name full of HTML and Typst syntax, and a spec comment that tries to close the code
+/// block: both documents show them literally (HTML-escaped; Typst-escaped or read as a raw
+/// file) and the PDF still typesets. The q = 1 path also exercises the skipped figure
+/// (no circles) and the slice landscape.
+#[test]
+fn user_strings_are_escaped_in_html_and_typst() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let src =
+        std::fs::read_to_string(repo().join("examples/path-one-layer.toml")).expect("example");
+    let name = r#"<b>Tom & "Jerry"</b> #set text(red) $x$ *y* _z_ \ @ref [a] `c` // </code></pre>"#;
+    let src = src.replacen(
+        "name = \"Path of 20, one layer\"",
+        &format!("name = '{name}'\n# </code></pre><script>alert(1)</script>"),
+        1,
+    );
+    let spec = tmp.path().join("odd.toml");
+    std::fs::write(&spec, &src).expect("write spec");
+    let out = tmp.path().join("out");
+    let status = scalecert()
+        .args([
+            "report",
+            &spec.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+        ])
+        .output()
+        .expect("runs");
+    assert!(
+        matches!(status.status.code(), Some(0 | 1)),
+        "report ran: {}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let html = std::fs::read_to_string(out.join("index.html")).expect("index.html");
+    assert!(
+        html.contains("&lt;b&gt;Tom &amp; &quot;Jerry&quot;&lt;&#x2F;b&gt;")
+            || html.contains("&lt;b&gt;Tom &amp; &quot;Jerry&quot;&lt;/b&gt;"),
+        "name escaped"
+    );
+    assert!(
+        !html.contains("<b>Tom"),
+        "raw markup from the spec leaked into the HTML"
+    );
+    assert!(
+        !html.contains("<script>alert"),
+        "the spec's text leaked unescaped"
+    );
+    assert!(
+        html.contains("is not drawn"),
+        "the skipped per-circle figure is explained"
+    );
+    let pdf = out.join("report.pdf");
+    assert!(
+        lopdf::Document::load(&pdf).is_ok(),
+        "the PDF typeset and parses"
+    );
+    if let Ok(o) = std::process::Command::new("pdftotext")
+        .arg(&pdf)
+        .arg("-")
+        .output()
+    {
+        if o.status.success() {
+            let text = String::from_utf8_lossy(&o.stdout);
+            assert!(
+                text.contains("#set text(red) $x$ *y* _z_"),
+                "the name is printed literally"
+            );
+        }
+    }
+}
