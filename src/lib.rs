@@ -10,6 +10,7 @@
 pub mod bound;
 pub mod certify;
 pub mod cli;
+pub mod design;
 pub mod expr;
 pub mod interval;
 pub mod measure;

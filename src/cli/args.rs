@@ -22,6 +22,46 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Write the full report: HTML, PDF, paper figures, LaTeX table and JSON results.
     Report(ReportArgs),
+    /// Design gains and transform that certify, optimising an objective.
+    Design(DesignArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct DesignArgs {
+    /// The formation spec (TOML); its optional [design] table configures the design.
+    pub spec: PathBuf,
+    /// What to optimise (overrides design.objective).
+    #[arg(long, value_enum)]
+    pub objective: Option<ObjectiveArg>,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the spec with the designed gains and transform (it certifies as is).
+    #[arg(long, value_name = "OUT.toml")]
+    pub write: Option<PathBuf>,
+    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum ObjectiveArg {
+    /// Maximise the sum of the delayed gains c_k (the authors' objective).
+    Coupling,
+    /// Maximise sigma_bar - sigma_under.
+    Margin,
+    /// Minimise gamma.
+    Gain,
+}
+
+impl From<ObjectiveArg> for crate::spec::DesignObjective {
+    fn from(o: ObjectiveArg) -> Self {
+        match o {
+            ObjectiveArg::Coupling => Self::Coupling,
+            ObjectiveArg::Margin => Self::Margin,
+            ObjectiveArg::Gain => Self::Gain,
+        }
+    }
 }
 
 #[derive(Debug, clap::Args)]

@@ -88,6 +88,7 @@ pub fn run(args: Vec<std::ffi::OsString>) -> Result<u8> {
         Command::Simulate(a) => run_simulate(a),
         Command::Sweep(a) => run_sweep(a),
         Command::Report(a) => report::run(a),
+        Command::Design(a) => run_design(a),
     }
 }
 
@@ -129,6 +130,52 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
         print!("{}", cert.render(&opts.transform));
     }
     Ok(if cert.certified() { EXIT_OK } else { EXIT_FAIL })
+}
+
+fn run_design(a: args::DesignArgs) -> Result<u8> {
+    let spec = load_spec(&a.spec, &a.set)?;
+    let net =
+        network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
+    let d = match crate::design::design(&spec, &net, a.objective.map(Into::into)) {
+        Ok(d) => d,
+        Err(crate::design::DesignError::Input(m)) => return Err(input_error(m)),
+        Err(crate::design::DesignError::Certify(e)) => {
+            return Err(input_error(format!("error: {e}")))
+        }
+        Err(e @ crate::design::DesignError::Infeasible { .. }) => {
+            if a.json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&serde_json::json!({
+                        "feasible": false, "message": e.to_string(),
+                    }))?
+                );
+            }
+            eprintln!("{spec_name}: INFEASIBLE: {e}", spec_name = spec.name);
+            return Ok(EXIT_FAIL);
+        }
+        Err(e) => return Err(anyhow::anyhow!("{e}")),
+    };
+    if let Some(out) = &a.write {
+        let source = std::fs::read_to_string(&a.spec).map_err(|e| {
+            input_error(format!(
+                "error: cannot read spec file `{}`: {e}",
+                a.spec.display()
+            ))
+        })?;
+        let text = d
+            .spec_toml(&source, &a.spec.display().to_string())
+            .map_err(|e| anyhow::anyhow!("writing the designed spec: {e}"))?;
+        write_atomic(out, text.as_bytes())?;
+    }
+    if a.json {
+        let mut v = d.to_json();
+        v["feasible"] = serde_json::Value::Bool(true);
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        print!("{}", d.render());
+    }
+    Ok(EXIT_OK)
 }
 
 /// Write `bytes` to `path` atomically: a temporary file in the same directory, then rename.

@@ -1,0 +1,365 @@
+//! Gain and transform synthesis (`scalecert design`). At a fixed transform T the conditions
+//! C2 and C3 are convex in the gains (`model`), so the best gains there come from one convex
+//! program (`solve`: an exact LP for p = 1, inf; cutting planes for p = 2). The transform is
+//! searched globally: a parallel grid over [-box, box]^q, then Nelder-Mead on the optimal
+//! value from the best grid points. The winner is re-checked by the rigorous certifier and, if
+//! floating point left it a hair outside, moved towards the most robust gains at the same T
+//! until the certificate holds with the requested margin.
+
+pub mod model;
+pub mod output;
+pub mod solve;
+
+use crate::certify::{certify, problem, Certificate, CertifyError, CertifyOptions};
+use crate::network::Network;
+use crate::spec::{DesignObjective, DesignSettings, GainKind, Spec, TransformChoice};
+use model::{Layout, Model};
+use rayon::prelude::*;
+use solve::{Goal, Solved};
+
+/// A design that certifies.
+#[derive(Clone, Debug)]
+pub struct Design {
+    pub objective: DesignObjective,
+    pub settings: DesignSettings,
+    /// The spec with the designed gains and the transform fixed.
+    pub spec: Spec,
+    pub transform: Vec<f64>,
+    /// The objective's value from the rigorous certificate: sum of the delayed gains
+    /// (coupling), sigma_bar - sigma_under (margin) or gamma (gain).
+    pub value: f64,
+    pub certificate: Certificate,
+    /// Transforms evaluated (grid + local search) and how far the design was backed off
+    /// towards the interior (0 = the convex optimum itself certified).
+    pub evaluations: usize,
+    pub backoff: f64,
+}
+
+/// Why there is no design.
+#[derive(Debug, thiserror::Error)]
+pub enum DesignError {
+    #[error("{0}")]
+    Input(String),
+    #[error("{0}")]
+    Certify(#[from] CertifyError),
+    #[error("no gains in [{lo}, {hi}] reach sigma_bar - sigma_under >= {min_margin} at any transform searched in [-{box_}, {box_}]^{q} ({evaluations} transforms: a grid and local searches from its best points); widen design.bounds or design.transform_box, lower design.min_margin, or free more gain vectors")]
+    Infeasible {
+        lo: f64,
+        hi: f64,
+        min_margin: f64,
+        box_: f64,
+        q: usize,
+        evaluations: usize,
+    },
+    #[error("the best design found does not certify rigorously even after backing off to the most robust gains at its transform (margin {margin:e}); this should not happen, please report it")]
+    NotCertified { margin: f64 },
+}
+
+/// The design settings of `spec` (defaults when it has no `[design]` table).
+pub fn settings(spec: &Spec) -> DesignSettings {
+    spec.design.clone().unwrap_or(DesignSettings {
+        free: vec![GainKind::Leader, GainKind::Delayed],
+        bounds: (0.0, 10.0),
+        min_margin: 1e-6,
+        transform_box: 10.0,
+        objective: DesignObjective::Coupling,
+    })
+}
+
+fn grid_points(q: usize) -> usize {
+    match q {
+        0 => 1,
+        1 => 41,
+        2 => 15,
+        3 => 7,
+        _ => 5,
+    }
+}
+
+/// What the search maximises at a transform, from the convex solution there.
+fn score(objective: DesignObjective, s: &Solved, kappa: f64) -> f64 {
+    match objective {
+        DesignObjective::Coupling => s.value,
+        DesignObjective::Margin => s.value,
+        DesignObjective::Gain => {
+            if s.value > 0.0 {
+                -kappa / s.value
+            } else {
+                f64::NEG_INFINITY
+            }
+        }
+    }
+}
+
+struct Search<'a> {
+    problem: &'a crate::certify::Problem,
+    layout: &'a Layout,
+    objective: DesignObjective,
+    settings: &'a DesignSettings,
+    coupling_vars: Vec<usize>,
+}
+
+impl Search<'_> {
+    fn goal(&self) -> Goal {
+        match self.objective {
+            DesignObjective::Coupling => Goal::Coupling,
+            _ => Goal::Margin,
+        }
+    }
+    /// (score, solution) at alpha; score -inf when infeasible. `pool` carries cut directions
+    /// from one transform to the next.
+    fn at(&self, alpha: &[f64], pool: &mut Vec<Vec<f64>>) -> (f64, Option<Solved>) {
+        let h = self.settings.transform_box;
+        if alpha.iter().any(|a| a.is_nan() || a.abs() > h) {
+            return (f64::NEG_INFINITY, None);
+        }
+        let model = Model::new(self.problem, self.layout, alpha);
+        match solve::solve(
+            &model,
+            self.goal(),
+            &self.coupling_vars,
+            self.settings.bounds,
+            self.settings.min_margin,
+            pool,
+        ) {
+            Some(s) => (score(self.objective, &s, model.kappa), Some(s)),
+            None => (f64::NEG_INFINITY, None),
+        }
+    }
+}
+
+/// Nelder-Mead maximisation of `f` from `x0` with initial step `step`; returns (best x, f,
+/// evaluations).
+fn nelder_mead(
+    f: &dyn Fn(&[f64]) -> f64,
+    x0: &[f64],
+    step: f64,
+    max_evals: usize,
+) -> (Vec<f64>, f64, usize) {
+    let n = x0.len();
+    let mut pts: Vec<(Vec<f64>, f64)> = Vec::with_capacity(n + 1);
+    pts.push((x0.to_vec(), f(x0)));
+    for i in 0..n {
+        let mut x = x0.to_vec();
+        x[i] += step;
+        let v = f(&x);
+        pts.push((x, v));
+    }
+    let mut evals = n + 1;
+    while evals < max_evals {
+        pts.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let spread = (pts[0].1 - pts[n].1).abs();
+        let size = pts
+            .iter()
+            .map(|p| {
+                p.0.iter()
+                    .zip(&pts[0].0)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max);
+        if size < 1e-7 || (spread.is_finite() && spread <= 1e-12 * pts[0].1.abs().max(1e-12)) {
+            break;
+        }
+        let centroid: Vec<f64> = (0..n)
+            .map(|k| pts[..n].iter().map(|p| p.0[k]).sum::<f64>() / n as f64)
+            .collect();
+        let along = |t: f64| -> Vec<f64> {
+            centroid
+                .iter()
+                .zip(&pts[n].0)
+                .map(|(c, w)| c + t * (c - w))
+                .collect()
+        };
+        let xr = along(1.0);
+        let fr = f(&xr);
+        evals += 1;
+        if fr > pts[0].1 {
+            let xe = along(2.0);
+            let fe = f(&xe);
+            evals += 1;
+            pts[n] = if fe > fr { (xe, fe) } else { (xr, fr) };
+        } else if fr > pts[n - 1].1 {
+            pts[n] = (xr, fr);
+        } else {
+            let xc = along(-0.5);
+            let fc = f(&xc);
+            evals += 1;
+            if fc > pts[n].1 {
+                pts[n] = (xc, fc);
+            } else {
+                let best = pts[0].0.clone();
+                for p in pts.iter_mut().skip(1) {
+                    p.0 =
+                        p.0.iter()
+                            .zip(&best)
+                            .map(|(x, b)| b + 0.5 * (x - b))
+                            .collect();
+                    p.1 = f(&p.0);
+                    evals += 1;
+                }
+            }
+        }
+    }
+    pts.sort_by(|a, b| b.1.total_cmp(&a.1));
+    (pts[0].0.clone(), pts[0].1, evals)
+}
+
+/// The spec with the gains of design point x and the transform fixed at alpha.
+fn apply(spec: &Spec, layout: &Layout, x: &[f64], alpha: &[f64]) -> Spec {
+    let g = layout.gains(x);
+    let mut s = spec.clone();
+    s.protocol.leader_gains = g.leader;
+    s.protocol.instant_gains = g.instant;
+    s.protocol.delayed_gains = g.delayed;
+    s.certificate.transform = TransformChoice::Fixed(alpha.to_vec());
+    s
+}
+
+/// Design gains and transform for `spec` on `net` with `objective` (the spec's `[design]`
+/// settings otherwise).
+pub fn design(
+    spec: &Spec,
+    net: &Network,
+    objective: Option<DesignObjective>,
+) -> Result<Design, DesignError> {
+    let st = settings(spec);
+    let objective = objective.unwrap_or(st.objective);
+    if objective == DesignObjective::Coupling && !st.free.contains(&GainKind::Delayed) {
+        return Err(DesignError::Input(
+            "error: the coupling objective maximises the delayed gains, but design.free does not list \"delayed\"; add it or choose --objective margin|gain".into(),
+        ));
+    }
+    let (prob, _) = problem(spec, net, spec.certificate.norm)?;
+    let layout = Layout::new(&prob.gains, &st.free);
+    let coupling_vars: Vec<usize> = layout
+        .vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.0 == GainKind::Delayed)
+        .map(|(j, _)| j)
+        .collect();
+    let search = Search {
+        problem: &prob,
+        layout: &layout,
+        objective,
+        settings: &st,
+        coupling_vars,
+    };
+    let q = spec.protocol.layers;
+    let h = st.transform_box;
+    let k = grid_points(q);
+    let axis: Vec<f64> = (0..k)
+        .map(|i| {
+            if k == 1 {
+                0.0
+            } else {
+                -h + 2.0 * h * i as f64 / (k - 1) as f64
+            }
+        })
+        .collect();
+    let total = k.pow(q as u32);
+    let grid: Vec<Vec<f64>> = (0..total)
+        .map(|mut idx| {
+            (0..q)
+                .map(|_| {
+                    let a = axis[idx % k];
+                    idx /= k;
+                    a
+                })
+                .collect()
+        })
+        .collect();
+    let scores: Vec<f64> = grid
+        .par_iter()
+        .map(|a| search.at(a, &mut Vec::new()).0)
+        .collect();
+    let mut order: Vec<usize> = (0..total).filter(|&i| scores[i].is_finite()).collect();
+    order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]).then(a.cmp(&b)));
+    let mut evaluations = total;
+    let best_alpha = if q == 0 {
+        Some(Vec::new())
+    } else {
+        let step = if k > 1 { 2.0 * h / (k - 1) as f64 } else { h };
+        // The transform the certifier finds for the spec's own gains is a good start too:
+        // certifying islands can be smaller than the grid's spacing (q = 3).
+        let own = certify(spec, net, &CertifyOptions::from_spec(spec))?;
+        let mut starts: Vec<&Vec<f64>> = order.iter().take(3).map(|&i| &grid[i]).collect();
+        if own.transform.len() == q && own.transform.iter().all(|a| a.abs() <= h) {
+            starts.push(&own.transform);
+        }
+        let runs: Vec<(Vec<f64>, f64, usize)> = starts
+            .par_iter()
+            .map(|x0| {
+                let pool = std::cell::RefCell::new(Vec::new());
+                let f = |a: &[f64]| search.at(a, &mut pool.borrow_mut()).0;
+                nelder_mead(&f, x0, 0.5 * step, 60 * (q + 1))
+            })
+            .collect();
+        evaluations += runs.iter().map(|r| r.2).sum::<usize>();
+        runs.into_iter()
+            .filter(|r| r.1.is_finite())
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|r| r.0)
+    };
+    let infeasible = || DesignError::Infeasible {
+        lo: st.bounds.0,
+        hi: st.bounds.1,
+        min_margin: st.min_margin,
+        box_: h,
+        q,
+        evaluations,
+    };
+    let alpha = best_alpha.ok_or_else(infeasible)?;
+    let (_, sol) = search.at(&alpha, &mut Vec::new());
+    let sol = sol.ok_or_else(infeasible)?;
+    // The most robust gains at this transform, to back off towards.
+    let model = Model::new(&prob, &layout, &alpha);
+    let robust = solve::solve(
+        &model,
+        Goal::Margin,
+        &[],
+        st.bounds,
+        st.min_margin,
+        &mut Vec::new(),
+    )
+    .map(|s| s.x)
+    .unwrap_or_else(|| sol.x.clone());
+    let opts = CertifyOptions::from_spec(spec);
+    let mut last_margin = f64::NAN;
+    for theta in [
+        0.0, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 0.5, 1.0,
+    ] {
+        let x: Vec<f64> = sol
+            .x
+            .iter()
+            .zip(&robust)
+            .map(|(a, b)| ((1.0 - theta) * a + theta * b).clamp(st.bounds.0, st.bounds.1))
+            .collect();
+        let candidate = apply(spec, &layout, &x, &alpha);
+        let mut o = opts.clone();
+        o.transform = TransformChoice::Fixed(alpha.clone());
+        let cert = certify(&candidate, net, &o)?;
+        last_margin = cert.margin;
+        if cert.certified() && cert.margin >= st.min_margin {
+            let value = match objective {
+                DesignObjective::Coupling => candidate.protocol.delayed_gains.iter().sum(),
+                DesignObjective::Margin => cert.margin,
+                DesignObjective::Gain => cert.gamma.unwrap_or(f64::INFINITY),
+            };
+            return Ok(Design {
+                objective,
+                settings: st,
+                spec: candidate,
+                transform: alpha,
+                value,
+                certificate: cert,
+                evaluations,
+                backoff: theta,
+            });
+        }
+    }
+    Err(DesignError::NotCertified {
+        margin: last_margin,
+    })
+}

@@ -1,0 +1,103 @@
+//! A design as JSON (`design --json`), as text, and as a spec file that certifies as is.
+
+use super::Design;
+use crate::spec::{DesignObjective, GainKind};
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+
+fn objective_name(o: DesignObjective) -> &'static str {
+    match o {
+        DesignObjective::Coupling => "coupling",
+        DesignObjective::Margin => "margin",
+        DesignObjective::Gain => "gain",
+    }
+}
+
+impl Design {
+    /// The object of `design --json`.
+    pub fn to_json(&self) -> Value {
+        let p = &self.spec.protocol;
+        json!({
+            "objective": objective_name(self.objective),
+            "value": self.value,
+            "gains": { "leader": p.leader_gains, "delayed": p.delayed_gains, "instant": p.instant_gains },
+            "transform": self.transform,
+            "free": self.settings.free.iter().map(|k| match k {
+                GainKind::Leader => "leader", GainKind::Delayed => "delayed", GainKind::Instant => "instant",
+            }).collect::<Vec<_>>(),
+            "bounds": [self.settings.bounds.0, self.settings.bounds.1],
+            "min_margin": self.settings.min_margin,
+            "transform_box": self.settings.transform_box,
+            "transforms_evaluated": self.evaluations,
+            "backoff": self.backoff,
+            "certificate": self.certificate.to_json(),
+        })
+    }
+
+    /// A short human summary.
+    pub fn render(&self) -> String {
+        let p = &self.spec.protocol;
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:.6}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let mut s = String::new();
+        let _ = writeln!(s, "{}", self.spec.name);
+        let _ = writeln!(
+            s,
+            "  objective {}: {}",
+            objective_name(self.objective),
+            match self.objective {
+                DesignObjective::Coupling =>
+                    format!("sum of delayed gains c_k = {:.9}", self.value),
+                DesignObjective::Margin => format!("sigma_bar - sigma_under = {:.9}", self.value),
+                DesignObjective::Gain => format!("gamma = {:.9}", self.value),
+            }
+        );
+        let _ = writeln!(s, "  leader gains  a = [{}]", list(&p.leader_gains));
+        let _ = writeln!(s, "  delayed gains c = [{}]", list(&p.delayed_gains));
+        let _ = writeln!(s, "  instant gains b = [{}]", list(&p.instant_gains));
+        let _ = writeln!(s, "  transform alpha = ({})", list(&self.transform));
+        let c = &self.certificate;
+        let _ = writeln!(
+            s,
+            "CERTIFIED (rigorous re-check): sigma_bar {:.9}, sigma_under {:.9}, margin {:.3e}, gamma {}",
+            c.sigma_bar,
+            c.sigma_under,
+            c.margin,
+            c.gamma.map_or("-".to_string(), |g| format!("{g:.6}"))
+        );
+        s
+    }
+
+    /// `source` (the spec as written) with the designed gains and the transform fixed; other
+    /// fields are kept (comments are not: the file is rewritten from its values).
+    pub fn spec_toml(&self, source: &str, origin: &str) -> Result<String, String> {
+        let mut doc: toml::Table = toml::from_str(source).map_err(|e| e.to_string())?;
+        let p = &self.spec.protocol;
+        let arr =
+            |v: &[f64]| toml::Value::Array(v.iter().map(|&x| toml::Value::Float(x)).collect());
+        let protocol = doc
+            .entry("protocol")
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if let Some(t) = protocol.as_table_mut() {
+            t.insert("leader_gains".into(), arr(&p.leader_gains));
+            t.insert("delayed_gains".into(), arr(&p.delayed_gains));
+            t.insert("instant_gains".into(), arr(&p.instant_gains));
+        }
+        let cert = doc
+            .entry("certificate")
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if let Some(t) = cert.as_table_mut() {
+            t.insert("transform".into(), arr(&self.transform));
+        }
+        let body = toml::to_string(&doc).map_err(|e| e.to_string())?;
+        Ok(format!(
+            "# Written by `scalecert design --objective {}` from {origin}: gains and transform\n# designed; it certifies as is (margin {:e}).\n{body}",
+            objective_name(self.objective),
+            self.certificate.margin
+        ))
+    }
+}
