@@ -381,7 +381,7 @@ mod tests {
     }
 
     /// The LP / cutting-plane optimum is feasible for the true (floating-point) conditions,
-    /// and no one of 4,000 random points of the gain box that is feasible does better: a
+    /// and no one of 4,000 random feasible points near it (within 0.1, 0.01, 0.001 per gain) does better: a
     /// check by sampling, independent of the LP.
     #[test]
     fn optimum_is_feasible_and_unbeaten_by_random_feasible_gains() {
@@ -411,8 +411,13 @@ mod tests {
             let (c2, c3) = model.evaluate(&s.x);
             assert!(c2 + c3 <= -1e-6 + 2.0 * TOL, "{norm:?}: {c2} + {c3}");
             let mut feasible = 0;
-            for _ in 0..4000 {
-                let x: Vec<f64> = (0..6).map(|_| 10.0 * next()).collect();
+            for k in 0..4000 {
+                // Around the optimum (the feasible leader gains are a small part of the box).
+                let spread = [0.1, 0.01, 0.001][k % 3];
+                let x: Vec<f64> =
+                    s.x.iter()
+                        .map(|xi| (xi + spread * (2.0 * next() - 1.0)).clamp(0.0, 10.0))
+                        .collect();
                 // Shrink the delayed gains until feasible (C3 scales linearly with c).
                 let (c2, c3) = model.evaluate(&x);
                 if c2 >= 0.0 {
@@ -427,6 +432,10 @@ mod tests {
                     s.value
                 );
             }
+            assert!(
+                feasible >= 100,
+                "{norm:?}: only {feasible} feasible samples"
+            );
         }
     }
 }
