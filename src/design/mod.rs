@@ -70,7 +70,7 @@ fn grid_points(q: usize) -> usize {
     match q {
         0 => 1,
         1 => 41,
-        2 => 15,
+        2 => 11,
         3 => 7,
         _ => 5,
     }
@@ -108,7 +108,7 @@ impl Search<'_> {
     }
     /// (score, solution) at alpha; score -inf when infeasible. `pool` carries cut directions
     /// from one transform to the next.
-    fn at(&self, alpha: &[f64], pool: &mut Vec<Vec<f64>>) -> (f64, Option<Solved>) {
+    fn at(&self, alpha: &[f64], pool: &mut Vec<Vec<f64>>, tol: f64) -> (f64, Option<Solved>) {
         let h = self.settings.transform_box;
         if alpha.iter().any(|a| a.is_nan() || a.abs() > h) {
             return (f64::NEG_INFINITY, None);
@@ -121,6 +121,7 @@ impl Search<'_> {
             self.settings.bounds,
             self.settings.min_margin,
             pool,
+            tol,
         ) {
             Some(s) => (score(self.objective, &s, model.kappa), Some(s)),
             None => (f64::NEG_INFINITY, None),
@@ -158,7 +159,7 @@ fn nelder_mead(
                     .fold(0.0, f64::max)
             })
             .fold(0.0, f64::max);
-        if size < 1e-7 || (spread.is_finite() && spread <= 1e-12 * pts[0].1.abs().max(1e-12)) {
+        if size < 1e-6 || (spread.is_finite() && spread <= 1e-12 * pts[0].1.abs().max(1e-12)) {
             break;
         }
         let centroid: Vec<f64> = (0..n)
@@ -272,7 +273,7 @@ pub fn design(
         .collect();
     let scores: Vec<f64> = grid
         .par_iter()
-        .map(|a| search.at(a, &mut Vec::new()).0)
+        .map(|a| search.at(a, &mut Vec::new(), solve::SEARCH_TOL).0)
         .collect();
     let mut order: Vec<usize> = (0..total).filter(|&i| scores[i].is_finite()).collect();
     order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]).then(a.cmp(&b)));
@@ -284,7 +285,7 @@ pub fn design(
         // The transform the certifier finds for the spec's own gains is a good start too:
         // certifying islands can be smaller than the grid's spacing (q = 3).
         let own = certify(spec, net, &CertifyOptions::from_spec(spec))?;
-        let mut starts: Vec<&Vec<f64>> = order.iter().take(3).map(|&i| &grid[i]).collect();
+        let mut starts: Vec<&Vec<f64>> = order.iter().take(2).map(|&i| &grid[i]).collect();
         if own.transform.len() == q && own.transform.iter().all(|a| a.abs() <= h) {
             starts.push(&own.transform);
         }
@@ -292,8 +293,8 @@ pub fn design(
             .par_iter()
             .map(|x0| {
                 let pool = std::cell::RefCell::new(Vec::new());
-                let f = |a: &[f64]| search.at(a, &mut pool.borrow_mut()).0;
-                nelder_mead(&f, x0, 0.5 * step, 60 * (q + 1))
+                let f = |a: &[f64]| search.at(a, &mut pool.borrow_mut(), solve::SEARCH_TOL).0;
+                nelder_mead(&f, x0, 0.5 * step, 40 * (q + 1))
             })
             .collect();
         evaluations += runs.iter().map(|r| r.2).sum::<usize>();
@@ -311,7 +312,7 @@ pub fn design(
         evaluations,
     };
     let alpha = best_alpha.ok_or_else(infeasible)?;
-    let (_, sol) = search.at(&alpha, &mut Vec::new());
+    let (_, sol) = search.at(&alpha, &mut Vec::new(), solve::TOL);
     let sol = sol.ok_or_else(infeasible)?;
     // The most robust gains at this transform, to back off towards.
     let model = Model::new(&prob, &layout, &alpha);
@@ -322,6 +323,7 @@ pub fn design(
         st.bounds,
         st.min_margin,
         &mut Vec::new(),
+        solve::TOL,
     )
     .map(|s| s.x)
     .unwrap_or_else(|| sol.x.clone());

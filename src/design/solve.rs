@@ -21,6 +21,8 @@ use good_lp::{microlp, variable, Expression, ProblemVariables, Solution, SolverM
 
 /// Rows must hold within this of u and w (absolute, in units of the margin) for p = 2.
 pub const TOL: f64 = 1e-9;
+/// The looser tolerance of the transform search (the winner is solved again at `TOL`).
+pub const SEARCH_TOL: f64 = 1e-7;
 /// At most this many cutting-plane rounds.
 pub const MAX_ROUNDS: usize = 400;
 /// The epigraph variables u, w live in [-BIG, BIG].
@@ -74,9 +76,10 @@ pub fn solve(
     bounds: (f64, f64),
     min_margin: f64,
     pool: &mut Vec<Vec<f64>>,
+    tol: f64,
 ) -> Option<Solved> {
     match model.norm {
-        Norm::Two => kelley(model, goal, coupling_vars, bounds, min_margin, pool),
+        Norm::Two => kelley(model, goal, coupling_vars, bounds, min_margin, pool, tol),
         p => exact_lp(model, p, goal, coupling_vars, bounds, min_margin),
     }
 }
@@ -135,6 +138,7 @@ fn kelley(
     bounds: (f64, f64),
     min_margin: f64,
     pool: &mut Vec<Vec<f64>>,
+    tol: f64,
 ) -> Option<Solved> {
     let mut cuts: Vec<Cut> = Vec::new();
     // lambda_max(S(x)) >= v^T S(x) v and |y(x)|_2 >= g^T y(x) hold for every unit v, g and
@@ -192,7 +196,7 @@ fn kelley(
         let x: Vec<f64> = xs.iter().map(|v| sol.var_value(*v)).collect();
         let (uv, wv) = (sol.var_value(u), sol.var_value(w));
         let before = cuts.len();
-        if !add_cuts(model, &x, uv, wv, &mut cuts) {
+        if !add_cuts(model, &x, uv, wv, &mut cuts, tol) {
             // Keep the directions of the cuts this solution needed for the next transform.
             for r in &model.c2 {
                 if let Some(v) = model.c2_direction(r, &x) {
@@ -248,7 +252,7 @@ fn directions(m: usize) -> Vec<Vec<f64>> {
 }
 
 /// Add a supporting hyperplane for every row violated at x by more than TOL; false when none.
-fn add_cuts(model: &Model, x: &[f64], u: f64, w: f64, cuts: &mut Vec<Cut>) -> bool {
+fn add_cuts(model: &Model, x: &[f64], u: f64, w: f64, cuts: &mut Vec<Cut>, tol: f64) -> bool {
     let mut added = false;
     let mut push = |value: f64, grad: Vec<f64>, on_w: bool| {
         // value + g.(y - x) <= target
@@ -263,13 +267,13 @@ fn add_cuts(model: &Model, x: &[f64], u: f64, w: f64, cuts: &mut Vec<Cut>) -> bo
     };
     for row in &model.c2 {
         let (v, g) = model.c2_row(row, x);
-        if v > u + TOL {
+        if v > u + tol {
             push(v, g, false);
             added = true;
         }
     }
     let (v, g) = model.c3(x);
-    if v > w + TOL {
+    if v > w + tol {
         push(v, g, true);
         added = true;
     }
@@ -406,6 +410,7 @@ mod tests {
                 (0.0, 10.0),
                 1e-6,
                 &mut Vec::new(),
+                TOL,
             )
             .expect("feasible");
             let (c2, c3) = model.evaluate(&s.x);
