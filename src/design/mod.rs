@@ -114,15 +114,14 @@ impl Search<'_> {
             return (f64::NEG_INFINITY, None);
         }
         let model = Model::new(self.problem, self.layout, alpha);
-        match solve::solve(
-            &model,
-            self.goal(),
-            &self.coupling_vars,
-            self.settings.bounds,
-            self.settings.min_margin,
-            pool,
+        let req = solve::Request {
+            goal: self.goal(),
+            coupling_vars: &self.coupling_vars,
+            bounds: self.settings.bounds,
+            min_margin: self.settings.min_margin,
             tol,
-        ) {
+        };
+        match solve::solve(&model, &req, pool) {
             Some(s) => (score(self.objective, &s, model.kappa), Some(s)),
             None => (f64::NEG_INFINITY, None),
         }
@@ -316,17 +315,16 @@ pub fn design(
     let sol = sol.ok_or_else(infeasible)?;
     // The most robust gains at this transform, to back off towards.
     let model = Model::new(&prob, &layout, &alpha);
-    let robust = solve::solve(
-        &model,
-        Goal::Margin,
-        &[],
-        st.bounds,
-        st.min_margin,
-        &mut Vec::new(),
-        solve::TOL,
-    )
-    .map(|s| s.x)
-    .unwrap_or_else(|| sol.x.clone());
+    let robust_req = solve::Request {
+        goal: Goal::Margin,
+        coupling_vars: &[],
+        bounds: st.bounds,
+        min_margin: st.min_margin,
+        tol: solve::TOL,
+    };
+    let robust = solve::solve(&model, &robust_req, &mut Vec::new())
+        .map(|s| s.x)
+        .unwrap_or_else(|| sol.x.clone());
     let opts = CertifyOptions::from_spec(spec);
     let mut last_margin = f64::NAN;
     for theta in [

@@ -37,6 +37,20 @@ pub enum Goal {
     Margin,
 }
 
+/// What to solve at one transform.
+#[derive(Clone, Copy, Debug)]
+pub struct Request<'a> {
+    pub goal: Goal,
+    /// The variable indices of the free delayed gains (the coupling objective's terms).
+    pub coupling_vars: &'a [usize],
+    /// Every free gain lies in [lo, hi].
+    pub bounds: (f64, f64),
+    /// sigma_bar - sigma_under >= min_margin.
+    pub min_margin: f64,
+    /// Cutting-plane tolerance (p = 2).
+    pub tol: f64,
+}
+
 /// The solution at one transform.
 #[derive(Clone, Debug)]
 pub struct Solved {
@@ -69,18 +83,10 @@ fn expr(a: &Affine, xs: &[Variable]) -> Expression {
 
 /// Solve the program; `None` when it is infeasible (no gains in the bounds reach the
 /// margin at this transform) or the solver fails.
-pub fn solve(
-    model: &Model,
-    goal: Goal,
-    coupling_vars: &[usize],
-    bounds: (f64, f64),
-    min_margin: f64,
-    pool: &mut Vec<Vec<f64>>,
-    tol: f64,
-) -> Option<Solved> {
+pub fn solve(model: &Model, req: &Request<'_>, pool: &mut Vec<Vec<f64>>) -> Option<Solved> {
     match model.norm {
-        Norm::Two => kelley(model, goal, coupling_vars, bounds, min_margin, pool, tol),
-        p => exact_lp(model, p, goal, coupling_vars, bounds, min_margin),
+        Norm::Two => kelley(model, req, pool),
+        p => exact_lp(model, p, req),
     }
 }
 
@@ -131,15 +137,14 @@ fn finish(
     }
 }
 
-fn kelley(
-    model: &Model,
-    goal: Goal,
-    coupling_vars: &[usize],
-    bounds: (f64, f64),
-    min_margin: f64,
-    pool: &mut Vec<Vec<f64>>,
-    tol: f64,
-) -> Option<Solved> {
+fn kelley(model: &Model, req: &Request<'_>, pool: &mut Vec<Vec<f64>>) -> Option<Solved> {
+    let Request {
+        goal,
+        coupling_vars,
+        bounds,
+        min_margin,
+        tol,
+    } = *req;
     let mut cuts: Vec<Cut> = Vec::new();
     // lambda_max(S(x)) >= v^T S(x) v and |y(x)|_2 >= g^T y(x) hold for every unit v, g and
     // every x, and both sides are affine in x: start from a fixed set of directions plus
@@ -311,14 +316,14 @@ fn norm_le(
 
 // Matrix entries are addressed by (row, column) on purpose: mu_inf sums rows, mu_1 columns.
 #[allow(clippy::needless_range_loop)]
-fn exact_lp(
-    model: &Model,
-    p: Norm,
-    goal: Goal,
-    coupling_vars: &[usize],
-    bounds: (f64, f64),
-    min_margin: f64,
-) -> Option<Solved> {
+fn exact_lp(model: &Model, p: Norm, req: &Request<'_>) -> Option<Solved> {
+    let Request {
+        goal,
+        coupling_vars,
+        bounds,
+        min_margin,
+        ..
+    } = *req;
     let mut b = base(model, bounds);
     let mut cons = Vec::new();
     cons.push((Expression::from(0.0) + b.u + b.w).leq(-min_margin));
@@ -403,16 +408,14 @@ mod tests {
                 Norm::One => [-0.1, -9.9],
             };
             let (model, coupling) = seed_model(norm, &alpha);
-            let s = solve(
-                &model,
-                Goal::Coupling,
-                &coupling,
-                (0.0, 10.0),
-                1e-6,
-                &mut Vec::new(),
-                TOL,
-            )
-            .expect("feasible");
+            let req = Request {
+                goal: Goal::Coupling,
+                coupling_vars: &coupling,
+                bounds: (0.0, 10.0),
+                min_margin: 1e-6,
+                tol: TOL,
+            };
+            let s = solve(&model, &req, &mut Vec::new()).expect("feasible");
             let (c2, c3) = model.evaluate(&s.x);
             assert!(c2 + c3 <= -1e-6 + 2.0 * TOL, "{norm:?}: {c2} + {c3}");
             let mut feasible = 0;

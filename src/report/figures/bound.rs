@@ -82,9 +82,7 @@ where
     DB::ErrorType: 'static,
 {
     let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
-    let m = (5.0 * s) as u32;
-    let inner = root.margin(m, m, m, (10.0 * s) as u32);
-    let (top, body) = inner.split_vertically((12.0 * s) as u32);
+    let (top, body) = super::legend_and_body(root, s);
     let norm = match d.norm {
         "inf" => "∞".to_string(),
         p => p.to_string(),

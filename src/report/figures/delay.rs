@@ -42,9 +42,7 @@ where
     DB::ErrorType: 'static,
 {
     let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
-    let m = (5.0 * s) as u32;
-    let inner = root.margin(m, m, m, (10.0 * s) as u32);
-    let (top, body) = inner.split_vertically((12.0 * s) as u32);
+    let (top, body) = super::legend_and_body(root, s);
     let mut items = vec![
         (Mark::Line(colour(0), 1.0), "λ\u{302}(τ)".to_string()),
         (

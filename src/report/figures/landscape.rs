@@ -348,9 +348,7 @@ where
         return Ok(());
     };
     let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
-    let m = (5.0 * s) as u32;
-    let inner = root.margin(m, m, m, (10.0 * s) as u32);
-    let (top, body) = inner.split_vertically((12.0 * s) as u32);
+    let (top, body) = super::legend_and_body(root, s);
     let mut items: Vec<(Mark, String)> = slices
         .iter()
         .map(|c| (Mark::Line(colour(c.k), 1.0), alpha_name(c.k)))

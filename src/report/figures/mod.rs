@@ -346,6 +346,17 @@ where
     Ok(x - x_start)
 }
 
+/// The frame of a figure with a legend strip above the plot: margins of 5 pt (10 pt on the
+/// right, where the last tick label overhangs), a 12 pt strip on top; returns (strip, plot).
+pub(crate) fn legend_and_body<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    s: f64,
+) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
+    let m = (5.0 * s) as u32;
+    let inner = root.margin(m, m, m, (10.0 * s) as u32);
+    inner.split_vertically((12.0 * s) as u32)
+}
+
 /// Ramer-Douglas-Peucker: the indices of the points of the polyline `pts` to keep so that no
 /// dropped point lies farther than `eps` from the simplified line (both in drawing units).
 /// The first and last points are always kept; the result is in order.
