@@ -62,6 +62,14 @@ fn generated() -> &'static Path {
         .unwrap_or(root.as_path())
 }
 
+/// Tell the person running `cargo test` that a check was skipped. Written to the stderr
+/// handle directly, which the test harness does not capture (it captures `eprintln!`), so
+/// the line shows even when the test passes.
+fn skipped(what: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "SKIPPED {what}");
+}
+
 fn seed_report() -> PathBuf {
     generated().join("reports/seed")
 }
@@ -198,7 +206,9 @@ fn pdf_has_pages_text_and_embedded_fonts() {
                 std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
                 "SCALECERT_REQUIRE_TOOLS is set but pdftotext is missing"
             );
-            eprintln!("SKIPPED PDF text check: no pdftotext on PATH (CI installs poppler-utils and requires it)");
+            skipped(
+                "PDF text check: no pdftotext on PATH (CI installs poppler-utils and requires it)",
+            );
         }
     }
     let mut fonts = 0;
@@ -236,9 +246,7 @@ fn browser_renders_the_html_report() {
             std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
             "SCALECERT_REQUIRE_TOOLS is set but no Chromium was found"
         );
-        eprintln!(
-            "SKIPPED browser test: no chromium on PATH (CI installs it and requires this test)"
-        );
+        skipped("browser test: no chromium on PATH (CI installs it and requires this test)");
         return;
     };
     let dir = seed_report();
