@@ -164,9 +164,10 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                     plain(a.sim.horizon)
                 ),
                 format!(
-                    "Two stacked time plots of the deviation of each agent: a peak of {} metres \
-                     early on, decaying to zero by the end of the {} second run.",
+                    "Two stacked time plots of the deviation of each agent: a peak of {} metres, \
+                     {} metres at the end of the {} second run.",
                     near(p, 2),
+                    near(a.sim.final_deviation, 2),
                     plain(a.sim.horizon)
                 ),
             )
@@ -182,11 +183,19 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                 "The bound (5) against the simulation".into(),
                 format!(
                     "The right-hand side of the bound (5) and the simulated \
-                     maxᵢ |xᵢ(t) − xᵢ*(t)|{} (log scale). The simulation stays below the \
-                     bound; the largest ratio of the two is {tight}.",
-                    norm_sub(a.cert.norm)
+                     maxᵢ |xᵢ(t) − xᵢ*(t)|{} (log scale). {}",
+                    norm_sub(a.cert.norm),
+                    match &a.sim.bound {
+                        Ok(b) if b.holds => format!(
+                            "The simulation stays below the bound; the largest ratio of the two is {tight}."
+                        ),
+                        Ok(_) => format!(
+                            "The simulation crosses the bound: the largest ratio of the two is {tight}."
+                        ),
+                        Err(_) => String::new(),
+                    }
                 ),
-                "Log-scale time plot of a decaying bound curve lying above the simulated maximum deviation curve."
+                "Log-scale time plot of the bound (5) and of the simulated maximum deviation."
                     .into(),
             )
         }
@@ -209,21 +218,20 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                     .into(),
             )
         }
-        "delay" => {
-            let lam = a.cert.lambda_hat.map(down).unwrap_or_else(|| "—".into());
-            (
-                "Delay trade-off".into(),
-                format!(
+        "delay" => (
+            "Delay trade-off".into(),
+            match &a.delay {
+                Some(d) => format!(
                     "The convergence rate λ̂ of the bound (5) against the delay bound τ_max \
-                     (seed Remark 5): C1–C3 do not involve the delay, so the certificate holds \
-                     for every delay, but λ̂ falls as τ_max grows (λ̂ = {lam} at τ_max = {} s); \
-                     γ does not depend on τ_max.",
-                    plain(a.cert.tau_max)
+                     (seed Remark 5). {}",
+                    d.caption()
                 ),
-                "Log-log plot of the convergence rate falling as the delay grows, with the spec's delay marked."
-                    .into(),
-            )
-        }
+                None => String::new(),
+            },
+            "Convergence rate against the delay on a logarithmic delay axis, flat for short \
+             delays and falling for long ones, with the spec's delay marked."
+                .into(),
+        ),
         _ => (id.to_string(), String::new(), String::new()),
     }
 }

@@ -52,14 +52,23 @@ pub struct NotCertified;
 impl DelayTradeoff {
     /// A caption for the figure, with the numbers.
     pub fn caption(&self) -> String {
+        use super::numbers::{format, Rounding};
+        // gamma is an upper bound, lambda_hat a lower one: printed on their safe sides.
+        let (up, down) = (
+            |x: f64| format(x, 5, Rounding::Up),
+            |x: f64| format(x, 5, Rounding::Down),
+        );
         let half = match self.tau_half {
-            Some(t) => format!("; it halves at τ = {t:.3} s"),
+            Some(t) => format!("; it halves at τ = {} s", format(t, 4, Rounding::Nearest)),
             None => String::new(),
         };
         format!(
-            "The certificate holds for every delay: C1-C3 do not involve τ, so γ = {:.4} for all τ. \
-             The rate λ̂ falls from σ̄ − σ̲ = {:.4} 1/s at τ = 0 to {:.4} 1/s at the spec's τ = {} s{half}.",
-            self.gamma, self.lambda_zero, self.lambda_spec, self.tau_spec
+            "The certificate holds for every delay: C1–C3 do not involve τ, so γ = {} for all τ. \
+             The rate λ̂ falls from σ̄ − σ̲ = {} 1/s at τ = 0 to {} 1/s at the spec's τ = {} s{half}.",
+            up(self.gamma),
+            down(self.lambda_zero),
+            down(self.lambda_spec),
+            self.tau_spec
         )
     }
 }
