@@ -94,6 +94,12 @@ pub fn run(args: Vec<std::ffi::OsString>) -> Result<u8> {
 
 /// Read and parse a spec file with overrides; errors are rendered with file, line, column.
 fn load_spec(path: &Path, sets: &[String]) -> Result<spec::Spec> {
+    load_spec_and_source(path, sets).map(|(spec, _)| spec)
+}
+
+/// [`load_spec`], also returning the text that was parsed (reports print it, `design
+/// --write` edits it), so the file is read once.
+fn load_spec_and_source(path: &Path, sets: &[String]) -> Result<(spec::Spec, String)> {
     let source = std::fs::read_to_string(path).map_err(|e| {
         input_error(format!(
             "error: cannot read spec file `{}`: {e}",
@@ -108,7 +114,9 @@ fn load_spec(path: &Path, sets: &[String]) -> Result<spec::Spec> {
         overrides.push(o);
     }
     let origin = path.display().to_string();
-    spec::parse(&source, &origin, &overrides).map_err(|d| input_error(d.render(&origin, &source)))
+    let spec = spec::parse(&source, &origin, &overrides)
+        .map_err(|d| input_error(d.render(&origin, &source)))?;
+    Ok((spec, source))
 }
 
 fn run_certify(a: CertifyArgs) -> Result<u8> {
@@ -133,7 +141,7 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
 }
 
 fn run_design(a: args::DesignArgs) -> Result<u8> {
-    let spec = load_spec(&a.spec, &a.set)?;
+    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
     let net =
         network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
     let d = match crate::design::design(&spec, &net, a.objective.map(Into::into)) {
@@ -157,12 +165,6 @@ fn run_design(a: args::DesignArgs) -> Result<u8> {
         Err(e) => return Err(anyhow::anyhow!("{e}")),
     };
     if let Some(out) = &a.write {
-        let source = std::fs::read_to_string(&a.spec).map_err(|e| {
-            input_error(format!(
-                "error: cannot read spec file `{}`: {e}",
-                a.spec.display()
-            ))
-        })?;
         let text = d
             .spec_toml(&source, &a.spec.display().to_string())
             .map_err(|e| anyhow::anyhow!("writing the designed spec: {e}"))?;

@@ -3,7 +3,7 @@
 //! so DIR is either the old report or the complete new one, never half-written.
 
 use super::args::ReportArgs;
-use super::{input_error, load_spec, EXIT_FAIL, EXIT_OK};
+use super::{input_error, load_spec_and_source, EXIT_FAIL, EXIT_OK};
 use crate::report::{self, OutputFile, Provenance};
 use anyhow::Result;
 use std::io::IsTerminal;
@@ -39,13 +39,7 @@ fn command_line(a: &ReportArgs) -> String {
 
 pub(super) fn run(a: ReportArgs) -> Result<u8> {
     check_target(&a.out)?;
-    let spec = load_spec(&a.spec, &a.set)?;
-    let source = std::fs::read_to_string(&a.spec).map_err(|e| {
-        input_error(format!(
-            "error: cannot read spec file `{}`: {e}",
-            a.spec.display()
-        ))
-    })?;
+    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
     let bar = if std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(report::STAGES.len() as u64);
         b.set_style(
