@@ -79,8 +79,7 @@ fn grid_points(q: usize) -> usize {
 /// What the search maximises at a transform, from the convex solution there.
 fn score(objective: DesignObjective, s: &Solved, kappa: f64) -> f64 {
     match objective {
-        DesignObjective::Coupling => s.value,
-        DesignObjective::Margin => s.value,
+        DesignObjective::Coupling | DesignObjective::Margin => s.value,
         DesignObjective::Gain => {
             if s.value > 0.0 {
                 -kappa / s.value

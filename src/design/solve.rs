@@ -55,13 +55,9 @@ pub struct Request<'a> {
 #[derive(Clone, Debug)]
 pub struct Solved {
     pub x: Vec<f64>,
-    /// max C2 and C3 at x (floating point).
-    pub c2: f64,
-    pub c3: f64,
-    /// The goal at x: sum of the free delayed gains (coupling) or -(c2 + c3) (margin).
+    /// The goal at x: sum of the free delayed gains (coupling) or -(max C2 + C3) (margin),
+    /// in floating point.
     pub value: f64,
-    /// Cutting-plane rounds (1 for p = 1, inf).
-    pub rounds: usize,
 }
 
 /// A cut `constant + coef . x <= target`, target u (C2) or w (C3).
@@ -116,25 +112,15 @@ fn objective(goal: Goal, coupling_vars: &[usize], b: &Base) -> Expression {
     }
 }
 
-fn finish(
-    model: &Model,
-    goal: Goal,
-    coupling_vars: &[usize],
-    x: Vec<f64>,
-    rounds: usize,
-) -> Solved {
-    let (c2, c3) = model.evaluate(&x);
+fn finish(model: &Model, goal: Goal, coupling_vars: &[usize], x: Vec<f64>) -> Solved {
     let value = match goal {
         Goal::Coupling => coupling_vars.iter().map(|&j| x[j]).sum(),
-        Goal::Margin => -(c2 + c3),
+        Goal::Margin => {
+            let (c2, c3) = model.evaluate(&x);
+            -(c2 + c3)
+        }
     };
-    Solved {
-        x,
-        c2,
-        c3,
-        value,
-        rounds,
-    }
+    Solved { x, value }
 }
 
 fn kelley(model: &Model, req: &Request<'_>, pool: &mut Vec<Vec<f64>>) -> Option<Solved> {
@@ -197,7 +183,7 @@ fn kelley(model: &Model, req: &Request<'_>, pool: &mut Vec<Vec<f64>>) -> Option<
         lp.add_constraint(e, microlp::ComparisonOp::Le, rhs);
     }
     let mut sol = lp.solve().ok()?.into_solution().ok()?;
-    for round in 1..=MAX_ROUNDS {
+    for _ in 0..MAX_ROUNDS {
         let x: Vec<f64> = xs.iter().map(|v| sol.var_value(*v)).collect();
         let (uv, wv) = (sol.var_value(u), sol.var_value(w));
         let before = cuts.len();
@@ -219,7 +205,7 @@ fn kelley(model: &Model, req: &Request<'_>, pool: &mut Vec<Vec<f64>>) -> Option<
                 let extra = pool.len() - 64;
                 pool.drain(..extra);
             }
-            return Some(finish(model, goal, coupling_vars, x, round));
+            return Some(finish(model, goal, coupling_vars, x));
         }
         for c in &cuts[before..] {
             let (e, rhs) = row(c);
@@ -370,7 +356,7 @@ fn exact_lp(model: &Model, p: Norm, req: &Request<'_>) -> Option<Solved> {
     }
     let sol = lp.solve().ok()?;
     let x: Vec<f64> = xs.iter().map(|v| sol.value(*v)).collect();
-    Some(finish(model, goal, coupling_vars, x, 1))
+    Some(finish(model, goal, coupling_vars, x))
 }
 
 #[cfg(test)]
