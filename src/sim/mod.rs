@@ -12,5 +12,7 @@ mod system;
 pub use dde::{integrate, DdeSettings, Integrator, Observer, SimError, Stats, StepView};
 pub use model::{ClosedLoop, ModelError, ModelOptions};
 pub use run::{simulate, BoundCheck, RunError, SimOptions, Simulation, Trajectory};
-pub use sweep::{sweep, Sweep, SweepError};
+pub use sweep::{
+    conclude, instance, simulate_instances, sweep, Sweep, SweepError, SweepRun, ABS_TOL, REL_TOL,
+};
 pub use system::DdeSystem;

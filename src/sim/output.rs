@@ -2,7 +2,7 @@
 //! writes them).
 
 use super::run::Simulation;
-use super::sweep::Sweep;
+use super::sweep::{Sweep, SweepRun};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
@@ -122,6 +122,66 @@ impl Simulation {
     }
 }
 
+impl SweepRun {
+    /// One entry of `runs` in `sweep --json` (and of a shard's partial result).
+    pub fn to_json(&self) -> Value {
+        json!({
+            "circles": self.circles,
+            "agents": self.agents,
+            "max_deviation_per_circle": self.max_deviation_per_circle.iter().map(|&x| num(x)).collect::<Vec<_>>(),
+            "disturbed_circles": self.disturbed_circles,
+            "bound_holds": self.bound_holds,
+            "steps": self.steps,
+            "rhs_evaluations": self.rhs_evaluations,
+        })
+    }
+
+    /// The inverse of [`SweepRun::to_json`] (`null` deviations are the diverged +inf); the
+    /// error names the missing or mistyped field.
+    pub fn from_json(v: &Value) -> Result<SweepRun, String> {
+        let field = |k: &str| v.get(k).ok_or_else(|| format!("missing field `{k}`"));
+        let count = |k: &str| -> Result<usize, String> {
+            field(k)?
+                .as_u64()
+                .and_then(|x| usize::try_from(x).ok())
+                .ok_or_else(|| format!("`{k}` must be a non-negative integer"))
+        };
+        let list = |k: &str| -> Result<&Vec<Value>, String> {
+            field(k)?
+                .as_array()
+                .ok_or_else(|| format!("`{k}` must be an array"))
+        };
+        let per = list("max_deviation_per_circle")?
+            .iter()
+            .map(|x| match x {
+                Value::Null => Ok(f64::INFINITY),
+                x => x
+                    .as_f64()
+                    .ok_or_else(|| "`max_deviation_per_circle` must hold numbers".to_string()),
+            })
+            .collect::<Result<Vec<f64>, String>>()?;
+        let disturbed = list("disturbed_circles")?
+            .iter()
+            .map(|x| {
+                x.as_u64()
+                    .and_then(|c| usize::try_from(c).ok())
+                    .ok_or_else(|| "`disturbed_circles` must hold circle numbers".to_string())
+            })
+            .collect::<Result<Vec<usize>, String>>()?;
+        Ok(SweepRun {
+            circles: count("circles")?,
+            agents: count("agents")?,
+            max_deviation_per_circle: per,
+            disturbed_circles: disturbed,
+            bound_holds: field("bound_holds")?
+                .as_bool()
+                .ok_or("`bound_holds` must be true or false")?,
+            steps: count("steps")?,
+            rhs_evaluations: count("rhs_evaluations")?,
+        })
+    }
+}
+
 impl Sweep {
     /// The object of `sweep --json`.
     pub fn to_json(&self) -> Value {
@@ -132,14 +192,7 @@ impl Sweep {
             "amplification": self.amplification.map(|(near, far)| json!({ "nearer_circle": near, "farther_circle": far })),
             "bound_holds": self.bound_holds,
             "tolerance": { "relative": super::sweep::REL_TOL, "absolute": super::sweep::ABS_TOL },
-            "runs": self.runs.iter().zip(&self.circles).map(|(r, k)| json!({
-                "circles": k,
-                "agents": r.agents,
-                "max_deviation_per_circle": r.max_deviation_per_circle.as_ref().map(|v| v.iter().map(|&x| num(x)).collect::<Vec<_>>()),
-                "bound_holds": matches!(&r.bound, Ok(b) if b.holds),
-                "steps": r.steps,
-                "rhs_evaluations": r.rhs_evaluations,
-            })).collect::<Vec<_>>(),
+            "runs": self.runs.iter().map(SweepRun::to_json).collect::<Vec<_>>(),
         })
     }
 

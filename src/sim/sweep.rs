@@ -17,6 +17,55 @@ use rayon::prelude::*;
 pub const REL_TOL: f64 = 1e-3;
 pub const ABS_TOL: f64 = 1e-9;
 
+/// What a sweep keeps of one simulation: everything its conclusions use and its JSON shows,
+/// so that shards of a sweep merge into exactly the unsharded result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepRun {
+    pub circles: usize,
+    pub agents: usize,
+    /// The largest deviation on each circle (circle 1 first). A value that is not finite (a
+    /// simulation that diverged) is stored as +inf, so it dominates every maximum.
+    pub max_deviation_per_circle: Vec<f64>,
+    /// The 1-based circles of the disturbed agents, ascending, without repeats.
+    pub disturbed_circles: Vec<usize>,
+    pub bound_holds: bool,
+    pub steps: usize,
+    pub rhs_evaluations: usize,
+}
+
+impl SweepRun {
+    /// The record of `sim`, a simulation of the instance `net` of `spec`.
+    pub fn new(spec: &Spec, net: &Network, sim: &Simulation) -> SweepRun {
+        let circ = net.circle_indices().unwrap_or(&[]);
+        let mut disturbed: Vec<usize> = spec
+            .disturbances
+            .iter()
+            .filter_map(|d| circ.get(d.agent).map(|&c| c as usize))
+            .collect();
+        disturbed.sort_unstable();
+        disturbed.dedup();
+        let per_circle = sim
+            .max_deviation_per_circle
+            .iter()
+            .flatten()
+            .map(|&x| if x.is_finite() { x } else { f64::INFINITY })
+            .collect();
+        let circles = match spec.topology.kind {
+            TopologyKind::Circles { circles } => circles,
+            _ => 0,
+        };
+        SweepRun {
+            circles,
+            agents: sim.agents,
+            max_deviation_per_circle: per_circle,
+            disturbed_circles: disturbed,
+            bound_holds: matches!(&sim.bound, Ok(b) if b.holds),
+            steps: sim.steps,
+            rhs_evaluations: sim.rhs_evaluations,
+        }
+    }
+}
+
 /// One sweep.
 #[derive(Clone, Debug)]
 pub struct Sweep {
@@ -26,7 +75,7 @@ pub struct Sweep {
     /// (nearer circle, farther circle) of the worst amplification, 1-based.
     pub amplification: Option<(usize, usize)>,
     /// The simulations, in the order of `circles`.
-    pub runs: Vec<Simulation>,
+    pub runs: Vec<SweepRun>,
     /// Whether every simulation kept the bound (5) (false also when it does not apply).
     pub bound_holds: bool,
 }
@@ -43,17 +92,45 @@ pub enum SweepError {
     Run { circles: usize, source: RunError },
 }
 
-/// The 1-based circle of every disturbed agent.
-fn disturbed_circles(spec: &Spec, net: &Network) -> Vec<usize> {
-    let circ = net.circle_indices().unwrap_or(&[]);
-    spec.disturbances
-        .iter()
-        .filter_map(|d| circ.get(d.agent).map(|&c| c as usize))
+/// The instance of the circles family of `spec` with `k` circles.
+pub fn instance(spec: &Spec, k: usize) -> Result<(Spec, Network), SweepError> {
+    if !matches!(spec.topology.kind, TopologyKind::Circles { .. }) {
+        return Err(SweepError::NotCircles);
+    }
+    let mut s = spec.clone();
+    s.topology.kind = TopologyKind::Circles { circles: k };
+    let net = Network::build(&s.topology)?;
+    Ok((s, net))
+}
+
+/// Simulate every K in `circles` (in parallel) and keep the sweep's record of each, in the
+/// order of `circles`; `done` is called once per finished simulation (for a progress bar;
+/// any thread). A shard of a sweep is this on its share of the circles.
+pub fn simulate_instances(
+    spec: &Spec,
+    cert: &Certificate,
+    circles: &[usize],
+    opts: &SimOptions,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepRun>, SweepError> {
+    if !matches!(spec.topology.kind, TopologyKind::Circles { .. }) {
+        return Err(SweepError::NotCircles);
+    }
+    circles
+        .par_iter()
+        .map(|&k| {
+            let (s, net) = instance(spec, k)?;
+            let sim = simulate(&s, &net, cert, opts, None).map_err(|e| SweepError::Run {
+                circles: k,
+                source: e,
+            })?;
+            done();
+            Ok(SweepRun::new(&s, &net, &sim))
+        })
         .collect()
 }
 
-/// Simulate every K in `circles`; `done` is called once per finished simulation (for a
-/// progress bar; any thread).
+/// Simulate every K in `circles` and conclude; see [`simulate_instances`] and [`conclude`].
 pub fn sweep(
     spec: &Spec,
     cert: &Certificate,
@@ -61,43 +138,32 @@ pub fn sweep(
     opts: &SimOptions,
     done: &(dyn Fn() + Sync),
 ) -> Result<Sweep, SweepError> {
-    if !matches!(spec.topology.kind, TopologyKind::Circles { .. }) {
-        return Err(SweepError::NotCircles);
-    }
     if circles.is_empty() {
         return Err(SweepError::Empty);
     }
-    let runs: Vec<Result<(Simulation, Vec<usize>), SweepError>> = circles
-        .par_iter()
-        .map(|&k| {
-            let mut s = spec.clone();
-            s.topology.kind = TopologyKind::Circles { circles: k };
-            let net = Network::build(&s.topology)?;
-            let sim = simulate(&s, &net, cert, opts, None).map_err(|e| SweepError::Run {
-                circles: k,
-                source: e,
-            })?;
-            let dist = disturbed_circles(&s, &net);
-            done();
-            Ok((sim, dist))
-        })
+    let runs = simulate_instances(spec, cert, circles, opts, done)?;
+    Ok(conclude(runs))
+}
+
+/// The sweep's conclusions from its runs (in the order they are to be reported): the largest
+/// deviation per circle over all runs, amplification and the bound. The unsharded sweep and
+/// `merge` both conclude here, so their results are the same.
+pub fn conclude(runs: Vec<SweepRun>) -> Sweep {
+    let mut disturbed: Vec<usize> = runs
+        .iter()
+        .flat_map(|r| r.disturbed_circles.iter().copied())
         .collect();
-    let mut sims = Vec::with_capacity(runs.len());
-    let mut disturbed = Vec::new();
-    for r in runs {
-        let (sim, d) = r?;
-        disturbed.extend(d);
-        sims.push(sim);
-    }
     disturbed.sort_unstable();
     disturbed.dedup();
-    let kmax = circles.iter().copied().max().unwrap_or(0);
+    let kmax = runs
+        .iter()
+        .map(|r| r.circles.max(r.max_deviation_per_circle.len()))
+        .max()
+        .unwrap_or(0);
     let mut per = vec![0.0_f64; kmax];
-    for sim in &sims {
-        if let Some(m) = &sim.max_deviation_per_circle {
-            for (c, v) in m.iter().enumerate() {
-                per[c] = per[c].max(*v);
-            }
+    for r in &runs {
+        for (c, v) in r.max_deviation_per_circle.iter().enumerate() {
+            per[c] = per[c].max(*v);
         }
     }
     let dist = |c: usize| {
@@ -118,13 +184,12 @@ pub fn sweep(
             }
         }
     }
-    let bound_holds = sims.iter().all(|s| matches!(&s.bound, Ok(b) if b.holds));
-    Ok(Sweep {
-        circles: circles.to_vec(),
+    Sweep {
+        circles: runs.iter().map(|r| r.circles).collect(),
         per_circle_max: per,
         amplified: worst.is_some(),
         amplification: worst.map(|w| (w.0, w.1)),
-        runs: sims,
-        bound_holds,
-    })
+        bound_holds: runs.iter().all(|r| r.bound_holds),
+        runs,
+    }
 }
