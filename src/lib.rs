@@ -12,9 +12,12 @@ pub mod certify;
 pub mod cli;
 pub mod design;
 pub mod expr;
+mod fields;
+pub mod gate;
 pub mod interval;
 pub mod measure;
 pub mod network;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod sim;
 pub mod spec;

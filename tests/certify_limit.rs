@@ -7,12 +7,10 @@
 
 mod common;
 
-use common::reference::{grid_max, Model, P};
+use common::reference::{seed_scale_limit, SEED_DELAYED as C};
 use scalecert::certify::{certify, CertifyOptions, Verdict};
 use scalecert::network::Network;
 use scalecert::spec::{self, Override};
-
-const C: [f64; 3] = [0.321, 0.436, 0.213];
 
 fn certify_scaled(s: f64) -> scalecert::certify::Certificate {
     let src = std::fs::read_to_string("examples/seed.toml").unwrap();
@@ -33,21 +31,7 @@ fn certify_scaled(s: f64) -> scalecert::certify::Certificate {
 
 #[test]
 fn a_formation_within_a_tenth_of_a_percent_of_its_limit_is_found_both_ways() {
-    let m = Model {
-        leader: vec![1.4342, 1.536, 0.4937],
-        instant: vec![0.0; 3],
-        delayed: C.to_vec(),
-        n: 2,
-        s_lo: 0.0,
-        s_hi: 0.1,
-        p: P::Two,
-    };
-    let classes = [(true, 2), (true, 3)];
-    let ratio = |a: &[f64]| {
-        let (sb, su, _) = m.constants(a, &classes);
-        sb / su
-    };
-    let (_, s_star) = grid_max(2, 10.0, &ratio, 61, 6);
+    let s_star = seed_scale_limit();
     assert!(s_star > 1.5 && s_star < 3.0, "s* = {s_star}");
 
     let below = certify_scaled(s_star * (1.0 - 1e-3));

@@ -1,5 +1,6 @@
 //! Raw command-line arguments (clap), converted once into typed settings.
 
+use crate::gate::Shard;
 use crate::spec::{Norm, TransformChoice};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -21,9 +22,50 @@ pub enum Command {
     /// Simulate the circles family for every number of circles and flag amplification.
     Sweep(SweepArgs),
     /// Write the full report: HTML, PDF, paper figures, LaTeX table and JSON results.
+    #[cfg(feature = "report")]
     Report(ReportArgs),
     /// Design gains and transform that certify, optimising an objective.
     Design(DesignArgs),
+    /// The CI gate: check every instance of the family (certificate per agent, uniformity,
+    /// bound (5), amplification); exit 1 naming the instance, the check and the numbers.
+    Check(CheckArgs),
+    /// Join the `--shard I/N --json` parts of a sweep or a check into the unsharded result.
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
+    /// The formation spec (TOML).
+    pub spec: PathBuf,
+    /// The numbers of circles to check: `1..=K`, `A..=B` or `K` (default 1..=topology.circles).
+    #[arg(long)]
+    pub circles: Option<String>,
+    /// Write JUnit XML here: one testsuite per instance, one testcase per check.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
+    /// Print exactly one JSON object on stdout (no progress bar).
+    #[arg(long)]
+    pub json: bool,
+    /// Run only the I-th of N shares of the instances; with --json print a partial result
+    /// for `scalecert merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
+    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The partial results (`sweep` or `check` with `--shard I/N --json`), every shard once.
+    #[arg(required = true, value_name = "PARTS")]
+    pub parts: Vec<PathBuf>,
+    /// Write the merged result (exactly what the unsharded `--json` run prints) here.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// For check parts: also write the merged JUnit XML here.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -107,6 +149,10 @@ pub struct SweepArgs {
     /// Print exactly one JSON object on stdout (no progress bar).
     #[arg(long)]
     pub json: bool,
+    /// Run only the I-th of N shares of the circles; with --json print a partial result for
+    /// `scalecert merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
     /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,

@@ -3,13 +3,15 @@
 //! This is the only module that touches the file system and the terminal.
 
 mod args;
+mod gate;
+#[cfg(feature = "report")]
 mod report;
 
 use crate::certify::{certify, CertifyOptions};
 use crate::network;
 use crate::spec::{self, Override};
 use anyhow::Result;
-use args::{CertifyArgs, Cli, Command, SimulateArgs, SweepArgs};
+use args::{CertifyArgs, Cli, Command, SimulateArgs};
 use clap::Parser;
 use std::path::Path;
 use std::process::ExitCode;
@@ -86,9 +88,12 @@ pub fn run(args: Vec<std::ffi::OsString>) -> Result<u8> {
     match cli.command {
         Command::Certify(a) => run_certify(a),
         Command::Simulate(a) => run_simulate(a),
-        Command::Sweep(a) => run_sweep(a),
+        Command::Sweep(a) => gate::run_sweep(a),
+        #[cfg(feature = "report")]
         Command::Report(a) => report::run(a),
         Command::Design(a) => run_design(a),
+        Command::Check(a) => gate::run_check(a),
+        Command::Merge(a) => gate::run_merge(a),
     }
 }
 
@@ -196,17 +201,46 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     })
 }
 
-/// Spec + network + certificate (the spec's own settings) for simulate and sweep.
+/// Spec + network + certificate (the spec's own settings) for simulate, sweep and check.
 fn load_certified(
     path: &Path,
     sets: &[String],
 ) -> Result<(spec::Spec, network::Network, crate::certify::Certificate)> {
     let spec = load_spec(path, sets)?;
+    let (net, cert) = certify_spec(&spec)?;
+    Ok((spec, net, cert))
+}
+
+/// The spec's network and its certificate with the spec's own settings.
+fn certify_spec(spec: &spec::Spec) -> Result<(network::Network, crate::certify::Certificate)> {
     let net =
         network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
-    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec))
+    let cert = certify(spec, &net, &CertifyOptions::from_spec(spec))
         .map_err(|e| input_error(format!("error: {e}")))?;
-    Ok((spec, net, cert))
+    Ok((net, cert))
+}
+
+/// Fail early, before a long computation, when `path` cannot be written because its
+/// directory does not exist (a write that fails later is still reported, and leaves nothing).
+fn check_writable(path: &Path, what: &str) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(input_error(format!(
+            "error: {what} `{}`: the directory `{}` does not exist",
+            path.display(),
+            dir.display()
+        )));
+    }
+    if path.is_dir() {
+        return Err(input_error(format!(
+            "error: {what} `{}` is a directory; give a file name",
+            path.display()
+        )));
+    }
+    Ok(())
 }
 
 fn run_simulate(a: SimulateArgs) -> Result<u8> {
@@ -250,44 +284,4 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
     }
     let ok = cert.certified() && matches!(&sim.bound, Ok(b) if b.holds);
     Ok(if ok { EXIT_OK } else { EXIT_FAIL })
-}
-
-fn run_sweep(a: SweepArgs) -> Result<u8> {
-    let ks =
-        args::parse_range(&a.circles).map_err(|e| input_error(format!("error: --circles {e}")))?;
-    let (spec, _net, cert) = load_certified(&a.spec, &a.set)?;
-    let opts = crate::sim::SimOptions::from_spec(&spec);
-    use std::io::IsTerminal;
-    let bar = if !a.json && std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(ks.len() as u64);
-        b.set_message("simulations");
-        Some(b)
-    } else {
-        None
-    };
-    let done = || {
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    };
-    let result = crate::sim::sweep(&spec, &cert, &ks, &opts, &done).map_err(|e| match e {
-        crate::sim::SweepError::NotCircles | crate::sim::SweepError::Empty => {
-            input_error(format!("error: {e}"))
-        }
-        other => anyhow::anyhow!("{other}"),
-    })?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&result.to_json())?);
-    } else {
-        println!("{}", spec.name);
-        print!("{}", result.render());
-    }
-    Ok(if result.amplified || !result.bound_holds {
-        EXIT_FAIL
-    } else {
-        EXIT_OK
-    })
 }

@@ -3,6 +3,7 @@
 
 use super::run::Simulation;
 use super::sweep::{Sweep, SweepRun};
+use crate::fields::Fields;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
@@ -139,19 +140,9 @@ impl SweepRun {
     /// The inverse of [`SweepRun::to_json`] (`null` deviations are the diverged +inf); the
     /// error names the missing or mistyped field.
     pub fn from_json(v: &Value) -> Result<SweepRun, String> {
-        let field = |k: &str| v.get(k).ok_or_else(|| format!("missing field `{k}`"));
-        let count = |k: &str| -> Result<usize, String> {
-            field(k)?
-                .as_u64()
-                .and_then(|x| usize::try_from(x).ok())
-                .ok_or_else(|| format!("`{k}` must be a non-negative integer"))
-        };
-        let list = |k: &str| -> Result<&Vec<Value>, String> {
-            field(k)?
-                .as_array()
-                .ok_or_else(|| format!("`{k}` must be an array"))
-        };
-        let per = list("max_deviation_per_circle")?
+        let f = Fields(v);
+        let per = f
+            .array("max_deviation_per_circle")?
             .iter()
             .map(|x| match x {
                 Value::Null => Ok(f64::INFINITY),
@@ -160,24 +151,14 @@ impl SweepRun {
                     .ok_or_else(|| "`max_deviation_per_circle` must hold numbers".to_string()),
             })
             .collect::<Result<Vec<f64>, String>>()?;
-        let disturbed = list("disturbed_circles")?
-            .iter()
-            .map(|x| {
-                x.as_u64()
-                    .and_then(|c| usize::try_from(c).ok())
-                    .ok_or_else(|| "`disturbed_circles` must hold circle numbers".to_string())
-            })
-            .collect::<Result<Vec<usize>, String>>()?;
         Ok(SweepRun {
-            circles: count("circles")?,
-            agents: count("agents")?,
+            circles: f.count("circles")?,
+            agents: f.count("agents")?,
             max_deviation_per_circle: per,
-            disturbed_circles: disturbed,
-            bound_holds: field("bound_holds")?
-                .as_bool()
-                .ok_or("`bound_holds` must be true or false")?,
-            steps: count("steps")?,
-            rhs_evaluations: count("rhs_evaluations")?,
+            disturbed_circles: f.counts("disturbed_circles")?,
+            bound_holds: f.flag("bound_holds")?,
+            steps: f.count("steps")?,
+            rhs_evaluations: f.count("rhs_evaluations")?,
         })
     }
 }

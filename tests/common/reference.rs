@@ -276,3 +276,28 @@ pub fn grid_max(
     }
     best
 }
+
+/// The seed's delayed gains c_0..c_2.
+pub const SEED_DELAYED: [f64; 3] = [0.321, 0.436, 0.213];
+
+/// s* for the seed formation (2-norm): with the delayed gains scaled by s, sigma_under scales
+/// by s while sigma_bar does not, so the formation certifies iff s < s* =
+/// max_alpha sigma_bar(alpha) / sigma_under_1(alpha), found here by brute force over the
+/// circle classes (in-degree 2 and 3, both hearing the leader).
+pub fn seed_scale_limit() -> f64 {
+    let m = Model {
+        leader: vec![1.4342, 1.536, 0.4937],
+        instant: vec![0.0; 3],
+        delayed: SEED_DELAYED.to_vec(),
+        n: 2,
+        s_lo: 0.0,
+        s_hi: 0.1,
+        p: P::Two,
+    };
+    let classes = [(true, 2), (true, 3)];
+    let ratio = |a: &[f64]| {
+        let (sb, su, _) = m.constants(a, &classes);
+        sb / su
+    };
+    grid_max(2, 10.0, &ratio, 61, 6).1
+}

@@ -1,0 +1,221 @@
+//! `sweep`, `check` and `merge`: runs across the instances of a family, whole or in shards.
+
+use super::args::{self, CheckArgs, MergeArgs, SweepArgs};
+use super::{
+    certify_spec, check_writable, input_error, load_spec_and_source, write_atomic, EXIT_FAIL,
+    EXIT_OK,
+};
+use crate::gate::{self, Header, Merged, Shard};
+use crate::sim::{self, SimOptions};
+use anyhow::Result;
+use serde_json::{json, Value};
+use std::io::IsTerminal;
+use std::path::Path;
+
+/// A progress bar on a terminal (none with --json or when stderr is not a terminal).
+struct Progress(Option<indicatif::ProgressBar>);
+
+impl Progress {
+    fn new(json: bool, len: usize, what: &str) -> Progress {
+        Progress((!json && std::io::stderr().is_terminal()).then(|| {
+            let b = indicatif::ProgressBar::new(len as u64);
+            b.set_message(what.to_string());
+            b
+        }))
+    }
+
+    fn tick(&self) {
+        if let Some(b) = &self.0 {
+            b.inc(1);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.0 {
+            b.finish_and_clear();
+        }
+    }
+}
+
+fn circles_arg(s: &str) -> Result<Vec<usize>> {
+    args::parse_range(s).map_err(|e| input_error(format!("error: --circles {e}")))
+}
+
+fn header(command: &str, shard: Shard, all: &[usize], source: &str, sets: &[String]) -> Header {
+    Header {
+        command: command.into(),
+        shard,
+        circles: all.to_vec(),
+        spec: gate::digest(source, sets),
+        version: env!("CARGO_PKG_VERSION").into(),
+    }
+}
+
+fn print_json(v: &Value) -> Result<()> {
+    println!("{}", serde_json::to_string_pretty(v)?);
+    Ok(())
+}
+
+/// The text `--json` prints, as `merge --out` writes it.
+fn json_text(v: &Value) -> Result<String> {
+    Ok(format!("{}\n", serde_json::to_string_pretty(v)?))
+}
+
+fn sweep_code(s: &sim::Sweep) -> u8 {
+    if s.amplified || !s.bound_holds {
+        EXIT_FAIL
+    } else {
+        EXIT_OK
+    }
+}
+
+pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
+    let all = circles_arg(&a.circles)?;
+    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
+    let (_net, cert) = certify_spec(&spec)?;
+    let opts = SimOptions::from_spec(&spec);
+    let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
+    let bar = Progress::new(a.json, ks.len(), "simulations");
+    let runs =
+        sim::simulate_instances(&spec, &cert, &ks, &opts, &|| bar.tick()).map_err(|e| match e {
+            sim::SweepError::NotCircles | sim::SweepError::Empty => {
+                input_error(format!("error: {e}"))
+            }
+            other => anyhow::anyhow!("{other}"),
+        })?;
+    bar.finish();
+    if let Some(shard) = a.shard {
+        let bound_holds = runs.iter().all(|r| r.bound_holds);
+        if a.json {
+            let body =
+                json!({ "runs": runs.iter().map(sim::SweepRun::to_json).collect::<Vec<_>>() });
+            print_json(&gate::partial(
+                &header("sweep", shard, &all, &source, &a.set),
+                body,
+            ))?;
+        } else {
+            println!("{}", spec.name);
+            println!(
+                "  shard {}/{}: {} of {} simulations (circles {})",
+                shard.index,
+                shard.count,
+                runs.len(),
+                all.len(),
+                ks.iter()
+                    .map(|k| k.to_string())
+                    .collect::<Vec<_>>()
+                    .join(",")
+            );
+            println!("  amplification is decided by `scalecert merge` on the --json parts");
+            if !bound_holds {
+                println!("BOUND (5) did not hold (or does not apply) in at least one simulation");
+            }
+        }
+        return Ok(if bound_holds { EXIT_OK } else { EXIT_FAIL });
+    }
+    let result = sim::conclude(runs);
+    if a.json {
+        print_json(&result.to_json())?;
+    } else {
+        println!("{}", spec.name);
+        print!("{}", result.render());
+    }
+    Ok(sweep_code(&result))
+}
+
+pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
+    if let Some(j) = &a.junit {
+        check_writable(j, "--junit")?;
+    }
+    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
+    let circles = a.circles.as_deref().map(circles_arg).transpose()?;
+    let all = gate::instances(&spec, circles).map_err(|e| input_error(format!("error: {e}")))?;
+    let (_net, cert) = certify_spec(&spec)?;
+    let opts = SimOptions::from_spec(&spec);
+    let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
+    let bar = Progress::new(a.json, ks.len(), "instances");
+    let instances = gate::check_instances(&spec, &cert, &ks, &opts, &|| bar.tick())
+        .map_err(|e| input_error(format!("error: {e}")))?;
+    bar.finish();
+    let report = match a.shard {
+        // A shard reports its own instances; the family is concluded by `merge`.
+        Some(_) => gate::CheckReport {
+            name: spec.name.clone(),
+            certificate: cert.to_json(),
+            instances,
+            family: None,
+        },
+        None => gate::conclude_check(spec.name.clone(), cert.to_json(), instances),
+    };
+    if let Some(j) = &a.junit {
+        write_atomic(j, report.junit().as_bytes())?;
+    }
+    match (a.shard, a.json) {
+        (Some(shard), true) => {
+            let body = json!({
+                "name": report.name,
+                "certificate": report.certificate,
+                "instances": report.instances.iter().map(gate::Instance::to_json).collect::<Vec<_>>(),
+            });
+            print_json(&gate::partial(
+                &header("check", shard, &all, &source, &a.set),
+                body,
+            ))?;
+        }
+        (Some(shard), false) => {
+            println!("shard {}/{}", shard.index, shard.count);
+            print!("{}", report.render());
+            println!("  the family's non-amplification is decided by `scalecert merge` on the --json parts");
+        }
+        (None, true) => print_json(&report.to_json())?,
+        (None, false) => print!("{}", report.render()),
+    }
+    Ok(if report.passed() { EXIT_OK } else { EXIT_FAIL })
+}
+
+fn read_part(path: &Path) -> Result<(String, Value)> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input_error(format!("error: cannot read part `{name}`: {e}")))?;
+    let v: Value = serde_json::from_str(&text).map_err(|e| {
+        input_error(format!(
+            "error: {name}:{}:{}: not a JSON partial result: {e}",
+            e.line(),
+            e.column().max(1)
+        ))
+    })?;
+    Ok((name, v))
+}
+
+pub(super) fn run_merge(a: MergeArgs) -> Result<u8> {
+    check_writable(&a.out, "--out")?;
+    if let Some(j) = &a.junit {
+        check_writable(j, "--junit")?;
+    }
+    let parts = a
+        .parts
+        .iter()
+        .map(|p| read_part(p))
+        .collect::<Result<Vec<_>>>()?;
+    let merged = gate::merge(&parts).map_err(|e| input_error(format!("error: merge: {e}")))?;
+    match merged {
+        Merged::Sweep(s) => {
+            if a.junit.is_some() {
+                return Err(input_error(
+                    "error: merge: --junit needs `check` parts; these are `sweep` parts",
+                ));
+            }
+            write_atomic(&a.out, json_text(&s.to_json())?.as_bytes())?;
+            print!("{}", s.render());
+            Ok(sweep_code(&s))
+        }
+        Merged::Check(r) => {
+            if let Some(j) = &a.junit {
+                write_atomic(j, r.junit().as_bytes())?;
+            }
+            write_atomic(&a.out, json_text(&r.to_json())?.as_bytes())?;
+            print!("{}", r.render());
+            Ok(if r.passed() { EXIT_OK } else { EXIT_FAIL })
+        }
+    }
+}

@@ -1,0 +1,776 @@
+//! `check`: the CI gate across N. For each instance of the family (each number of circles),
+//! four checks:
+//!
+//! - `certificate`: C1-C3 per agent on the instance's explicit graph, at the uniform
+//!   certificate's transform (the reduced matrices of Lemma 1, [`explicit_check`]);
+//! - `uniform`: the per-agent maxima agree with the per-class evaluation of the instance and
+//!   do not exceed the uniform certificate (equal when the instance has the worst class);
+//! - `bound`: the simulation keeps the bound (5) with the uniform certificate's constants;
+//! - `amplification`: within the simulation, no circle farther from the disturbance has a
+//!   larger maximum deviation than a nearer one (the sweep's rule and tolerances);
+//!
+//! and one check of the whole family, `non-amplification` across every simulation (the
+//! sweep's conclusion). The report concludes from per-instance records, so shards of a check
+//! merge into exactly the unsharded report ([`super::shard`]).
+
+use crate::certify::{explicit_check, problem, Certificate, ExplicitCheck};
+use crate::fields::Fields;
+use crate::interval::Interval;
+use crate::network::Network;
+use crate::sim::{conclude, instance, simulate, SimOptions, Sweep, SweepRun};
+use crate::spec::{Spec, TopologyKind};
+use rayon::prelude::*;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+
+/// The outcome of one check.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Passed,
+    Failed,
+    /// Does not apply (the bound (5) of an uncertified spec, amplification off the circles).
+    Skipped,
+}
+
+impl Status {
+    fn as_str(self) -> &'static str {
+        match self {
+            Status::Passed => "passed",
+            Status::Failed => "failed",
+            Status::Skipped => "skipped",
+        }
+    }
+}
+
+/// One check of one instance (or of the family).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// `certificate`, `uniform`, `bound`, `amplification` or `non-amplification`.
+    pub check: String,
+    pub status: Status,
+    /// What failed, for a failure: `C1`, `C2`, `C3`, `bound (5)`, ... (JUnit's failure type).
+    pub kind: String,
+    /// The numbers, in words.
+    pub message: String,
+}
+
+impl Outcome {
+    fn new(check: &str, status: Status, kind: &str, message: String) -> Outcome {
+        Outcome {
+            check: check.into(),
+            status,
+            kind: kind.into(),
+            message,
+        }
+    }
+
+    fn to_json(&self) -> Value {
+        json!({
+            "check": self.check,
+            "status": self.status.as_str(),
+            "type": self.kind,
+            "message": self.message,
+        })
+    }
+
+    fn from_json(v: &Value) -> Result<Outcome, String> {
+        let f = Fields(v);
+        let status = match f.text("status")?.as_str() {
+            "passed" => Status::Passed,
+            "failed" => Status::Failed,
+            "skipped" => Status::Skipped,
+            other => {
+                return Err(format!(
+                    "check status `{other}` is not passed, failed or skipped"
+                ))
+            }
+        };
+        Ok(Outcome {
+            check: f.text("check")?,
+            status,
+            kind: f.text("type")?,
+            message: f.text("message")?,
+        })
+    }
+}
+
+/// The checks of one instance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Instance {
+    /// The number of circles; 0 for a topology that is not the circles family.
+    pub circles: usize,
+    pub agents: usize,
+    pub outcomes: Vec<Outcome>,
+    /// The numbers behind the outcomes (explicit check, bound tightness), as JSON.
+    pub evidence: Value,
+    /// The sweep's record of the simulation (circles only; `None` when it failed).
+    pub run: Option<SweepRun>,
+}
+
+impl Instance {
+    /// `3 circles (66 agents)` or `66 agents`.
+    pub fn label(&self) -> String {
+        if self.circles > 0 {
+            let s = if self.circles == 1 { "" } else { "s" };
+            format!("{} circle{s} ({} agents)", self.circles, self.agents)
+        } else {
+            format!("{} agents", self.agents)
+        }
+    }
+
+    pub fn to_json(&self) -> Value {
+        json!({
+            "circles": self.circles,
+            "agents": self.agents,
+            "checks": self.outcomes.iter().map(Outcome::to_json).collect::<Vec<_>>(),
+            "evidence": self.evidence,
+            "run": self.run.as_ref().map(SweepRun::to_json),
+        })
+    }
+
+    pub fn from_json(v: &Value) -> Result<Instance, String> {
+        let f = Fields(v);
+        let outcomes = f
+            .array("checks")?
+            .iter()
+            .map(Outcome::from_json)
+            .collect::<Result<Vec<_>, _>>()?;
+        let run = match v.get("run") {
+            None | Some(Value::Null) => None,
+            Some(r) => Some(SweepRun::from_json(r).map_err(|e| format!("run: {e}"))?),
+        };
+        Ok(Instance {
+            circles: f.count("circles")?,
+            agents: f.count("agents")?,
+            outcomes,
+            evidence: v.get("evidence").cloned().unwrap_or(Value::Null),
+            run,
+        })
+    }
+}
+
+/// Why a check could not run at all (bad input).
+#[derive(Debug, thiserror::Error)]
+pub enum CheckError {
+    #[error(
+        "--circles needs topology.kind = \"circles\"; this spec's topology is a single instance"
+    )]
+    NotCircles,
+    #[error("{0}")]
+    Instance(String),
+}
+
+/// The instances to check: `circles` of the circles family, or the spec's own network when
+/// `circles` is `None` (for the circles family: 1..=topology.circles).
+pub fn instances(spec: &Spec, circles: Option<Vec<usize>>) -> Result<Vec<usize>, CheckError> {
+    match (&spec.topology.kind, circles) {
+        (TopologyKind::Circles { .. }, Some(ks)) => Ok(ks),
+        (TopologyKind::Circles { circles }, None) => Ok((1..=*circles).collect()),
+        (_, Some(_)) => Err(CheckError::NotCircles),
+        (_, None) => Ok(vec![0]),
+    }
+}
+
+/// Run the checks of the instances `ks` (from [`instances`]; 0 is the spec's own network)
+/// against the uniform certificate `cert` of `spec`, in parallel, in the order of `ks`.
+/// `done` is called once per finished instance (any thread).
+pub fn check_instances(
+    spec: &Spec,
+    cert: &Certificate,
+    ks: &[usize],
+    opts: &SimOptions,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<Instance>, CheckError> {
+    ks.par_iter()
+        .map(|&k| {
+            let (s, net) = if k == 0 {
+                let net = Network::build(&spec.topology)
+                    .map_err(|e| CheckError::Instance(e.to_string()))?;
+                (spec.clone(), net)
+            } else {
+                instance(spec, k).map_err(|e| CheckError::Instance(format!("{k} circles: {e}")))?
+            };
+            let i = check_one(&s, &net, cert, k, opts);
+            done();
+            Ok(i)
+        })
+        .collect()
+}
+
+/// Relative slack for comparing the same maximum summed in a different order (the explicit
+/// row sums against the per-class values): far above rounding, far below any real change.
+const SAME: f64 = 1e-12;
+
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= SAME * a.abs().max(b.abs()).max(1e-300)
+}
+
+fn check_one(
+    spec: &Spec,
+    net: &Network,
+    cert: &Certificate,
+    k: usize,
+    opts: &SimOptions,
+) -> Instance {
+    let explicit = problem(spec, net, cert.norm).ok().and_then(|(p, _)| {
+        let alpha: Vec<Interval> = cert.transform.iter().map(|&a| Interval::point(a)).collect();
+        explicit_check(&p, net, &alpha)
+    });
+    let mut outcomes = vec![
+        certificate_outcome(cert, explicit.as_ref(), net.agents()),
+        uniform_outcome(cert, explicit.as_ref()),
+    ];
+    let (bound, run, evidence_bound) = match simulate(spec, net, cert, opts, None) {
+        Ok(sim) => {
+            let ev = match &sim.bound {
+                Ok(b) => json!({
+                    "holds": b.holds, "tightness": b.tightness,
+                    "t": b.worst.0, "deviation": b.worst.1, "bound": b.worst.2,
+                }),
+                Err(why) => json!({ "applicable": false, "reason": why.to_string() }),
+            };
+            let outcome = match &sim.bound {
+                Ok(b) if b.holds => Outcome::new(
+                    "bound",
+                    Status::Passed,
+                    "",
+                    format!(
+                        "max_i |x_i - x_i*|_{p} / bound (5) <= {:.4} over [0, {} s] (largest at t = {:.3} s)",
+                        b.tightness, sim.horizon, b.worst.0, p = cert.norm.as_str()
+                    ),
+                ),
+                Ok(b) => Outcome::new(
+                    "bound",
+                    Status::Failed,
+                    "bound (5)",
+                    format!(
+                        "at t = {:.4} s the deviation {:.6e} exceeds the bound (5) {:.6e}",
+                        b.worst.0, b.worst.1, b.worst.2
+                    ),
+                ),
+                Err(why) if !cert.certified() => Outcome::new(
+                    "bound",
+                    Status::Skipped,
+                    "",
+                    format!("the bound (5) does not apply: {why}"),
+                ),
+                Err(why) => Outcome::new(
+                    "bound",
+                    Status::Failed,
+                    "bound (5)",
+                    format!("the bound (5) could not be checked: {why}"),
+                ),
+            };
+            let run = (k > 0).then(|| SweepRun::new(spec, net, &sim));
+            (outcome, run, ev)
+        }
+        Err(e) => (
+            Outcome::new(
+                "bound",
+                Status::Failed,
+                "simulation",
+                format!("the simulation failed: {e}"),
+            ),
+            None,
+            json!({ "error": e.to_string() }),
+        ),
+    };
+    outcomes.push(bound);
+    outcomes.push(match &run {
+        Some(r) => amplification_outcome("amplification", &conclude(vec![r.clone()])),
+        None if k == 0 => Outcome::new(
+            "amplification",
+            Status::Skipped,
+            "",
+            "amplification across circles needs topology.kind = \"circles\"".into(),
+        ),
+        None => Outcome::new(
+            "amplification",
+            Status::Failed,
+            "simulation",
+            "no simulation to check (it failed)".into(),
+        ),
+    });
+    Instance {
+        circles: k,
+        agents: net.agents(),
+        outcomes,
+        evidence: json!({
+            "explicit": explicit.as_ref().map(ExplicitCheck::to_json),
+            "bound": evidence_bound,
+        }),
+        run,
+    }
+}
+
+fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: usize) -> Outcome {
+    let fail = |kind: &str, m: String| Outcome::new("certificate", Status::Failed, kind, m);
+    if !cert.c1.holds {
+        return fail(
+            "C1",
+            format!(
+                "C1 fails: psi(0) != 0 (|psi(0)| >= {:e}), the formation is not an equilibrium",
+                cert.c1.value
+            ),
+        );
+    }
+    let Some(e) = e else {
+        return fail(
+            "inconclusive",
+            "a verified bound failed on the explicit graph; C2 and C3 are undecided".into(),
+        );
+    };
+    let (sigma_bar, sigma_under) = (-e.c2_max, e.c3_max);
+    if e.c2_max >= 0.0 {
+        fail(
+            "C2",
+            format!(
+                "C2 fails at agent {}: mu_{p}(T_i A_ii T_i^-1) + sum_j ||T_i A_ij T_j^-1||_{p} <= {} is not negative",
+                e.c2_worst_agent, e.c2_max, p = cert.norm.as_str()
+            ),
+        )
+    } else if sigma_under >= sigma_bar {
+        fail(
+            "C3",
+            format!(
+                "C3 fails at agent {}: sum_j ||T_i B_ij T_j^-1||_{p} <= {} is not below sigma_bar >= {} (agent {})",
+                e.c3_worst_agent, sigma_under, sigma_bar, e.c2_worst_agent, p = cert.norm.as_str()
+            ),
+        )
+    } else {
+        Outcome::new(
+            "certificate",
+            Status::Passed,
+            "",
+            format!(
+                "C1-C3 hold for all {agents} agents: sigma_bar >= {sigma_bar} (agent {}) > sigma_under <= {sigma_under} (agent {}), margin >= {}",
+                e.c2_worst_agent,
+                e.c3_worst_agent,
+                crate::interval::sub_down(sigma_bar, sigma_under)
+            ),
+        )
+    }
+}
+
+fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>) -> Outcome {
+    let Some(e) = e else {
+        return Outcome::new(
+            "uniform",
+            Status::Failed,
+            "inconclusive",
+            "no explicit check to compare with the uniform certificate".into(),
+        );
+    };
+    let (u2, u3) = (cert.c2.value, cert.c3.value);
+    let within = |x: f64, u: f64| x <= u || same(x, u);
+    let what = if cert.uniform_in_n {
+        "the uniform certificate"
+    } else {
+        "the certificate of the spec's network"
+    };
+    if !e.consistent {
+        Outcome::new(
+            "uniform",
+            Status::Failed,
+            "uniform",
+            format!(
+                "the per-agent maxima (C2 {:.12}, C3 {:.12}) disagree with the per-class evaluation of this instance",
+                e.c2_max, e.c3_max
+            ),
+        )
+    } else if !within(e.c2_max, u2) || !within(e.c3_max, u3) {
+        Outcome::new(
+            "uniform",
+            Status::Failed,
+            "uniform",
+            format!(
+                "the per-agent maxima exceed {what}: C2 {:.12} vs {u2:.12}, C3 {:.12} vs {u3:.12}",
+                e.c2_max, e.c3_max
+            ),
+        )
+    } else if same(e.c2_max, u2) && same(e.c3_max, u3) {
+        Outcome::new(
+            "uniform",
+            Status::Passed,
+            "",
+            format!(
+                "per-agent maxima equal {what}: C2 {:.12}, C3 {:.12}",
+                e.c2_max, e.c3_max
+            ),
+        )
+    } else {
+        Outcome::new(
+            "uniform",
+            Status::Passed,
+            "",
+            format!(
+                "per-agent maxima are within {what} (this instance lacks its worst class): C2 {:.12} <= {u2:.12}, C3 {:.12} <= {u3:.12}",
+                e.c2_max, e.c3_max
+            ),
+        )
+    }
+}
+
+/// The sweep's amplification rule as an outcome.
+fn amplification_outcome(check: &str, s: &Sweep) -> Outcome {
+    let per = &s.per_circle_max;
+    match s.amplification {
+        Some((near, far)) => Outcome::new(
+            check,
+            Status::Failed,
+            "amplification",
+            format!(
+                "circle {far} reaches {:.6e}, more than the nearer circle {near} ({:.6e}), beyond the relative tolerance {:e}",
+                per[far - 1],
+                per[near - 1],
+                crate::sim::REL_TOL
+            ),
+        ),
+        None => Outcome::new(
+            check,
+            Status::Passed,
+            "",
+            match (per.first(), per.last()) {
+                (Some(a), Some(b)) if per.len() > 1 => format!(
+                    "no circle exceeds a nearer one: {a:.3e} on circle 1 to {b:.3e} on circle {}",
+                    per.len()
+                ),
+                (Some(a), _) => format!("one circle: {a:.3e}"),
+                _ => "no circles".into(),
+            },
+        ),
+    }
+}
+
+/// A whole check: the instances and the family's conclusion.
+#[derive(Clone, Debug)]
+pub struct CheckReport {
+    pub name: String,
+    /// The uniform certificate's JSON (`certify --json`).
+    pub certificate: Value,
+    pub instances: Vec<Instance>,
+    /// The family check (circles only).
+    pub family: Option<(Outcome, Vec<f64>)>,
+}
+
+/// Conclude a check from its instances (in the order they are to be reported). The unsharded
+/// check and `merge` both conclude here.
+pub fn conclude_check(name: String, certificate: Value, instances: Vec<Instance>) -> CheckReport {
+    let circles = instances.iter().any(|i| i.circles > 0);
+    let family = circles.then(|| {
+        let failed: Vec<String> = instances
+            .iter()
+            .filter(|i| i.run.is_none())
+            .map(|i| i.circles.to_string())
+            .collect();
+        let runs: Vec<SweepRun> = instances.iter().filter_map(|i| i.run.clone()).collect();
+        let sweep = conclude(runs);
+        let outcome = if failed.is_empty() {
+            amplification_outcome("non-amplification", &sweep)
+        } else {
+            Outcome::new(
+                "non-amplification",
+                Status::Failed,
+                "simulation",
+                format!(
+                    "the simulations of circles {} failed, so the family is not checked",
+                    failed.join(", ")
+                ),
+            )
+        };
+        (outcome, sweep.per_circle_max)
+    });
+    CheckReport {
+        name,
+        certificate,
+        instances,
+        family,
+    }
+}
+
+impl CheckReport {
+    fn all(&self) -> impl Iterator<Item = &Outcome> {
+        self.instances
+            .iter()
+            .flat_map(|i| i.outcomes.iter())
+            .chain(self.family.iter().map(|f| &f.0))
+    }
+
+    /// (tests, failures, skipped).
+    pub fn counts(&self) -> (usize, usize, usize) {
+        let n = |s: Status| self.all().filter(|o| o.status == s).count();
+        (self.all().count(), n(Status::Failed), n(Status::Skipped))
+    }
+
+    /// Every check holds (skipped checks do not fail a check run; an uncertified spec fails
+    /// its `certificate` checks).
+    pub fn passed(&self) -> bool {
+        self.counts().1 == 0
+    }
+
+    /// The range of circles, for headings: `1..=10`, or `the spec's network`.
+    fn scope(&self) -> String {
+        let ks: Vec<usize> = self.instances.iter().map(|i| i.circles).collect();
+        match (ks.first(), ks.last()) {
+            (Some(&a), Some(&b)) if a > 0 => {
+                if ks.len() as u64 == (b as u64).saturating_sub(a as u64) + 1 {
+                    format!("circles {a}..={b}")
+                } else {
+                    format!(
+                        "circles {}",
+                        ks.iter()
+                            .map(|k| k.to_string())
+                            .collect::<Vec<_>>()
+                            .join(",")
+                    )
+                }
+            }
+            _ => "the spec's network".into(),
+        }
+    }
+
+    /// The object of `check --json` (and of `merge` on check parts).
+    pub fn to_json(&self) -> Value {
+        let (tests, failures, skipped) = self.counts();
+        json!({
+            "name": self.name,
+            "passed": self.passed(),
+            "tests": tests,
+            "failures": failures,
+            "skipped": skipped,
+            "circles": self.instances.iter().filter(|i| i.circles > 0).map(|i| i.circles).collect::<Vec<_>>(),
+            "certificate": self.certificate,
+            "instances": self.instances.iter().map(Instance::to_json).collect::<Vec<_>>(),
+            "family": self.family.as_ref().map(|(o, per)| json!({
+                "checks": [o.to_json()],
+                "per_circle_max": per.iter().map(|&x| if x.is_finite() { json!(x) } else { Value::Null }).collect::<Vec<_>>(),
+            })),
+        })
+    }
+
+    /// Human text: one line per instance, then every failure with its numbers.
+    pub fn render(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "{}: check over {}", self.name, self.scope());
+        let c = &self.certificate;
+        let number = |k: &str| {
+            c.get(k)
+                .and_then(Value::as_f64)
+                .map_or("-".into(), |x| x.to_string())
+        };
+        if c.get("certified").and_then(Value::as_bool) == Some(true) {
+            let _ = writeln!(
+                s,
+                "  certificate ({}): CERTIFIED, sigma_bar >= {}, sigma_under <= {}",
+                if c.get("uniform_in_n").and_then(Value::as_bool) == Some(true) {
+                    "every number of agents"
+                } else {
+                    "this network"
+                },
+                number("sigma_bar"),
+                number("sigma_under")
+            );
+        } else {
+            let why = c
+                .pointer("/verdict/message")
+                .or_else(|| c.pointer("/verdict/reason"))
+                .and_then(Value::as_str)
+                .unwrap_or("");
+            let _ = writeln!(s, "  certificate: NOT CERTIFIED: {why}");
+        }
+        let mark = |o: &Outcome| match o.status {
+            Status::Passed => "pass",
+            Status::Failed => "FAIL",
+            Status::Skipped => "skip",
+        };
+        let _ = writeln!(
+            s,
+            "  {:<26} {:<12} {:<8} {:<9} amplification",
+            "instance", "certificate", "uniform", "bound (5)"
+        );
+        for i in &self.instances {
+            let m: Vec<&str> = i.outcomes.iter().map(mark).collect();
+            let get = |k: usize| m.get(k).copied().unwrap_or("-");
+            let _ = writeln!(
+                s,
+                "  {:<26} {:<12} {:<8} {:<9} {}",
+                i.label(),
+                get(0),
+                get(1),
+                get(2),
+                get(3)
+            );
+        }
+        if let Some((o, _)) = &self.family {
+            let _ = writeln!(
+                s,
+                "  family ({}): non-amplification {}",
+                self.scope(),
+                mark(o)
+            );
+        }
+        for i in &self.instances {
+            for o in i.outcomes.iter().filter(|o| o.status == Status::Failed) {
+                let _ = writeln!(s, "FAIL {}: {}: {}", i.label(), o.check, o.message);
+            }
+        }
+        if let Some((o, _)) = self
+            .family
+            .as_ref()
+            .filter(|f| f.0.status == Status::Failed)
+        {
+            let _ = writeln!(
+                s,
+                "FAIL family ({}): {}: {}",
+                self.scope(),
+                o.check,
+                o.message
+            );
+        }
+        let (tests, failures, skipped) = self.counts();
+        let _ = writeln!(
+            s,
+            "{}: {tests} checks, {failures} failed, {skipped} skipped",
+            if failures == 0 {
+                "CHECK PASSED"
+            } else {
+                "CHECK FAILED"
+            }
+        );
+        s
+    }
+
+    /// JUnit XML: one testsuite per instance (and one for the family), one testcase per
+    /// check. No timestamps or durations, so the file is the same on every run.
+    pub fn junit(&self) -> String {
+        let (tests, failures, skipped) = self.counts();
+        let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        let _ = writeln!(
+            x,
+            "<testsuites name=\"{}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"0\" skipped=\"{skipped}\">",
+            xml(&format!("scalecert check: {}", self.name))
+        );
+        let suite = |x: &mut String, label: &str, class: &str, outcomes: &[&Outcome]| {
+            let f = outcomes
+                .iter()
+                .filter(|o| o.status == Status::Failed)
+                .count();
+            let sk = outcomes
+                .iter()
+                .filter(|o| o.status == Status::Skipped)
+                .count();
+            let _ = writeln!(
+                x,
+                "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{f}\" errors=\"0\" skipped=\"{sk}\">",
+                xml(&format!("{}: {label}", self.name)),
+                outcomes.len()
+            );
+            for o in outcomes {
+                let _ = write!(
+                    x,
+                    "    <testcase name=\"{}\" classname=\"{}\">",
+                    xml(&o.check),
+                    xml(class)
+                );
+                match o.status {
+                    Status::Passed => {
+                        let _ = write!(x, "<system-out>{}</system-out>", xml(&o.message));
+                    }
+                    Status::Failed => {
+                        let _ = write!(
+                            x,
+                            "<failure message=\"{}\" type=\"{}\">{}</failure>",
+                            xml(&o.message),
+                            xml(&o.kind),
+                            xml(&format!("{label}: {}: {}", o.check, o.message))
+                        );
+                    }
+                    Status::Skipped => {
+                        let _ = write!(x, "<skipped message=\"{}\"/>", xml(&o.message));
+                    }
+                }
+                x.push_str("</testcase>\n");
+            }
+            x.push_str("  </testsuite>\n");
+        };
+        for i in &self.instances {
+            let class = if i.circles > 0 {
+                format!("{}.circles_{}", self.name, i.circles)
+            } else {
+                format!("{}.network", self.name)
+            };
+            let outcomes: Vec<&Outcome> = i.outcomes.iter().collect();
+            suite(&mut x, &i.label(), &class, &outcomes);
+        }
+        if let Some((o, _)) = &self.family {
+            let label = format!("family ({})", self.scope());
+            suite(&mut x, &label, &format!("{}.family", self.name), &[o]);
+        }
+        x.push_str("</testsuites>\n");
+        x
+    }
+}
+
+/// Escape text for XML attributes and content; characters XML 1.0 cannot hold become U+FFFD.
+fn xml(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\n' => out.push_str("&#10;"),
+            '\t' | '\r' => {
+                let _ = write!(out, "&#{};", c as u32);
+            }
+            c if (c as u32) < 0x20 || c == '\u{FFFE}' || c == '\u{FFFF}' => out.push('\u{FFFD}'),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xml_escapes_markup_and_drops_what_xml_cannot_hold() {
+        assert_eq!(
+            xml("a<b & \"c\" 'd'>\n\u{1}"),
+            "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;&#10;\u{FFFD}"
+        );
+    }
+
+    #[test]
+    fn outcomes_and_instances_round_trip_through_json() {
+        let i = Instance {
+            circles: 3,
+            agents: 66,
+            outcomes: vec![
+                Outcome::new(
+                    "certificate",
+                    Status::Failed,
+                    "C3",
+                    "C3 fails: 0.1 >= 0.01".into(),
+                ),
+                Outcome::new("bound", Status::Skipped, "", "does not apply".into()),
+            ],
+            evidence: json!({ "x": 0.1 + 0.2 }),
+            run: Some(SweepRun {
+                circles: 3,
+                agents: 66,
+                max_deviation_per_circle: vec![0.1 + 0.2, 1e-300, f64::INFINITY],
+                disturbed_circles: vec![1],
+                bound_holds: false,
+                steps: 7,
+                rhs_evaluations: 42,
+            }),
+        };
+        let text = serde_json::to_string(&i.to_json()).unwrap();
+        let back = Instance::from_json(&serde_json::from_str(&text).unwrap()).unwrap();
+        assert_eq!(back, i);
+    }
+}

@@ -1,0 +1,432 @@
+//! The CI gate through the real binary: `check` with JUnit, shards of `sweep` and `check`
+//! merged into exactly the unsharded output, and every way a merge is refused.
+
+mod common;
+
+use assert_cmd::Command;
+use common::reference::{seed_scale_limit, SEED_DELAYED as C};
+use std::path::Path;
+
+const SEED: &str = "examples/seed.toml";
+
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn scalecert(args: &[&str]) -> Run {
+    let out = Command::cargo_bin("scalecert")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap();
+    let run = Run {
+        code: out.status.code().expect("exited"),
+        stdout: String::from_utf8(out.stdout).unwrap(),
+        stderr: String::from_utf8(out.stderr).unwrap(),
+    };
+    assert!(
+        !run.stderr.contains("panicked") && !run.stderr.contains("internal error"),
+        "{}",
+        run.stderr
+    );
+    run
+}
+
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The JUnit file parsed, checked for the structure CI systems read: `testsuites` holding
+/// `testsuite`s whose counts match their `testcase`s, each testcase named, with at most one
+/// `failure` or `skipped`. Returns (suite name, [(testcase, failure type or "" or "skipped")]).
+fn junit(text: &str) -> Vec<(String, Vec<(String, String)>)> {
+    let doc = roxmltree::Document::parse(text).expect("well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "testsuites");
+    let attr = |n: roxmltree::Node, k: &str| -> usize {
+        n.attribute(k)
+            .unwrap_or_else(|| panic!("{} without {k}", n.tag_name().name()))
+            .parse()
+            .unwrap()
+    };
+    let mut suites = Vec::new();
+    let (mut tests, mut failures, mut skipped) = (0, 0, 0);
+    for s in root.children().filter(|n| n.is_element()) {
+        assert_eq!(s.tag_name().name(), "testsuite");
+        let mut cases = Vec::new();
+        for c in s.children().filter(|n| n.is_element()) {
+            assert_eq!(c.tag_name().name(), "testcase");
+            assert!(!c.attribute("classname").unwrap_or("").is_empty());
+            let inner: Vec<_> = c
+                .children()
+                .filter(|n| n.is_element() && n.tag_name().name() != "system-out")
+                .collect();
+            assert!(inner.len() <= 1, "a testcase with several outcomes");
+            let outcome = match inner.first() {
+                None => String::new(),
+                Some(n) if n.tag_name().name() == "failure" => {
+                    assert!(!n.attribute("message").unwrap_or("").is_empty());
+                    n.attribute("type").expect("failure type").to_string()
+                }
+                Some(n) => {
+                    assert_eq!(n.tag_name().name(), "skipped");
+                    "skipped".to_string()
+                }
+            };
+            cases.push((
+                c.attribute("name").expect("testcase name").to_string(),
+                outcome,
+            ));
+        }
+        let f = cases
+            .iter()
+            .filter(|c| !c.1.is_empty() && c.1 != "skipped")
+            .count();
+        let sk = cases.iter().filter(|c| c.1 == "skipped").count();
+        assert_eq!(attr(s, "tests"), cases.len());
+        assert_eq!(attr(s, "failures"), f);
+        assert_eq!(attr(s, "skipped"), sk);
+        assert_eq!(attr(s, "errors"), 0);
+        tests += cases.len();
+        failures += f;
+        skipped += sk;
+        suites.push((s.attribute("name").unwrap().to_string(), cases));
+    }
+    assert_eq!(attr(root, "tests"), tests);
+    assert_eq!(attr(root, "failures"), failures);
+    assert_eq!(attr(root, "skipped"), skipped);
+    suites
+}
+
+#[test]
+fn check_of_the_seed_over_ten_circles_passes_with_valid_junit() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = dir.path().join("out.xml");
+    let r = scalecert(&["check", SEED, "--circles", "1..=10", "--junit", path(&xml)]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stdout
+            .contains("CHECK PASSED: 41 checks, 0 failed, 0 skipped"),
+        "{}",
+        r.stdout
+    );
+    let suites = junit(&std::fs::read_to_string(&xml).unwrap());
+    assert_eq!(suites.len(), 11, "ten instances and the family");
+    for (k, (name, cases)) in suites[..10].iter().enumerate() {
+        assert!(name.contains(&format!("{} circle", k + 1)), "{name}");
+        let names: Vec<&str> = cases.iter().map(|c| c.0.as_str()).collect();
+        assert_eq!(names, ["certificate", "uniform", "bound", "amplification"]);
+        assert!(cases.iter().all(|c| c.1.is_empty()), "{name}: {cases:?}");
+    }
+    assert_eq!(
+        suites[10].1,
+        [("non-amplification".to_string(), String::new())]
+    );
+}
+
+#[test]
+fn check_json_agrees_with_certify_and_sweep() {
+    let r = scalecert(&["check", SEED, "--circles", "1..=10", "--json"]);
+    assert_eq!(r.code, 0);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    // The uniform certificate is `certify --json` of the spec, and the explicit check of the
+    // spec's own instance (10 circles) is the one `certify` runs.
+    let cert: serde_json::Value =
+        serde_json::from_str(&scalecert(&["certify", SEED, "--json"]).stdout).unwrap();
+    assert_eq!(v["certificate"], cert);
+    let inst = v["instances"].as_array().unwrap();
+    assert_eq!(inst.len(), 10);
+    assert_eq!(inst[9]["evidence"]["explicit"], cert["explicit"]);
+    // Circle 1 alone lacks the in-degree-3 agents that make C3 worst: its maxima are within
+    // the uniform certificate; every larger instance has them, and equals it.
+    let msg = |k: usize, check: usize| {
+        inst[k]["checks"][check]["message"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    assert!(
+        msg(0, 1).contains("within the uniform certificate"),
+        "{}",
+        msg(0, 1)
+    );
+    for k in 1..10 {
+        assert!(
+            msg(k, 1).contains("equal the uniform certificate"),
+            "{}",
+            msg(k, 1)
+        );
+    }
+    // The family check is the sweep's conclusion over the same simulations.
+    let sweep: serde_json::Value =
+        serde_json::from_str(&scalecert(&["sweep", SEED, "--circles", "1..=10", "--json"]).stdout)
+            .unwrap();
+    assert_eq!(v["family"]["per_circle_max"], sweep["per_circle_max"]);
+    for (i, run) in inst.iter().zip(sweep["runs"].as_array().unwrap()) {
+        assert_eq!(&i["run"], run);
+    }
+}
+
+fn scaled(s: f64) -> String {
+    format!(
+        "protocol.delayed_gains=[{}, {}, {}]",
+        s * C[0],
+        s * C[1],
+        s * C[2]
+    )
+}
+
+#[test]
+fn delayed_gains_past_the_limit_fail_the_check_naming_c3() {
+    let s = seed_scale_limit();
+    let dir = tempfile::tempdir().unwrap();
+    let xml = dir.path().join("past.xml");
+    let margin = "certificate.objective=\"margin\"";
+    let below = scalecert(&[
+        "check",
+        SEED,
+        "--circles",
+        "1..=4",
+        "--set",
+        &scaled(s * 0.99),
+        "--set",
+        margin,
+    ]);
+    assert_eq!(below.code, 0, "1% inside the limit: {}", below.stdout);
+    let past = scalecert(&[
+        "check",
+        SEED,
+        "--circles",
+        "1..=4",
+        "--set",
+        &scaled(s * 1.01),
+        "--set",
+        margin,
+        "--junit",
+        path(&xml),
+    ]);
+    assert_eq!(past.code, 1, "1% past the limit: {}", past.stdout);
+    // The instances with the in-degree-3 agents fail C3, and say where and by how much.
+    for k in 2..=4 {
+        let line = past
+            .stdout
+            .lines()
+            .find(|l| l.starts_with(&format!("FAIL {k} circles")))
+            .unwrap_or_else(|| panic!("no failure line for {k} circles:\n{}", past.stdout));
+        assert!(line.contains("certificate: C3 fails at agent"), "{line}");
+        assert!(line.contains("is not below sigma_bar >="), "{line}");
+    }
+    assert!(past.stdout.contains("CHECK FAILED"));
+    let suites = junit(&std::fs::read_to_string(&xml).unwrap());
+    let c3 = suites
+        .iter()
+        .flat_map(|s| &s.1)
+        .filter(|c| c.0 == "certificate" && c.1 == "C3")
+        .count();
+    assert_eq!(c3, 3, "{suites:?}");
+    // Without a certificate the bound (5) does not apply: skipped, not passed.
+    assert!(suites
+        .iter()
+        .all(|s| s.1.iter().all(|c| c.0 != "bound" || c.1 == "skipped")));
+}
+
+/// Run `cmd` in `n` shards, merge the parts (given in reverse order), and return the merged
+/// file, the merged JUnit (for check) and merge's exit code.
+fn sharded(cmd: &str, extra: &[&str], n: usize, dir: &Path) -> (String, Option<String>, i32) {
+    let mut parts = Vec::new();
+    for i in (1..=n).rev() {
+        let shard = format!("{i}/{n}");
+        let mut args = vec![cmd, SEED, "--shard", &shard, "--json"];
+        args.extend_from_slice(extra);
+        let r = scalecert(&args);
+        assert!(r.code == 0 || r.code == 1, "{}", r.stderr);
+        let p = dir.join(format!("{cmd}-{n}-{i}.json"));
+        std::fs::write(&p, r.stdout).unwrap();
+        parts.push(p);
+    }
+    let out = dir.join(format!("{cmd}-{n}-merged.json"));
+    let xml = dir.join(format!("{cmd}-{n}-merged.xml"));
+    let mut args: Vec<&str> = vec!["merge"];
+    args.extend(parts.iter().map(|p| path(p)));
+    args.extend(["--out", path(&out)]);
+    if cmd == "check" {
+        args.extend(["--junit", path(&xml)]);
+    }
+    let r = scalecert(&args);
+    assert!(r.code == 0 || r.code == 1, "{}", r.stderr);
+    (
+        std::fs::read_to_string(&out).unwrap(),
+        (cmd == "check").then(|| std::fs::read_to_string(&xml).unwrap()),
+        r.code,
+    )
+}
+
+#[test]
+fn merged_shards_equal_the_unsharded_result_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let past = scaled(3.0);
+    let cases: [(&str, Vec<&str>); 3] = [
+        ("sweep", vec!["--circles", "1..=6"]),
+        ("check", vec!["--circles", "1..=6"]),
+        // A failing check: the failures merge too.
+        ("check", vec!["--circles", "2..=5", "--set", &past]),
+    ];
+    for (cmd, extra) in &cases {
+        let xml = dir.path().join("whole.xml");
+        let mut args = vec![*cmd, SEED, "--json"];
+        args.extend_from_slice(extra);
+        if *cmd == "check" {
+            args.extend(["--junit", path(&xml)]);
+        }
+        let whole = scalecert(&args);
+        // 1 shard, uneven shards, and more shards than instances (some parts are empty).
+        for n in [1, 4, 9] {
+            let (merged, merged_xml, code) = sharded(cmd, extra, n, dir.path());
+            assert!(
+                merged == whole.stdout,
+                "{cmd} {extra:?} in {n} shards differs"
+            );
+            assert_eq!(code, whole.code, "{cmd} {extra:?} in {n} shards: exit code");
+            if let Some(m) = merged_xml {
+                assert!(
+                    m == std::fs::read_to_string(&xml).unwrap(),
+                    "JUnit in {n} shards"
+                );
+            }
+        }
+    }
+}
+
+/// A `merge` that must be refused: exit 2, the message, and no output file.
+fn refused(parts: &[&Path], extra: &[&str], expect: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("merged.json");
+    let mut args: Vec<&str> = vec!["merge"];
+    args.extend(parts.iter().map(|p| path(p)));
+    args.extend(["--out", path(&out)]);
+    args.extend_from_slice(extra);
+    let r = scalecert(&args);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains(expect),
+        "expected `{expect}` in: {}",
+        r.stderr
+    );
+    assert!(r.stdout.is_empty());
+    assert!(!out.exists(), "a refused merge wrote its output");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "left files behind"
+    );
+}
+
+#[test]
+fn merge_refuses_parts_that_are_not_one_whole_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = |cmd: &str, shard: &str, extra: &[&str]| {
+        let mut args = vec![cmd, SEED, "--circles", "1..=3", "--shard", shard, "--json"];
+        args.extend_from_slice(extra);
+        let p = dir.path().join(format!(
+            "{cmd}-{}-{}.json",
+            shard.replace('/', "of"),
+            extra.len()
+        ));
+        std::fs::write(&p, scalecert(&args).stdout).unwrap();
+        p
+    };
+    let s1 = part("sweep", "1/2", &[]);
+    let s2 = part("sweep", "2/2", &[]);
+    let c2 = part("check", "2/2", &[]);
+    let other = part("sweep", "2/2", &["--set", "protocol.delay=0.5"]);
+    let third = part("sweep", "1/3", &[]);
+    refused(&[&s1], &[], "missing shard(s) 2/2");
+    refused(&[&s1, &s1], &[], "are both shard 1/2");
+    refused(&[&s1, &c2], &[], "is a `check` part, not `sweep`");
+    refused(
+        &[&s1, &other],
+        &[],
+        "comes from a different spec or --set overrides",
+    );
+    refused(&[&s1, &third], &[], "is one of 3 shards, not 2");
+    refused(
+        &[&s1, &s2],
+        &["--junit", "x.xml"],
+        "--junit needs `check` parts",
+    );
+    // A whole (unsharded) result, a file that is not JSON, and one that does not exist.
+    let whole = dir.path().join("whole.json");
+    std::fs::write(
+        &whole,
+        scalecert(&["sweep", SEED, "--circles", "1..=2", "--json"]).stdout,
+    )
+    .unwrap();
+    refused(&[&whole], &[], "not a partial result (no `partial` header)");
+    let broken = dir.path().join("broken.json");
+    std::fs::write(&broken, "{\n  \"partial\": [1, 2,\n").unwrap();
+    refused(
+        &[&broken],
+        &[],
+        "broken.json:3:1: not a JSON partial result",
+    );
+    refused(&[&dir.path().join("absent.json")], &[], "cannot read part");
+    // A part edited to hold a run twice.
+    let text = std::fs::read_to_string(&s1).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let run = v["runs"][0].clone();
+    v["runs"].as_array_mut().unwrap().push(run);
+    let twice = dir.path().join("twice.json");
+    std::fs::write(&twice, v.to_string()).unwrap();
+    refused(
+        &[&twice, &s2],
+        &[],
+        "1 circles appear in more than one part",
+    );
+}
+
+#[test]
+fn check_input_errors_exit_2_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    // --circles on a topology that is not a family of circles.
+    let r = scalecert(&["check", "examples/ring.toml", "--circles", "1..=3"]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr
+            .contains("--circles needs topology.kind = \"circles\""),
+        "{}",
+        r.stderr
+    );
+    // --junit into a directory that does not exist: refused before any work.
+    let xml = dir.path().join("missing").join("out.xml");
+    let r = scalecert(&["check", SEED, "--circles", "1", "--junit", path(&xml)]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("does not exist"), "{}", r.stderr);
+    assert!(r.stdout.is_empty());
+    // A bad shard.
+    let r = scalecert(&["check", SEED, "--shard", "5/4"]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("expected I/N with 1 <= I <= N"),
+        "{}",
+        r.stderr
+    );
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn check_of_a_single_network_skips_amplification() {
+    // A ring is one instance: the certificate, uniformity and bound (5) are checked,
+    // amplification across circles does not apply.
+    let r = scalecert(&["check", "examples/ring.toml", "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stdout);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["instances"].as_array().unwrap().len(), 1);
+    assert_eq!(v["instances"][0]["checks"][3]["status"], "skipped");
+    assert_eq!(v["family"], serde_json::Value::Null);
+    assert_eq!(
+        (v["tests"].as_u64(), v["failures"].as_u64()),
+        (Some(4), Some(0))
+    );
+}
