@@ -193,8 +193,11 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .map(|n| n.to_string_lossy().to_string())
         .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, bytes)
-        .map_err(|e| input_error(format!("error: cannot write `{}`: {e}", tmp.display())))?;
+    // Errors name the file the user asked for; the temporary name means nothing to them.
+    std::fs::write(&tmp, bytes).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        input_error(format!("error: cannot write `{}`: {e}", path.display()))
+    })?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         input_error(format!("error: cannot write `{}`: {e}", path.display()))
@@ -256,6 +259,8 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
         }
         sets.push(format!("simulation.horizon={h:?}"));
     }
+    let (spec, net, cert) = load_certified(&a.spec, &sets)?;
+    // Created only once the spec is known to be good, so bad input leaves nothing behind.
     if let Some(dir) = &a.out {
         if !dir.is_dir() {
             std::fs::create_dir_all(dir).map_err(|e| {
@@ -266,7 +271,6 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
             })?;
         }
     }
-    let (spec, net, cert) = load_certified(&a.spec, &sets)?;
     let mut opts = crate::sim::SimOptions::from_spec(&spec);
     if a.out.is_some() {
         opts.record_every = Some(0.05);

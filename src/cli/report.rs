@@ -127,15 +127,27 @@ fn sibling(out: &Path, tag: &str) -> PathBuf {
 
 /// Write `files` under `out`, replacing an earlier report atomically.
 fn write_dir(out: &Path, files: &[OutputFile]) -> Result<()> {
+    let staging = sibling(out, "tmp");
+    // Errors name the report directory; the staging directory's own name means nothing to
+    // the user.
     let fail = |what: &str, p: &Path, e: std::io::Error| {
-        input_error(format!("error: cannot {what} `{}`: {e}", p.display()))
+        let place = if p == staging {
+            "a staging directory beside it".to_string()
+        } else if let Ok(rel) = p.strip_prefix(&staging) {
+            format!("`{}` in it", rel.display())
+        } else {
+            format!("`{}`", p.display())
+        };
+        input_error(format!(
+            "error: cannot write the report to `{}`: cannot {what} {place}: {e}",
+            out.display()
+        ))
     };
     let parent = out
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent).map_err(|e| fail("create directory", parent, e))?;
-    let staging = sibling(out, "tmp");
     let _ = std::fs::remove_dir_all(&staging);
     let result = (|| -> Result<()> {
         std::fs::create_dir_all(&staging).map_err(|e| fail("create directory", &staging, e))?;

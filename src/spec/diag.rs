@@ -45,7 +45,10 @@ impl Diagnostic {
     fn header(&self) -> String {
         match &self.origin {
             Origin::File { .. } => format!("error: {}", self.message),
-            Origin::Override { text, .. } => format!("error: --set {text}: {}", self.message),
+            Origin::Override { text, .. } => {
+                let (text, _) = clip(text, 1);
+                format!("error: --set {text}: {}", self.message)
+            }
         }
     }
 
@@ -74,14 +77,16 @@ impl Diagnostic {
         let mut out = format!("{}\n{pad}--> {}\n", self.header(), self.location(file_name));
         if let Some(text) = line_text {
             let text = text.strip_suffix('\r').unwrap_or(text);
-            out.push_str(&format!("{pad} |\n{} | {text}\n", self.line));
+            let (shown, column) = clip(text, self.column);
+            out.push_str(&format!("{pad} |\n{} | {shown}\n", self.line));
             // Keep tabs so the caret lines up with the text above it.
-            let lead: String = text
+            let lead: String = shown
                 .chars()
-                .take(self.column - 1)
+                .take(column - 1)
                 .map(|c| if c == '\t' { '\t' } else { ' ' })
                 .collect();
-            let carets = caret_count(text, &self.span, self.column);
+            let room = shown.chars().count().saturating_sub(column - 1).max(1);
+            let carets = caret_count(text, &self.span, self.column).min(room);
             out.push_str(&format!("{pad} | {lead}{}\n", "^".repeat(carets)));
         }
         if let Some(hint) = &self.hint {
@@ -89,6 +94,30 @@ impl Diagnostic {
         }
         out
     }
+}
+
+/// Source lines longer than this many characters are shown as a window around the column.
+const SHOWN: usize = 100;
+
+/// The part of `line` to show and the column within it: the whole line when it is short,
+/// else [`SHOWN`] characters around `column` with `…` where text is cut (a generated spec
+/// can have a line of megabytes).
+fn clip(line: &str, column: usize) -> (String, usize) {
+    let len = line.chars().count();
+    if len <= SHOWN + SHOWN / 5 {
+        return (line.to_string(), column);
+    }
+    let start = column.saturating_sub(1 + SHOWN / 3).min(len - SHOWN);
+    let mut shown: String = line.chars().skip(start).take(SHOWN).collect();
+    let mut column = column - start;
+    if start > 0 {
+        shown.insert(0, '…');
+        column += 1;
+    }
+    if start + SHOWN < len {
+        shown.push('…');
+    }
+    (shown, column)
 }
 
 /// Number of carets under a span: its characters on its first line, at least one.
@@ -170,6 +199,20 @@ mod tests {
         assert_eq!(line_col(text, 6), (2, 3));
         assert_eq!(line_col(text, 8), (3, 1));
         assert_eq!(line_col(text, 100), (3, 2));
+    }
+
+    #[test]
+    fn a_long_line_is_shown_as_a_window_around_the_column() {
+        let line = format!("x = \"{}y{}\"", "(".repeat(5000), ")".repeat(5000));
+        let col = line.find('y').expect("internal: test line") + 1;
+        let (shown, c) = clip(&line, col);
+        assert_eq!(shown.chars().nth(c - 1), Some('y'));
+        assert!(shown.starts_with('…') && shown.ends_with('…'));
+        assert_eq!(shown.chars().count(), SHOWN + 2);
+        // Near the start nothing is cut there; a short line is shown whole.
+        let (head, c) = clip(&line, 3);
+        assert!(head.starts_with("x = ") && head.ends_with('…') && c == 3);
+        assert_eq!(clip("delay = -0.3", 9), ("delay = -0.3".to_string(), 9));
     }
 
     #[test]

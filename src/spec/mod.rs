@@ -67,7 +67,16 @@ pub fn parse(source: &str, origin: &str, overrides: &[Override]) -> Result<Spec,
         Ok(doc) => doc,
         Err(e) => {
             let span = e.span().unwrap_or(0..0);
-            ctx.error_at("", Src::File, span, e.message().to_string(), None);
+            // The TOML reader's own words for its nesting limit do not say what is wrong.
+            let (message, hint) = if e.message().contains("recurs") {
+                (
+                    "arrays or inline tables are nested too deeply".to_string(),
+                    Some("a spec nests at most three levels, as in offsets = [{ agent = 5, value = [0.1, 0.0] }]".to_string()),
+                )
+            } else {
+                (e.message().to_string(), None)
+            };
+            ctx.error_at("", Src::File, span, message, hint);
             return Err(finish(ctx));
         }
     };
