@@ -13,7 +13,7 @@
 //! sweep's conclusion). The report concludes from per-instance records, so shards of a check
 //! merge into exactly the unsharded report ([`super::shard`]).
 
-use crate::certify::{explicit_check, problem, Certificate, ExplicitCheck};
+use crate::certify::{explicit_check, problem, Certificate, ExplicitCheck, Verdict};
 use crate::fields::Fields;
 use crate::interval::Interval;
 use crate::network::Network;
@@ -305,6 +305,11 @@ fn check_one(
 
 fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: usize) -> Outcome {
     let fail = |kind: &str, m: String| Outcome::new("certificate", Status::Failed, kind, m);
+    if let Verdict::Inconclusive { reason } = &cert.verdict {
+        if !cert.c1.holds {
+            return fail("inconclusive", reason.clone());
+        }
+    }
     if !cert.c1.holds {
         return fail(
             "C1",
