@@ -28,9 +28,9 @@ struct Small {
     topology: u8,
     size: u8,
     layers: u8,
-    leader: [i8; 4],
+    leader: [u8; 4],
     instant: [i8; 4],
-    delayed: [i8; 4],
+    delayed: [u8; 4],
     coupling: u8,
     delay: u8,
     norm: u8,
@@ -39,11 +39,9 @@ struct Small {
     dimension: bool,
 }
 
-fn gains(v: &[i8; 4], q: usize) -> String {
-    let g: Vec<String> = v[..=q]
-        .iter()
-        .map(|&x| format!("{}", f64::from(x) / 32.0))
-        .collect();
+/// `[f(v_0), ..., f(v_q)]`.
+fn gains<T: Copy>(v: &[T; 4], q: usize, f: impl Fn(T) -> f64) -> String {
+    let g: Vec<String> = v[..=q].iter().map(|&x| format!("{}", f(x))).collect();
     format!("[{}]", g.join(", "))
 }
 
@@ -75,9 +73,11 @@ fn toml(s: &Small) -> String {
          coupling = \"{coupling}\"\n\n[certificate]\nnorm = {norm}\ntransform = [{alphas}]\n{boxed}",
         dim = if s.dimension { 2 } else { 1 },
         delay = f64::from(s.delay) / 64.0,
-        lg = gains(&s.leader, q),
-        ig = gains(&s.instant, q),
-        dg = gains(&s.delayed, q),
+        // Leader gains in [0.25, 8.2), instant in [-2, 2), delayed in [0, 0.5): about one
+        // spec in eight certifies, the rest fail C2 or C3 or are refused.
+        lg = gains(&s.leader, q, |x| 0.25 + f64::from(x) / 32.0),
+        ig = gains(&s.instant, q, |x| f64::from(x) / 64.0),
+        dg = gains(&s.delayed, q, |x| f64::from(x) / 512.0),
         coupling = COUPLINGS[usize::from(s.coupling) % COUPLINGS.len()],
         alphas = alphas.join(", "),
     )
