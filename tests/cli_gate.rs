@@ -183,30 +183,17 @@ fn delayed_gains_past_the_limit_fail_the_check_naming_c3() {
     let s = seed_scale_limit();
     let dir = tempfile::tempdir().unwrap();
     let xml = dir.path().join("past.xml");
-    let margin = "certificate.objective=\"margin\"";
-    let below = scalecert(&[
-        "check",
-        SEED,
-        "--circles",
-        "1..=4",
-        "--set",
-        &scaled(s * 0.99),
-        "--set",
-        margin,
-    ]);
+    // check at the seed's delayed gains scaled by `factor` (transform maximising the margin).
+    let scaled_check = |factor: f64, circles: &str, extra: &[&str]| {
+        let gains = scaled(s * factor);
+        let mut args = vec!["check", SEED, "--circles", circles, "--set", &gains];
+        args.extend(["--set", "certificate.objective=\"margin\""]);
+        args.extend_from_slice(extra);
+        scalecert(&args)
+    };
+    let below = scaled_check(0.99, "1..=4", &[]);
     assert_eq!(below.code, 0, "1% inside the limit: {}", below.stdout);
-    let past = scalecert(&[
-        "check",
-        SEED,
-        "--circles",
-        "1..=4",
-        "--set",
-        &scaled(s * 1.01),
-        "--set",
-        margin,
-        "--junit",
-        path(&xml),
-    ]);
+    let past = scaled_check(1.01, "1..=4", &["--junit", path(&xml)]);
     assert_eq!(past.code, 1, "1% past the limit: {}", past.stdout);
     // The instances with the in-degree-3 agents fail C3, and say where and by how much.
     for k in 2..=4 {
@@ -226,10 +213,25 @@ fn delayed_gains_past_the_limit_fail_the_check_naming_c3() {
         .filter(|c| c.0 == "certificate" && c.1 == "C3")
         .count();
     assert_eq!(c3, 3, "{suites:?}");
-    // Without a certificate the bound (5) does not apply: skipped, not passed.
+    // Without a certificate the bound (5) does not apply: a failure in every instance.
     assert!(suites
         .iter()
-        .all(|s| s.1.iter().all(|c| c.0 != "bound" || c.1 == "skipped")));
+        .all(|s| s.1.iter().all(|c| c.0 != "bound" || c.1 == "not certified")));
+    // Even where no instance fails C2 or C3 (one circle has no in-degree-3 agent), a spec
+    // that does not certify for every N does not pass.
+    let one = scaled_check(1.01, "1", &[]);
+    assert_eq!(one.code, 1, "{}", one.stdout);
+    assert!(
+        one.stdout.contains("certificate: NOT CERTIFIED: C3 fails"),
+        "{}",
+        one.stdout
+    );
+    assert!(
+        one.stdout
+            .contains("FAIL 1 circle (4 agents): bound: the bound (5) does not apply"),
+        "{}",
+        one.stdout
+    );
 }
 
 /// Run `cmd` in `n` shards, merge the parts (given in reverse order), and return the merged
@@ -376,14 +378,27 @@ fn merge_refuses_parts_that_are_not_one_whole_run() {
     let text = std::fs::read_to_string(&s1).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let run = v["runs"][0].clone();
-    v["runs"].as_array_mut().unwrap().push(run);
+    v["runs"].as_array_mut().unwrap().push(run.clone());
     let twice = dir.path().join("twice.json");
     std::fs::write(&twice, v.to_string()).unwrap();
     refused(
         &[&twice, &s2],
         &[],
-        "1 circles appear in more than one part",
+        "twice.json: 1 circles appear twice in it",
     );
+    // A header claiming more shards than exist.
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["partial"]["of"] = serde_json::json!(u64::MAX);
+    let huge = dir.path().join("huge.json");
+    std::fs::write(&huge, v.to_string()).unwrap();
+    refused(&[&huge], &[], "shards, more than 100000");
+    // Circles of one run split over two parts that both claim them.
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&s2).unwrap()).unwrap();
+    v["runs"] = serde_json::json!([run]);
+    let stolen = dir.path().join("stolen.json");
+    std::fs::write(&stolen, v.to_string()).unwrap();
+    refused(&[&s1, &stolen], &[], "appear in both");
 }
 
 #[test]

@@ -161,7 +161,7 @@ fn nesting_a_million_deep_is_refused_with_a_short_message() {
 
 #[test]
 fn a_billion_agents_is_refused_before_anything_is_built() {
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 7] = [
         (
             &["certify", SEED, "--set", "topology.circles=22361"],
             "22361 circles hold 2K(K+1) = 1000073364 agents, more than the limit of 50000000",
@@ -197,6 +197,10 @@ fn a_billion_agents_is_refused_before_anything_is_built() {
         (
             &["check", SEED, "--circles", "22361"],
             "--circles `22361`: at most 1000 circles",
+        ),
+        (
+            &["check", SEED, "--set", "topology.circles=4999"],
+            "topology.circles = 4999: check covers at most 1000 circles; give --circles A..=B",
         ),
     ];
     for (args, expect) in cases {
@@ -241,6 +245,31 @@ fn output_that_cannot_be_written_is_an_input_error_and_leaves_nothing() {
             .unwrap();
         std::fs::write(p, out.stdout).unwrap();
     }
+    let c1 = dir.path().join("c1.json");
+    let out = Command::cargo_bin("scalecert")
+        .unwrap()
+        .args(["check", SEED, "--circles", "1", "--shard", "1/1", "--json"])
+        .output()
+        .unwrap();
+    std::fs::write(&c1, out.stdout).unwrap();
+    // merge writes its JSON and its JUnit, or neither.
+    let junit = dir.path().join("merged.xml");
+    let err = refused_in(
+        Path::new("."),
+        &[
+            "merge",
+            c1.to_str().unwrap(),
+            "--out",
+            "/proc/scalecert-test.json",
+            "--junit",
+            junit.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        err.contains("cannot write `/proc/scalecert-test.json`"),
+        "{err}"
+    );
+    assert!(!junit.exists(), "merge left its JUnit file behind");
     let (p1, p2) = (p1.to_str().unwrap(), p2.to_str().unwrap());
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (
@@ -305,5 +334,5 @@ fn output_that_cannot_be_written_is_an_input_error_and_leaves_nothing() {
         .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
         .collect();
     left.sort();
-    assert_eq!(left, ["p1.json", "p2.json", "plain"]);
+    assert_eq!(left, ["c1.json", "p1.json", "p2.json", "plain"]);
 }

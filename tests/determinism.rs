@@ -6,40 +6,92 @@ use assert_cmd::Command;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Every command, with relative paths, run in `dir` (which holds `seed.toml`).
-const COMMANDS: [&[&str]; 8] = [
-    &["certify", "seed.toml", "--json"],
-    &[
-        "simulate",
-        "seed.toml",
-        "--json",
-        "--horizon",
-        "20",
-        "--out",
-        "sim",
-    ],
-    &["sweep", "seed.toml", "--circles", "1..=4", "--json"],
-    &[
-        "sweep",
-        "seed.toml",
-        "--circles",
-        "1..=4",
-        "--shard",
-        "2/3",
-        "--json",
-    ],
-    &[
-        "check",
-        "seed.toml",
-        "--circles",
-        "1..=4",
-        "--json",
-        "--junit",
-        "check.xml",
-    ],
-    &["design", "seed.toml", "--json", "--write", "designed.toml"],
-    &["report", "seed.toml", "--out", "report"],
-    &["certify", "designed.toml", "--json"],
+/// Every command, with relative paths, run in `dir` (which holds `seed.toml`); a command
+/// with a file name has its stdout saved there (the shard parts `merge` joins).
+const COMMANDS: [(&[&str], Option<&str>); 11] = [
+    (&["certify", "seed.toml", "--json"], None),
+    (
+        &[
+            "simulate",
+            "seed.toml",
+            "--json",
+            "--horizon",
+            "20",
+            "--out",
+            "sim",
+        ],
+        None,
+    ),
+    (
+        &["sweep", "seed.toml", "--circles", "1..=4", "--json"],
+        None,
+    ),
+    (
+        &[
+            "sweep",
+            "seed.toml",
+            "--circles",
+            "1..=4",
+            "--shard",
+            "2/3",
+            "--json",
+        ],
+        None,
+    ),
+    (
+        &[
+            "check",
+            "seed.toml",
+            "--circles",
+            "1..=4",
+            "--json",
+            "--junit",
+            "check.xml",
+        ],
+        None,
+    ),
+    (
+        &[
+            "check",
+            "seed.toml",
+            "--circles",
+            "1..=4",
+            "--shard",
+            "1/2",
+            "--json",
+        ],
+        Some("part1.json"),
+    ),
+    (
+        &[
+            "check",
+            "seed.toml",
+            "--circles",
+            "1..=4",
+            "--shard",
+            "2/2",
+            "--json",
+        ],
+        Some("part2.json"),
+    ),
+    (
+        &[
+            "merge",
+            "part2.json",
+            "part1.json",
+            "--out",
+            "merged.json",
+            "--junit",
+            "merged.xml",
+        ],
+        None,
+    ),
+    (
+        &["design", "seed.toml", "--json", "--write", "designed.toml"],
+        None,
+    ),
+    (&["report", "seed.toml", "--out", "report"], None),
+    (&["certify", "designed.toml", "--json"], None),
 ];
 
 /// Every file under `dir` (relative path -> bytes) and every command's stdout.
@@ -47,7 +99,7 @@ fn outputs(threads: &str) -> BTreeMap<String, Vec<u8>> {
     let dir = tempfile::tempdir().unwrap();
     std::fs::copy("examples/seed.toml", dir.path().join("seed.toml")).unwrap();
     let mut all = BTreeMap::new();
-    for (i, args) in COMMANDS.iter().enumerate() {
+    for (i, (args, save)) in COMMANDS.iter().enumerate() {
         let out = Command::cargo_bin("scalecert")
             .unwrap()
             .current_dir(dir.path())
@@ -61,6 +113,9 @@ fn outputs(threads: &str) -> BTreeMap<String, Vec<u8>> {
             "{args:?}: {}",
             String::from_utf8_lossy(&out.stderr)
         );
+        if let Some(name) = save {
+            std::fs::write(dir.path().join(name), &out.stdout).unwrap();
+        }
         all.insert(format!("stdout of command {i}: {args:?}"), out.stdout);
     }
     collect(dir.path(), dir.path(), &mut all);

@@ -210,10 +210,14 @@ pub(super) fn run_merge(a: MergeArgs) -> Result<u8> {
             Ok(sweep_code(&s))
         }
         Merged::Check(r) => {
-            if let Some(j) = &a.junit {
-                write_atomic(j, r.junit().as_bytes())?;
-            }
             write_atomic(&a.out, json_text(&r.to_json())?.as_bytes())?;
+            if let Some(j) = &a.junit {
+                // Both files or neither.
+                if let Err(e) = write_atomic(j, r.junit().as_bytes()) {
+                    let _ = std::fs::remove_file(&a.out);
+                    return Err(e);
+                }
+            }
             print!("{}", r.render());
             Ok(if r.passed() { EXIT_OK } else { EXIT_FAIL })
         }

@@ -115,7 +115,7 @@ fn load_spec_and_source(path: &Path, sets: &[String]) -> Result<(spec::Spec, Str
     for s in sets {
         let o: Override = s
             .parse()
-            .map_err(|e| input_error(format!("error: --set {s}: {e}")))?;
+            .map_err(|e| input_error(format!("error: --set {}: {e}", spec::shorten(s))))?;
         overrides.push(o);
     }
     let origin = path.display().to_string();

@@ -149,6 +149,9 @@ impl Instance {
     }
 }
 
+/// The most circles one run checks (as `--circles` allows).
+pub const MAX_CIRCLES: usize = 1000;
+
 /// Why a check could not run at all (bad input).
 #[derive(Debug, thiserror::Error)]
 pub enum CheckError {
@@ -158,6 +161,10 @@ pub enum CheckError {
     NotCircles,
     #[error("{0}")]
     Instance(String),
+    #[error(
+        "topology.circles = {0}: check covers at most {MAX_CIRCLES} circles; give --circles A..=B"
+    )]
+    TooMany(usize),
 }
 
 /// The instances to check: `circles` of the circles family, or the spec's own network when
@@ -165,7 +172,10 @@ pub enum CheckError {
 pub fn instances(spec: &Spec, circles: Option<Vec<usize>>) -> Result<Vec<usize>, CheckError> {
     match (&spec.topology.kind, circles) {
         (TopologyKind::Circles { .. }, Some(ks)) => Ok(ks),
-        (TopologyKind::Circles { circles }, None) => Ok((1..=*circles).collect()),
+        (TopologyKind::Circles { circles }, None) if *circles <= MAX_CIRCLES => {
+            Ok((1..=*circles).collect())
+        }
+        (TopologyKind::Circles { circles }, None) => Err(CheckError::TooMany(*circles)),
         (_, Some(_)) => Err(CheckError::NotCircles),
         (_, None) => Ok(vec![0]),
     }
@@ -218,7 +228,7 @@ fn check_one(
     });
     let mut outcomes = vec![
         certificate_outcome(cert, explicit.as_ref(), net.agents()),
-        uniform_outcome(cert, explicit.as_ref()),
+        uniform_outcome(cert, explicit.as_ref(), net),
     ];
     let (bound, run, evidence_bound) = match simulate(spec, net, cert, opts, None) {
         Ok(sim) => {
@@ -235,7 +245,7 @@ fn check_one(
                     Status::Passed,
                     "",
                     format!(
-                        "max_i |x_i - x_i*|_{p} / bound (5) <= {:.4} over [0, {} s] (largest at t = {:.3} s)",
+                        "max_i |x_i - x_i*|_{p} / bound (5) <= {} over [0, {} s] (largest at t = {} s)",
                         b.tightness, sim.horizon, b.worst.0, p = cert.norm.as_str()
                     ),
                 ),
@@ -244,14 +254,16 @@ fn check_one(
                     Status::Failed,
                     "bound (5)",
                     format!(
-                        "at t = {:.4} s the deviation {:.6e} exceeds the bound (5) {:.6e}",
+                        "at t = {} s the deviation {:e} exceeds the bound (5) {:e}",
                         b.worst.0, b.worst.1, b.worst.2
                     ),
                 ),
+                // Without the uniform certificate nothing is proven for this instance's
+                // simulation: a failure, so an uncertified spec never passes a check.
                 Err(why) if !cert.certified() => Outcome::new(
                     "bound",
-                    Status::Skipped,
-                    "",
+                    Status::Failed,
+                    "not certified",
                     format!("the bound (5) does not apply: {why}"),
                 ),
                 Err(why) => Outcome::new(
@@ -326,7 +338,8 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
         );
     };
     let (sigma_bar, sigma_under) = (-e.c2_max, e.c3_max);
-    if e.c2_max >= 0.0 {
+    // NaN (an overflowed sum) fails rather than passes.
+    if e.c2_max.is_nan() || e.c2_max >= 0.0 {
         fail(
             "C2",
             format!(
@@ -334,7 +347,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
                 e.c2_worst_agent, e.c2_max, p = cert.norm.as_str()
             ),
         )
-    } else if sigma_under >= sigma_bar {
+    } else if sigma_under.is_nan() || sigma_under >= sigma_bar || !e.certified {
         fail(
             "C3",
             format!(
@@ -357,7 +370,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
     }
 }
 
-fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>) -> Outcome {
+fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network) -> Outcome {
     let Some(e) = e else {
         return Outcome::new(
             "uniform",
@@ -379,7 +392,7 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>) -> Outcome {
             Status::Failed,
             "uniform",
             format!(
-                "the per-agent maxima (C2 {:.12}, C3 {:.12}) disagree with the per-class evaluation of this instance",
+                "the per-agent maxima (C2 {}, C3 {}) disagree with the per-class evaluation of this instance",
                 e.c2_max, e.c3_max
             ),
         )
@@ -389,7 +402,7 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>) -> Outcome {
             Status::Failed,
             "uniform",
             format!(
-                "the per-agent maxima exceed {what}: C2 {:.12} vs {u2:.12}, C3 {:.12} vs {u3:.12}",
+                "the per-agent maxima exceed {what}: C2 {} vs {u2}, C3 {} vs {u3}",
                 e.c2_max, e.c3_max
             ),
         )
@@ -399,20 +412,39 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>) -> Outcome {
             Status::Passed,
             "",
             format!(
-                "per-agent maxima equal {what}: C2 {:.12}, C3 {:.12}",
+                "per-agent maxima equal {what}: C2 {}, C3 {}",
                 e.c2_max, e.c3_max
             ),
         )
     } else {
-        Outcome::new(
-            "uniform",
-            Status::Passed,
-            "",
-            format!(
-                "per-agent maxima are within {what} (this instance lacks its worst class): C2 {:.12} <= {u2:.12}, C3 {:.12} <= {u3:.12}",
-                e.c2_max, e.c3_max
-            ),
-        )
+        // Below the uniform values: right only when the instance lacks the class that
+        // attains them (the per-class values are the same in every instance).
+        let present = net.classes();
+        let lacks =
+            |w: Option<crate::network::AgentClass>| w.is_some_and(|c| !present.contains_key(&c));
+        let c2_ok = same(e.c2_max, u2) || lacks(cert.c2.worst_class);
+        let c3_ok = same(e.c3_max, u3) || lacks(cert.c3.worst_class);
+        if c2_ok && c3_ok {
+            Outcome::new(
+                "uniform",
+                Status::Passed,
+                "",
+                format!(
+                    "per-agent maxima are within {what} (this instance lacks its worst class): C2 {} <= {u2}, C3 {} <= {u3}",
+                    e.c2_max, e.c3_max
+                ),
+            )
+        } else {
+            Outcome::new(
+                "uniform",
+                Status::Failed,
+                "uniform",
+                format!(
+                    "the instance has the worst class of {what} but its maxima differ: C2 {} vs {u2}, C3 {} vs {u3}",
+                    e.c2_max, e.c3_max
+                ),
+            )
+        }
     }
 }
 
@@ -530,7 +562,8 @@ impl CheckReport {
                     )
                 }
             }
-            _ => "the spec's network".into(),
+            (Some(_), _) => "the spec's network".into(),
+            (None, _) => "no instances (an empty shard)".into(),
         }
     }
 

@@ -86,6 +86,11 @@ impl Header {
             f.count("shard").map_err(in_header)?,
             f.count("of").map_err(in_header)?,
         );
+        if of > MAX_SHARDS {
+            return Err(format!(
+                "partial header: {of} shards, more than {MAX_SHARDS}"
+            ));
+        }
         if index == 0 || index > of {
             return Err(format!("partial header: shard {index} is not in 1..={of}"));
         }
@@ -215,6 +220,7 @@ fn collect<T>(
     read: impl Fn(&Value) -> Result<(usize, T), String>,
 ) -> Result<Vec<T>, String> {
     let mut slot: Vec<Option<T>> = circles.iter().map(|_| None).collect();
+    let mut owner: Vec<Option<String>> = vec![None; circles.len()];
     for (name, v) in parts {
         let items = v
             .get(key)
@@ -225,9 +231,14 @@ fn collect<T>(
             let at = circles.iter().position(|&c| c == k).ok_or_else(|| {
                 format!("{name}: {key}[{i}] has {k} circles, outside the run's range")
             })?;
-            if slot[at].is_some() {
-                return Err(format!("{name}: {k} circles appear in more than one part"));
+            if let Some(other) = &owner[at] {
+                return Err(if other == name {
+                    format!("{name}: {k} circles appear twice in it")
+                } else {
+                    format!("{k} circles appear in both {other} and {name}")
+                });
             }
+            owner[at] = Some(name.clone());
             slot[at] = Some(t);
         }
     }

@@ -95,6 +95,16 @@ pub enum RunError {
     Integrator(#[from] SimError),
 }
 
+/// The larger of `a` and `b`, NaN when either is: `f64::max` ignores NaN, which would hide
+/// a diverged simulation's deviations.
+fn max_keeping_nan(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
+
 struct Recorder<'a> {
     model: &'a ClosedLoop,
     net: &'a Network,
@@ -258,7 +268,7 @@ impl Observer for Recorder<'_> {
     fn start(&mut self, t0: f64, y0: &[f64]) {
         let d = self.sample(t0, y0);
         for (m, v) in self.max_dev.iter_mut().zip(&d) {
-            *m = m.max(*v);
+            *m = max_keeping_nan(*m, *v);
         }
         self.prev.copy_from_slice(&d);
         if let Some((_, _, traj)) = &mut self.record {
@@ -458,7 +468,7 @@ pub fn simulate(
         let mut m = vec![0.0_f64; k];
         for (i, &c) in circ.iter().enumerate() {
             let c = c as usize - 1;
-            m[c] = m[c].max(rec.max_dev[i]);
+            m[c] = max_keeping_nan(m[c], rec.max_dev[i]);
         }
         m
     });

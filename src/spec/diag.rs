@@ -120,6 +120,12 @@ fn clip(line: &str, column: usize) -> (String, usize) {
     (shown, column)
 }
 
+/// `text` cut to a window of [`SHOWN`] characters from its start (`…` where cut), for
+/// messages that repeat what the user typed.
+pub fn shorten(text: &str) -> String {
+    clip(text, 1).0
+}
+
 /// Number of carets under a span: its characters on its first line, at least one.
 fn caret_count(line: &str, span: &Range<usize>, column: usize) -> usize {
     let rest: String = line.chars().skip(column - 1).collect();

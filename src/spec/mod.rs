@@ -28,7 +28,7 @@ mod topology;
 mod tree;
 mod types;
 
-pub use diag::{Diagnostic, Diagnostics, Origin};
+pub use diag::{shorten, Diagnostic, Diagnostics, Origin};
 pub use overrides::{Override, OverrideSyntaxError};
 pub use protocol::DEFAULT_LAYERS;
 pub use settings::{DEFAULT_HAND_OFFSET, DEFAULT_HORIZON, DEFAULT_RTOL};

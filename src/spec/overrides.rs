@@ -41,7 +41,7 @@ impl FromStr for Override {
                 key: key.trim().to_string(),
                 value: value.trim().to_string(),
             }),
-            _ => Err(OverrideSyntaxError(s.to_string())),
+            _ => Err(OverrideSyntaxError(super::diag::shorten(s))),
         }
     }
 }
