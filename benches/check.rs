@@ -25,7 +25,8 @@ fn benches(c: &mut Criterion) {
                     let net = Network::build(&spec.topology).expect("builds");
                     let cert = certify(black_box(&spec), &net, &CertifyOptions::from_spec(&spec))
                         .expect("certifies");
-                    let inst = check_instances(&spec, &cert, &ks, &opts, &|| {}).expect("runs");
+                    let inst =
+                        check_instances(&spec, &net, &cert, &ks, &opts, &|| {}).expect("runs");
                     conclude_check(spec.name.clone(), cert.to_json(), inst)
                 })
             },
@@ -38,8 +39,8 @@ fn benches(c: &mut Criterion) {
     let parts: Vec<(String, String)> = (1..=8)
         .map(|i| {
             let shard = Shard { index: i, count: 8 };
-            let inst =
-                check_instances(&spec, &cert, &shard.select(&all), &opts, &|| {}).expect("runs");
+            let inst = check_instances(&spec, &net, &cert, &shard.select(&all), &opts, &|| {})
+                .expect("runs");
             let header = Header {
                 command: "check".into(),
                 shard,

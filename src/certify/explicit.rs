@@ -87,12 +87,18 @@ pub fn reduced_matrices(
     ))
 }
 
+/// Whether `a` and `b` are the same maximum summed in different orders (the explicit row sums
+/// against the per-class values): 1e-12 relative, far above rounding, far below any real
+/// change.
+pub fn same_sum(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300)
+}
+
 /// The explicit check; `None` when a verified bound fails (the verdict is then inconclusive).
 pub fn explicit_check(p: &Problem, net: &Network, alpha: &[Interval]) -> Option<ExplicitCheck> {
     let (a_hat, b_hat, (c2_class, c3_class)) = reduced_matrices(p, net, alpha)?;
     let c2 = a_hat.mu_inf_upper();
     let c3 = b_hat.norm_inf_upper();
-    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300);
     Some(ExplicitCheck {
         agents: net.agents(),
         c2_max: c2.value,
@@ -100,7 +106,7 @@ pub fn explicit_check(p: &Problem, net: &Network, alpha: &[Interval]) -> Option<
         c3_max: c3.value,
         c3_worst_agent: c3.row,
         certified: -c2.value > c3.value.max(0.0),
-        consistent: close(c2.value, c2_class) && close(c3.value, c3_class),
+        consistent: same_sum(c2.value, c2_class) && same_sum(c3.value, c3_class),
         nonzeros: a_hat.nnz() + b_hat.nnz(),
     })
 }

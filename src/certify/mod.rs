@@ -17,7 +17,7 @@ mod transform;
 
 pub use centered::upper as centred_upper;
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
-pub use explicit::{explicit_check, reduced_matrices, ExplicitCheck};
+pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
 pub use rate::{lambda_approx, lambda_lower};
 pub use report::{Certificate, ClassReport, ConditionReport, Failure, SearchReport, Verdict};
 pub use search::{score, search, Score, SearchOutcome, SearchSettings};

@@ -130,11 +130,11 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
     let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
     let circles = a.circles.as_deref().map(circles_arg).transpose()?;
     let all = gate::instances(&spec, circles).map_err(|e| input_error(format!("error: {e}")))?;
-    let (_net, cert) = certify_spec(&spec)?;
+    let (net, cert) = certify_spec(&spec)?;
     let opts = SimOptions::from_spec(&spec);
     let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
     let bar = Progress::new(a.json, ks.len(), "instances");
-    let instances = gate::check_instances(&spec, &cert, &ks, &opts, &|| bar.tick())
+    let instances = gate::check_instances(&spec, &net, &cert, &ks, &opts, &|| bar.tick())
         .map_err(|e| input_error(format!("error: {e}")))?;
     bar.finish();
     let report = match a.shard {

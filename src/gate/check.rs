@@ -13,7 +13,9 @@
 //! sweep's conclusion). The report concludes from per-instance records, so shards of a check
 //! merge into exactly the unsharded report ([`super::shard`]).
 
-use crate::certify::{explicit_check, problem, Certificate, ExplicitCheck, Verdict};
+use crate::certify::{
+    explicit_check, problem, same_sum, Certificate, ExplicitCheck, Problem, Verdict,
+};
 use crate::fields::Fields;
 use crate::interval::Interval;
 use crate::network::Network;
@@ -181,51 +183,45 @@ pub fn instances(spec: &Spec, circles: Option<Vec<usize>>) -> Result<Vec<usize>,
     }
 }
 
-/// Run the checks of the instances `ks` (from [`instances`]; 0 is the spec's own network)
-/// against the uniform certificate `cert` of `spec`, in parallel, in the order of `ks`.
-/// `done` is called once per finished instance (any thread).
+/// Run the checks of the instances `ks` (from [`instances`]; 0 is the spec's own network
+/// `net`) against the uniform certificate `cert` of `spec` on `net`, in parallel, in the
+/// order of `ks`. `done` is called once per finished instance (any thread).
 pub fn check_instances(
     spec: &Spec,
+    net: &Network,
     cert: &Certificate,
     ks: &[usize],
     opts: &SimOptions,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<Instance>, CheckError> {
+    // The problem (slopes, gains, the family's classes) and the transform are the same for
+    // every instance; only the graph changes.
+    let (p, _) = problem(spec, net, cert.norm).map_err(|e| CheckError::Instance(e.to_string()))?;
+    let alpha: Vec<Interval> = cert.transform.iter().map(|&a| Interval::point(a)).collect();
     ks.par_iter()
         .map(|&k| {
-            let (s, net) = if k == 0 {
-                let net = Network::build(&spec.topology)
-                    .map_err(|e| CheckError::Instance(e.to_string()))?;
-                (spec.clone(), net)
+            let i = if k == 0 {
+                check_one(spec, net, cert, (&p, &alpha), k, opts)
             } else {
-                instance(spec, k).map_err(|e| CheckError::Instance(format!("{k} circles: {e}")))?
+                let (s, n) = instance(spec, k)
+                    .map_err(|e| CheckError::Instance(format!("{k} circles: {e}")))?;
+                check_one(&s, &n, cert, (&p, &alpha), k, opts)
             };
-            let i = check_one(&s, &net, cert, k, opts);
             done();
             Ok(i)
         })
         .collect()
 }
 
-/// Relative slack for comparing the same maximum summed in a different order (the explicit
-/// row sums against the per-class values): far above rounding, far below any real change.
-const SAME: f64 = 1e-12;
-
-fn same(a: f64, b: f64) -> bool {
-    (a - b).abs() <= SAME * a.abs().max(b.abs()).max(1e-300)
-}
-
 fn check_one(
     spec: &Spec,
     net: &Network,
     cert: &Certificate,
+    (p, alpha): (&Problem, &[Interval]),
     k: usize,
     opts: &SimOptions,
 ) -> Instance {
-    let explicit = problem(spec, net, cert.norm).ok().and_then(|(p, _)| {
-        let alpha: Vec<Interval> = cert.transform.iter().map(|&a| Interval::point(a)).collect();
-        explicit_check(&p, net, &alpha)
-    });
+    let explicit = explicit_check(p, net, alpha);
     let mut outcomes = vec![
         certificate_outcome(cert, explicit.as_ref(), net.agents()),
         uniform_outcome(cert, explicit.as_ref(), net),
@@ -380,7 +376,7 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
         );
     };
     let (u2, u3) = (cert.c2.value, cert.c3.value);
-    let within = |x: f64, u: f64| x <= u || same(x, u);
+    let within = |x: f64, u: f64| x <= u || same_sum(x, u);
     let what = if cert.uniform_in_n {
         "the uniform certificate"
     } else {
@@ -406,7 +402,7 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
                 e.c2_max, e.c3_max
             ),
         )
-    } else if same(e.c2_max, u2) && same(e.c3_max, u3) {
+    } else if same_sum(e.c2_max, u2) && same_sum(e.c3_max, u3) {
         Outcome::new(
             "uniform",
             Status::Passed,
@@ -422,8 +418,8 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
         let present = net.classes();
         let lacks =
             |w: Option<crate::network::AgentClass>| w.is_some_and(|c| !present.contains_key(&c));
-        let c2_ok = same(e.c2_max, u2) || lacks(cert.c2.worst_class);
-        let c3_ok = same(e.c3_max, u3) || lacks(cert.c3.worst_class);
+        let c2_ok = same_sum(e.c2_max, u2) || lacks(cert.c2.worst_class);
+        let c3_ok = same_sum(e.c3_max, u3) || lacks(cert.c3.worst_class);
         if c2_ok && c3_ok {
             Outcome::new(
                 "uniform",
