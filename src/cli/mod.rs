@@ -185,14 +185,26 @@ fn run_design(a: args::DesignArgs) -> Result<u8> {
     Ok(EXIT_OK)
 }
 
-/// Write `bytes` to `path` atomically: a temporary file in the same directory, then rename.
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
+/// The directory `path` is in (`.` for a bare file name).
+fn parent_dir(path: &Path) -> &Path {
+    path.parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+}
+
+/// `.NAME.TAG-PID` beside `path`: a temporary name in the same directory, so that a rename
+/// onto `path` is atomic.
+fn sibling(path: &Path, tag: &str) -> std::path::PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+        .unwrap_or_else(|| "out".into());
+    parent_dir(path).join(format!(".{name}.{tag}-{}", std::process::id()))
+}
+
+/// Write `bytes` to `path` atomically: a temporary file in the same directory, then rename.
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let tmp = sibling(path, "tmp");
     // Errors name the file the user asked for; the temporary name means nothing to them.
     std::fs::write(&tmp, bytes).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
@@ -226,10 +238,7 @@ fn certify_spec(spec: &spec::Spec) -> Result<(network::Network, crate::certify::
 /// Fail early, before a long computation, when `path` cannot be written because its
 /// directory does not exist (a write that fails later is still reported, and leaves nothing).
 fn check_writable(path: &Path, what: &str) -> Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = parent_dir(path);
     if !dir.is_dir() {
         return Err(input_error(format!(
             "error: {what} `{}`: the directory `{}` does not exist",

@@ -3,11 +3,11 @@
 //! so DIR is either the old report or the complete new one, never half-written.
 
 use super::args::ReportArgs;
-use super::{input_error, load_spec_and_source, EXIT_FAIL, EXIT_OK};
+use super::{input_error, load_spec_and_source, parent_dir, sibling, EXIT_FAIL, EXIT_OK};
 use crate::report::{self, OutputFile, Provenance};
 use anyhow::Result;
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Quote `s` for a POSIX shell when it needs it.
 fn shell_quote(s: &str) -> String {
@@ -113,18 +113,6 @@ fn check_target(out: &Path) -> Result<()> {
     Ok(())
 }
 
-fn sibling(out: &Path, tag: &str) -> PathBuf {
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_else(|| "report".into());
-    parent.join(format!(".{name}.{tag}-{}", std::process::id()))
-}
-
 /// Write `files` under `out`, replacing an earlier report atomically.
 fn write_dir(out: &Path, files: &[OutputFile]) -> Result<()> {
     let staging = sibling(out, "tmp");
@@ -143,10 +131,7 @@ fn write_dir(out: &Path, files: &[OutputFile]) -> Result<()> {
             out.display()
         ))
     };
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+    let parent = parent_dir(out);
     std::fs::create_dir_all(parent).map_err(|e| fail("create directory", parent, e))?;
     let _ = std::fs::remove_dir_all(&staging);
     let result = (|| -> Result<()> {
