@@ -79,11 +79,7 @@ fn setup(c: &Case) -> (Model, Problem) {
         p,
     };
     let problem = Problem {
-        gains: Gains {
-            leader: c.leader.clone(),
-            instant: c.instant.clone(),
-            delayed: c.delayed.clone(),
-        },
+        gains: Gains::new(c.leader.clone(), c.instant.clone(), c.delayed.clone()),
         norm: norm_of(p),
         slopes: Interval::new(c.s_lo, c.s_hi),
         dimension: c.n,

@@ -74,7 +74,8 @@ pub fn coupling_slopes(psi: &Expr, coupling_box: Option<f64>) -> Result<Interval
     Ok(slope)
 }
 
-/// The gains of the protocol, each of length q + 1.
+/// The gains of the protocol, each of length q + 1: the doubles (floating-point estimates,
+/// design) and, for the rigorous blocks, enclosures of the numbers the spec wrote.
 #[derive(Clone, Debug)]
 pub struct Gains {
     /// a_0..a_q
@@ -83,12 +84,61 @@ pub struct Gains {
     pub instant: Vec<f64>,
     /// c_0..c_q
     pub delayed: Vec<f64>,
+    /// Enclosures of the gains as written (a decimal such as 0.3 is not a double), one per
+    /// entry above or empty for exact doubles. An enclosure that does not hold its double
+    /// (the double was changed since) is ignored: see [`Gains::exact`].
+    pub written: [Vec<Interval>; 3],
+}
+
+/// Which gain vector.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GainVector {
+    Leader,
+    Instant,
+    Delayed,
 }
 
 impl Gains {
+    /// Gains that are exactly these doubles.
+    pub fn new(leader: Vec<f64>, instant: Vec<f64>, delayed: Vec<f64>) -> Gains {
+        Gains {
+            leader,
+            instant,
+            delayed,
+            written: Default::default(),
+        }
+    }
+
     /// q, the number of layers.
     pub fn layers(&self) -> usize {
         self.leader.len() - 1
+    }
+
+    /// The doubles of one vector.
+    pub fn values(&self, which: GainVector) -> &[f64] {
+        match which {
+            GainVector::Leader => &self.leader,
+            GainVector::Instant => &self.instant,
+            GainVector::Delayed => &self.delayed,
+        }
+    }
+
+    /// An enclosure of gain k of `which` as the spec wrote it: its recorded enclosure when
+    /// that holds the double, else the double itself.
+    pub fn exact(&self, which: GainVector, k: usize) -> Interval {
+        let v = self.values(which)[k];
+        self.written[which as usize]
+            .get(k)
+            .filter(|e| e.contains(v))
+            .copied()
+            .unwrap_or_else(|| Interval::point(v))
+    }
+
+    /// [`Gains::exact`] of every entry of `which`.
+    pub fn exact_vector(&self, which: GainVector) -> Vec<Interval> {
+        (0..self.values(which).len())
+            .map(|k| self.exact(which, k))
+            .collect()
     }
 }
 
@@ -102,11 +152,11 @@ pub fn a_ii(g: &Gains, hears_leader: bool, s_sum: Interval) -> IMat {
             a.set(k, k + 1, Interval::ONE);
         }
         let lead = if hears_leader {
-            Interval::point(g.leader[k])
+            g.exact(GainVector::Leader, k)
         } else {
             Interval::ZERO
         };
-        let v = -(lead + Interval::point(g.instant[k]) * s_sum);
+        let v = -(lead + g.exact(GainVector::Instant, k) * s_sum);
         a.set(k, 0, a.get(k, 0) + v);
     }
     a
@@ -114,12 +164,12 @@ pub fn a_ii(g: &Gains, hears_leader: bool, s_sum: Interval) -> IMat {
 
 /// The column vector u with A_bar_ij = u e_0^T s_j (instant couplings), i.e. u = b.
 pub fn instant_column(g: &Gains) -> Vec<Interval> {
-    g.instant.iter().map(|&v| Interval::point(v)).collect()
+    g.exact_vector(GainVector::Instant)
 }
 
 /// The column vector u with B_bar_ij = u e_0^T s_j (delayed couplings), i.e. u = c.
 pub fn delayed_column(g: &Gains) -> Vec<Interval> {
-    g.delayed.iter().map(|&v| Interval::point(v)).collect()
+    g.exact_vector(GainVector::Delayed)
 }
 
 #[cfg(test)]

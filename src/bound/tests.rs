@@ -49,11 +49,7 @@ fn cubic_coupling_is_rejected_as_unbounded_over_r() {
 #[test]
 fn a_ii_is_the_shift_plus_the_gain_column() {
     // q = 2: [[-a0 - b0 S, 1, 0], [-a1 - b1 S, 0, 1], [-a2 - b2 S, 0, 0]].
-    let g = Gains {
-        leader: vec![1.0, 2.0, 3.0],
-        instant: vec![0.5, 0.25, 0.125],
-        delayed: vec![0.0; 3],
-    };
+    let g = Gains::new(vec![1.0, 2.0, 3.0], vec![0.5, 0.25, 0.125], vec![0.0; 3]);
     let m = a_ii(&g, true, Interval::point(2.0));
     let expect = [[-2.0, 1.0, 0.0], [-2.5, 0.0, 1.0], [-3.25, 0.0, 0.0]];
     for (i, row) in expect.iter().enumerate() {

@@ -23,8 +23,8 @@
 //! keeps the plain interval bound.
 
 use super::evaluate::{evaluate_with, Mode, Problem};
-use super::rate::{lambda_approx, lambda_lower};
-use crate::bound::a_ii;
+use super::rate::{lambda_lower, lambda_upper};
+use crate::bound::{a_ii, GainVector};
 use crate::interval::Interval;
 use crate::measure::{self, mu_approx, Mat};
 use crate::spec::{Norm, Objective, MAX_LAYERS};
@@ -171,11 +171,11 @@ fn transforms(alpha: &[Interval]) -> (AdMat, AdMat, Vec<Ad>) {
 }
 
 /// T u for a constant column u.
-fn t_times(t: &AdMat, u: &[f64]) -> Vec<Ad> {
+fn t_times(t: &AdMat, u: &[Interval]) -> Vec<Ad> {
     (0..t.n)
         .map(|i| {
             (0..t.n).fold(Ad::constant(Interval::ZERO), |s, k| {
-                s + t.get(i, k).scale(Interval::point(u[k]))
+                s + t.get(i, k).scale(u[k])
             })
         })
         .collect()
@@ -400,8 +400,14 @@ fn pieces(p: &Problem, c: &[f64], objective: Objective) -> Option<Pieces> {
         off,
         c3: Interval::point(2.0) * Interval::point(b3) * Interval::point(p.slopes.mag()),
         mu: mu_dir(&centre_p(s_star), p.norm),
-        tb: vec_dir(&mid(&t_times(&t, &p.gains.instant)), p.norm),
-        tc: vec_dir(&mid(&t_times(&t, &p.gains.delayed)), p.norm),
+        tb: vec_dir(
+            &mid(&t_times(&t, &p.gains.exact_vector(GainVector::Instant))),
+            p.norm,
+        ),
+        tc: vec_dir(
+            &mid(&t_times(&t, &p.gains.exact_vector(GainVector::Delayed))),
+            p.norm,
+        ),
         row1: vec_dir(&mid(&row1), p.norm.dual()),
         kappa,
     })
@@ -425,9 +431,24 @@ fn parts(p: &Problem, k: &Pieces, alpha: &[Interval]) -> Option<(Ad, Ad, Option<
     let r1 = vec_minorant(&k.row1, &row1);
     let mut c2 = mat_minorant(&k.mu, &pm);
     if p.gains.instant.iter().any(|&b| b != 0.0) {
-        c2 = c2 + product(vec_minorant(&k.tb, &t_times(&t, &p.gains.instant)), r1)?.scale(k.off);
+        c2 = c2
+            + product(
+                vec_minorant(
+                    &k.tb,
+                    &t_times(&t, &p.gains.exact_vector(GainVector::Instant)),
+                ),
+                r1,
+            )?
+            .scale(k.off);
     }
-    let c3 = product(vec_minorant(&k.tc, &t_times(&t, &p.gains.delayed)), r1)?.scale(k.c3);
+    let c3 = product(
+        vec_minorant(
+            &k.tc,
+            &t_times(&t, &p.gains.exact_vector(GainVector::Delayed)),
+        ),
+        r1,
+    )?
+    .scale(k.c3);
     let kappa = match &k.kappa {
         Some((dt, dti)) => Some(product(mat_minorant(dt, &t), mat_minorant(dti, &ti))?),
         None => None,
@@ -473,12 +494,10 @@ fn rate(sb: Ad, su: Ad, tau: f64) -> Option<Ad> {
     if su.v.lo() < 0.0 || sb.v.lo() <= su.v.hi() {
         return None;
     }
-    // The lower end is rigorous; the upper end is Newton's iterate from the right (which
-    // stays above the root up to rounding) with a relative allowance of 1e-9. This bound
-    // only steers the search and its reported gap; the certificate's lambda_hat is the
-    // rigorous lower bound of `rate::lambda_lower`.
+    // Both ends rigorous: the root at the extreme corners, bracketed by interval
+    // evaluations of the defining function (`rate`).
     let lo = lambda_lower(sb.v.lo(), su.v.hi(), tau)?;
-    let hi = lambda_approx(sb.v.hi(), su.v.lo(), tau)? * (1.0 + 1e-9) + 1e-300;
+    let hi = lambda_upper(sb.v.hi(), su.v.lo(), tau)?;
     let lam = Interval::new(lo, hi.max(lo));
     let tau_i = Interval::point(tau);
     let e = (lam * tau_i).exp();
@@ -522,9 +541,7 @@ pub fn upper(p: &Problem, b: &[Interval], objective: Objective) -> Option<(f64, 
         _ => match objective {
             Objective::Margin => m,
             Objective::Gain => -crate::interval::div_down(kb?.v.lo().max(0.0), m),
-            Objective::Rate => {
-                lambda_approx(-c2b.v.lo(), c3b.v.lo().max(0.0), p.tau_max)? * (1.0 + 1e-9) + 1e-300
-            }
+            Objective::Rate => lambda_upper(-c2b.v.lo(), c3b.v.lo().max(0.0), p.tau_max)?,
         },
     };
     (m.is_finite() && o.is_finite()).then_some((m, o))

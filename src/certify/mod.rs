@@ -18,9 +18,12 @@ mod transform;
 pub use centered::upper as centred_upper;
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
-pub use rate::{lambda_approx, lambda_lower};
-pub use report::{Certificate, ClassReport, ConditionReport, Failure, SearchReport, Verdict};
-pub use search::{score, search, Score, SearchOutcome, SearchSettings};
+pub use rate::{lambda_approx, lambda_lower, lambda_upper};
+pub use report::{
+    Certificate, ClassReport, ConditionReport, Failure, PolynomialCheck, SearchClaim, SearchReport,
+    Verdict,
+};
+pub use search::{score, score_lower, search, Score, SearchOutcome, SearchSettings};
 pub use transform::{t_inverse, t_matrix};
 
 use crate::bound::{coupling_slopes, BoundError, Gains};
@@ -69,10 +72,16 @@ fn classes_for(spec: &Spec, net: &Network) -> (Vec<AgentClass>, bool) {
 
 /// Build the problem C2/C3 depend on.
 pub fn problem(spec: &Spec, net: &Network, norm: Norm) -> Result<(Problem, bool), CertifyError> {
-    let slopes = coupling_slopes(&spec.protocol.coupling, spec.certificate.coupling_box)?;
+    let slopes = coupling_slopes(&spec.protocol.coupling, spec.coupling_box_upper())?;
     let (classes, uniform) = classes_for(spec, net);
     let pr = &spec.protocol;
+    let written = |field: &str, v: &[f64]| spec.decimals.enclose_all(field, v);
     let gains = Gains {
+        written: [
+            written("protocol.leader_gains", &pr.leader_gains),
+            written("protocol.instant_gains", &pr.instant_gains),
+            written("protocol.delayed_gains", &pr.delayed_gains),
+        ],
         leader: pr.leader_gains.clone(),
         instant: pr.instant_gains.clone(),
         delayed: pr.delayed_gains.clone(),
@@ -84,7 +93,7 @@ pub fn problem(spec: &Spec, net: &Network, norm: Norm) -> Result<(Problem, bool)
             slopes,
             dimension: spec.dimension,
             classes,
-            tau_max: pr.delay.max(),
+            tau_max: spec.tau_max_upper(),
         },
         uniform,
     ))
@@ -124,6 +133,8 @@ pub fn certify(
             }
             (a.clone(), None)
         }
+        // q = 0: T_i = I, there is nothing to search (and so nothing to prove optimal).
+        TransformChoice::Auto if q == 0 => (vec![], None),
         TransformChoice::Auto => {
             let mut s = opts.search.clone();
             s.objective = opts.objective;
@@ -174,18 +185,22 @@ fn c2_only(p: &Problem, classes: Vec<AgentClass>) -> Problem {
     alone
 }
 
-/// Whether some transform in the search box makes C2 hold (sigma_bar > 0) for every class,
-/// ignoring C3.
+/// Whether some transform in the search box is proven to make C2 hold (sigma_bar > 0) for
+/// every class, ignoring C3: the search's best transform, re-evaluated rigorously.
 fn c2_alone_feasible(p: &Problem, s: &SearchSettings) -> bool {
     let mut settings = s.clone();
     settings.objective = Objective::Margin;
-    search(&c2_only(p, p.classes.clone()), &settings)
-        .score
-        .feasible
+    let alone = c2_only(p, p.classes.clone());
+    let found = search(&alone, &settings);
+    let point: Vec<Interval> = found.alpha.iter().map(|&a| Interval::point(a)).collect();
+    evaluate(&alone, &point, Mode::Upper).is_ok_and(|ev| evaluate::positive(ev.sigma_bar()))
 }
 
 /// When C2 fails for every transform, find an agent class that fails C2 on its own for
-/// every transform in the search box (proven by the branch and bound on that class alone):
+/// every transform in the search box (proven by the branch and bound on that class alone:
+/// while no incumbent certifies, the search prunes a box only when its rigorous bound
+/// proves that no transform in it certifies, so "complete without a certifying incumbent"
+/// is a proof, whatever the floating-point incumbent's score):
 /// the structural cause, e.g. an agent with neither a leader link nor a delay-free coupling.
 /// Classes are tried from the worst at the best transform down; only classes present in the
 /// instance are named.

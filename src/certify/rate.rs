@@ -6,7 +6,7 @@
 //! g(sigma_bar - sigma_under) >= 0, so the root lies in (0, sigma_bar - sigma_under] and
 //! Newton's method started at the right end decreases monotonically onto it.
 
-use crate::interval::{sub_down, Interval};
+use crate::interval::{sub_down, sub_up, Interval};
 
 /// A floating-point approximation of the root; `None` when sigma_bar <= sigma_under.
 pub fn lambda_approx(sigma_bar: f64, sigma_under: f64, tau: f64) -> Option<f64> {
@@ -63,6 +63,39 @@ pub fn lambda_lower(sigma_bar: f64, sigma_under: f64, tau: f64) -> Option<f64> {
     Some(0.0)
 }
 
+/// A rigorous upper bound of the root for the given sigma_bar and sigma_under (the search's
+/// box bounds of the rate objective); `None` when sigma_bar <= sigma_under. The candidate is
+/// certified by an interval evaluation showing g(candidate) > 0 (g increasing, so the root
+/// lies below it); sigma_bar - sigma_under, rounded up, is always one (g >= 0 there).
+pub fn lambda_upper(sigma_bar: f64, sigma_under: f64, tau: f64) -> Option<f64> {
+    if sigma_bar.is_nan() || sigma_under.is_nan() || sigma_bar <= sigma_under {
+        return None;
+    }
+    let gap = sub_up(sigma_bar, sigma_under);
+    if tau == 0.0 || sigma_under == 0.0 {
+        return Some(gap);
+    }
+    let approx = lambda_approx(sigma_bar, sigma_under, tau)?;
+    let g_lower = |x: f64| {
+        let xi = Interval::point(x);
+        let e = (xi * Interval::point(tau)).exp();
+        (xi - Interval::point(sigma_bar) + Interval::point(sigma_under) * e).lo()
+    };
+    let mut candidate = approx;
+    let mut step = approx.abs().max(f64::MIN_POSITIVE) * f64::EPSILON;
+    for _ in 0..200 {
+        if candidate >= gap {
+            break;
+        }
+        if g_lower(candidate) > 0.0 {
+            return Some(candidate);
+        }
+        candidate += step;
+        step *= 2.0;
+    }
+    Some(gap)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -81,6 +114,25 @@ mod tests {
         let lo = lambda_lower(sb, u, tau).unwrap();
         assert!(lo <= l * (1.0 + 1e-14));
         assert!((lo - l).abs() < 1e-13, "lo = {lo}");
+    }
+
+    #[test]
+    fn upper_bound_brackets_the_root_with_the_lower_bound() {
+        // Closed form: with sigma_bar = l + u e^{l tau}, the root is l exactly.
+        for &(l, u, tau) in &[
+            (0.25_f64, 0.2_f64, 0.33_f64),
+            (1e-3, 0.5, 2.0),
+            (3.0, 1e-4, 0.01),
+        ] {
+            let sb = l + u * (l * tau).exp();
+            let lo = lambda_lower(sb, u, tau).unwrap();
+            let hi = lambda_upper(sb, u, tau).unwrap();
+            assert!(lo <= hi, "{lo} > {hi}");
+            assert!(hi >= l * (1.0 - 1e-14), "hi = {hi} below the root {l}");
+            assert!((hi - l).abs() <= 1e-12 * l.max(1.0), "hi = {hi}, root {l}");
+        }
+        assert_eq!(lambda_upper(0.5, 0.0, 0.33), Some(0.5));
+        assert_eq!(lambda_upper(0.2, 0.3, 0.1), None);
     }
 
     #[test]

@@ -3,7 +3,7 @@
 use super::evaluate::{positive, Evaluation, Problem};
 use super::explicit::ExplicitCheck;
 use super::rate::lambda_lower;
-use super::search::SearchOutcome;
+use super::search::{score_lower, SearchOutcome};
 use super::{gamma_upper, CertifyOptions};
 use crate::measure::MeasureError;
 use crate::network::{AgentClass, Network};
@@ -77,8 +77,88 @@ pub struct SearchReport {
     pub grid_points: usize,
     pub local_starts: usize,
     pub boxes: usize,
+    /// A rigorous upper bound of the score of every certifying transform in the box.
+    pub upper: Option<f64>,
+    /// `upper` minus a rigorous lower bound of the chosen transform's score, rounded up:
+    /// `None` unless the chosen transform is proven to certify.
     pub gap: Option<f64>,
     pub complete: bool,
+}
+
+/// What a transform search has proven, in the words every output uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SearchClaim {
+    /// The chosen transform certifies and no transform in the box beats it by more than
+    /// `gap` (objective units): both ends rigorous.
+    ProvenOptimal { gap: f64 },
+    /// The chosen transform certifies; the box budget ran out with this gap still open.
+    GapOpen { gap: f64 },
+    /// Every box was proven to hold no certifying transform.
+    ProvenNone,
+    /// No transform was proven to certify, and the search did not prove that none does
+    /// (`exhausted`: the box budget ran out).
+    NotFound { exhausted: bool },
+}
+
+impl SearchReport {
+    /// What the search proved, with the rigorous evaluation of the chosen transform behind
+    /// `gap`.
+    pub fn claim(&self) -> SearchClaim {
+        match (self.gap, self.complete) {
+            (Some(gap), true) => SearchClaim::ProvenOptimal { gap },
+            (Some(gap), false) => SearchClaim::GapOpen { gap },
+            (None, true) if self.upper.is_none() => SearchClaim::ProvenNone,
+            (None, complete) => SearchClaim::NotFound {
+                exhausted: !complete,
+            },
+        }
+    }
+}
+
+/// The polynomial parts of the spec's disturbances against the q layers: q layers reject the
+/// polynomials of degree < q, whatever C1-C3 say.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PolynomialCheck {
+    /// The largest degree of a polynomial part in the spec (`None`: no polynomial part).
+    pub degree: Option<usize>,
+    /// Every polynomial part has degree < q.
+    pub rejects: bool,
+    /// The disturbed agent whose polynomial part has the largest degree.
+    pub agent: Option<usize>,
+}
+
+impl PolynomialCheck {
+    pub fn of(spec: &Spec) -> PolynomialCheck {
+        let worst = spec
+            .disturbances
+            .iter()
+            .filter_map(|d| d.degree().map(|m| (m, d.agent)))
+            .fold(None, |best: Option<(usize, usize)>, (m, a)| match best {
+                Some((bm, _)) if bm >= m => best,
+                _ => Some((m, a)),
+            });
+        let degree = worst.map(|w| w.0);
+        PolynomialCheck {
+            degree,
+            rejects: crate::spec::layers_reject(spec.protocol.layers, degree),
+            agent: worst.map(|w| w.1),
+        }
+    }
+
+    /// One sentence on what the layers do with the polynomial part (`None`: there is none).
+    pub fn sentence(&self, layers: usize) -> Option<String> {
+        let (m, agent) = (self.degree?, self.agent?);
+        Some(if self.rejects {
+            format!(
+                "the polynomial part of the disturbances (degree {m}, agent {agent}) is rejected: {layers} layers reject degrees < {layers}"
+            )
+        } else {
+            format!(
+                "the polynomial part of the disturbance on agent {agent} has degree {m} >= q = {layers}, so it is NOT rejected ({layers} layers reject degrees < {layers} only; a protocol with {} layers that certifies would), and the bound (5) does not apply to it",
+                m + 1
+            )
+        })
+    }
 }
 
 /// A certificate: the verdict and every number the bound (5) uses.
@@ -111,6 +191,8 @@ pub struct Certificate {
     pub search: Option<SearchReport>,
     pub coupling: String,
     pub topology: String,
+    /// Whether the layers reject the spec's polynomial disturbances (independent of C1-C3).
+    pub polynomial: PolynomialCheck,
 }
 
 impl Certificate {
@@ -160,13 +242,24 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         worst_agent: None,
         worst_class: None,
     };
+    // The gap is measured from a rigorous lower bound of the chosen transform's score, never
+    // from the search's floating-point incumbent.
+    let chosen = inp
+        .rigorous
+        .as_ref()
+        .ok()
+        .and_then(|ev| score_lower(ev, inp.opts.objective, p.tau_max));
     let search = inp.search.as_ref().map(|o| SearchReport {
         objective: inp.opts.objective,
         half_width: inp.opts.search.half_width,
         grid_points: o.grid_points,
         local_starts: o.local_starts,
         boxes: o.boxes,
-        gap: o.gap,
+        upper: o.upper,
+        gap: o
+            .upper
+            .zip(chosen)
+            .map(|(u, l)| crate::interval::sub_up(u, l).max(0.0)),
         complete: o.complete,
     });
     let base = |verdict: Verdict, ev: Option<&Evaluation>| {
@@ -251,6 +344,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             search: search.clone(),
             coupling: inp.spec.protocol.coupling.to_string(),
             topology: topology_text(inp.spec),
+            polynomial: PolynomialCheck::of(inp.spec),
         }
     };
     let ev = match &inp.rigorous {
@@ -328,10 +422,17 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                         ev.sigma_under(),
                         ev.sigma_bar(),
                         ev.sigma_under() - ev.sigma_bar(),
-                        if inp.c2_fixable {
-                            "; transforms that make C2 hold exist, but none leaves room for the delayed couplings"
-                        } else {
-                            ""
+                        match (
+                            inp.c2_fixable,
+                            inp.search.as_ref().map(|o| o.complete && o.upper.is_none()),
+                        ) {
+                            (true, Some(true)) => {
+                                "; transforms that make C2 hold exist, but none leaves room for the delayed couplings (proven over the search box)"
+                            }
+                            (true, _) => {
+                                "; transforms that make C2 hold exist, but the search found none that leaves room for the delayed couplings (not proven that none exists)"
+                            }
+                            (false, _) => "",
                         }
                     ),
                 },
@@ -445,6 +546,8 @@ impl Certificate {
             "coupling": self.coupling,
             "slopes": [num(self.slopes.0), num(self.slopes.1)],
             "tau_max": num(self.tau_max),
+            "rejects_polynomial": self.polynomial.rejects,
+            "polynomial_degree": self.polynomial.degree,
             "conditions": {
                 "c1": cond_json(&self.c1),
                 "c2": cond_json(&self.c2),
@@ -504,18 +607,30 @@ impl Certificate {
                     Objective::Rate => self.lambda_hat.unwrap_or(f64::NAN),
                 };
                 let rel = |g: f64| format!("{g:.1e}, {:.1e} relative", g / best.abs());
-                let gap = match sr.gap {
-                    Some(g) if sr.complete => format!("proven optimal within {}", rel(g)),
-                    Some(g) => format!(
+                let gap = match sr.claim() {
+                    SearchClaim::ProvenOptimal { gap } => {
+                        format!("proven optimal within {}", rel(gap))
+                    }
+                    SearchClaim::GapOpen { gap } => format!(
                         "best found; optimality gap {} not closed within {} boxes",
-                        rel(g),
+                        rel(gap),
                         sr.boxes
                     ),
-                    None if sr.complete => "proven: no transform in the box certifies".to_string(),
-                    None => "no certifying transform found; search budget exhausted".to_string(),
+                    SearchClaim::ProvenNone => {
+                        "proven: no transform in the box certifies".to_string()
+                    }
+                    SearchClaim::NotFound { exhausted: true } => format!(
+                        "no transform proven to certify; search budget ({} boxes) exhausted",
+                        sr.boxes
+                    ),
+                    SearchClaim::NotFound { exhausted: false } => {
+                        "no transform proven to certify; the best one found fails the rigorous check"
+                            .to_string()
+                    }
                 };
                 format!("searched over [-{0}, {0}]^q, {gap}", sr.half_width)
             }
+            _ if self.layers == 0 => "q = 0: T_i = I".to_string(),
             _ => "fixed".to_string(),
         };
         let _ = writeln!(s, "  transform alpha = ({alphas})  [{how}]");
@@ -613,6 +728,14 @@ impl Certificate {
             Verdict::Inconclusive { reason } => {
                 let _ = writeln!(s, "INCONCLUSIVE: {reason}");
             }
+        }
+        if let Some(text) = self.polynomial.sentence(self.layers) {
+            let head = if self.polynomial.rejects {
+                "Disturbances"
+            } else {
+                "NOT REJECTED"
+            };
+            let _ = writeln!(s, "{head}: {text}.");
         }
         s
     }

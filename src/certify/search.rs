@@ -12,8 +12,8 @@
 //! Every step is deterministic: the parallel grid keeps its order and ties break by index.
 
 use super::centered;
-use super::evaluate::{evaluate_with, Evaluation, Mode, Problem};
-use super::rate::lambda_approx;
+use super::evaluate::{evaluate_with, positive, Evaluation, Mode, Problem};
+use super::rate::{lambda_approx, lambda_lower, lambda_upper};
 use crate::interval::{div_down, Interval};
 use crate::spec::Objective;
 use rayon::prelude::*;
@@ -79,17 +79,36 @@ pub fn score(ev: &Evaluation, objective: Objective, tau: f64) -> Score {
             }
         }
         Objective::Rate => {
-            let l = lambda_approx(ev.sigma_bar(), ev.sigma_under(), tau).unwrap_or(0.0);
+            let (sb, su) = (ev.sigma_bar(), ev.sigma_under());
             if upper {
-                l * (1.0 + 1e-12) + 1e-300
+                lambda_upper(sb, su, tau).unwrap_or(0.0)
             } else {
-                l
+                lambda_approx(sb, su, tau).unwrap_or(0.0)
             }
         }
     };
     Score {
         feasible: true,
         value,
+    }
+}
+
+/// A rigorous lower bound of the score at one transform, from its rigorous (`Mode::Upper`)
+/// evaluation: what the proven optimality gap is measured from. `None` when that evaluation
+/// does not prove the transform certifies.
+pub fn score_lower(ev: &Evaluation, objective: Objective, tau: f64) -> Option<f64> {
+    debug_assert!(
+        ev.mode == Mode::Upper,
+        "score_lower needs rigorous upper bounds"
+    );
+    let margin = ev.margin();
+    if !positive(margin) {
+        return None;
+    }
+    match objective {
+        Objective::Margin => Some(margin),
+        Objective::Gain => Some(-crate::interval::div_up(ev.kappa, margin)),
+        Objective::Rate => lambda_lower(ev.sigma_bar(), ev.sigma_under(), tau),
     }
 }
 
@@ -124,9 +143,12 @@ pub struct SearchOutcome {
     pub grid_points: usize,
     pub local_starts: usize,
     pub boxes: usize,
-    /// For a certifying incumbent: the sup of the score upper bounds over the boxes not
-    /// pruned minus the incumbent's score (objective units). `None` when nothing certifies.
-    pub gap: Option<f64>,
+    /// A rigorous upper bound of the score of every certifying transform in the box: the sup
+    /// of the box upper bounds over the boxes not proven uncertifiable. `None` when no box
+    /// bound admits a certifying transform (or q = 0: there is nothing to search). The
+    /// optimality gap is this minus a rigorous lower bound of the chosen transform's score
+    /// ([`score_lower`]), computed by the caller from its rigorous evaluation.
+    pub upper: Option<f64>,
     /// Every box was pruned: the gap is proven, or (nothing certifying) it is proven that no
     /// transform in the box certifies.
     pub complete: bool,
@@ -309,7 +331,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
             grid_points: 1,
             local_starts: 0,
             boxes: 0,
-            gap: Some(0.0),
+            upper: None,
             complete: true,
         };
     }
@@ -443,25 +465,28 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
             }
         }
     }
-    // With a certifying incumbent, the gap is what the remaining boxes could still add; with
-    // none, there is no objective gap: `complete` then says every box was proven infeasible.
-    let gap = if best.1.feasible {
-        let open = heap
-            .iter()
-            .filter(|n| n.upper.feasible)
-            .map(|n| n.upper.value)
-            .fold(pruned_max, f64::max);
-        Some((open - best.1.value).max(0.0))
-    } else {
-        None
-    };
+    // Every box is either still open or pruned: its bound caps every certifying transform in
+    // it. With no certifying incumbent boxes are pruned only when proven uncertifiable, so
+    // `upper` is then `None` exactly when `complete` proved that nothing certifies.
+    let upper = heap
+        .iter()
+        .filter(|n| n.upper.feasible)
+        .map(|n| n.upper.value)
+        .fold(pruned_max, |m, v| {
+            if m.is_nan() || v.is_nan() {
+                f64::NAN
+            } else {
+                m.max(v)
+            }
+        });
+    let upper = (upper > f64::NEG_INFINITY || upper.is_nan()).then_some(upper);
     SearchOutcome {
         alpha: best.0,
         score: best.1,
         grid_points: total,
         local_starts: starts.len(),
         boxes,
-        gap,
+        upper,
         complete,
     }
 }

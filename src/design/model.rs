@@ -96,9 +96,13 @@ impl Layout {
     pub fn gains(&self, x: &[f64]) -> Gains {
         let eval = |kind| self.gain(kind).iter().map(|a| a.eval(x)).collect();
         Gains {
-            leader: eval(GainKind::Leader),
-            instant: eval(GainKind::Instant),
-            delayed: eval(GainKind::Delayed),
+            // The fixed gains keep the enclosures of the numbers the spec wrote.
+            written: self.fixed.written.clone(),
+            ..Gains::new(
+                eval(GainKind::Leader),
+                eval(GainKind::Instant),
+                eval(GainKind::Delayed),
+            )
         }
     }
     pub fn is_free(&self, kind: GainKind) -> bool {

@@ -93,7 +93,7 @@ fn exact_decimal(v: f64) -> Option<Decimal> {
 
 /// How the double `value` (finite, >= 0, the correctly rounded parse of `text`) compares
 /// with the exact decimal `text`: `Equal` when the literal is exactly representable.
-pub(super) fn compare_to_literal(value: f64, text: &str) -> Ordering {
+pub(crate) fn compare_to_literal(value: f64, text: &str) -> Ordering {
     match (exact_decimal(value), parse_decimal(text)) {
         (None, None) => Ordering::Equal,
         (None, Some(_)) => Ordering::Less,

@@ -29,6 +29,7 @@ mod parse;
 
 pub use compile::Compiled;
 pub use eval::EvalError;
+pub(crate) use literal::compare_to_literal;
 pub use parse::{parse, ParseError, MAX_DEPTH};
 
 /// A variable of an expression.

@@ -5,7 +5,7 @@
 use super::analysis::Analysis;
 use super::document::{Drawn, Provenance, Skipped};
 use super::numbers::{format, Rounding};
-use crate::certify::Verdict;
+use crate::certify::{SearchClaim, Verdict};
 use serde::Serialize;
 use serde_json::{json, Value};
 
@@ -243,22 +243,21 @@ fn verdict(a: &Analysis) -> Value {
         Verdict::Certified => (
             "certified",
             format!(
-                "Certified{}: C1–C3 hold with σ̄ = {} > σ̲ = {} ≥ 0",
+                "Certified{}: C1–C3 hold with σ̄ = {} > σ̲ = {} ≥ 0{}",
                 if c.uniform_in_n {
                     " for every number of agents"
                 } else {
                     ""
                 },
                 down(c.sigma_bar),
-                up(c.sigma_under)
+                up(c.sigma_under),
+                if c.polynomial.rejects {
+                    ""
+                } else {
+                    ", but the polynomial disturbance is not rejected"
+                }
             ),
-            format!(
-                "The polynomial part of the disturbances is rejected and the residual part is \
-                 not amplified: the bound (5) holds with κ = {}, λ̂ = {}, γ = {}.",
-                up(c.kappa),
-                c.lambda_hat.map(down).unwrap_or_default(),
-                c.gamma.map(up).unwrap_or_default()
-            ),
+            certified_detail(c),
         ),
         Verdict::NotCertified { failing } => (
             "not-certified",
@@ -270,6 +269,38 @@ fn verdict(a: &Analysis) -> Value {
         }
     };
     json!({ "kind": kind, "certified": c.certified(), "headline": headline, "detail": detail })
+}
+
+/// What a certificate implies for this spec's disturbances: Proposition 1's bound (5), and
+/// whether the q layers reject the polynomial part the spec gives.
+fn certified_detail(c: &crate::certify::Certificate) -> String {
+    let constants = format!(
+        "κ = {}, λ̂ = {}, γ = {}",
+        up(c.kappa),
+        c.lambda_hat.map(down).unwrap_or_default(),
+        c.gamma.map(up).unwrap_or_default()
+    );
+    let q = c.layers;
+    match (
+        c.polynomial.rejects,
+        c.polynomial.degree,
+        c.polynomial.agent,
+    ) {
+        (false, Some(m), Some(agent)) => format!(
+            "The polynomial part of the disturbance on agent {agent} has degree {m} ≥ q = {q}: \
+             it is not rejected ({q} layers reject degrees < {q} only), and the bound (5) does \
+             not apply to it. Residual disturbances alone are not amplified: for them the \
+             bound (5) holds with {constants}."
+        ),
+        (_, Some(m), _) => format!(
+            "The polynomial part of the disturbances (degree {m} < q = {q}) is rejected and the \
+             residual part is not amplified: the bound (5) holds with {constants}."
+        ),
+        _ => format!(
+            "Polynomial disturbances of degree < {q} are rejected and residual ones are not \
+             amplified: the bound (5) holds with {constants}."
+        ),
+    }
 }
 
 fn class_label(hears_leader: bool, in_degree: usize) -> String {
@@ -348,11 +379,16 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         .collect::<Vec<_>>()
         .join(", ");
     let search = c.search.as_ref().map(|s| {
-        let how = match (s.gap, s.complete) {
-            (Some(g), true) => format!("proven optimal within {} (absolute)", near(g, 2)),
-            (Some(g), false) => format!("best found; gap {} not closed", near(g, 2)),
-            (None, true) => "proven: no transform in the box certifies".into(),
-            (None, false) => "no certifying transform found".into(),
+        let how = match s.claim() {
+            SearchClaim::ProvenOptimal { gap } => {
+                format!("proven optimal within {} (absolute)", up(gap))
+            }
+            SearchClaim::GapOpen { gap } => format!("best found; gap {} not closed", up(gap)),
+            SearchClaim::ProvenNone => "proven: no transform in the box certifies".into(),
+            SearchClaim::NotFound { exhausted: true } => {
+                "no transform proven to certify; search budget exhausted".into()
+            }
+            SearchClaim::NotFound { exhausted: false } => "no transform proven to certify".into(),
         };
         format!(
             "searched over [−{0}, {0}]{1} ({2} grid points, {3} boxes): {how}",

@@ -16,6 +16,7 @@
 //! `[design]` is present, { free = ["leader", "delayed"], bounds = [0, 10],
 //! min_margin = 1e-6, transform_box = 10, objective = "coupling" }.
 
+mod decimals;
 mod diag;
 mod disturbance;
 mod expression;
@@ -28,6 +29,7 @@ mod topology;
 mod tree;
 mod types;
 
+pub use decimals::Decimals;
 pub use diag::{shorten, Diagnostic, Diagnostics, Origin};
 pub use overrides::{Override, OverrideSyntaxError};
 pub use protocol::DEFAULT_LAYERS;
@@ -208,6 +210,7 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
         certificate: certificate?,
         simulation: simulation?,
         design: design?,
+        decimals: std::mem::take(&mut ctx.decimals),
     })
 }
 

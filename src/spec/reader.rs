@@ -4,10 +4,12 @@
 use std::borrow::Cow;
 use std::ops::Range;
 
+use super::decimals::{float_enclosure, int_enclosure, Decimals};
 use super::diag::{line_col, Diagnostic, Origin};
 use super::expression::num;
 use super::overrides::Override;
 use super::tree::{join, Key, Node, Src, Table, Value};
+use crate::interval::Interval;
 
 /// Most diagnostics kept from one pass; a file with more errors than this (a long edge list
 /// full of mistakes) gets a count of the rest instead, so reporting stays linear.
@@ -21,6 +23,8 @@ pub(crate) struct Ctx<'a> {
     pub diags: Vec<(Src, Diagnostic)>,
     /// Errors found beyond [`MAX_DIAGNOSTICS`].
     pub suppressed: usize,
+    /// The numbers read so far that are not doubles, by field.
+    pub decimals: Decimals,
 }
 
 impl<'a> Ctx<'a> {
@@ -31,6 +35,7 @@ impl<'a> Ctx<'a> {
             overrides,
             diags: Vec::new(),
             suppressed: 0,
+            decimals: Decimals::default(),
         }
     }
 
@@ -115,12 +120,25 @@ impl<'a> Ctx<'a> {
 
     /// A number (integer or float). Non-finite floats return `None` silently: the pass
     /// over the whole document has reported them already.
+    /// The number's exact value, when it is not a double, is kept in `decimals` (DESIGN.md:
+    /// what is certified is the spec as written).
     pub fn number(&mut self, field: &str, node: &Node) -> Option<f64> {
         match node.value {
-            // Integers in a spec are small; i128 -> f64 rounds to nearest, which is exact
-            // for |i| < 2^53.
-            Value::Int(i) => Some(i as f64),
-            Value::Float(f) if f.is_finite() => Some(f),
+            // i128 -> f64 rounds to nearest, exact for |i| <= 2^53.
+            Value::Int(i) => {
+                self.decimals.record(field, int_enclosure(i));
+                Some(i as f64)
+            }
+            Value::Float(f) if f.is_finite() => {
+                let text = self.text(node.src);
+                let enclosure = match text.get(node.span.clone()) {
+                    Some(literal) => float_enclosure(f, literal.trim()),
+                    // No literal to compare with: the decimal is within half an ulp.
+                    None => Interval::new(f.next_down(), f.next_up()),
+                };
+                self.decimals.record(field, enclosure);
+                Some(f)
+            }
             Value::Float(_) => None,
             _ => {
                 self.wrong_type(field, node, "a number");

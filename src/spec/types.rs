@@ -18,6 +18,29 @@ pub struct Spec {
     pub simulation: SimulationSettings,
     /// The optional `[design]` table.
     pub design: Option<DesignSettings>,
+    /// Enclosures of the numbers above that the spec wrote as decimals which are not
+    /// doubles; the certifier certifies the numbers as written.
+    pub decimals: super::Decimals,
+}
+
+impl Spec {
+    /// The smallest double >= tau_max as written (`protocol.delay`, or its `max`): what the
+    /// rate lambda_hat, decreasing in tau, is computed with.
+    pub fn tau_max_upper(&self) -> f64 {
+        let field = match self.protocol.delay {
+            Delay::Constant(_) => "protocol.delay",
+            Delay::Varying { .. } => "protocol.delay.max",
+        };
+        self.decimals.upper(field, self.protocol.delay.max())
+    }
+
+    /// The smallest double >= `certificate.coupling_box` as written: slopes bounded over
+    /// [-box, box] for it cover the box the spec means.
+    pub fn coupling_box_upper(&self) -> Option<f64> {
+        self.certificate
+            .coupling_box
+            .map(|b| self.decimals.upper("certificate.coupling_box", b))
+    }
 }
 
 /// Which graph family (or explicit graph) the agents form.
@@ -110,6 +133,23 @@ pub struct Disturbance {
     pub polynomial: Vec<Vec<f64>>,
     /// w_i: one expression in `t` per component (length `dimension`), or empty for none.
     pub residual: Vec<Expr>,
+}
+
+impl Disturbance {
+    /// The degree of the polynomial part dbar_i(t): the largest power with a non-zero
+    /// coefficient, `None` when every coefficient is zero (or none is given).
+    pub fn degree(&self) -> Option<usize> {
+        self.polynomial
+            .iter()
+            .rposition(|v| v.iter().any(|&c| c != 0.0))
+    }
+}
+
+/// Whether q integral layers reject a polynomial disturbance of this degree: q layers reject
+/// the polynomials of degree < q (the seed's two layers reject ramps), and a disturbance
+/// without a polynomial part has nothing to reject.
+pub fn layers_reject(layers: usize, degree: Option<usize>) -> bool {
+    degree.is_none_or(|m| m < layers)
 }
 
 /// The p of the p-norms in C2, C3 and the bound (5).
