@@ -9,7 +9,11 @@
 //! guarantees, and a correctly rounded `f64::mul_add` (Rust's documented semantics).
 //!
 //! Endpoints may be infinite; NaN endpoints never occur (constructors reject them and every
-//! operation that could produce NaN is handled explicitly).
+//! operation that could produce NaN is handled explicitly). An endpoint at infinity stands for
+//! an unbounded value (the limit), so overflow widens to a half line: a lower endpoint is never
+//! +inf (an overflowed lower bound is f64::MAX, the largest double below the exact value) and an
+//! upper endpoint never -inf. Constructors map those to f64::MAX and -f64::MAX: the "point" +inf
+//! (a value too large for f64) is the half line [f64::MAX, +inf].
 
 mod elementary;
 mod ops;
@@ -33,24 +37,28 @@ impl Interval {
     pub const ZERO: Interval = Interval { lo: 0.0, hi: 0.0 };
     pub const ONE: Interval = Interval { lo: 1.0, hi: 1.0 };
 
-    /// [lo, hi].
+    /// [lo, hi]; a lower endpoint +inf becomes f64::MAX and an upper endpoint -inf becomes
+    /// -f64::MAX (an unbounded value, see the module docs), so [inf, inf] is [MAX, inf].
     ///
     /// # Panics
     /// If either endpoint is NaN or lo > hi (a programming error, never user data).
     pub fn new(lo: f64, hi: f64) -> Interval {
-        assert!(
-            lo <= hi && lo < f64::INFINITY && hi > f64::NEG_INFINITY,
-            "invalid interval [{lo}, {hi}]"
-        );
-        Interval { lo, hi }
+        match Interval::try_new(lo, hi) {
+            Some(i) => i,
+            None => panic!("invalid interval [{lo}, {hi}]"),
+        }
     }
 
-    /// [lo, hi], or `None` when an endpoint is NaN or lo > hi.
+    /// [lo, hi] as [`Interval::new`], or `None` when an endpoint is NaN or lo > hi.
     pub fn try_new(lo: f64, hi: f64) -> Option<Interval> {
-        (lo <= hi && lo < f64::INFINITY && hi > f64::NEG_INFINITY).then_some(Interval { lo, hi })
+        (lo <= hi).then(|| Interval {
+            lo: lo.min(f64::MAX),
+            hi: hi.max(-f64::MAX),
+        })
     }
 
-    /// The point interval [x, x].
+    /// The point interval [x, x]; [f64::MAX, +inf] for x = +inf and [-inf, -f64::MAX] for
+    /// x = -inf (a value beyond the doubles, e.g. an overflowed slope bound).
     ///
     /// # Panics
     /// If x is NaN.
@@ -180,6 +188,18 @@ impl Interval {
 }
 
 pub use round::{sub_down, sub_up};
+
+/// The larger of `a` and `b`, NaN when either is NaN. `f64::max` returns the other operand
+/// when one is NaN, so a fold of bounds with it would let a NaN (a failed evaluation) pass as
+/// the largest of the rest, or as 0 in `x.max(0.0)`; every fold of bounds that a verdict reads
+/// uses this instead, so no change upstream can certify on a NaN.
+pub fn max_nan(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
 
 impl std::fmt::Display for Interval {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

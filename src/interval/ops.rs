@@ -171,10 +171,20 @@ impl Interval {
         })
     }
 
-    /// Scale by 2^k exactly (no rounding unless it overflows or underflows).
+    /// Scale by 2^k exactly (no rounding unless it overflows or underflows, and then outward).
+    /// Steps of at most 2^±1000, each an exact double, so 2^k itself never over- or underflows
+    /// (a factor 2^-1100 read as 0 would collapse the interval to 0).
     pub fn scale_pow2(self, k: i32) -> Interval {
-        let f = Interval::point(2f64.powi(k));
-        self * f
+        let mut out = self;
+        // Beyond 2^±4200 every nonzero finite endpoint has over- or underflowed already (the
+        // doubles span 2^-1074 to 2^1024), so larger |k| give the same interval.
+        let mut left = k.clamp(-4200, 4200);
+        while left != 0 {
+            let step = left.clamp(-1000, 1000);
+            out = out * Interval::point(2f64.powi(step));
+            left -= step;
+        }
+        out
     }
 }
 
