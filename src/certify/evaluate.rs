@@ -21,7 +21,7 @@
 
 use super::transform::{t_inverse, t_inverse_first_row, t_matrix, t_times};
 use crate::bound::{a_ii, delayed_column, instant_column, Gains};
-use crate::interval::{add_down, add_up, mul_down, mul_up, Interval};
+use crate::interval::{add_down, add_up, max_nan, mul_down, mul_up, Interval};
 use crate::measure::{self, IMat, MeasureError};
 use crate::network::AgentClass;
 use crate::spec::Norm;
@@ -140,12 +140,7 @@ impl Evaluation {
     /// sigma_under = max_i C3_i (>= 0).
     pub fn sigma_under(&self) -> f64 {
         // NaN stays NaN (f64::max would drop it), so it can never pass as a small value.
-        let c3 = self.c3_max();
-        if c3.is_nan() {
-            c3
-        } else {
-            c3.max(0.0)
-        }
+        max_nan(self.c3_max(), 0.0)
     }
     /// sigma_bar - sigma_under, rounded in the direction of the mode (a rigorous lower bound
     /// in `Upper` mode, where C2 and C3 are upper bounds; an upper bound in `Lower` mode).
@@ -211,7 +206,7 @@ pub fn evaluate_with(
         let row = if p.dimension >= 2 || d == 0 || instant_free {
             let lo = mu_of(class.hears_leader, df * Interval::point(s_lo))?;
             let hi = mu_of(class.hears_leader, df * Interval::point(s_hi))?;
-            let diagonal = lo.max(hi);
+            let diagonal = max_nan(lo, hi);
             let link = mode.mul(beta, smag);
             let value = mode.add(diagonal, mode.mul(d as f64, link));
             C2Row {

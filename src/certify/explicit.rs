@@ -94,6 +94,12 @@ pub fn same_sum(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300)
 }
 
+/// Whether upper bounds of max_i C2_i and max_i C3_i certify: -C2 > max(C3, 0). False when
+/// either is NaN (`f64::max` would have read a NaN C3 as 0).
+fn certifies(c2: f64, c3: f64) -> bool {
+    -c2 > crate::interval::max_nan(c3, 0.0)
+}
+
 /// The explicit check; `None` when a verified bound fails (the verdict is then inconclusive).
 pub fn explicit_check(p: &Problem, net: &Network, alpha: &[Interval]) -> Option<ExplicitCheck> {
     let (a_hat, b_hat, (c2_class, c3_class)) = reduced_matrices(p, net, alpha)?;
@@ -105,8 +111,21 @@ pub fn explicit_check(p: &Problem, net: &Network, alpha: &[Interval]) -> Option<
         c2_worst_agent: c2.row,
         c3_max: c3.value,
         c3_worst_agent: c3.row,
-        certified: -c2.value > c3.value.max(0.0),
+        certified: certifies(c2.value, c3.value),
         consistent: same_sum(c2.value, c2_class) && same_sum(c3.value, c3_class),
         nonzeros: a_hat.nnz() + b_hat.nnz(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::certifies;
+
+    #[test]
+    fn a_nan_bound_never_certifies() {
+        assert!(certifies(-1.0, 0.5));
+        assert!(!certifies(-1.0, f64::NAN));
+        assert!(!certifies(f64::NAN, 0.5));
+        assert!(!certifies(-1.0, 2.0));
+    }
 }

@@ -14,7 +14,7 @@
 use super::centered;
 use super::evaluate::{evaluate_with, Evaluation, Mode, Problem};
 use super::rate::lambda_approx;
-use crate::interval::{div_down, Interval};
+use crate::interval::{div_down, max_nan, Interval};
 use crate::spec::Objective;
 use rayon::prelude::*;
 use std::cmp::Ordering;
@@ -212,10 +212,10 @@ fn nelder_mead(
                 v.iter()
                     .zip(&simplex[0].0)
                     .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max)
+                    .fold(0.0, max_nan)
             })
-            .fold(0.0, f64::max);
-        if size < 1e-11 * (1.0 + simplex[0].0.iter().fold(0.0_f64, |m, x| m.max(x.abs()))) {
+            .fold(0.0, max_nan);
+        if size < 1e-11 * (1.0 + simplex[0].0.iter().fold(0.0_f64, |m, x| max_nan(m, x.abs()))) {
             break;
         }
         let centroid: Vec<f64> = (0..q)
@@ -410,7 +410,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
                 .iter()
                 .zip(&node.hi)
                 .map(|(a, b)| b - a)
-                .fold(0.0, f64::max);
+                .fold(0.0, max_nan);
             let r = nelder_mead(p, &mid, 0.25 * w, s, 200 * q);
             best = if r.1.cmp(&ms) == Ordering::Greater {
                 r
@@ -439,7 +439,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
                 heap.push(Node { upper, lo, hi, seq });
                 seq += 1;
             } else if upper.feasible {
-                pruned_max = pruned_max.max(upper.value);
+                pruned_max = max_nan(pruned_max, upper.value);
             }
         }
     }
@@ -450,8 +450,8 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
             .iter()
             .filter(|n| n.upper.feasible)
             .map(|n| n.upper.value)
-            .fold(pruned_max, f64::max);
-        Some((open - best.1.value).max(0.0))
+            .fold(pruned_max, max_nan);
+        Some(max_nan(open - best.1.value, 0.0))
     } else {
         None
     };

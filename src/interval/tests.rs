@@ -42,3 +42,18 @@ fn overflow_rounds_to_infinity_on_the_outer_side_only() {
     let s = big + big;
     assert!(s.lo() == f64::MAX && s.hi().is_infinite());
 }
+
+#[test]
+fn max_nan_propagates_nan_where_f64_max_drops_it() {
+    assert!(max_nan(f64::NAN, 1.0).is_nan());
+    assert!(max_nan(1.0, f64::NAN).is_nan());
+    assert!(max_nan(f64::NAN, 0.0).is_nan());
+    assert_eq!(max_nan(-1.0, 2.0), 2.0);
+    // A fold over bounds with one NaN ends NaN, in any position.
+    for at in 0..3 {
+        let mut v = [1.0, 5.0, 3.0];
+        v[at] = f64::NAN;
+        assert!(v.iter().copied().fold(f64::NEG_INFINITY, max_nan).is_nan());
+        assert!(!v.iter().copied().fold(f64::NEG_INFINITY, f64::max).is_nan());
+    }
+}

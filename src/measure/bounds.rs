@@ -5,7 +5,9 @@ use super::eig::{normalising_exponent, scale_interval, scale_up, top_eigen, top_
 use super::imat::IMat;
 use super::verify::lambda_max_upper;
 use super::MeasureError;
-use crate::interval::{add_down, add_up, div_down, mul_down, mul_up, sqrt_down, sqrt_up, Interval};
+use crate::interval::{
+    add_down, add_up, div_down, max_nan, mul_down, mul_up, sqrt_down, sqrt_up, Interval,
+};
 use crate::spec::Norm;
 
 fn assert_square(m: &IMat, what: &str) {
@@ -35,9 +37,10 @@ fn or_neg_inf(x: f64) -> f64 {
     }
 }
 
-/// max_i f(i) over 0..n.
+/// max_i f(i) over 0..n; NaN when some f(i) is (an upper bound that failed must not pass as
+/// the largest of the others; lower bounds turn NaN into the trivial bound explicitly).
 fn max_over(n: usize, f: impl Fn(usize) -> f64) -> f64 {
-    (0..n).map(f).fold(f64::NEG_INFINITY, f64::max)
+    (0..n).map(f).fold(f64::NEG_INFINITY, max_nan)
 }
 
 /// An upper bound of sup { mu_p(M) : M in `[M]` }.
@@ -105,7 +108,7 @@ pub fn norm_upper(m: &IMat, p: Norm) -> Result<f64, MeasureError> {
                     Interval::ZERO
                 }
             });
-            lambda_max_upper(&e)?.max(0.0)
+            max_nan(lambda_max_upper(&e)?, 0.0)
         }
     })
 }
@@ -151,7 +154,7 @@ pub fn mu_lower(m: &IMat, p: Norm) -> f64 {
                     f64::NEG_INFINITY
                 }
             });
-            diag.max(or_neg_inf(rayleigh))
+            max_nan(diag, or_neg_inf(rayleigh))
         }
     })
 }
@@ -187,7 +190,7 @@ pub fn norm_lower(m: &IMat, p: Norm) -> f64 {
             (0..r).fold(0.0, |a, i| add_down(a, m.get(i, j).mig()))
         }),
         Norm::Two => {
-            let entry = m.as_slice().iter().fold(0.0_f64, |a, x| a.max(x.mig()));
+            let entry = m.as_slice().iter().fold(0.0_f64, |a, x| max_nan(a, x.mig()));
             let sv = top_singular(&m.mid()).map_or(0.0, |(_, u, v)| {
                 let num = bilinear(m, &u, &v).mig();
                 let den = mul_up(vec_norm2_upper_f64(&u), vec_norm2_upper_f64(&v));
@@ -197,7 +200,7 @@ pub fn norm_lower(m: &IMat, p: Norm) -> f64 {
                     0.0
                 }
             });
-            entry.max(sv)
+            max_nan(entry, sv)
         }
     };
     or_neg_inf(lower).max(0.0)
@@ -212,9 +215,9 @@ fn vec_norm2_upper_f64(x: &[f64]) -> f64 {
 pub fn vec_norm_upper(x: &[Interval], p: Norm) -> f64 {
     match p {
         Norm::One => x.iter().fold(0.0, |a, y| add_up(a, y.mag())),
-        Norm::Inf => x.iter().fold(0.0_f64, |a, y| a.max(y.mag())),
+        Norm::Inf => x.iter().fold(0.0_f64, |a, y| max_nan(a, y.mag())),
         Norm::Two => {
-            let maxmag = x.iter().fold(0.0_f64, |a, y| a.max(y.mag()));
+            let maxmag = x.iter().fold(0.0_f64, |a, y| max_nan(a, y.mag()));
             if !maxmag.is_finite() {
                 return f64::INFINITY;
             }
@@ -234,9 +237,9 @@ pub fn vec_norm_upper(x: &[Interval], p: Norm) -> f64 {
 pub fn vec_norm_lower(x: &[Interval], p: Norm) -> f64 {
     match p {
         Norm::One => x.iter().fold(0.0, |a, y| add_down(a, y.mig())),
-        Norm::Inf => x.iter().fold(0.0_f64, |a, y| a.max(y.mig())),
+        Norm::Inf => x.iter().fold(0.0_f64, |a, y| max_nan(a, y.mig())),
         Norm::Two => {
-            let maxmig = x.iter().fold(0.0_f64, |a, y| a.max(y.mig()));
+            let maxmig = x.iter().fold(0.0_f64, |a, y| max_nan(a, y.mig()));
             let k = normalising_exponent(maxmig);
             let sum = x.iter().fold(0.0, |a, y| {
                 let s = scale_interval(Interval::point(y.mig()), k).lo();
@@ -246,5 +249,16 @@ pub fn vec_norm_lower(x: &[Interval], p: Norm) -> f64 {
                 .lo()
                 .max(0.0)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_nan_term_makes_the_maximum_nan() {
+        assert!(max_over(3, |i| if i == 2 { f64::NAN } else { 1.0 }).is_nan());
+        assert!(max_over(3, |i| i as f64) == 2.0);
     }
 }

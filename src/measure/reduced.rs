@@ -139,7 +139,8 @@ impl ReducedMatrix {
         (&sym.col_idx()[range.clone()], &self.mat.val()[range])
     }
 
-    /// max_i f(row i), first arg max.
+    /// max_i f(row i), first arg max; NaN (at the first NaN row) when some row's value is NaN,
+    /// so a failed row never passes as the largest of the others.
     fn row_max(&self, f: impl Fn(usize, &[usize], &[f64]) -> f64) -> RowBound {
         let mut best = RowBound {
             value: f64::NEG_INFINITY,
@@ -148,6 +149,9 @@ impl ReducedMatrix {
         for i in 0..self.nrows() {
             let (cols, vals) = self.row(i);
             let v = f(i, cols, vals);
+            if v.is_nan() {
+                return RowBound { value: v, row: i };
+            }
             if v > best.value {
                 best = RowBound { value: v, row: i };
             }
@@ -266,5 +270,23 @@ impl ReducedBuilder {
         Ok(ReducedMatrix {
             mat: SparseRowMat::new(symbolic, self.val),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ReducedBuilder;
+
+    #[test]
+    fn a_nan_row_value_is_the_row_maximum() {
+        let mut b = ReducedBuilder::new(3, 3);
+        for _ in 0..3 {
+            b.push_row(-1.0, &[]).expect("valid row");
+        }
+        let m = b.finish().expect("three rows");
+        let r = m.row_max(|i, _, _| if i == 1 { f64::NAN } else { i as f64 });
+        assert!(r.value.is_nan() && r.row == 1, "{r:?}");
+        let r = m.row_max(|i, _, _| i as f64);
+        assert!(r.value == 2.0 && r.row == 2);
     }
 }
