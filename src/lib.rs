@@ -17,6 +17,7 @@ pub mod gate;
 pub mod interval;
 pub mod measure;
 pub mod network;
+pub mod numfmt;
 #[cfg(feature = "report")]
 pub mod report;
 pub mod sim;

@@ -7,6 +7,7 @@ use super::search::SearchOutcome;
 use super::{gamma_upper, CertifyOptions};
 use crate::measure::MeasureError;
 use crate::network::{AgentClass, Network};
+use crate::numfmt::{self, Rounding};
 use crate::spec::{Objective, Spec, TransformChoice};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -266,7 +267,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
     };
     let verdict = if !c1_decided {
         Verdict::Inconclusive {
-            reason: format!("C1: psi(0) = 0 could not be decided in interval arithmetic (|psi(0)| <= {c1_value:e})"),
+            reason: format!("C1: psi(0) = 0 could not be decided in interval arithmetic (|psi(0)| <= {})", numfmt::upper(c1_value)),
         }
     } else if !c1_holds {
         Verdict::NotCertified {
@@ -275,7 +276,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                 agent: None,
                 class: None,
                 amount: c1_value,
-                message: format!("C1 fails: psi(0) != 0 (|psi(0)| >= {c1_value:e}), so the desired formation is not an equilibrium of the couplings"),
+                message: format!("C1 fails: psi(0) != 0 (|psi(0)| >= {}), so the desired formation is not an equilibrium of the couplings", numfmt::lower(c1_value)),
             },
         }
     } else if !positive(ev.sigma_bar()) && !inp.c2_fixable {
@@ -301,8 +302,8 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                 class: Some(cl),
                 amount: value,
                 message: format!(
-                    "C2 fails at {}: mu_{}(T_i A_bar_ii T_i^-1) + sum_j ||T_i A_bar_ij T_j^-1|| = {:.6e} >= 0, so no sigma_bar > 0 exists (exceeds by {:.6e}){why}",
-                    agent_text(agent, &cl), p.norm.as_str(), value, value
+                    "C2 fails at {}: mu_{}(T_i A_bar_ii T_i^-1) + sum_j ||T_i A_bar_ij T_j^-1|| = {} >= 0, so no sigma_bar > 0 exists (exceeds by {}){why}",
+                    agent_text(agent, &cl), p.norm.as_str(), table_upper(value), table_upper(value)
                 ),
             },
         }
@@ -322,12 +323,12 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                     class: Some(cl),
                     amount: ev.sigma_under() - ev.sigma_bar(),
                     message: format!(
-                        "C3 fails at {}: sum_j ||T_i B_bar_ij T_j^-1||_{} = {:.6e} >= sigma_bar = {:.6e} (exceeds by {:.6e}){}",
+                        "C3 fails at {}: sum_j ||T_i B_bar_ij T_j^-1||_{} = {} >= sigma_bar = {} (exceeds by {}){}",
                         agent_text(agent, &cl),
                         p.norm.as_str(),
-                        ev.sigma_under(),
-                        ev.sigma_bar(),
-                        ev.sigma_under() - ev.sigma_bar(),
+                        table_upper(ev.sigma_under()),
+                        numfmt::format(ev.sigma_bar(), TABLE_DIGITS, Rounding::Down),
+                        numfmt::format(ev.sigma_under() - ev.sigma_bar(), TABLE_DIGITS, Rounding::Nearest),
                         if inp.c2_fixable {
                             "; transforms that make C2 hold exist, but none leaves room for the delayed couplings"
                         } else {
@@ -360,6 +361,23 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         }
     }
     cert
+}
+
+/// Significant digits of the per-class C2_i / C3_i table and the verdict's values.
+const TABLE_DIGITS: usize = 7;
+
+/// An upper bound (a C2_i or C3_i value) as the table prints it: rounded up.
+fn table_upper(x: f64) -> String {
+    numfmt::format(x, TABLE_DIGITS, Rounding::Up)
+}
+
+/// The safe direction of a summary row of `render`: the lower bounds (sigma_bar, the margin,
+/// lambda_hat, delayed_scale) round down, every other row is an upper bound and rounds up.
+fn row_rounding(key: &str) -> Rounding {
+    match key {
+        "sigma_bar" | "margin" | "lambda_hat" | "delayed_scale" => Rounding::Down,
+        _ => Rounding::Up,
+    }
 }
 
 fn agent_text(agent: Option<usize>, cl: &AgentClass) -> String {
@@ -487,8 +505,10 @@ impl Certificate {
         };
         let _ = writeln!(
             s,
-            "  coupling psi(x) = {}, slopes in [{}, {}] over {}",
-            self.coupling, self.slopes.0, self.slopes.1, domain
+            "  coupling psi(x) = {}, slopes in {} over {}",
+            self.coupling,
+            numfmt::enclosure(self.slopes.0, self.slopes.1),
+            domain
         );
         let alphas = self
             .transform
@@ -537,13 +557,16 @@ impl Certificate {
             );
             let _ = writeln!(
                 s,
-                "  {:<28} {:>8} {:>14.6e} {:>14.6e}",
-                name, c.agents, c.c2, c.c3
+                "  {:<28} {:>8} {:>14} {:>14}",
+                name,
+                c.agents,
+                table_upper(c.c2),
+                table_upper(c.c3)
             );
         }
         let _ = writeln!(s);
         let row = |s: &mut String, k: &str, v: Option<f64>, note: &str| {
-            let v = v.map_or("-".to_string(), |v| format!("{v:.9}"));
+            let v = v.map_or("-".to_string(), |v| numfmt::format(v, numfmt::TEXT_DIGITS, row_rounding(k)));
             let _ = writeln!(s, "  {k:<12} {v:>14}   {note}");
         };
         row(
@@ -585,8 +608,12 @@ impl Certificate {
         if let Some(e) = &self.explicit {
             let _ = writeln!(
                 s,
-                "  explicit check over all {} agents: max C2_i = {:.6e} (agent {}), max C3_i = {:.6e} (agent {})",
-                e.agents, e.c2_max, e.c2_worst_agent, e.c3_max, e.c3_worst_agent
+                "  explicit check over all {} agents: max C2_i = {} (agent {}), max C3_i = {} (agent {})",
+                e.agents,
+                table_upper(e.c2_max),
+                e.c2_worst_agent,
+                table_upper(e.c3_max),
+                e.c3_worst_agent
             );
         }
         let _ = writeln!(s);

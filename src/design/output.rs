@@ -1,6 +1,7 @@
 //! A design as JSON (`design --json`), as text, and as a spec file that certifies as is.
 
 use super::Design;
+use crate::numfmt::{self, Rounding};
 use crate::spec::{DesignObjective, GainKind};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -34,12 +35,15 @@ impl Design {
         })
     }
 
-    /// A short human summary.
+    /// A short human summary. Gains and the transform print as the shortest decimal that
+    /// reads back as the designed double (copied into a spec they give exactly this design);
+    /// bounds print rounded to their safe side ([`numfmt`]): sigma_bar and the margin down,
+    /// sigma_under and gamma up.
     pub fn render(&self) -> String {
         let p = &self.spec.protocol;
         let list = |v: &[f64]| {
             v.iter()
-                .map(|x| format!("{x:.6}"))
+                .map(|x| format!("{x}"))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
@@ -50,10 +54,15 @@ impl Design {
             "  objective {}: {}",
             objective_name(self.objective),
             match self.objective {
-                DesignObjective::Coupling =>
-                    format!("sum of delayed gains c_k = {:.9}", self.value),
-                DesignObjective::Margin => format!("sigma_bar - sigma_under = {:.9}", self.value),
-                DesignObjective::Gain => format!("gamma = {:.9}", self.value),
+                DesignObjective::Coupling => format!(
+                    "sum of delayed gains c_k = {}",
+                    numfmt::format(self.value, numfmt::TEXT_DIGITS, Rounding::Nearest)
+                ),
+                DesignObjective::Margin => format!(
+                    "sigma_bar - sigma_under >= {}",
+                    numfmt::lower(self.value)
+                ),
+                DesignObjective::Gain => format!("gamma <= {}", numfmt::upper(self.value)),
             }
         );
         let _ = writeln!(s, "  leader gains  a = [{}]", list(&p.leader_gains));
@@ -63,11 +72,11 @@ impl Design {
         let c = &self.certificate;
         let _ = writeln!(
             s,
-            "CERTIFIED (rigorous re-check): sigma_bar {:.9}, sigma_under {:.9}, margin {:.3e}, gamma {}",
-            c.sigma_bar,
-            c.sigma_under,
-            c.margin,
-            c.gamma.map_or("-".to_string(), |g| format!("{g:.6}"))
+            "CERTIFIED (rigorous re-check): sigma_bar {}, sigma_under {}, margin {}, gamma {}",
+            numfmt::lower(c.sigma_bar),
+            numfmt::upper(c.sigma_under),
+            numfmt::lower(c.margin),
+            c.gamma.map_or("-".to_string(), numfmt::upper)
         );
         s
     }
@@ -95,9 +104,9 @@ impl Design {
         }
         let body = toml::to_string(&doc).map_err(|e| e.to_string())?;
         Ok(format!(
-            "# Written by `scalecert design --objective {}` from {origin}: gains and transform\n# designed; it certifies as is (margin {:e}).\n{body}",
+            "# Written by `scalecert design --objective {}` from {origin}: gains and transform\n# designed; it certifies as is (margin >= {}).\n{body}",
             objective_name(self.objective),
-            self.certificate.margin
+            numfmt::lower(self.certificate.margin)
         ))
     }
 }

@@ -19,6 +19,7 @@ use crate::certify::{
 use crate::fields::Fields;
 use crate::interval::Interval;
 use crate::network::Network;
+use crate::numfmt::{self, Rounding};
 use crate::sim::{conclude, instance, simulate, SimOptions, Sweep, SweepRun};
 use crate::spec::{Spec, TopologyKind};
 use rayon::prelude::*;
@@ -322,8 +323,8 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
         return fail(
             "C1",
             format!(
-                "C1 fails: psi(0) != 0 (|psi(0)| >= {:e}), the formation is not an equilibrium",
-                cert.c1.value
+                "C1 fails: psi(0) != 0 (|psi(0)| >= {}), the formation is not an equilibrium",
+                numfmt::lower(cert.c1.value)
             ),
         );
     }
@@ -340,7 +341,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
             "C2",
             format!(
                 "C2 fails at agent {}: mu_{p}(T_i A_ii T_i^-1) + sum_j ||T_i A_ij T_j^-1||_{p} <= {} is not negative",
-                e.c2_worst_agent, e.c2_max, p = cert.norm.as_str()
+                e.c2_worst_agent, numfmt::upper(e.c2_max), p = cert.norm.as_str()
             ),
         )
     } else if sigma_under.is_nan() || sigma_under >= sigma_bar || !e.certified {
@@ -348,7 +349,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
             "C3",
             format!(
                 "C3 fails at agent {}: sum_j ||T_i B_ij T_j^-1||_{p} <= {} is not below sigma_bar >= {} (agent {})",
-                e.c3_worst_agent, sigma_under, sigma_bar, e.c2_worst_agent, p = cert.norm.as_str()
+                e.c3_worst_agent, numfmt::upper(sigma_under), numfmt::lower(sigma_bar), e.c2_worst_agent, p = cert.norm.as_str()
             ),
         )
     } else {
@@ -357,10 +358,12 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
             Status::Passed,
             "",
             format!(
-                "C1-C3 hold for all {agents} agents: sigma_bar >= {sigma_bar} (agent {}) > sigma_under <= {sigma_under} (agent {}), margin >= {}",
+                "C1-C3 hold for all {agents} agents: sigma_bar >= {} (agent {}) > sigma_under <= {} (agent {}), margin >= {}",
+                numfmt::lower(sigma_bar),
                 e.c2_worst_agent,
+                numfmt::upper(sigma_under),
                 e.c3_worst_agent,
-                crate::interval::sub_down(sigma_bar, sigma_under)
+                numfmt::lower(crate::interval::sub_down(sigma_bar, sigma_under))
             ),
         )
     }
@@ -375,8 +378,13 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
             "no explicit check to compare with the uniform certificate".into(),
         );
     };
-    let (u2, u3) = (cert.c2.value, cert.c3.value);
+    // Upper bounds compared with each other: 17 significant digits rounded up, so two
+    // different doubles never print alike.
+    let up = |x: f64| numfmt::format(x, 17, Rounding::Up);
+    let (u2, u3) = (up(cert.c2.value), up(cert.c3.value));
+    let (c2u, c3u) = (cert.c2.value, cert.c3.value);
     let within = |x: f64, u: f64| x <= u || same_sum(x, u);
+    let (c2, c3) = (up(e.c2_max), up(e.c3_max));
     let what = if cert.uniform_in_n {
         "the uniform certificate"
     } else {
@@ -388,29 +396,24 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
             Status::Failed,
             "uniform",
             format!(
-                "the per-agent maxima (C2 {}, C3 {}) disagree with the per-class evaluation of this instance",
-                e.c2_max, e.c3_max
+                "the per-agent maxima (C2 {c2}, C3 {c3}) disagree with the per-class evaluation of this instance"
             ),
         )
-    } else if !within(e.c2_max, u2) || !within(e.c3_max, u3) {
+    } else if !within(e.c2_max, c2u) || !within(e.c3_max, c3u) {
         Outcome::new(
             "uniform",
             Status::Failed,
             "uniform",
             format!(
-                "the per-agent maxima exceed {what}: C2 {} vs {u2}, C3 {} vs {u3}",
-                e.c2_max, e.c3_max
+                "the per-agent maxima exceed {what}: C2 {c2} vs {u2}, C3 {c3} vs {u3}"
             ),
         )
-    } else if same_sum(e.c2_max, u2) && same_sum(e.c3_max, u3) {
+    } else if same_sum(e.c2_max, c2u) && same_sum(e.c3_max, c3u) {
         Outcome::new(
             "uniform",
             Status::Passed,
             "",
-            format!(
-                "per-agent maxima equal {what}: C2 {}, C3 {}",
-                e.c2_max, e.c3_max
-            ),
+            format!("per-agent maxima equal {what}: C2 {c2}, C3 {c3}"),
         )
     } else {
         // Below the uniform values: right only when the instance lacks the class that
@@ -418,16 +421,15 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
         let present = net.classes();
         let lacks =
             |w: Option<crate::network::AgentClass>| w.is_some_and(|c| !present.contains_key(&c));
-        let c2_ok = same_sum(e.c2_max, u2) || lacks(cert.c2.worst_class);
-        let c3_ok = same_sum(e.c3_max, u3) || lacks(cert.c3.worst_class);
+        let c2_ok = same_sum(e.c2_max, c2u) || lacks(cert.c2.worst_class);
+        let c3_ok = same_sum(e.c3_max, c3u) || lacks(cert.c3.worst_class);
         if c2_ok && c3_ok {
             Outcome::new(
                 "uniform",
                 Status::Passed,
                 "",
                 format!(
-                    "per-agent maxima are within {what} (this instance lacks its worst class): C2 {} <= {u2}, C3 {} <= {u3}",
-                    e.c2_max, e.c3_max
+                    "per-agent maxima are within {what} (this instance lacks its worst class): C2 {c2} <= {u2}, C3 {c3} <= {u3}"
                 ),
             )
         } else {
@@ -436,8 +438,7 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
                 Status::Failed,
                 "uniform",
                 format!(
-                    "the instance has the worst class of {what} but its maxima differ: C2 {} vs {u2}, C3 {} vs {u3}",
-                    e.c2_max, e.c3_max
+                    "the instance has the worst class of {what} but its maxima differ: C2 {c2} vs {u2}, C3 {c3} vs {u3}"
                 ),
             )
         }
@@ -587,10 +588,11 @@ impl CheckReport {
         let mut s = String::new();
         let _ = writeln!(s, "{}: check over {}", self.name, self.scope());
         let c = &self.certificate;
-        let number = |k: &str| {
+        // sigma_bar is a lower bound and prints rounded down, sigma_under rounded up.
+        let number = |k: &str, dir: Rounding| {
             c.get(k)
                 .and_then(Value::as_f64)
-                .map_or("-".into(), |x| x.to_string())
+                .map_or("-".into(), |x| numfmt::format(x, numfmt::TEXT_DIGITS, dir))
         };
         if c.get("certified").and_then(Value::as_bool) == Some(true) {
             let _ = writeln!(
@@ -601,8 +603,8 @@ impl CheckReport {
                 } else {
                     "this network"
                 },
-                number("sigma_bar"),
-                number("sigma_under")
+                number("sigma_bar", Rounding::Down),
+                number("sigma_under", Rounding::Up)
             );
         } else {
             let why = c
