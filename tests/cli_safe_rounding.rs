@@ -152,7 +152,10 @@ fn every_example_prints_its_bounds_on_the_safe_side() {
         "protocol.delayed_gains=[0.963, 1.308, 0.639]",
     ]);
     // Each run prints at least sigma_bar, sigma_under, margin, kappa and the slope range.
-    assert!(compared >= 5 * (examples.len() + 3), "only {compared} comparisons");
+    assert!(
+        compared >= 5 * (examples.len() + 3),
+        "only {compared} comparisons"
+    );
 }
 
 /// The two cases: a rigorous lower bound 0.44286181599076 printed as 0.442861816 (above
@@ -167,8 +170,18 @@ fn the_seed_prints_sigma_bar_down_and_kappa_up() {
             .map(str::to_string)
             .unwrap_or_else(|| panic!("no {key} row"))
     };
-    assert!(check("sigma_bar", &value("sigma_bar"), v["sigma_bar"].as_f64(), Side::Lower));
-    assert!(check("kappa", &value("kappa"), v["kappa"].as_f64(), Side::Upper));
+    assert!(check(
+        "sigma_bar",
+        &value("sigma_bar"),
+        v["sigma_bar"].as_f64(),
+        Side::Lower
+    ));
+    assert!(check(
+        "kappa",
+        &value("kappa"),
+        v["kappa"].as_f64(),
+        Side::Upper
+    ));
     // Ten significant digits: the printed value is within 1e-9 relative of the bound.
     let sb = v["sigma_bar"].as_f64().expect("sigma_bar");
     let printed: f64 = value("sigma_bar").parse().expect("a number");
@@ -193,7 +206,12 @@ fn a_failing_verdict_quotes_its_bounds_on_the_safe_side() {
             .map(|(_, r)| r.split_whitespace().next().expect("a value").to_string())
             .unwrap_or_else(|| panic!("{key} in {msg}"))
     };
-    assert!(check("C3 value", &after(" = "), v["sigma_under"].as_f64(), Side::Upper));
+    assert!(check(
+        "C3 value",
+        &after(" = "),
+        v["sigma_under"].as_f64(),
+        Side::Upper
+    ));
     assert!(check(
         "sigma_bar",
         &after("sigma_bar = "),

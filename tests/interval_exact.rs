@@ -155,8 +155,14 @@ fn div_up_of_tiny_dividend_is_above_one_third() {
     let b = 3.0 * f64::MIN_POSITIVE;
     let third = BigRational::one() / BigRational::from_integer(BigInt::from(3));
     let (d, u) = (div_down(a, b), div_up(a, b));
-    assert!(rat(u) > third, "div_up(2^-1022, 3 2^-1022) = {u:e} is below 1/3");
-    assert!(rat(d) < third, "div_down(2^-1022, 3 2^-1022) = {d:e} is above 1/3");
+    assert!(
+        rat(u) > third,
+        "div_up(2^-1022, 3 2^-1022) = {u:e} is below 1/3"
+    );
+    assert!(
+        rat(d) < third,
+        "div_down(2^-1022, 3 2^-1022) = {d:e} is above 1/3"
+    );
     assert!(is_tight_up(u, &third) && is_tight_down(d, &third));
     // The same quotient through the interval type.
     let q = Interval::point(a) / Interval::point(b);
@@ -172,7 +178,10 @@ fn tiny_products_and_roots_are_widened_on_the_right_side() {
     let b = (1.0 + f64::EPSILON) * pow2(-20);
     let exact = rat(a) * rat(b);
     assert!(is_tight_down(mul_down(a, b), &exact) && is_tight_up(mul_up(a, b), &exact));
-    assert!(rat(mul_up(a, b)) > exact, "the product is inexact, so up is strictly above");
+    assert!(
+        rat(mul_up(a, b)) > exact,
+        "the product is inexact, so up is strictly above"
+    );
     // sqrt(3 2^-1074): x - r^2 lies far below 2^-1074.
     let x = 3.0 * pow2(-1074);
     let (d, u) = (sqrt_down(x), sqrt_up(x));

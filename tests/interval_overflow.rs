@@ -173,10 +173,14 @@ fn power_100_of_the_whole_line_is_the_half_line() {
         .pow(Interval::point(100.0))
         .expect("x^100 is defined everywhere");
     assert_eq!((r.lo(), r.hi()), (0.0, f64::INFINITY));
-    let odd = Interval::ENTIRE.pow(Interval::point(99.0)).expect("defined");
+    let odd = Interval::ENTIRE
+        .pow(Interval::point(99.0))
+        .expect("defined");
     assert!(odd.lo() == f64::NEG_INFINITY && odd.hi() == f64::INFINITY);
     // A huge finite base overflows to [MAX, inf], not [inf, inf].
-    let big = Interval::new(1e10, 1e300).pow(Interval::point(100.0)).expect("defined");
+    let big = Interval::new(1e10, 1e300)
+        .pow(Interval::point(100.0))
+        .expect("defined");
     assert_eq!((big.lo(), big.hi()), (f64::MAX, f64::INFINITY));
 }
 

@@ -267,7 +267,10 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
     };
     let verdict = if !c1_decided {
         Verdict::Inconclusive {
-            reason: format!("C1: psi(0) = 0 could not be decided in interval arithmetic (|psi(0)| <= {})", numfmt::upper(c1_value)),
+            reason: format!(
+                "C1: psi(0) = 0 could not be decided in interval arithmetic (|psi(0)| <= {})",
+                numfmt::upper(c1_value)
+            ),
         }
     } else if !c1_holds {
         Verdict::NotCertified {
@@ -566,7 +569,9 @@ impl Certificate {
         }
         let _ = writeln!(s);
         let row = |s: &mut String, k: &str, v: Option<f64>, note: &str| {
-            let v = v.map_or("-".to_string(), |v| numfmt::format(v, numfmt::TEXT_DIGITS, row_rounding(k)));
+            let v = v.map_or("-".to_string(), |v| {
+                numfmt::format(v, numfmt::TEXT_DIGITS, row_rounding(k))
+            });
             let _ = writeln!(s, "  {k:<12} {v:>14}   {note}");
         };
         row(

@@ -215,7 +215,14 @@ fn nelder_mead(
                     .fold(0.0, max_nan)
             })
             .fold(0.0, max_nan);
-        if size < 1e-11 * (1.0 + simplex[0].0.iter().fold(0.0_f64, |m, x| max_nan(m, x.abs()))) {
+        if size
+            < 1e-11
+                * (1.0
+                    + simplex[0]
+                        .0
+                        .iter()
+                        .fold(0.0_f64, |m, x| max_nan(m, x.abs())))
+        {
             break;
         }
         let centroid: Vec<f64> = (0..q)

@@ -58,10 +58,8 @@ impl Design {
                     "sum of delayed gains c_k = {}",
                     numfmt::format(self.value, numfmt::TEXT_DIGITS, Rounding::Nearest)
                 ),
-                DesignObjective::Margin => format!(
-                    "sigma_bar - sigma_under >= {}",
-                    numfmt::lower(self.value)
-                ),
+                DesignObjective::Margin =>
+                    format!("sigma_bar - sigma_under >= {}", numfmt::lower(self.value)),
                 DesignObjective::Gain => format!("gamma <= {}", numfmt::upper(self.value)),
             }
         );

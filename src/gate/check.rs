@@ -404,9 +404,7 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
             "uniform",
             Status::Failed,
             "uniform",
-            format!(
-                "the per-agent maxima exceed {what}: C2 {c2} vs {u2}, C3 {c3} vs {u3}"
-            ),
+            format!("the per-agent maxima exceed {what}: C2 {c2} vs {u2}, C3 {c3} vs {u3}"),
         )
     } else if same_sum(e.c2_max, c2u) && same_sum(e.c3_max, c3u) {
         Outcome::new(

@@ -190,7 +190,10 @@ pub fn norm_lower(m: &IMat, p: Norm) -> f64 {
             (0..r).fold(0.0, |a, i| add_down(a, m.get(i, j).mig()))
         }),
         Norm::Two => {
-            let entry = m.as_slice().iter().fold(0.0_f64, |a, x| max_nan(a, x.mig()));
+            let entry = m
+                .as_slice()
+                .iter()
+                .fold(0.0_f64, |a, x| max_nan(a, x.mig()));
             let sv = top_singular(&m.mid()).map_or(0.0, |(_, u, v)| {
                 let num = bilinear(m, &u, &v).mig();
                 let den = mul_up(vec_norm2_upper_f64(&u), vec_norm2_upper_f64(&v));
