@@ -14,7 +14,7 @@
 use super::centered;
 use super::evaluate::{evaluate_with, positive, Evaluation, Mode, Problem};
 use super::rate::{lambda_approx, lambda_lower, lambda_upper};
-use crate::interval::{div_down, Interval};
+use crate::interval::{div_down, max_nan, Interval};
 use crate::spec::Objective;
 use rayon::prelude::*;
 use std::cmp::Ordering;
@@ -234,10 +234,17 @@ fn nelder_mead(
                 v.iter()
                     .zip(&simplex[0].0)
                     .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max)
+                    .fold(0.0, max_nan)
             })
-            .fold(0.0, f64::max);
-        if size < 1e-11 * (1.0 + simplex[0].0.iter().fold(0.0_f64, |m, x| m.max(x.abs()))) {
+            .fold(0.0, max_nan);
+        if size
+            < 1e-11
+                * (1.0
+                    + simplex[0]
+                        .0
+                        .iter()
+                        .fold(0.0_f64, |m, x| max_nan(m, x.abs())))
+        {
             break;
         }
         let centroid: Vec<f64> = (0..q)
@@ -432,7 +439,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
                 .iter()
                 .zip(&node.hi)
                 .map(|(a, b)| b - a)
-                .fold(0.0, f64::max);
+                .fold(0.0, max_nan);
             let r = nelder_mead(p, &mid, 0.25 * w, s, 200 * q);
             best = if r.1.cmp(&ms) == Ordering::Greater {
                 r
@@ -461,7 +468,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
                 heap.push(Node { upper, lo, hi, seq });
                 seq += 1;
             } else if upper.feasible {
-                pruned_max = pruned_max.max(upper.value);
+                pruned_max = max_nan(pruned_max, upper.value);
             }
         }
     }
@@ -472,13 +479,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
         .iter()
         .filter(|n| n.upper.feasible)
         .map(|n| n.upper.value)
-        .fold(pruned_max, |m, v| {
-            if m.is_nan() || v.is_nan() {
-                f64::NAN
-            } else {
-                m.max(v)
-            }
-        });
+        .fold(pruned_max, max_nan);
     let upper = (upper > f64::NEG_INFINITY || upper.is_nan()).then_some(upper);
     SearchOutcome {
         alpha: best.0,
