@@ -336,3 +336,73 @@ fn output_that_cannot_be_written_is_an_input_error_and_leaves_nothing() {
     left.sort();
     assert_eq!(left, ["c1.json", "p1.json", "p2.json", "plain"]);
 }
+
+/// The seed with `coupling` in place of tanh(0.1*x), in a scratch directory.
+fn seed_with_coupling(coupling: &str) -> (tempfile::TempDir, PathBuf) {
+    let text = seed().replace(
+        "coupling = \"tanh(0.1*x)\"",
+        &format!("coupling = \"{coupling}\""),
+    );
+    scratch(&text)
+}
+
+#[test]
+fn a_coupling_undefined_on_part_of_r_is_refused_before_any_simulation() {
+    // 0*sqrt(x) disappears when psi' is simplified; psi itself is undefined for x < 0.
+    let (dir, _) = seed_with_coupling("0.1*tanh(x) + 0*sqrt(x)");
+    for args in [&["certify", "spec.toml"][..], &["simulate", "spec.toml", "--out", "sim"]] {
+        let err = refused_in(dir.path(), args);
+        assert!(
+            err.contains("protocol.coupling `0.1*tanh(x) + 0*sqrt(x)` is undefined at x = -1 (sqrt of an argument that may be < 0); it must be defined over all of R"),
+            "{args:?}: {err}"
+        );
+        assert!(err.contains("--> spec.toml:23:12 (protocol.coupling)"), "{err}");
+        assert!(err.contains("set certificate.coupling_box"), "{err}");
+    }
+    assert_eq!(written(dir.path()), Vec::<String>::new());
+    let (dir, _) = seed_with_coupling("x + 0*log(x+1)");
+    let err = refused_in(dir.path(), &["certify", "spec.toml"]);
+    assert!(
+        err.contains("is undefined at x = -1 (log of an argument that may be <= 0)"),
+        "{err}"
+    );
+    // ... but on a coupling box where it is defined it is accepted.
+    let text = seed()
+        .replace("coupling = \"tanh(0.1*x)\"", "coupling = \"0.1*x + 0*log(x+1)\"")
+        .replace("# coupling_box = 5.0", "coupling_box = 0.5");
+    let (dir, _) = scratch(&text);
+    let out = Command::cargo_bin("scalecert")
+        .unwrap()
+        .current_dir(dir.path())
+        .args(["certify", "spec.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn a_residual_dividing_by_zero_is_refused_at_validation() {
+    let text = seed().replace(
+        "residual = [\"0.05*sin(t)*exp(-0.3*t)\", \"0.06*sin(t)*exp(-0.3*t)\"]",
+        "residual = [\"1/0*sin(t)\", \"0.06*sin(t)*exp(-0.3*t)\"]",
+    );
+    let expect = "disturbance[0].residual[0] `1/0*sin(t)` is undefined at t = 1 (division by an argument that may be 0); it must be defined for every t >= 0";
+    let (dir, _) = scratch(&text);
+    let err = refused_in(dir.path(), &["simulate", "spec.toml", "--out", "sim"]);
+    assert!(err.contains(expect), "{err}");
+    assert!(err.contains("spec.toml:29:"), "{err}");
+    every_command_refuses(&text, expect);
+}
+
+#[test]
+fn a_coupling_with_unbounded_slope_is_an_input_error_not_an_internal_one() {
+    // x^100: 100 x^99 grows without bound; the tail evaluation proves it. (Needs the interval
+    // overflow fix of src/interval/ for the boxes where x^99 overflows.)
+    let (dir, _) = seed_with_coupling("x^100");
+    let err = refused_in(dir.path(), &["certify", "spec.toml"]);
+    assert!(
+        err.contains("coupling `x^100` has unbounded slope over all of R"),
+        "{err}"
+    );
+    assert!(err.contains("(protocol.coupling)"), "{err}");
+}

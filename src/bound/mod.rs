@@ -18,7 +18,7 @@
 //! the n components, so mu_p and ||.||_p of the blocks are maxima over components of the
 //! (q+1) x (q+1) scalar matrices built here; the certifier combines components (see there).
 
-use crate::expr::{Expr, Var};
+use crate::expr::{Expr, Tolerance, Var};
 use crate::interval::Interval;
 use crate::measure::IMat;
 
@@ -49,29 +49,50 @@ pub fn coupling_domain(coupling_box: Option<f64>) -> Interval {
     }
 }
 
-/// An enclosure [s_lo, s_hi] of psi'(x) over the coupling domain.
+/// A tight enclosure [s_lo, s_hi] of psi'(x) over the coupling domain: within 1e-12
+/// absolute or 1e-10 relative of the true inf and sup of the (generalised) derivative, by
+/// branch and bound on the derivative's expression ([`slope_range`]).
 pub fn coupling_slopes(psi: &Expr, coupling_box: Option<f64>) -> Result<Interval, BoundError> {
-    let domain = coupling_domain(coupling_box);
-    let domain_text = match coupling_box {
+    slope_range(psi, Var::X, coupling_domain(coupling_box), Interval::ZERO).map_err(|e| match e {
+        SlopeError::Unbounded(enclosure) => BoundError::Unbounded {
+            psi: psi.to_string(),
+            domain: domain_text(coupling_box),
+            enclosure: enclosure.to_string(),
+        },
+        SlopeError::Undefined(reason) => BoundError::Undefined {
+            psi: psi.to_string(),
+            domain: domain_text(coupling_box),
+            reason,
+        },
+    })
+}
+
+fn domain_text(coupling_box: Option<f64>) -> String {
+    match coupling_box {
         Some(b) => format!("the coupling box [-{b}, {b}]"),
         None => "all of R".to_string(),
-    };
-    let slope = psi
-        .derivative(Var::X)
-        .eval_interval(domain, Interval::ZERO)
-        .map_err(|e| BoundError::Undefined {
-            psi: psi.to_string(),
-            domain: domain_text.clone(),
-            reason: e.message,
-        })?;
-    if !slope.is_finite() {
-        return Err(BoundError::Unbounded {
-            psi: psi.to_string(),
-            domain: domain_text,
-            enclosure: slope.to_string(),
-        });
     }
-    Ok(slope)
+}
+
+/// Why a Jacobian entry could not be enclosed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SlopeError {
+    /// The enclosure is infinite (the entry is unbounded, or not shown bounded).
+    Unbounded(Interval),
+    /// The derivative cannot be evaluated somewhere in the box.
+    Undefined(String),
+}
+
+/// A tight enclosure of the Jacobian entry d e / d v over the box x in `x`, t in `t`: the
+/// range of the generalised derivative, subdivided until within the default
+/// [`Tolerance`] (or, when the budget runs out, the rigorous enclosure reached).
+pub fn slope_range(e: &Expr, v: Var, x: Interval, t: Interval) -> Result<Interval, SlopeError> {
+    let slope = e.derivative(v);
+    match slope.tight_range(x, t, Tolerance::default()) {
+        Ok(r) if r.enclosure.is_finite() => Ok(r.enclosure),
+        Ok(r) => Err(SlopeError::Unbounded(r.enclosure)),
+        Err(err) => Err(SlopeError::Undefined(err.to_string())),
+    }
 }
 
 /// The gains of the protocol, each of length q + 1.

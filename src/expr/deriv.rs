@@ -10,8 +10,10 @@ use super::{BinOp, Expr, Func, Node, Var};
 impl Expr {
     /// d/dv of the expression, simplified (exact constant folding, u*1, u*0, u+0, u^1, ...).
     ///
-    /// The result is defined wherever the expression is differentiable, except that
-    /// d|u| is written u/|u| * u' (undefined at u = 0).
+    /// Where the expression is only Lipschitz the result is its generalised derivative:
+    /// d|u| = sign(u) u' with sign(0) = [-1, 1] in interval evaluation, and
+    /// d min(a, b) = (a' + b')/2 - sign(a - b) (a' - b')/2 (a' where a < b, b' where b < a,
+    /// every value between a' and b' where they may be equal); max likewise with + sign.
     pub fn derivative(&self, v: Var) -> Expr {
         Expr {
             root: d(&self.root, v),
@@ -38,8 +40,24 @@ fn d(n: &Node, v: Var) -> Node {
                 div(top, pow((**b).clone(), num(2.0)))
             }
             BinOp::Pow => d_pow(a, b, v),
+            BinOp::Min => d_lattice(a, b, v, false),
+            BinOp::Max => d_lattice(a, b, v, true),
         },
         Node::Call(f, a) => mul(d_call(*f, a), d(a, v)),
+    }
+}
+
+/// d min(a, b) (`is_max` false) or d max(a, b): (a' + b')/2 -+ sign(a - b) (a' - b')/2.
+fn d_lattice(a: &Node, b: &Node, v: Var, is_max: bool) -> Node {
+    let (da, db) = (d(a, v), d(b, v));
+    let mid = div(add(da.clone(), db.clone()), num(2.0));
+    let half = div(sub(da, db), num(2.0));
+    let s = call(Func::Sign, sub(a.clone(), b.clone()));
+    let jump = mul(s, half);
+    if is_max {
+        add(mid, jump)
+    } else {
+        sub(mid, jump)
     }
 }
 
@@ -75,7 +93,10 @@ fn d_call(f: Func, a: &Node) -> Node {
         Func::Exp => call(Func::Exp, u),
         Func::Log => div(num(1.0), u),
         Func::Sqrt => div(num(1.0), mul(num(2.0), call(Func::Sqrt, u))),
-        Func::Abs => div(u.clone(), call(Func::Abs, u)),
+        Func::Abs => call(Func::Sign, u),
+        // sign is constant away from 0 and jumps at 0: 0/u, undefined where u may be 0 (left
+        // unsimplified on purpose).
+        Func::Sign => Node::Bin(BinOp::Div, Box::new(num(0.0)), Box::new(u)),
         Func::Tanh => sub(num(1.0), pow(call(Func::Tanh, u), num(2.0))),
         Func::Atan => div(num(1.0), add(num(1.0), pow(u, num(2.0)))),
         Func::Sinh => call(Func::Cosh, u),

@@ -52,6 +52,13 @@ fn write_node(n: &Node, f: &mut fmt::Formatter<'_>, min: u8) -> fmt::Result {
                 BinOp::Mul => ("*", 2, 3),
                 BinOp::Div => ("/", 2, 3),
                 BinOp::Pow => ("^", 5, 3),
+                BinOp::Min | BinOp::Max => {
+                    write!(f, "{}(", op.call_name().unwrap_or_default())?;
+                    write_node(a, f, 0)?;
+                    f.write_str(", ")?;
+                    write_node(b, f, 0)?;
+                    return f.write_char(')');
+                }
             };
             write_node(a, f, left)?;
             f.write_str(sym)?;

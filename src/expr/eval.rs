@@ -9,7 +9,7 @@ use super::{BinOp, Expr, Func, Node};
 use crate::interval::Interval;
 
 /// The double just above pi; [PI, PI_HI] encloses pi.
-const PI_HI: f64 = 3.141_592_653_589_793_6;
+pub(super) const PI_HI: f64 = 3.141_592_653_589_793_6;
 
 /// An expression left its domain somewhere in the box: which function and why.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -19,7 +19,7 @@ pub struct EvalError {
     pub message: String,
 }
 
-fn fail(message: &str) -> EvalError {
+pub(super) fn fail(message: &str) -> EvalError {
     EvalError {
         message: message.to_string(),
     }
@@ -39,6 +39,16 @@ pub(super) fn apply_func(f: Func, a: f64) -> f64 {
         Func::Atan => core_math::atan(a),
         Func::Sinh => core_math::sinh(a),
         Func::Cosh => core_math::cosh(a),
+        Func::Sign => {
+            if a > 0.0 {
+                1.0
+            } else if a < 0.0 {
+                -1.0
+            } else {
+                // 0 stays 0 (the midpoint of the generalised derivative [-1, 1]); NaN stays NaN.
+                a
+            }
+        }
     }
 }
 
@@ -50,6 +60,10 @@ pub(super) fn apply_bin(op: BinOp, a: f64, b: f64) -> f64 {
         BinOp::Mul => a * b,
         BinOp::Div => a / b,
         BinOp::Pow => core_math::pow(a, b),
+        // NaN-propagating, unlike f64::min / f64::max.
+        BinOp::Min | BinOp::Max if a.is_nan() || b.is_nan() => f64::NAN,
+        BinOp::Min => a.min(b),
+        BinOp::Max => a.max(b),
     }
 }
 
@@ -91,26 +105,41 @@ fn enclose(n: &Node, x: Interval, t: Interval) -> Result<Interval, EvalError> {
         Node::Var(super::Var::X) => x,
         Node::Var(super::Var::T) => t,
         Node::Neg(a) => -enclose(a, x, t)?,
-        Node::Bin(op, a, b) => {
-            let (u, w) = (enclose(a, x, t)?, enclose(b, x, t)?);
-            match op {
-                BinOp::Add => u + w,
-                BinOp::Sub => u - w,
-                BinOp::Mul => u * w,
-                BinOp::Div => {
-                    if w.contains(0.0) {
-                        return Err(fail("division by an argument that may be 0"));
-                    }
-                    u / w
-                }
-                BinOp::Pow => u.pow(w).ok_or_else(|| pow_error(u, w))?,
-            }
-        }
+        Node::Bin(op, a, b) => enclose_bin(*op, enclose(a, x, t)?, enclose(b, x, t)?)?,
         Node::Call(f, a) => enclose_call(*f, enclose(a, x, t)?)?,
     })
 }
 
-fn pow_error(base: Interval, exponent: Interval) -> EvalError {
+/// An enclosure of `u op w` over the operand enclosures.
+pub(super) fn enclose_bin(op: BinOp, u: Interval, w: Interval) -> Result<Interval, EvalError> {
+    Ok(match op {
+        BinOp::Add => u + w,
+        BinOp::Sub => u - w,
+        BinOp::Mul => u * w,
+        BinOp::Div => {
+            if w.contains(0.0) {
+                return Err(fail("division by an argument that may be 0"));
+            }
+            u / w
+        }
+        BinOp::Pow => u.pow(w).ok_or_else(|| pow_error(u, w))?,
+        BinOp::Min => u.min(w),
+        BinOp::Max => u.max(w),
+    })
+}
+
+/// {sign(v) : v in u} with sign(0) = [-1, 1], the generalised derivative of |v|.
+pub(super) fn sign(u: Interval) -> Interval {
+    if u.lo() > 0.0 {
+        Interval::ONE
+    } else if u.hi() < 0.0 {
+        -Interval::ONE
+    } else {
+        Interval::new(-1.0, 1.0)
+    }
+}
+
+pub(super) fn pow_error(base: Interval, exponent: Interval) -> EvalError {
     if exponent.is_point() && exponent.lo().fract() == 0.0 {
         fail("negative integer power of an argument that may be 0")
     } else if base.lo() < 0.0 {
@@ -120,7 +149,7 @@ fn pow_error(base: Interval, exponent: Interval) -> EvalError {
     }
 }
 
-fn enclose_call(f: Func, u: Interval) -> Result<Interval, EvalError> {
+pub(super) fn enclose_call(f: Func, u: Interval) -> Result<Interval, EvalError> {
     Ok(match f {
         Func::Sin => u.sin(),
         Func::Cos => u.cos(),
@@ -142,5 +171,6 @@ fn enclose_call(f: Func, u: Interval) -> Result<Interval, EvalError> {
         Func::Atan => u.atan(),
         Func::Sinh => u.sinh(),
         Func::Cosh => u.cosh(),
+        Func::Sign => sign(u),
     })
 }

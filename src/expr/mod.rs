@@ -8,8 +8,10 @@
 //! term    := unary (('*' | '/') unary)*
 //! unary   := '-'* power                     -x^2 = -(x^2)
 //! power   := primary ('^' unary)?           right-associative: 2^3^2 = 2^9
-//! primary := number | 'x' | 't' | 'pi' | func '(' expr ')' | '(' expr ')'
+//! primary := number | 'x' | 't' | 'pi' | func '(' expr ')' | lattice '(' expr ',' expr ')'
+//!          | '(' expr ')'
 //! func    := sin cos tan exp log sqrt abs tanh atan sinh cosh
+//! lattice := min max
 //! number  := digits ['.' digits] [('e' | 'E') ['+' | '-'] digits]   (or '.' digits ...)
 //! ```
 //!
@@ -17,7 +19,12 @@
 //! decimal the user wrote: one that is not a double (such as `0.1`) is enclosed in interval
 //! evaluation by the correctly rounded double and its neighbour on the side of the decimal.
 //! Expressions nest at most [`MAX_DEPTH`] levels (both parentheses and tree depth), so every
-//! recursive walk is bounded and a million nested parentheses give a clean [`ParseError`].
+//! recursive walk is bounded and a million nested parentheses give a clean [`ParseError`]; a
+//! long flat sum is built as a balanced tree, so 5,000 terms are about 13 levels.
+//!
+//! `min(a, b)`, `max(a, b)` and `abs` are differentiated to generalised derivatives, and
+//! [`tight_range`] encloses the range of an expression over a box (sides possibly infinite)
+//! to a tolerance by branch and bound.
 
 mod build;
 mod compile;
@@ -26,10 +33,13 @@ mod display;
 mod eval;
 mod literal;
 mod parse;
+mod range;
+mod tail;
 
 pub use compile::Compiled;
 pub use eval::EvalError;
 pub use parse::{parse, ParseError, MAX_DEPTH};
+pub use range::{tight_range, BoxFunction, Encl, Range, RangeError, Tolerance};
 
 /// A variable of an expression.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -77,6 +87,10 @@ pub(crate) enum Func {
     Atan,
     Sinh,
     Cosh,
+    /// The generalised derivative of abs: -1, 1, or [-1, 1] where the argument may be 0.
+    /// Internal: written by differentiation, not by the user (its own derivative is a Dirac
+    /// at 0), so it is not in [`Func::ALL`].
+    Sign,
 }
 
 impl Func {
@@ -108,6 +122,7 @@ impl Func {
             Func::Atan => "atan",
             Func::Sinh => "sinh",
             Func::Cosh => "cosh",
+            Func::Sign => "sign",
         }
     }
 
@@ -124,6 +139,21 @@ pub(crate) enum BinOp {
     Mul,
     Div,
     Pow,
+    /// min(a, b), written as a call.
+    Min,
+    /// max(a, b), written as a call.
+    Max,
+}
+
+impl BinOp {
+    /// The name of a binary operation written as a call (`min`, `max`).
+    fn call_name(self) -> Option<&'static str> {
+        match self {
+            BinOp::Min => Some("min"),
+            BinOp::Max => Some("max"),
+            _ => None,
+        }
+    }
 }
 
 /// A decimal literal that no double represents exactly.

@@ -5,8 +5,13 @@ use super::{BinOp, Expr, Func, Literal, Node, Var};
 use std::cmp::Ordering;
 
 /// The deepest nesting accepted: parentheses, function arguments, exponents and the depth of
-/// the resulting tree (a chain `1+1+...+1` of n terms is n levels deep).
+/// the resulting tree. A flat sum of more than [`BALANCE_AFTER`] terms is built balanced, so
+/// its depth grows with the logarithm of its length; a chain `1*1*...*1` of n factors is n
+/// levels deep.
 pub const MAX_DEPTH: usize = 200;
+
+/// Flat sums of more terms than this are built as balanced trees.
+const BALANCE_AFTER: usize = 64;
 
 /// A syntax error, located by byte offset and length in the source.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -231,22 +236,63 @@ impl<'a> Parser<'a> {
         Ok((Node::Bin(op, Box::new(l.0), Box::new(r.0)), depth))
     }
 
+    /// A sum of terms. Up to [`BALANCE_AFTER`] terms it is the left-associative chain the
+    /// grammar describes; a longer flat sum is built as a balanced tree of the same terms
+    /// and signs (the same real value, depth about log2 of the number of terms), so its depth
+    /// counts nesting, not length, and every recursive walk stays shallow.
     fn expr(&mut self) -> Result<Parsed, ParseError> {
         self.enter(self.peek())?;
-        let mut left = self.term()?;
+        let first = self.term()?;
+        let mut terms = vec![(self.peek(), false, first)];
         loop {
             let at = self.peek();
-            let op = match at.tok {
-                Tok::Plus => BinOp::Add,
-                Tok::Minus => BinOp::Sub,
+            let negative = match at.tok {
+                Tok::Plus => false,
+                Tok::Minus => true,
                 _ => break,
             };
             self.advance();
             let right = self.term()?;
-            left = self.binary(op, at, left, right)?;
+            terms.push((at, negative, right));
         }
         self.leave();
+        if terms.len() > BALANCE_AFTER {
+            return self.balanced(terms);
+        }
+        let mut it = terms.into_iter();
+        let (_, _, mut left) = it.next().expect("internal: a sum has a first term");
+        for (at, negative, right) in it {
+            let op = if negative { BinOp::Sub } else { BinOp::Add };
+            left = self.binary(op, at, left, right)?;
+        }
         Ok(left)
+    }
+
+    /// The balanced sum of signed terms (the first term is never negative), without
+    /// recursion deeper than log2 of their number.
+    fn balanced(&self, terms: Vec<(Token, bool, Parsed)>) -> Result<Parsed, ParseError> {
+        // Pairwise combination, level by level: (t1 + t2) + (t3 - t4) ...; a group whose
+        // first term is negative is kept as (negative, positive-sum) and joined by `-`.
+        let mut level: Vec<(Token, bool, Parsed)> = terms;
+        while level.len() > 1 {
+            let mut next = Vec::with_capacity(level.len().div_ceil(2));
+            let mut it = level.into_iter();
+            while let Some((at, neg_l, left)) = it.next() {
+                match it.next() {
+                    None => next.push((at, neg_l, left)),
+                    Some((at_r, neg_r, right)) => {
+                        // neg_l * L + neg_r * R = neg_l * (L +- R), the sign inside flipped
+                        // when the two signs differ.
+                        let op = if neg_l == neg_r { BinOp::Add } else { BinOp::Sub };
+                        next.push((at, neg_l, self.binary(op, at_r, left, right)?));
+                    }
+                }
+            }
+            level = next;
+        }
+        let (_, negative, root) = level.pop().expect("internal: a sum has a term");
+        debug_assert!(!negative, "the first term of a sum is positive");
+        Ok(root)
     }
 
     fn term(&mut self) -> Result<Parsed, ParseError> {
@@ -336,7 +382,9 @@ impl<'a> Parser<'a> {
         }
         let found = match t.tok {
             Tok::End => "the end of the input".to_string(),
-            Tok::Comma => "`,` (functions take one argument)".to_string(),
+            Tok::Comma => {
+                "`,` (only min and max take two arguments; the others take one)".to_string()
+            }
             _ => format!("`{}`", self.text(t)),
         };
         Err(error(
@@ -388,13 +436,19 @@ impl<'a> Parser<'a> {
             _ => None,
         };
         if self.peek().tok == Tok::LParen {
+            if let Some(op) = [BinOp::Min, BinOp::Max]
+                .into_iter()
+                .find(|op| op.call_name() == Some(name))
+            {
+                return self.lattice(t, op);
+            }
             let Some(f) = Func::from_name(name) else {
                 let message = if var.is_some() || name == "pi" {
                     format!("`{name}` is not a function; write `{name}*(...)` to multiply")
                 } else {
                     let names: Vec<&str> = Func::ALL.iter().map(|f| f.name()).collect();
                     format!(
-                        "unknown function `{name}`; expected one of {}",
+                        "unknown function `{name}`; expected one of {}, min, max",
                         names.join(", ")
                     )
                 };
@@ -424,13 +478,42 @@ impl<'a> Parser<'a> {
         if name == "pi" {
             return Ok((Node::Pi, 1));
         }
-        let message = if Func::from_name(name).is_some() {
+        let message = if name == "min" || name == "max" {
+            format!("function `{name}` needs two arguments in parentheses, e.g. `{name}(1, x)`")
+        } else if Func::from_name(name).is_some() {
             format!("function `{name}` needs its argument in parentheses, e.g. `{name}(x)`")
         } else {
             let vars: String = self.allowed.iter().map(|v| format!("{v}, ")).collect();
             format!("unknown name `{name}`; expected {vars}the constant pi or a function call")
         };
         Err(error(t.offset, t.len, message))
+    }
+
+    /// `min(a, b)` or `max(a, b)`, after the name token `t`.
+    fn lattice(&mut self, t: Token, op: BinOp) -> Result<Parsed, ParseError> {
+        let name = self.text(t);
+        let open = self.advance();
+        let first = self.expr()?;
+        let comma = self.peek();
+        if comma.tok != Tok::Comma {
+            let found = match comma.tok {
+                Tok::End => "the end of the input".to_string(),
+                Tok::RParen => "`)` (it takes two arguments)".to_string(),
+                _ => format!("`{}`", self.text(comma)),
+            };
+            return Err(error(
+                comma.offset,
+                comma.len,
+                format!(
+                    "expected `,` between the two arguments of `{name}` opened at byte {}, found {found}",
+                    open.offset
+                ),
+            ));
+        }
+        self.advance();
+        let second = self.expr()?;
+        self.close(open, &format!("arguments of `{name}`"))?;
+        self.binary(op, t, first, second)
     }
 
     fn allowed_list(&self) -> String {

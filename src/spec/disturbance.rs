@@ -7,6 +7,7 @@ use super::reader::Ctx;
 use super::tree::Node;
 use super::types::Disturbance;
 use crate::expr::Var;
+use crate::interval::Interval;
 
 const FIELDS: &[&str] = &["agent", "polynomial", "residual"];
 const LABEL: &str = "in [[disturbance]]";
@@ -119,9 +120,23 @@ fn residual(
     let mut out = Vec::with_capacity(items.len());
     let mut ok = true;
     for (c, item) in items.iter().enumerate() {
-        match expression::read(ctx, &format!("{field}[{c}]"), item, &[Var::T]) {
-            Some(w) => out.push(w.expr),
-            None => ok = false,
+        let name = format!("{field}[{c}]");
+        match expression::read(ctx, &name, item, &[Var::T]) {
+            Some(w) if super::domains::check_defined(
+                ctx,
+                &name,
+                item,
+                &w.expr,
+                &w.text,
+                (Interval::ZERO, Interval::new(0.0, f64::INFINITY)),
+                Var::T,
+                "for every t >= 0",
+                "the disturbance acts for all t >= 0 (bound (5) is a claim for all t); write w(t) so that it is defined there",
+            ) =>
+            {
+                out.push(w.expr)
+            }
+            _ => ok = false,
         }
     }
     if let Some(n) = dimension.filter(|&n| !items.is_empty() && n != items.len()) {

@@ -41,7 +41,7 @@ pub(crate) fn read(
                 _ => "x and t",
             };
             let hint = format!(
-                "expressions use {names}, numbers, + - * / ^, parentheses and the functions sin cos tan exp log sqrt abs tanh atan sinh cosh"
+                "expressions use {names}, numbers, + - * / ^, parentheses, the functions sin cos tan exp log sqrt abs tanh atan sinh cosh and min(a, b), max(a, b)"
             );
             let message = format!("{field} is not a valid expression: {}", e.message);
             match content_start(&ctx.text(node.src), node, text) {
@@ -94,8 +94,10 @@ pub(crate) fn num(v: f64) -> String {
 /// ulps.
 pub(crate) const DELAY_SLACK: f64 = 1e-12;
 
-/// Checks psi' bounded on the coupling box [-box, box] (all of R without a box), which C2 and
-/// C3 need. psi(0) = 0 is condition C1, a verdict of the certifier rather than bad input.
+/// Checks psi itself defined and psi' bounded on the coupling box [-box, box] (all of R
+/// without a box), which C2 and C3 need. Definedness is checked on psi as written, before
+/// any simplification (`x + 0*log(x+1)` is refused over R). psi(0) = 0 is condition C1, a
+/// verdict of the certifier rather than bad input.
 pub(crate) fn check_coupling(
     ctx: &mut Ctx<'_>,
     psi: &Written,
@@ -104,7 +106,6 @@ pub(crate) fn check_coupling(
 ) {
     let field = "protocol.coupling";
     let text = &psi.text;
-    let slope = psi.expr.derivative(Var::X);
     let (domain, where_) = match coupling_box {
         Some(b) => (
             Interval::symmetric(b),
@@ -116,34 +117,46 @@ pub(crate) fn check_coupling(
         Some(_) => "use a smaller certificate.coupling_box or a coupling with bounded slope",
         None => "set certificate.coupling_box or use a bounded coupling such as tanh",
     };
-    match slope.eval_interval(domain, Interval::ZERO) {
-        Ok(enc) if enc.is_finite() => {}
-        Ok(enc) => {
+    let hint = match coupling_box {
+        Some(_) => "write psi so that it is defined on the whole coupling box, or use a smaller certificate.coupling_box",
+        None => "write psi so that it is defined for every real x, or set certificate.coupling_box to a box where it is",
+    };
+    let domain_xt = (domain, Interval::ZERO);
+    if !super::domains::check_defined(ctx, field, node, &psi.expr, text, domain_xt, Var::X, &where_, hint) {
+        return;
+    }
+    let slope = psi.expr.derivative(Var::X);
+    match slope.tight_range(domain, Interval::ZERO, expr::Tolerance::default()) {
+        Ok(r) if r.enclosure.is_finite() => {}
+        Ok(r) => {
             let msg = format!(
                 "coupling `{text}` has unbounded slope {where_} (enclosure {}); {advice}",
-                show(enc)
+                show(r.enclosure)
             );
             ctx.error(field, node, msg, None);
         }
         Err(e) => {
-            let msg = format!(
-                "coupling `{text}`: its slope cannot be bounded {where_}: {}; {advice}",
-                e.message
-            );
+            let msg = format!("coupling `{text}`: its slope cannot be bounded {where_}: {e}; {advice}");
             ctx.error(field, node, msg, None);
         }
     }
 }
 
-/// Checks that tau(t) stays in [0, max] for all t >= 0 by one interval enclosure over
-/// t in [0, inf], up to [`DELAY_SLACK`]. Returns the rigorous tau_max to store: the larger
+/// Checks that tau(t) is defined and stays in [0, max] for all t >= 0, by a tight enclosure
+/// over t in [0, inf] (branch and bound, `Expr::tight_range`), up to [`DELAY_SLACK`]. Returns the rigorous tau_max to store: the larger
 /// of `max` and the enclosure's upper end.
 pub(crate) fn check_delay(ctx: &mut Ctx<'_>, tau: &Written, node: &Node, max: f64) -> Option<f64> {
     let field = "protocol.delay.expr";
     let text = &tau.text;
     let times = Interval::new(0.0, f64::INFINITY);
     let slack = DELAY_SLACK * max.max(1.0);
-    match tau.expr.eval_interval(Interval::ENTIRE, times) {
+    let hint = "a delay acts for all t >= 0; write tau(t) so that it is defined there";
+    let domain = (Interval::ZERO, times);
+    if !super::domains::check_defined(ctx, field, node, &tau.expr, text, domain, Var::T, "for every t >= 0", hint) {
+        return None;
+    }
+    let enclosure = tau.expr.tight_range(Interval::ZERO, times, expr::Tolerance::default());
+    match enclosure.map(|r| r.enclosure) {
         Ok(enc) if enc.lo() >= -slack && enc.hi() <= max + slack => Some(max.max(enc.hi())),
         Ok(enc) => {
             let msg = format!(
@@ -160,7 +173,7 @@ pub(crate) fn check_delay(ctx: &mut Ctx<'_>, tau: &Written, node: &Node, max: f6
             None
         }
         Err(e) => {
-            let msg = format!("delay `{text}` cannot be bounded for t >= 0: {}", e.message);
+            let msg = format!("delay `{text}` cannot be bounded for t >= 0: {e}");
             ctx.error(field, node, msg, None);
             None
         }

@@ -18,6 +18,7 @@
 
 mod diag;
 mod disturbance;
+mod domains;
 mod expression;
 mod offsets;
 mod overrides;

@@ -3,6 +3,7 @@
 mod deriv_tests;
 mod eval_tests;
 mod parse_tests;
+mod range_tests;
 mod strategy;
 
 use super::{parse, Expr, Var};

@@ -106,7 +106,7 @@ fn missing_parenthesis() {
     assert_eq!(e.offset, 5);
     assert!(
         e.message
-            .ends_with("found `,` (functions take one argument)"),
+            .ends_with("found `,` (only min and max take two arguments; the others take one)"),
         "{}",
         e.message
     );
