@@ -38,7 +38,7 @@ mod tail;
 
 pub use compile::Compiled;
 pub use eval::EvalError;
-pub use parse::{parse, ParseError, MAX_DEPTH};
+pub use parse::{parse, ParseError, MAX_DEPTH, MAX_TOKENS};
 pub use range::{tight_range, BoxFunction, Encl, Range, RangeError, Tolerance};
 
 /// A variable of an expression.
@@ -213,6 +213,15 @@ impl Expr {
 }
 
 impl Node {
+    /// The number of nodes.
+    fn size(&self) -> usize {
+        match self {
+            Node::Num(_) | Node::Lit(_) | Node::Pi | Node::Var(_) => 1,
+            Node::Neg(a) | Node::Call(_, a) => 1 + a.size(),
+            Node::Bin(_, a, b) => 1 + a.size() + b.size(),
+        }
+    }
+
     fn depends_on(&self, v: Var) -> bool {
         match self {
             Node::Num(_) | Node::Lit(_) | Node::Pi => false,

@@ -10,6 +10,10 @@ use std::cmp::Ordering;
 /// levels deep.
 pub const MAX_DEPTH: usize = 200;
 
+/// The longest expression accepted, in tokens: every walk is linear in the size, and the
+/// range search evaluates the expression on many boxes.
+pub const MAX_TOKENS: usize = 100_000;
+
 /// Flat sums of more terms than this are built as balanced trees.
 const BALANCE_AFTER: usize = 64;
 
@@ -165,6 +169,16 @@ pub fn parse(src: &str, allowed: &[Var]) -> Result<Expr, ParseError> {
     let (root, _) = p.expr()?;
     let next = p.peek();
     match next.tok {
+        // Checked after parsing, so deep nesting is reported as such; the tokens end with
+        // `End`.
+        Tok::End if p.toks.len() > MAX_TOKENS + 1 => {
+            let t = p.toks[MAX_TOKENS];
+            Err(error(
+                t.offset,
+                t.len,
+                format!("expression too long (more than {MAX_TOKENS} tokens); write it more compactly"),
+            ))
+        }
         Tok::End => Ok(Expr { root }),
         Tok::RParen => Err(error(next.offset, 1, "unmatched `)`")),
         _ => Err(error(

@@ -451,18 +451,12 @@ impl BoxFunction for Expr {
     fn enclose(&self, b: &[Interval]) -> Result<Encl, EvalError> {
         let (x, t) = (b[0], b[1]);
         let plain = self.eval_interval(x, t);
-        let far = |v: Var, i: Interval| -> Option<(Var, Interval, bool)> {
-            (self.depends_on(v) && i.mig() >= 1.0 && !i.contains(0.0))
-                .then_some((v, i, !i.is_finite()))
+        let far = |v: Var, i: Interval| -> Option<(Var, Interval)> {
+            (self.depends_on(v) && i.mig() >= 1.0 && !i.contains(0.0)).then_some((v, i))
         };
-        let candidates = [far(Var::X, x), far(Var::T, t)];
-        // Prefer a variable that reaches infinity: there plain evaluation is weakest.
-        let pick = candidates
-            .iter()
-            .flatten()
-            .max_by_key(|(.., infinite)| *infinite)
-            .copied();
-        let tail = pick.map(|(var, i, _)| {
+        // Each variable far from 0 gets its own order-keeping evaluation (the others
+        // enclosed plainly); all successful enclosures are intersected.
+        let tails = [far(Var::X, x), far(Var::T, t)].into_iter().flatten().map(|(var, i)| {
             let (sign, near, far_end) = if i.lo() > 0.0 {
                 (1.0, i.lo(), i.hi())
             } else {
@@ -483,21 +477,20 @@ impl BoxFunction for Expr {
             }
             .enclose(&self.root)
         });
-        match (plain, tail) {
-            (Ok(p), Some(Ok(q))) => Ok(Encl {
-                value: p.intersect(q.value).unwrap_or(p.hull(q.value)),
-                diverges: q.diverges,
-            }),
-            (Err(_), Some(Ok(q))) => Ok(Encl {
-                value: q.value,
-                diverges: q.diverges,
-            }),
-            (Ok(p), _) => Ok(Encl {
-                value: p,
-                diverges: 0,
-            }),
-            (Err(e), _) => Err(e),
+        let mut out: Result<Encl, EvalError> = plain.map(|value| Encl { value, diverges: 0 });
+        for tail in tails.flatten() {
+            out = Ok(match out {
+                Ok(o) => Encl {
+                    value: o.value.intersect(tail.value).unwrap_or(o.value.hull(tail.value)),
+                    diverges: if o.diverges != 0 { o.diverges } else { tail.diverges },
+                },
+                Err(_) => Encl {
+                    value: tail.value,
+                    diverges: tail.diverges,
+                },
+            });
         }
+        out
     }
 
     /// The f64 value at the point is NaN or infinite (as 1/0 is).
@@ -506,10 +499,63 @@ impl BoxFunction for Expr {
     }
 }
 
+/// An expression with its partial derivatives: on a finite box the plain (and tail)
+/// enclosure is intersected with the mean value form
+/// f(c) + sum_v f_v(box) (v - c_v), c the centre, whose overestimation shrinks with the
+/// square of the width near a smooth extremum (plain evaluation: linearly), so the search
+/// does not split a cluster of boxes around it. f_v is the generalised derivative where f
+/// is only Lipschitz (Clarke's mean value theorem); where it cannot be enclosed the plain
+/// enclosure stands alone.
+struct Centered<'a> {
+    e: &'a Expr,
+    grads: Vec<(usize, Expr)>,
+}
+
+impl BoxFunction for Centered<'_> {
+    fn enclose(&self, b: &[Interval]) -> Result<Encl, EvalError> {
+        let base = self.e.enclose(b)?;
+        if !b.iter().all(|i| i.is_finite()) || b.iter().all(|i| i.is_point()) {
+            return Ok(base);
+        }
+        let c: Vec<f64> = b.iter().map(|i| i.mid()).collect();
+        let mean_value = || -> Result<Interval, EvalError> {
+            let mut acc = self.e.eval_interval(Interval::point(c[0]), Interval::point(c[1]))?;
+            for (i, g) in &self.grads {
+                let gi = g.eval_interval(b[0], b[1])?;
+                acc += gi * (b[*i] - Interval::point(c[*i]));
+            }
+            Ok(acc)
+        };
+        Ok(match mean_value() {
+            Ok(mv) => Encl {
+                value: base.value.intersect(mv).unwrap_or(base.value),
+                diverges: base.diverges,
+            },
+            Err(_) => base,
+        })
+    }
+
+    fn undefined_at(&self, p: &[f64]) -> bool {
+        self.e.undefined_at(p)
+    }
+}
+
 impl Expr {
-    /// A tight enclosure of the expression over x in `x`, t in `t` ([`tight_range`]).
+    /// A tight enclosure of the expression over x in `x`, t in `t` ([`tight_range`]), with
+    /// the mean value form on finite boxes. The budget shrinks for very large expressions
+    /// (at most about 2e7 node evaluations per end), so a long one cannot stall validation.
     pub fn tight_range(&self, x: Interval, t: Interval, tol: Tolerance) -> Result<Range, RangeError> {
-        tight_range(self, &[x, t], tol)
+        let grads = [(0, Var::X), (1, Var::T)]
+            .into_iter()
+            .filter(|(_, v)| self.depends_on(*v))
+            .map(|(i, v)| (i, self.derivative(v)))
+            .collect();
+        let size = self.root.size();
+        let tol = Tolerance {
+            budget: tol.budget.min((20_000_000 / size.max(1)).max(500)),
+            ..tol
+        };
+        tight_range(&Centered { e: self, grads }, &[x, t], tol)
     }
 
     /// Proves the expression defined for every x in `x`, t in `t` ([`prove_defined`]).

@@ -84,7 +84,7 @@ fn unknown_function() {
     assert_eq!((e.offset, e.len), (4, 4));
     assert_eq!(
         e.message,
-        "unknown function `sinn`; expected one of sin, cos, tan, exp, log, sqrt, abs, tanh, atan, sinh, cosh"
+        "unknown function `sinn`; expected one of sin, cos, tan, exp, log, sqrt, abs, tanh, atan, sinh, cosh, min, max"
     );
 }
 
@@ -209,17 +209,25 @@ fn a_million_nested_parentheses_fail_cleanly() {
 #[test]
 fn long_flat_chains_and_towers_fail_cleanly() {
     let n = 1_000_000;
-    // "1+1+...": the tree is a left-deep chain; the 200th `+` (byte 399) makes it 201 deep.
+    // "1+1+...": a flat sum is built balanced, so its depth is no limit; its length is.
     let e = err(&format!("1{}", "+1".repeat(n)), &[]);
+    assert_eq!(
+        e.message,
+        "expression too long (more than 100000 tokens); write it more compactly"
+    );
+    assert_eq!(e.offset, 100_000);
+    assert!(parse(&format!("1{}", "+1".repeat(10_000)), &[]).is_ok());
+    // "1*1*...": a product chain is left-deep; the 200th `*` (byte 399) makes it 201 deep.
+    let e = err(&format!("1{}", "*1".repeat(n / 100)), &[]);
     too_deep(&e);
     assert_eq!(e.offset, 399);
     // "x^x^...": each exponent is one level of recursion; the 200th `^` is level 201.
-    let e = err(&format!("x{}", "^x".repeat(n)), &[Var::X]);
+    let e = err(&format!("x{}", "^x".repeat(n / 100)), &[Var::X]);
     too_deep(&e);
     assert_eq!(e.offset, 399);
-    too_deep(&err(&format!("{}x", "-".repeat(n)), &[Var::X]));
+    too_deep(&err(&format!("{}x", "-".repeat(n / 100)), &[Var::X]));
     too_deep(&err(
-        &format!("{}x{}", "sin(".repeat(n), ")".repeat(n)),
+        &format!("{}x{}", "sin(".repeat(n / 100), ")".repeat(n / 100)),
         &[Var::X],
     ));
     // Just inside the limit parses: 199 nested parentheses plus the top level.

@@ -17,15 +17,18 @@ fn slopes(src: &str, x: Interval) -> Interval {
 }
 
 /// The enclosure holds [lo, hi] and exceeds it by at most 1e-9 on each side: the issue's
-/// tolerance (the default stops at 1e-12 absolute or 1e-10 relative, far inside it).
+/// tolerance (the default stops at 1e-12 absolute or 1e-10 relative, far inside it). `lo`
+/// and `hi` are closed forms computed in f64, a few ulps from the real numbers: the
+/// containment is checked up to 1e-15 relative.
 fn assert_tight(enc: Interval, lo: f64, hi: f64, what: &str) {
+    let ulps = |v: f64| 1e-15 * v.abs().max(1e-300);
     assert!(
-        enc.lo() <= lo && enc.lo() >= lo - 1e-9,
+        enc.lo() <= lo + ulps(lo) && enc.lo() >= lo - 1e-9,
         "{what}: lo {:e} vs true {lo:e}",
         enc.lo()
     );
     assert!(
-        enc.hi() >= hi && enc.hi() <= hi + 1e-9,
+        enc.hi() >= hi - ulps(hi) && enc.hi() <= hi + 1e-9,
         "{what}: hi {:e} vs true {hi:e}",
         enc.hi()
     );
@@ -52,18 +55,18 @@ fn rational_saturation_slopes_with_and_without_a_box() {
     // d/dx x/(1+|x|) = 1/(1+|x|)^2: (0, 1] over R, [1/36, 1] on [-5, 5].
     assert_tight(slopes("x/(1+abs(x))", R), 0.0, 1.0, "over R");
     let s = slopes("x/(1+abs(x))", Interval::symmetric(5.0));
-    assert_tight(s, 1.0 / 36.0 - 1e-16, 1.0, "on [-5, 5]");
+    assert_tight(s, 1.0 / 36.0, 1.0, "on [-5, 5]");
     // d/dx 0.1 x / sqrt(1+x^2) = 0.1 (1+x^2)^(-3/2): [0.1 / 26^1.5, 0.1] on [-5, 5].
     let lo = 0.1 / 26f64.powf(1.5);
     let s = slopes("0.1*x/sqrt(1+x^2)", Interval::symmetric(5.0));
     assert!((7.5e-4..7.6e-4).contains(&lo));
-    assert_tight(s, lo - 1e-15, 0.1, "0.1 x / sqrt(1+x^2) on [-5, 5]");
+    assert_tight(s, lo, 0.1, "0.1 x / sqrt(1+x^2) on [-5, 5]");
 }
 
 #[test]
 fn saturation_slope_on_a_box_inside_the_linear_part_is_the_gain() {
     let s = slopes("max(-1, min(1, 0.1*x))", Interval::symmetric(5.0));
-    assert_tight(s, 0.1 - 1e-16, 0.1, "linear part");
+    assert_tight(s, 0.1, 0.1, "linear part");
 }
 
 #[test]
@@ -84,7 +87,7 @@ fn ranges_in_two_variables() {
     // [cos(3), 1] (x = pi/2, t = 3 and x = pi/2, t = 0).
     let b = Interval::new(0.0, 3.0);
     let r = p("sin(x)*cos(t)").tight_range(b, b, Tolerance::default()).unwrap();
-    assert_tight(r.enclosure, 3f64.cos() - 1e-15, 1.0, "sin(x) cos(t)");
+    assert_tight(r.enclosure, 3f64.cos(), 1.0, "sin(x) cos(t)");
     // x/(1+|x|) + exp(-t) over R x [0, inf): (-1, 2), the sup approached at x -> inf, t = 0.
     let r = p("x/(1+abs(x)) + exp(-t)")
         .tight_range(R, Interval::new(0.0, f64::INFINITY), Tolerance::default())

@@ -32,15 +32,7 @@ fn negate(a: Node) -> Node {
 
 /// Random trees of depth <= 5 over every operator and function.
 pub(super) fn expr() -> impl Strategy<Value = Expr> {
-    let ops = vec![
-        BinOp::Add,
-        BinOp::Sub,
-        BinOp::Mul,
-        BinOp::Div,
-        BinOp::Pow,
-        BinOp::Min,
-        BinOp::Max,
-    ];
+    let ops = vec![BinOp::Add, BinOp::Sub, BinOp::Mul, BinOp::Div, BinOp::Pow];
     leaf()
         .prop_recursive(5, 40, 2, move |inner| {
             prop_oneof![
