@@ -350,13 +350,19 @@ fn seed_with_coupling(coupling: &str) -> (tempfile::TempDir, PathBuf) {
 fn a_coupling_undefined_on_part_of_r_is_refused_before_any_simulation() {
     // 0*sqrt(x) disappears when psi' is simplified; psi itself is undefined for x < 0.
     let (dir, _) = seed_with_coupling("0.1*tanh(x) + 0*sqrt(x)");
-    for args in [&["certify", "spec.toml"][..], &["simulate", "spec.toml", "--out", "sim"]] {
+    for args in [
+        &["certify", "spec.toml"][..],
+        &["simulate", "spec.toml", "--out", "sim"],
+    ] {
         let err = refused_in(dir.path(), args);
         assert!(
             err.contains("protocol.coupling `0.1*tanh(x) + 0*sqrt(x)` is undefined at x = -1 (sqrt of an argument that may be < 0); it must be defined over all of R"),
             "{args:?}: {err}"
         );
-        assert!(err.contains("--> spec.toml:23:12 (protocol.coupling)"), "{err}");
+        assert!(
+            err.contains("--> spec.toml:23:12 (protocol.coupling)"),
+            "{err}"
+        );
         assert!(err.contains("set certificate.coupling_box"), "{err}");
     }
     assert_eq!(written(dir.path()), Vec::<String>::new());
@@ -368,7 +374,10 @@ fn a_coupling_undefined_on_part_of_r_is_refused_before_any_simulation() {
     );
     // ... but on a coupling box where it is defined it is accepted.
     let text = seed()
-        .replace("coupling = \"tanh(0.1*x)\"", "coupling = \"0.1*x + 0*log(x+1)\"")
+        .replace(
+            "coupling = \"tanh(0.1*x)\"",
+            "coupling = \"0.1*x + 0*log(x+1)\"",
+        )
         .replace("# coupling_box = 5.0", "coupling_box = 0.5");
     let (dir, _) = scratch(&text);
     let out = Command::cargo_bin("scalecert")
@@ -377,7 +386,12 @@ fn a_coupling_undefined_on_part_of_r_is_refused_before_any_simulation() {
         .args(["certify", "spec.toml"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
@@ -390,7 +404,10 @@ fn a_residual_dividing_by_zero_is_refused_at_validation() {
     let (dir, _) = scratch(&text);
     let err = refused_in(dir.path(), &["simulate", "spec.toml", "--out", "sim"]);
     assert!(err.contains(expect), "{err}");
-    assert!(err.contains("spec.toml:29:"), "{err}");
+    assert!(
+        err.contains("--> spec.toml:28:13 (disturbance[0].residual[0])"),
+        "{err}"
+    );
     every_command_refuses(&text, expect);
 }
 

@@ -52,7 +52,10 @@ fn saturations_certify_globally_with_the_seeds_sigma_under() {
         assert_eq!(v["local"], false, "{psi}: certified over all of R");
         assert_eq!(v["coupling_box"], Value::Null, "{psi}");
         let s = v["sigma_under"].as_f64().unwrap();
-        assert!((s - su).abs() <= 1e-9 * su, "{psi}: sigma_under {s} vs seed {su}");
+        assert!(
+            (s - su).abs() <= 1e-9 * su,
+            "{psi}: sigma_under {s} vs seed {su}"
+        );
         let (lo, hi) = slopes(&v);
         assert!((-1e-9..=0.0).contains(&lo), "{psi}: slope lo {lo}");
         assert!((0.1..=0.1 + 1e-9).contains(&hi), "{psi}: slope hi {hi}");
@@ -65,7 +68,10 @@ fn rational_saturation_slopes_are_enclosed_tightly_with_and_without_a_box() {
     let (code, v) = certify_json(&["--set", &coupling("x/(1+abs(x))")]);
     assert!(matches!(code, Some(0 | 1)), "{v}");
     let (lo, hi) = slopes(&v);
-    assert!((-1e-9..=0.0).contains(&lo) && (1.0..=1.0 + 1e-9).contains(&hi), "[{lo}, {hi}]");
+    assert!(
+        (-1e-9..=0.0).contains(&lo) && (1.0..=1.0 + 1e-9).contains(&hi),
+        "[{lo}, {hi}]"
+    );
     let boxed = ["--set", "certificate.coupling_box=5"];
     let (code, v) = certify_json(&[&["--set", &coupling("x/(1+abs(x))")][..], &boxed].concat());
     assert!(matches!(code, Some(0 | 1)), "{v}");
@@ -79,7 +85,10 @@ fn rational_saturation_slopes_are_enclosed_tightly_with_and_without_a_box() {
     assert_eq!(code, Some(0), "{v}");
     let (lo, hi) = slopes(&v);
     let exact = 0.1 / 26f64.powf(1.5);
-    assert!(lo <= exact + 1e-16 && lo >= exact - 1e-9, "lo {lo} vs {exact}");
+    assert!(
+        lo <= exact + 1e-16 && lo >= exact - 1e-9,
+        "lo {lo} vs {exact}"
+    );
     assert!((0.1..=0.1 + 1e-9).contains(&hi), "hi {hi}");
 }
 
@@ -90,5 +99,8 @@ fn a_flat_sum_of_five_thousand_terms_is_a_coupling() {
     let (code, v) = certify_json(&["--set", &coupling(&psi)]);
     assert_eq!(code, Some(0), "{v}");
     let (lo, hi) = slopes(&v);
-    assert!((lo - 0.1).abs() < 1e-12 && (hi - 0.1).abs() < 1e-12, "[{lo}, {hi}]");
+    assert!(
+        (lo - 0.1).abs() < 1e-12 && (hi - 0.1).abs() < 1e-12,
+        "[{lo}, {hi}]"
+    );
 }

@@ -297,7 +297,11 @@ impl<'a> Parser<'a> {
                     Some((at_r, neg_r, right)) => {
                         // neg_l * L + neg_r * R = neg_l * (L +- R), the sign inside flipped
                         // when the two signs differ.
-                        let op = if neg_l == neg_r { BinOp::Add } else { BinOp::Sub };
+                        let op = if neg_l == neg_r {
+                            BinOp::Add
+                        } else {
+                            BinOp::Sub
+                        };
                         next.push((at, neg_l, self.binary(op, at_r, left, right)?));
                     }
                 }

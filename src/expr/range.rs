@@ -93,7 +93,10 @@ pub enum RangeError {
     #[error("{message} (at {})", show_point(at))]
     Undefined { at: Vec<f64>, message: String },
     /// Some boxes could not be enclosed within the budget.
-    #[error("{message} somewhere near {} (not resolved within {boxes} boxes)", show_point(at))]
+    #[error(
+        "{message} somewhere near {} (not resolved within {boxes} boxes)",
+        show_point(at)
+    )]
     Undecided {
         at: Vec<f64>,
         message: String,
@@ -456,33 +459,36 @@ impl BoxFunction for Expr {
         };
         // Each variable far from 0 gets its own order-keeping evaluation (the others
         // enclosed plainly); all successful enclosures are intersected.
-        let tails = [far(Var::X, x), far(Var::T, t)].into_iter().flatten().map(|(var, i)| {
-            let (sign, near, far_end) = if i.lo() > 0.0 {
-                (1.0, i.lo(), i.hi())
-            } else {
-                (-1.0, -i.hi(), -i.lo())
-            };
-            let w_lo = if far_end.is_infinite() {
-                0.0
-            } else {
-                div_down(1.0, far_end)
-            };
-            let w = Interval::new(w_lo, div_up(1.0, near));
-            Tail {
-                var,
-                sign,
-                w,
-                x,
-                t,
-            }
-            .enclose(&self.root)
-        });
+        let tails = [far(Var::X, x), far(Var::T, t)]
+            .into_iter()
+            .flatten()
+            .map(|(var, i)| {
+                let (sign, near, far_end) = if i.lo() > 0.0 {
+                    (1.0, i.lo(), i.hi())
+                } else {
+                    (-1.0, -i.hi(), -i.lo())
+                };
+                let w_lo = if far_end.is_infinite() {
+                    0.0
+                } else {
+                    div_down(1.0, far_end)
+                };
+                let w = Interval::new(w_lo, div_up(1.0, near));
+                Tail { var, sign, w, x, t }.enclose(&self.root)
+            });
         let mut out: Result<Encl, EvalError> = plain.map(|value| Encl { value, diverges: 0 });
         for tail in tails.flatten() {
             out = Ok(match out {
                 Ok(o) => Encl {
-                    value: o.value.intersect(tail.value).unwrap_or(o.value.hull(tail.value)),
-                    diverges: if o.diverges != 0 { o.diverges } else { tail.diverges },
+                    value: o
+                        .value
+                        .intersect(tail.value)
+                        .unwrap_or(o.value.hull(tail.value)),
+                    diverges: if o.diverges != 0 {
+                        o.diverges
+                    } else {
+                        tail.diverges
+                    },
                 },
                 Err(_) => Encl {
                     value: tail.value,
@@ -519,7 +525,9 @@ impl BoxFunction for Centered<'_> {
         }
         let c: Vec<f64> = b.iter().map(|i| i.mid()).collect();
         let mean_value = || -> Result<Interval, EvalError> {
-            let mut acc = self.e.eval_interval(Interval::point(c[0]), Interval::point(c[1]))?;
+            let mut acc = self
+                .e
+                .eval_interval(Interval::point(c[0]), Interval::point(c[1]))?;
             for (i, g) in &self.grads {
                 let gi = g.eval_interval(b[0], b[1])?;
                 acc += gi * (b[*i] - Interval::point(c[*i]));
@@ -544,7 +552,12 @@ impl Expr {
     /// A tight enclosure of the expression over x in `x`, t in `t` ([`tight_range`]), with
     /// the mean value form on finite boxes. The budget shrinks for very large expressions
     /// (at most about 2e7 node evaluations per end), so a long one cannot stall validation.
-    pub fn tight_range(&self, x: Interval, t: Interval, tol: Tolerance) -> Result<Range, RangeError> {
+    pub fn tight_range(
+        &self,
+        x: Interval,
+        t: Interval,
+        tol: Tolerance,
+    ) -> Result<Range, RangeError> {
         let grads = [(0, Var::X), (1, Var::T)]
             .into_iter()
             .filter(|(_, v)| self.depends_on(*v))

@@ -82,8 +82,14 @@ impl Tail {
             let l = if lo == 0.0 { 0.0 } else { down(lo) };
             Interval::new(l, up(hi))
         } else {
-            // w^-|d| = 1 / w^|d|, decreasing in w.
-            let l = div_down(1.0, up(hi));
+            // w^-|d| = 1 / w^|d|, decreasing in w; an upper bound of w^|d| that underflows
+            // to 0 leaves w^-|d| above every double.
+            let top = up(hi);
+            let l = if top > 0.0 {
+                div_down(1.0, top)
+            } else {
+                f64::MAX
+            };
             let h = if lo == 0.0 {
                 f64::INFINITY
             } else {
@@ -171,10 +177,7 @@ impl Tail {
                 let positive_base = pa.f.lo() > 0.0;
                 match exact_mul(pa.k, e.lo()) {
                     Some(k) if e.is_point() && (integer || positive_base) => {
-                        let f = pa
-                            .f
-                            .pow(e)
-                            .ok_or_else(|| super::eval::pow_error(pa.f, e))?;
+                        let f = pa.f.pow(e).ok_or_else(|| super::eval::pow_error(pa.f, e))?;
                         Pair { k, f }
                     }
                     _ => return general(),
@@ -206,7 +209,9 @@ impl Tail {
                 if p.f.lo() < 0.0 {
                     return Err(fail("sqrt of an argument that may be < 0"));
                 }
-                let f = p.f.sqrt().ok_or_else(|| fail("sqrt of an argument that may be < 0"))?;
+                let f =
+                    p.f.sqrt()
+                        .ok_or_else(|| fail("sqrt of an argument that may be < 0"))?;
                 Pair { k: p.k * 0.5, f }
             }
             Func::Abs => Pair {

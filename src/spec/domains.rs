@@ -32,7 +32,9 @@ pub(crate) fn check_defined(
             Var::X => p.first(),
             Var::T => p.get(1),
         };
-        v.map_or_else(String::new, |v| format!(" at {var} = {}", super::expression::num(*v)))
+        v.map_or_else(String::new, |v| {
+            format!(" at {var} = {}", super::expression::num(*v))
+        })
     };
     let msg = match e.prove_defined(x, t, BUDGET) {
         Ok(()) => return true,

@@ -122,7 +122,17 @@ pub(crate) fn check_coupling(
         None => "write psi so that it is defined for every real x, or set certificate.coupling_box to a box where it is",
     };
     let domain_xt = (domain, Interval::ZERO);
-    if !super::domains::check_defined(ctx, field, node, &psi.expr, text, domain_xt, Var::X, &where_, hint) {
+    if !super::domains::check_defined(
+        ctx,
+        field,
+        node,
+        &psi.expr,
+        text,
+        domain_xt,
+        Var::X,
+        &where_,
+        hint,
+    ) {
         return;
     }
     let slope = psi.expr.derivative(Var::X);
@@ -136,7 +146,8 @@ pub(crate) fn check_coupling(
             ctx.error(field, node, msg, None);
         }
         Err(e) => {
-            let msg = format!("coupling `{text}`: its slope cannot be bounded {where_}: {e}; {advice}");
+            let msg =
+                format!("coupling `{text}`: its slope cannot be bounded {where_}: {e}; {advice}");
             ctx.error(field, node, msg, None);
         }
     }
@@ -152,10 +163,22 @@ pub(crate) fn check_delay(ctx: &mut Ctx<'_>, tau: &Written, node: &Node, max: f6
     let slack = DELAY_SLACK * max.max(1.0);
     let hint = "a delay acts for all t >= 0; write tau(t) so that it is defined there";
     let domain = (Interval::ZERO, times);
-    if !super::domains::check_defined(ctx, field, node, &tau.expr, text, domain, Var::T, "for every t >= 0", hint) {
+    if !super::domains::check_defined(
+        ctx,
+        field,
+        node,
+        &tau.expr,
+        text,
+        domain,
+        Var::T,
+        "for every t >= 0",
+        hint,
+    ) {
         return None;
     }
-    let enclosure = tau.expr.tight_range(Interval::ZERO, times, expr::Tolerance::default());
+    let enclosure = tau
+        .expr
+        .tight_range(Interval::ZERO, times, expr::Tolerance::default());
     match enclosure.map(|r| r.enclosure) {
         Ok(enc) if enc.lo() >= -slack && enc.hi() <= max + slack => Some(max.max(enc.hi())),
         Ok(enc) => {

@@ -74,9 +74,18 @@ fn dependency_is_removed_by_subdivision() {
     // x (1 - x) on [0, 1]: plain interval evaluation gives [0, 1]; the range is [0, 1/4].
     let e = p("x*(1-x)");
     let r = e
-        .tight_range(Interval::new(0.0, 1.0), Interval::ZERO, Tolerance::default())
+        .tight_range(
+            Interval::new(0.0, 1.0),
+            Interval::ZERO,
+            Tolerance::default(),
+        )
         .unwrap();
-    assert!(e.eval_interval(Interval::new(0.0, 1.0), Interval::ZERO).unwrap().hi() >= 1.0);
+    assert!(
+        e.eval_interval(Interval::new(0.0, 1.0), Interval::ZERO)
+            .unwrap()
+            .hi()
+            >= 1.0
+    );
     assert_tight(r.enclosure, 0.0, 0.25, "x(1-x)");
     assert_eq!(r.tight, (true, true));
 }
@@ -86,7 +95,9 @@ fn ranges_in_two_variables() {
     // sin(x) cos(t) on [0, 3]^2: sin in [0, 1] (max at pi/2), cos in [cos 3, 1]; the range is
     // [cos(3), 1] (x = pi/2, t = 3 and x = pi/2, t = 0).
     let b = Interval::new(0.0, 3.0);
-    let r = p("sin(x)*cos(t)").tight_range(b, b, Tolerance::default()).unwrap();
+    let r = p("sin(x)*cos(t)")
+        .tight_range(b, b, Tolerance::default())
+        .unwrap();
     assert_tight(r.enclosure, 3f64.cos(), 1.0, "sin(x) cos(t)");
     // x/(1+|x|) + exp(-t) over R x [0, inf): (-1, 2), the sup approached at x -> inf, t = 0.
     let r = p("x/(1+abs(x)) + exp(-t)")
@@ -102,7 +113,12 @@ fn unbounded_slopes_are_infinite_and_bounded_boxes_are_tight() {
         .tight_range(R, Interval::ZERO, Tolerance::default())
         .unwrap();
     assert_eq!(s.enclosure.hi(), f64::INFINITY);
-    assert_tight(slopes("x^3", Interval::symmetric(2.0)), 0.0, 12.0, "3x^2 on [-2, 2]");
+    assert_tight(
+        slopes("x^3", Interval::symmetric(2.0)),
+        0.0,
+        12.0,
+        "3x^2 on [-2, 2]",
+    );
     // exp has no proof of divergence from the tail evaluation; the search stops when the
     // tail box can no longer be split and reports the enclosure reached (infinite).
     let s = p("exp(x)")
@@ -129,11 +145,19 @@ fn an_exhausted_budget_gives_a_sound_loose_enclosure_marked_as_such() {
 #[test]
 fn definedness_is_decided_on_the_expression_as_written() {
     let defined = |src: &str, x: Interval| p(src).prove_defined(x, Interval::ZERO, 4000);
-    for src in ["1/(1+x^2)", "x/(1+abs(x))", "tanh(x) + 0*sqrt(x^2)", "log(1+x^2)"] {
+    for src in [
+        "1/(1+x^2)",
+        "x/(1+abs(x))",
+        "tanh(x) + 0*sqrt(x^2)",
+        "log(1+x^2)",
+    ] {
         assert_eq!(defined(src, R), Ok(()), "{src}");
     }
     // sqrt(x - x + 1): plain evaluation on a wide box sees x - x as possibly negative.
-    assert_eq!(defined("sqrt(x - x + 1)", Interval::symmetric(10.0)), Ok(()));
+    assert_eq!(
+        defined("sqrt(x - x + 1)", Interval::symmetric(10.0)),
+        Ok(())
+    );
     match defined("0.1*tanh(x) + 0*sqrt(x)", R) {
         Err(RangeError::Undefined { at, message }) => {
             assert!(at[0] < 0.0, "{at:?}");
@@ -166,13 +190,17 @@ fn min_and_max_parse_print_and_evaluate() {
     assert!((e.eval(30.0, 0.0) - 1.0).abs() < 1e-15);
     assert!((e.eval(-30.0, 0.0) + 1.0).abs() < 1e-15);
     assert!((e.eval(3.0, 0.0) - 0.3).abs() < 1e-15);
-    let enc = e.eval_interval(Interval::new(-30.0, 5.0), Interval::ZERO).unwrap();
+    let enc = e
+        .eval_interval(Interval::new(-30.0, 5.0), Interval::ZERO)
+        .unwrap();
     assert!(enc.lo() == -1.0 && enc.hi() >= 0.5 && enc.hi() < 0.5 + 1e-15);
     // Generalised derivative: 0.1 inside, 0 outside, [0, 0.1] at a corner.
     let d = e.derivative(Var::X);
     assert!((d.eval(3.0, 0.0) - 0.1).abs() < 1e-15);
     assert!(d.eval(30.0, 0.0).abs() < 1e-300);
-    let corner = d.eval_interval(Interval::point(10.0), Interval::ZERO).unwrap();
+    let corner = d
+        .eval_interval(Interval::point(10.0), Interval::ZERO)
+        .unwrap();
     assert!(corner.lo() <= 0.0 && corner.hi() >= 0.1, "{corner}");
 }
 
@@ -181,8 +209,16 @@ fn min_and_max_parse_print_and_evaluate() {
 /// c max(-1, min(1, k x)) -> [0, c k] when k b > 1, else [c k, c k].
 fn family(which: u8, k: f64, m: f64, b: f64) -> (String, f64, f64) {
     match which {
-        0 => (format!("{k}*x/(1+abs({k}*x))"), k / (1.0 + k * b).powi(2), k),
-        1 => (format!("{k}*atan({m}*x)"), k * m / (1.0 + m * m * b * b), k * m),
+        0 => (
+            format!("{k}*x/(1+abs({k}*x))"),
+            k / (1.0 + k * b).powi(2),
+            k,
+        ),
+        1 => (
+            format!("{k}*atan({m}*x)"),
+            k * m / (1.0 + m * m * b * b),
+            k * m,
+        ),
         _ => {
             let lo = if k * b > 1.0 { 0.0 } else { m * k };
             (format!("{m}*max(-1, min(1, {k}*x))"), lo, m * k)
@@ -232,7 +268,10 @@ fn a_flat_sum_of_five_thousand_terms_parses_evaluates_and_differentiates() {
     }
     let e = p(&mixed);
     assert!((e.eval(0.75, 0.0) - 0.75).abs() < 1e-12);
-    let enc = e.derivative(Var::X).eval_interval(R, Interval::ZERO).unwrap();
+    let enc = e
+        .derivative(Var::X)
+        .eval_interval(R, Interval::ZERO)
+        .unwrap();
     assert!(enc.is_point() && enc.contains(1.0), "{enc}");
     // Real nesting is still limited.
     let deep = format!("{}x{}", "sin(".repeat(300), ")".repeat(300));
