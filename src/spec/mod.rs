@@ -19,6 +19,7 @@
 mod decimals;
 mod diag;
 mod disturbance;
+mod domains;
 mod expression;
 mod offsets;
 mod overrides;
