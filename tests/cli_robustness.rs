@@ -336,3 +336,33 @@ fn output_that_cannot_be_written_is_an_input_error_and_leaves_nothing() {
     left.sort();
     assert_eq!(left, ["c1.json", "p1.json", "p2.json", "plain"]);
 }
+
+#[test]
+fn a_horizon_the_integrator_cannot_resolve_is_refused_up_front() {
+    // Today's main: `--horizon 1e20` starts integrating and stops with "step size ... is below
+    // the floating-point resolution of t", exit 3. The delay 0.33 s must span 1024 units of
+    // the time resolution 16 eps T: T <= 0.33 / (1024 * 16 eps) = 9.07e10 s.
+    let err = refused_in(Path::new("."), &["simulate", SEED, "--horizon", "1e20"]);
+    assert!(
+        err.contains("simulation.horizon = 1e20 s is beyond what the integrator resolves"),
+        "{err}"
+    );
+    assert!(err.contains("use a horizon of at most 9.07e10 s"), "{err}");
+    // The same in the spec, for every command, with the line of the field.
+    let text = seed().replace("horizon = 80.0", "horizon = 1e20");
+    every_command_refuses(&text, "simulation.horizon = 1e20 s is beyond");
+    let (dir, _) = scratch(&text);
+    let err = refused_in(dir.path(), &["certify", "spec.toml"]);
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("horizon = 1e20"))
+        .unwrap()
+        + 1;
+    assert!(err.contains(&format!("spec.toml:{line}:")), "{err}");
+    // A delay too short for any horizon is refused at the delay.
+    let text = seed().replace("delay = 0.33 ", "delay = 1e-300 ");
+    let (dir, _) = scratch(&text);
+    let err = refused_in(dir.path(), &["simulate", "spec.toml"]);
+    assert!(err.contains("protocol.delay = 1e-300 s is too short"), "{err}");
+    assert!(err.contains("no horizon works with a delay this short"), "{err}");
+}

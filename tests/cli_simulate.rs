@@ -163,3 +163,128 @@ fn a_local_certificate_reports_whether_the_trajectory_stayed_in_the_box() {
     let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
     assert_eq!(v["stayed_in_box"], false);
 }
+
+/// `simulate --json` of `args`: (exit code, the JSON object).
+fn simulate_json(args: &[&str]) -> (i32, serde_json::Value) {
+    let out = scalecert()
+        .arg("simulate")
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    let v = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{args:?}: {e}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    (out.status.code().unwrap(), v)
+}
+
+/// The bound object of a run that must not report a violation: exit 0, `holds`, a verdict
+/// that is not "violated", and the allowance it used.
+fn not_violated(args: &[&str]) -> serde_json::Value {
+    let (code, v) = simulate_json(args);
+    let b = &v["bound"];
+    assert_eq!(b["applicable"], true, "{args:?}: {b}");
+    assert_eq!(b["holds"], true, "{args:?}: {b}");
+    assert_ne!(b["verdict"], "violated", "{args:?}: {b}");
+    assert!(b["allowance"].as_f64().unwrap() >= 0.0, "{args:?}: {b}");
+    assert_eq!(code, 0, "{args:?}: {b}");
+    v
+}
+
+#[test]
+fn a_formation_without_disturbance_meets_its_zero_bound() {
+    // No disturbance, no offset: the bound (5) is 0 and so is the deviation. Today's main
+    // divides 0 by 0 and reports "VIOLATED at t = 0: deviation 0 > bound 0".
+    let v = not_violated(&["examples/grid.toml"]);
+    assert_eq!(v["bound"]["worst"]["bound"], 0.0);
+    assert_eq!(v["final_deviation"], 0.0);
+    scalecert()
+        .args(["simulate", "examples/grid.toml"])
+        .assert()
+        .code(0)
+        .stdout(predicate::str::contains("VIOLATED").not());
+}
+
+#[test]
+fn a_deviation_that_is_zero_to_rounding_is_below_resolution_not_a_violation() {
+    // The unicycle integrates absolute positions (about 3 m at t = 80 s): its hand error is
+    // zero to rounding (8.9e-16 = 1 ulp of 4), against a bound of exactly 0.
+    let v = not_violated(&["examples/authors-design.toml"]);
+    let b = &v["bound"];
+    assert_eq!(b["worst"]["bound"], 0.0);
+    let dev = b["worst"]["deviation"].as_f64().unwrap();
+    let allowance = b["allowance"].as_f64().unwrap();
+    assert!(dev <= allowance, "{b}");
+    // 1 ulp of 4 m is inside; the allowance is rounding-sized, not an integration blur.
+    assert!(allowance >= 8.881784197001252e-16 && allowance < 1e-12, "{b}");
+    scalecert()
+        .args(["simulate", "examples/authors-design.toml"])
+        .assert()
+        .code(0)
+        .stdout(predicate::str::contains(
+            "below the integrator's resolution",
+        ));
+}
+
+const FOUR_CYCLE: &str = r#"
+name = "Directed 4-cycle, seed gains"
+dimension = 2
+
+[topology]
+kind = "edges"
+agents = 4
+edges = [[0, 1], [1, 2], [2, 3], [3, 0]]
+
+[protocol]
+layers = 2
+delay = 0.33
+leader_gains = [1.4342, 1.536, 0.4937]
+delayed_gains = [0.321, 0.436, 0.213]
+coupling = "tanh(0.1*x)"
+
+[[disturbance]]
+agent = 2
+polynomial = [[0.07, 0.06], [0.02, -0.04]]
+residual = []
+
+[simulation]
+horizon = 80.0
+leader_velocity = [0.04, 0.0]
+"#;
+
+#[test]
+fn a_certified_directed_cycle_at_the_default_rtol_is_not_violated() {
+    // Today's main, default rtol: "VIOLATED at t = 68 s: 3.19e-11 > 1.56e-11"; at rtol 1e-10
+    // it passes: integration error, not a violation.
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("cycle.toml");
+    std::fs::write(&spec, FOUR_CYCLE).unwrap();
+    let spec = spec.to_str().unwrap();
+    let default_rtol = not_violated(&[spec]);
+    let tight = not_violated(&[spec, "--set", "simulation.rtol=1e-11"]);
+    // The tight run resolves what the default one cannot: its deviation at the end is within
+    // the default run's resolution of the default run's value.
+    let (a, b) = (
+        default_rtol["final_deviation"].as_f64().unwrap(),
+        tight["final_deviation"].as_f64().unwrap(),
+    );
+    let res = default_rtol["final_deviation_resolution"].as_f64().unwrap();
+    assert!((a - b).abs() <= res, "{a} vs tight {b}, resolution {res}");
+}
+
+#[test]
+fn the_seed_without_its_residual_over_300_s_is_not_violated() {
+    // Today's main: "VIOLATED at t = 112 s: 8.45e-11 > 6.41e-11" (the bound decays as
+    // kappa e^{-lambda_hat t} H_zeta and the deviation reaches the integration floor).
+    let v = not_violated(&[
+        "examples/seed.toml",
+        "--horizon",
+        "300",
+        "--set",
+        "disturbance.0.residual=[]",
+    ]);
+    assert_eq!(v["bound"]["residual_sup"], 0.0);
+}

@@ -23,14 +23,21 @@ fn run(spec: &Spec, net: &Network, cert: &Certificate, rtol: f64) -> Simulation 
     simulate(spec, net, cert, &opts, None).expect("simulation runs")
 }
 
+/// The seed at its rtol 1e-8 and the reference: the same model at a tolerance 10^4 times
+/// tighter. DOPRI5's error scales like rtol^(5/5): at rtol 1e-12 the reference error is ~1e-4
+/// of the tested run's. Computed once for the tests that compare the two.
+fn seed_and_reference() -> &'static (Simulation, Simulation) {
+    static RUNS: std::sync::OnceLock<(Simulation, Simulation)> = std::sync::OnceLock::new();
+    RUNS.get_or_init(|| {
+        let (spec, net, cert) = load("examples/seed.toml", &[]);
+        assert!(cert.certified());
+        (run(&spec, &net, &cert, 1e-8), run(&spec, &net, &cert, 1e-12))
+    })
+}
+
 #[test]
 fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
-    let (spec, net, cert) = load("examples/seed.toml", &[]);
-    assert!(cert.certified());
-    let sim = run(&spec, &net, &cert, 1e-8);
-    // The reference: the same model at a tolerance 10^4 times tighter. DOPRI5's error scales
-    // like rtol^(5/5): at rtol 1e-12 the reference error is ~1e-4 of the tested run's.
-    let reference = run(&spec, &net, &cert, 1e-12);
+    let (sim, reference) = seed_and_reference();
     let (a, b) = (
         sim.max_deviation_per_circle.as_ref().unwrap(),
         reference.max_deviation_per_circle.as_ref().unwrap(),
@@ -67,6 +74,63 @@ fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
             c
         );
     }
+}
+
+#[test]
+fn every_printed_deviation_of_the_seed_is_right_to_one_percent_or_marked_below_resolution() {
+    // Today's main prints final_deviation 1.52e-10 m for a true 6.61e-12 m: the tail is below
+    // what the tolerances resolve, and nothing said so.
+    let (sim, reference) = seed_and_reference();
+    let a_final = sim.final_allowance.expect("certified: an allowance");
+    let a_max = sim.max_allowance.expect("certified: an allowance");
+    let ref_final = reference.final_allowance.unwrap();
+    let ref_max = reference.max_allowance.unwrap();
+    // The allowance is an honest error bar: the tighter run lies within the two runs'
+    // allowances, at the horizon and for every agent's sup.
+    let (d, d_ref) = (sim.final_deviation, reference.final_deviation);
+    assert!(
+        (d - d_ref).abs() <= a_final + ref_final,
+        "final {d:e} vs reference {d_ref:e}: allowance {a_final:e} + {ref_final:e}"
+    );
+    for (i, (x, x_ref)) in sim
+        .max_deviation
+        .iter()
+        .zip(&reference.max_deviation)
+        .enumerate()
+    {
+        assert!(
+            (x - x_ref).abs() <= a_max + ref_max,
+            "agent {i}: {x:e} vs reference {x_ref:e}, allowance {a_max:e} + {ref_max:e}"
+        );
+        // A value the output prints as a number (allowance <= 1% of it) is right to 1%.
+        if a_max <= 0.01 * x {
+            assert!((x - x_ref).abs() <= 0.01 * x_ref, "agent {i}: {x:e} vs {x_ref:e}");
+        }
+    }
+    // The reference resolves the final deviation (its allowance is below 1% of it) and
+    // agrees with the independent value quoted in the issue, 6.61e-12 m, to its 3 digits.
+    assert!(ref_final <= 0.01 * d_ref, "{d_ref:e} +- {ref_final:e}");
+    assert!((d_ref - 6.61e-12).abs() <= 0.005e-12 + ref_final, "{d_ref:e}");
+    // The rtol 1e-8 run prints its final deviation either right to 1% or as "< r" with
+    // r >= the true value.
+    let text = sim.render();
+    if a_final <= 0.01 * d {
+        assert!((d - d_ref).abs() <= 0.01 * d_ref, "{d:e} vs {d_ref:e}");
+    } else {
+        let printed = text
+            .split("at the horizon < ")
+            .nth(1)
+            .unwrap_or_else(|| panic!("not marked below resolution:\n{text}"));
+        let r: f64 = printed.split_whitespace().next().unwrap().parse().unwrap();
+        assert!(r >= d_ref, "< {r} does not cover {d_ref:e}\n{text}");
+        assert!(text.contains("below the integrator's resolution"), "{text}");
+    }
+    let json = sim.to_json();
+    assert_eq!(json["final_deviation_resolution"], serde_json::json!(a_final));
+    assert_eq!(
+        json["final_deviation_resolved"],
+        serde_json::json!(a_final <= 0.01 * d)
+    );
 }
 
 #[test]

@@ -230,19 +230,29 @@ fn check_one(
         Ok(sim) => {
             let ev = match &sim.bound {
                 Ok(b) => json!({
-                    "holds": b.holds, "tightness": b.tightness,
+                    "holds": b.holds, "verdict": b.verdict.as_str(), "tightness": b.tightness,
                     "t": b.worst.0, "deviation": b.worst.1, "bound": b.worst.2,
+                    "allowance": b.allowance,
                 }),
                 Err(why) => json!({ "applicable": false, "reason": why.to_string() }),
             };
             let outcome = match &sim.bound {
-                Ok(b) if b.holds => Outcome::new(
+                Ok(b) if b.verdict == crate::sim::BoundVerdict::Holds => Outcome::new(
                     "bound",
                     Status::Passed,
                     "",
                     format!(
-                        "max_i |x_i - x_i*|_{p} / bound (5) <= {} over [0, {} s] (largest at t = {} s)",
+                        "max_i |x_i - x_i*|_{p} / bound (5) <= {} over [0, {} s] (largest at t = {} s), beyond the integration allowance",
                         b.tightness, sim.horizon, b.worst.0, p = cert.norm.as_str()
+                    ),
+                ),
+                Ok(b) if b.verdict == crate::sim::BoundVerdict::BelowResolution => Outcome::new(
+                    "bound",
+                    Status::Passed,
+                    "",
+                    format!(
+                        "the bound (5) is nowhere exceeded by more than the integration allowance over [0, {} s]; at t = {} s the deviation {:e} and the bound {:e} differ by less than the allowance {:e}: below the integrator's resolution",
+                        sim.horizon, b.worst.0, b.worst.1, b.worst.2, b.allowance
                     ),
                 ),
                 Ok(b) => Outcome::new(
@@ -250,8 +260,8 @@ fn check_one(
                     Status::Failed,
                     "bound (5)",
                     format!(
-                        "at t = {} s the deviation {:e} exceeds the bound (5) {:e}",
-                        b.worst.0, b.worst.1, b.worst.2
+                        "at t = {} s the deviation {:e} exceeds the bound (5) {:e} by more than the integration allowance {:e}",
+                        b.worst.0, b.worst.1, b.worst.2, b.allowance
                     ),
                 ),
                 // Without the uniform certificate nothing is proven for this instance's

@@ -186,11 +186,21 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                      maxᵢ |xᵢ(t) − xᵢ*(t)|{} (log scale). {}",
                     norm_sub(a.cert.norm),
                     match &a.sim.bound {
-                        Ok(b) if b.holds => format!(
-                            "The simulation stays below the bound; the largest ratio of the two is {tight}."
+                        Ok(b) if b.verdict == crate::sim::BoundVerdict::Holds => format!(
+                            "The simulation stays below the bound beyond the integration \
+                             allowance; the largest ratio of the two is {tight}."
                         ),
-                        Ok(_) => format!(
-                            "The simulation crosses the bound: the largest ratio of the two is {tight}."
+                        Ok(b) if b.verdict == crate::sim::BoundVerdict::BelowResolution => format!(
+                            "The simulation never exceeds the bound by more than the \
+                             integration allowance; at t = {} s the two differ by less than \
+                             the allowance {} (below the integrator's resolution).",
+                            near(b.worst.0, 4),
+                            format(b.allowance, 2, Rounding::Up)
+                        ),
+                        Ok(b) => format!(
+                            "The simulation crosses the bound by more than the integration \
+                             allowance {}: the largest ratio of the two is {tight}.",
+                            format(b.allowance, 2, Rounding::Up)
                         ),
                         Err(_) => String::new(),
                     }
@@ -375,7 +385,9 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
     });
     let (who, p) = peak(a);
     let bound = match &a.sim.bound {
-        Ok(b) => json!({ "applicable": true, "holds": b.holds, "tightness": near(b.tightness, 3),
+        Ok(b) => json!({ "applicable": true, "holds": b.holds, "verdict": b.verdict.as_str(),
+                         "allowance": format(b.allowance, 2, Rounding::Up),
+                         "tightness": near(b.tightness, 3),
                          "t": near(b.worst.0, 4), "reason": "" }),
         Err(why) => {
             json!({ "applicable": false, "holds": false, "tightness": "—", "t": "—", "reason": why.to_string() })

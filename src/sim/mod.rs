@@ -9,9 +9,12 @@ mod run;
 mod sweep;
 mod system;
 
-pub use dde::{integrate, DdeSettings, Integrator, Observer, SimError, Stats, StepView};
+pub use dde::{
+    integrate, longest_horizon, time_resolution, DdeSettings, Integrator, Observer, SimError, Stats,
+    StepView, DELAY_SPAN,
+};
 pub use model::{ClosedLoop, ModelError, ModelOptions};
-pub use run::{simulate, BoundCheck, RunError, SimOptions, Simulation, Trajectory};
+pub use run::{simulate, BoundCheck, BoundVerdict, RunError, SimOptions, Simulation, Trajectory};
 pub use sweep::{
     conclude, instance, simulate_instances, sweep, Sweep, SweepError, SweepRun, ABS_TOL, REL_TOL,
 };

@@ -1,11 +1,30 @@
 //! Simulation and sweep results as JSON, human text and CSV (returned as values; the CLI
 //! writes them).
 
-use super::run::Simulation;
+use super::run::{BoundVerdict, Simulation};
 use super::sweep::{Sweep, SweepRun};
 use crate::fields::Fields;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
+
+/// Significant digits, rounded up: the printed decimal is >= x.
+fn up(x: f64, digits: usize) -> String {
+    crate::report::numbers::format_ascii(x, digits, crate::report::numbers::Rounding::Up)
+}
+
+/// Whether `v`, known to within the allowance `a`, is right to 1%.
+fn resolved(v: f64, a: f64) -> bool {
+    a <= 0.01 * v
+}
+
+/// A deviation as text: `v` itself when the allowance is within 1% of it (or unknown),
+/// otherwise "< v + a", an upper bound of the true value, rounded up.
+fn shown(v: f64, a: Option<f64>, digits: usize) -> String {
+    match a {
+        Some(a) if !resolved(v, a) => format!("< {}", up(crate::interval::add_up(v, a), 2)),
+        _ => format!("{v:.digits$e}"),
+    }
+}
 
 fn num(x: f64) -> Value {
     if x.is_finite() {
@@ -22,6 +41,8 @@ impl Simulation {
             Ok(b) => json!({
                 "applicable": true,
                 "holds": b.holds,
+                "verdict": b.verdict.as_str(),
+                "allowance": num(b.allowance),
                 "tightness": num(b.tightness),
                 "worst": { "t": num(b.worst.0), "deviation": num(b.worst.1), "bound": num(b.worst.2) },
                 "norm": b.terms.norm.as_str(),
@@ -41,6 +62,9 @@ impl Simulation {
             "max_deviation": self.max_deviation.iter().map(|&x| num(x)).collect::<Vec<_>>(),
             "max_deviation_per_circle": self.max_deviation_per_circle.as_ref().map(|v| v.iter().map(|&x| num(x)).collect::<Vec<_>>()),
             "final_deviation": num(self.final_deviation),
+            "final_deviation_resolution": self.final_allowance.map(num),
+            "final_deviation_resolved": self.final_allowance.map(|a| resolved(self.final_deviation, a)),
+            "max_deviation_resolution": self.max_allowance.map(num),
             "bound": bound,
             "stayed_in_box": self.stayed_in_box,
             "steps": self.steps,
@@ -61,18 +85,43 @@ impl Simulation {
         );
         let _ = writeln!(
             s,
-            "  peak deviation max_i sup_t |x_i - x_i*|_2 = {peak:.6e}; at the horizon {:.3e}",
-            self.final_deviation
+            "  peak deviation max_i sup_t |x_i - x_i*|_2 = {}; at the horizon {}",
+            shown(peak, self.max_allowance, 6),
+            shown(self.final_deviation, self.final_allowance, 3)
         );
+        let mut below = !self.max_allowance.is_none_or(|a| resolved(peak, a))
+            || !self.final_allowance.is_none_or(|a| resolved(self.final_deviation, a));
         if let Some(pc) = &self.max_deviation_per_circle {
             let _ = writeln!(
                 s,
                 "  per circle: {}",
                 pc.iter()
-                    .map(|x| format!("{x:.3e}"))
+                    .map(|&x| shown(x, self.max_allowance, 3))
                     .collect::<Vec<_>>()
                     .join(" ")
             );
+            below |= pc
+                .iter()
+                .any(|&x| !self.max_allowance.is_none_or(|a| resolved(x, a)));
+        }
+        match (self.max_allowance, self.final_allowance) {
+            (Some(max), Some(last)) if below => {
+                let _ = writeln!(
+                    s,
+                    "  values marked < are below the integrator's resolution (not right to 1%): \
+                     the integration allowance is {} m over the run, {} m at the horizon",
+                    up(max, 2),
+                    up(last, 2)
+                );
+            }
+            (None, _) | (_, None) => {
+                let _ = writeln!(
+                    s,
+                    "  no integration allowance: without C1-C3 nothing damps the integrator's \
+                     error, so these deviations carry no error bound"
+                );
+            }
+            _ => {}
         }
         if let Some(inside) = self.stayed_in_box {
             let _ = writeln!(
@@ -82,18 +131,34 @@ impl Simulation {
             );
         }
         match &self.bound {
-            Ok(b) if b.holds => {
+            Ok(b) if b.verdict == BoundVerdict::Holds => {
                 let _ = writeln!(
                     s,
-                    "BOUND (5) HOLDS: max deviation / bound <= {:.3} (largest at t = {:.3} s)",
-                    b.tightness, b.worst.0
+                    "BOUND (5) HOLDS: max deviation / bound <= {} (largest at t = {:.3} s), \
+                     beyond the integration allowance",
+                    up(b.tightness, 3),
+                    b.worst.0
+                );
+            }
+            Ok(b) if b.verdict == BoundVerdict::BelowResolution => {
+                let _ = writeln!(
+                    s,
+                    "BOUND (5) NOT VIOLATED, to the integrator's resolution: at t = {:.4} s the \
+                     deviation {:.3e} and the bound {:.3e} differ by less than the integration \
+                     allowance {}, so the run cannot tell there (below the integrator's \
+                     resolution); nowhere is the bound exceeded by more than the allowance",
+                    b.worst.0,
+                    b.worst.1,
+                    b.worst.2,
+                    up(b.allowance, 2)
                 );
             }
             Ok(b) => {
                 let _ = writeln!(
                     s,
-                    "BOUND (5) VIOLATED at t = {:.4} s: deviation {:.6e} > bound {:.6e}",
-                    b.worst.0, b.worst.1, b.worst.2
+                    "BOUND (5) VIOLATED at t = {:.4} s: deviation {:.6e} > bound {:.6e} + \
+                     integration allowance {:.2e}",
+                    b.worst.0, b.worst.1, b.worst.2, b.allowance
                 );
             }
             Err(why) => {

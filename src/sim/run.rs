@@ -1,10 +1,45 @@
 //! One simulation of the closed loop: integrate, observe the deviations over the continuous
 //! solution, and check the bound (5) along the trajectory.
+//!
+//! # The integration allowance
+//!
+//! A simulated deviation is the true one up to the integrator's error, so every comparison
+//! with the bound (5) and every printed deviation carries an allowance A(t) for it:
+//!
+//! ```text
+//! delta_k = max_i ( |le_{x,i}|_p + sum_{k'=1..q} |le_{r,i,k'}|_p )        (step k, local)
+//! G_k     = e^{-lambda_hat h_k} G_{k-1} + delta_k,  G_0 = 0
+//! A(t)    = 2 kappa (G_{k-1} + delta_k) + R(t)                           (t in step k)
+//! ```
+//!
+//! with le the local error estimate of the step (the difference of the 5th- and 4th-order
+//! solutions that the step-size control accepted the step on), each entry enlarged by one ulp
+//! of the stored value for the rounding of the update; for the unicycle le_{x,i} is the hand's,
+//! |le_p|_p + sqrt(2) l |le_theta|. R(t) is the rounding of the deviation's evaluation (for the
+//! unicycle, 4 ulps of the hand and x_i*(t), which are absolute positions) plus 4 ulps of the
+//! deviation's norm.
+//!
+//! Why: the computed solution is the exact solution perturbed, at each step t_k, by that
+//! step's local error (Lady Windermere's fan). C1-C3 bound the slopes of psi, not psi itself,
+//! so the estimate behind (5) applies to the difference of two solutions of the same closed
+//! loop (same disturbance, W = 0): a perturbation of size delta_k in the history norm
+//! (|x|_p + sum_k |zeta_k|_p, the perturbation of r is that of zeta) at t_k is at most
+//! kappa e^{-lambda_hat (t - t_k)} delta_k at t. Summing over the steps gives kappa G. The
+//! factor 2 covers what the local estimate does not see: the continuous extension between
+//! step points (the samples and the located peaks, of the same order as the local error) and
+//! the interpolated delayed values each step reads (of the same order again, entering the step
+//! multiplied by h times a gain). The estimate over-estimates the local error of the 5th-order
+//! solution the integrator continues with. For a local certificate the argument holds while
+//! the trajectory stays in the coupling box, which `stayed_in_box` reports.
+//!
+//! Without C1-C3 there is no contraction to damp the errors, so no allowance: the deviations
+//! of an uncertified run are printed without a resolution.
 
 use super::bound5::{terms, BoundTerms, DisturbanceTerms, NotApplicable};
 use super::dde::{integrate, DdeSettings, Observer, SimError, StepView};
 use super::model::{ClosedLoop, ModelError, ModelOptions};
 use crate::certify::Certificate;
+use crate::interval::{add_up, sub_down};
 use crate::network::Network;
 use crate::spec::{Norm, Spec};
 use std::ops::ControlFlow;
@@ -30,7 +65,11 @@ pub struct SimOptions {
 }
 
 impl SimOptions {
-    /// The spec's `[simulation]` settings; atol = rtol * 1e-3 (deviations are O(1e-2..1)).
+    /// The spec's `[simulation]` settings; atol = rtol * 1e-3. The tolerances act on error
+    /// coordinates ([`DdeSystem::tolerance_origin`](crate::sim::DdeSystem::tolerance_origin)):
+    /// deviations e_i, zeta_{i,k} = r_{i,k} + dbar_i^{(k-1)}, which are O(1e-2..1) in the
+    /// transient and go to 0, not the absolute positions or the ramp. A deviation far below
+    /// atol is not resolved; the allowance (module docs) says how far it is.
     pub fn from_spec(spec: &Spec) -> SimOptions {
         SimOptions {
             horizon: spec.simulation.horizon,
@@ -43,14 +82,48 @@ impl SimOptions {
     }
 }
 
-/// Whether the simulated deviation stayed below the bound (5).
+/// What the comparison of the simulated deviation with the bound (5) shows, given the
+/// integration allowance A(t) (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoundVerdict {
+    /// deviation + A <= bound at every time checked: the bound holds beyond integration error.
+    Holds,
+    /// Never violated beyond integration error, but somewhere |deviation - bound| is within
+    /// the allowance (e.g. a zero bound and a deviation that is zero to rounding): the run
+    /// cannot tell, at the integrator's resolution, whether the bound is met there.
+    BelowResolution,
+    /// deviation - A > bound somewhere (or a deviation was NaN): the violation is resolved
+    /// beyond integration error.
+    Violated,
+}
+
+impl BoundVerdict {
+    /// `holds`, `below-resolution` or `violated` (the JSON `bound.verdict`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            BoundVerdict::Holds => "holds",
+            BoundVerdict::BelowResolution => "below-resolution",
+            BoundVerdict::Violated => "violated",
+        }
+    }
+}
+
+/// The check of the bound (5) along the simulation. It is evaluated at every step's samples
+/// and end and at the located peak of the agent largest in each step, each at its own time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoundCheck {
+    pub verdict: BoundVerdict,
+    /// Not violated: the verdict is `Holds` or `BelowResolution` (the JSON `bound.holds`).
     pub holds: bool,
-    /// max over sampled t of deviation(t) / bound(t), deviation = max_i |x_i - x_i*|_p.
+    /// max over the times checked of deviation(t) / bound(t), deviation = max_i |x_i - x_i*|_p,
+    /// over the times where the deviation exceeds the allowance (elsewhere the ratio is
+    /// integration noise); 0 when there is none.
     pub tightness: f64,
-    /// (t, deviation, bound) where the ratio was largest.
+    /// (t, deviation, bound): the first violation; for `BelowResolution` the unresolved
+    /// time where deviation - bound is largest; for `Holds` where the ratio was largest.
     pub worst: (f64, f64, f64),
+    /// The integration allowance A at `worst`.
+    pub allowance: f64,
     pub terms: BoundTerms,
 }
 
@@ -75,6 +148,12 @@ pub struct Simulation {
     pub max_deviation_per_circle: Option<Vec<f64>>,
     /// max_i |x_i - x_i*|_2 at the horizon.
     pub final_deviation: f64,
+    /// The integration allowance (module docs) at the horizon: `final_deviation` is the true
+    /// value to within this. `None` without C1-C3 (no contraction damps the errors).
+    pub final_allowance: Option<f64>,
+    /// The largest allowance over the run: every `max_deviation` (and per-circle maximum) is
+    /// the true sup to within this. `None` without C1-C3.
+    pub max_allowance: Option<f64>,
     /// The check of (5), or why it does not apply.
     pub bound: Result<BoundCheck, NotApplicable>,
     /// For a local certificate: whether every argument of psi stayed in the coupling box.
@@ -105,6 +184,76 @@ fn max_keeping_nan(a: f64, b: f64) -> f64 {
     }
 }
 
+/// The three-way judgement of every time at which the bound (5) is compared.
+#[derive(Default)]
+struct Judge {
+    /// (ratio, t, deviation, bound, allowance) with the largest ratio among the times whose
+    /// deviation exceeds the allowance.
+    worst: Option<(f64, f64, f64, f64, f64)>,
+    /// The first (t, deviation, bound, allowance) violated beyond the allowance, or NaN.
+    violation: Option<(f64, f64, f64, f64)>,
+    /// (deviation - bound, t, deviation, bound, allowance): of the times the allowance
+    /// cannot decide, the one closest to a violation.
+    unresolved: Option<(f64, f64, f64, f64, f64)>,
+    /// The first time judged, for a run with nothing else to show.
+    first: Option<(f64, f64, f64, f64)>,
+}
+
+impl Judge {
+    /// Violated when deviation - allowance > bound (rounded down), holding there when
+    /// deviation + allowance <= bound (rounded up), undecided in between.
+    fn judge(&mut self, t: f64, dev: f64, bound: f64, allowance: f64) {
+        self.first.get_or_insert((t, dev, bound, allowance));
+        if dev.is_nan() || bound.is_nan() || allowance.is_nan() {
+            self.violation.get_or_insert((t, dev, bound, allowance));
+            return;
+        }
+        if sub_down(dev, allowance) > bound {
+            self.violation.get_or_insert((t, dev, bound, allowance));
+        } else if add_up(dev, allowance) > bound {
+            let excess = dev - bound;
+            if self.unresolved.is_none_or(|u| excess > u.0) {
+                self.unresolved = Some((excess, t, dev, bound, allowance));
+            }
+        }
+        if dev > allowance {
+            // bound > 0 unless this is a violation (then the ratio is +inf).
+            let ratio = dev / bound;
+            if self.worst.is_none_or(|w| ratio > w.0) {
+                self.worst = Some((ratio, t, dev, bound, allowance));
+            }
+        }
+    }
+
+    fn conclude(&self, terms: BoundTerms) -> BoundCheck {
+        let tightness = self.worst.map_or(0.0, |w| w.0);
+        let (verdict, (t, dev, bound, allowance)) = if let Some(v) = self.violation {
+            (BoundVerdict::Violated, v)
+        } else if let Some(u) = self.unresolved {
+            (BoundVerdict::BelowResolution, (u.1, u.2, u.3, u.4))
+        } else if let Some(w) = self.worst {
+            (BoundVerdict::Holds, (w.1, w.2, w.3, w.4))
+        } else {
+            (
+                BoundVerdict::Holds,
+                self.first.unwrap_or((0.0, 0.0, terms.at(0.0), 0.0)),
+            )
+        };
+        BoundCheck {
+            verdict,
+            holds: verdict != BoundVerdict::Violated,
+            tightness,
+            worst: (t, dev, bound),
+            allowance,
+            terms,
+        }
+    }
+}
+
+/// The factor on kappa G in the allowance: the continuous extension and the interpolated
+/// delayed values (module docs).
+const ALLOWANCE_SAFETY: f64 = 2.0;
+
 struct Recorder<'a> {
     model: &'a ClosedLoop,
     net: &'a Network,
@@ -114,12 +263,16 @@ struct Recorder<'a> {
     max_dev: Vec<f64>,
     final_dev: f64,
     bound: Option<&'a BoundTerms>,
-    /// (ratio, t, deviation, bound) at the sample with the largest deviation / bound.
-    worst: (f64, f64, f64, f64),
-    /// A sample where deviation / bound was NaN: counts as a violation.
-    nan: bool,
-    /// (t, deviation, bound) of a step whose peak exceeded the bound at the step's end.
-    step_violation: Option<(f64, f64, f64)>,
+    judge: Judge,
+    /// (kappa, lambda_hat) of a certificate whose C1-C3 hold: the allowance's contraction.
+    contraction: Option<(f64, f64)>,
+    /// G: the local error estimates so far, each damped by e^{-lambda_hat (t - t_k)}.
+    global: f64,
+    /// The integration part 2 kappa (G_{k-1} + delta_k) of the allowance in the current step.
+    allowance: f64,
+    /// The largest allowance (p-norm) used at any sample, and the one at the last sample.
+    max_allowance: f64,
+    final_allowance: f64,
     box_limit: Option<f64>,
     left_box: bool,
     record: Option<(f64, usize, Trajectory)>,
@@ -151,26 +304,90 @@ fn deviation_support(model: &ClosedLoop, i: usize) -> std::ops::Range<usize> {
 }
 
 impl Recorder<'_> {
-    /// Evaluate all agents at a state y(t): update maxima, the bound ratio, the box check.
+    /// The rounding of agent i's deviation as evaluated from `state` (its block, at least the
+    /// deviation support) at t: none for the hand-position model, which integrates e_i; for
+    /// the unicycle the hand p + l (cos, sin) and x_i*(t) are absolute positions, and each
+    /// component of their difference is within 4 ulps of |p_c| + l + |x*_c| (a bound on the
+    /// 1-norm, hence on every p-norm, of the error).
+    fn rounding(&self, t: f64, i: usize, state: &[f64]) -> f64 {
+        let Some(l) = self.model.hand_offset() else {
+            return 0.0;
+        };
+        let mut star = [0.0; 2];
+        self.model.desired(t, i, &mut star);
+        let size = state[0].abs() + state[1].abs() + 2.0 * l + star[0].abs() + star[1].abs();
+        4.0 * f64::EPSILON * size
+    }
+
+    /// The allowance at a time where the largest p-norm deviation is `dev` and the deviation
+    /// rounds by `rounding`.
+    fn allowance_at(&self, dev: f64, rounding: f64) -> f64 {
+        self.allowance + rounding + 4.0 * f64::EPSILON * dev
+    }
+
+    /// delta_k of the step (module docs): the largest over agents of the local error
+    /// estimate in the history norm |x|_p + sum_k |r_k|_p, each entry enlarged by one ulp of
+    /// the stored value.
+    fn step_error(&mut self, view: &StepView<'_>) -> f64 {
+        let agents = self.model.agents();
+        let n = self.model.dimension();
+        let q = self.model.layers();
+        let block = view.y().len() / agents;
+        let y = view.y();
+        let le = |c: usize| view.local_error(c).abs() + f64::EPSILON * y[c].abs();
+        let mut worst = 0.0_f64;
+        for i in 0..agents {
+            let base = i * block;
+            let (mut total, first) = match self.model.hand_offset() {
+                None => {
+                    for (c, d) in self.dev.iter_mut().enumerate() {
+                        *d = le(base + c);
+                    }
+                    (norm_of(&self.dev, self.p), n)
+                }
+                Some(l) => {
+                    // The hand moves by le_p + l (-sin, cos) le_theta to first order, and
+                    // |(-sin, cos)|_p <= sqrt(2) in every p-norm.
+                    let hand = norm_of(&[le(base), le(base + 1)], self.p);
+                    (hand + std::f64::consts::SQRT_2 * l * le(base + 2), 3)
+                }
+            };
+            for k in 0..q {
+                for (c, d) in self.dev.iter_mut().enumerate() {
+                    *d = le(base + first + k * n + c);
+                }
+                total += norm_of(&self.dev, self.p);
+            }
+            worst = max_keeping_nan(worst, total);
+        }
+        worst
+    }
+
+    /// Evaluate all agents at a state y(t): update maxima, the bound's judgement, the box
+    /// check.
     fn sample(&mut self, t: f64, y: &[f64]) -> Vec<f64> {
         let agents = self.model.agents();
         let mut d2 = Vec::with_capacity(agents);
         let mut dp_max = 0.0_f64;
+        let mut rounding = 0.0_f64;
         let n = self.dev.len();
         for i in 0..agents {
             self.model.deviation(t, y, i, &mut self.dev);
             let d = norm_of(&self.dev, Norm::Two);
             d2.push(d);
-            dp_max = dp_max.max(norm_of(&self.dev, self.p));
+            dp_max = max_keeping_nan(dp_max, norm_of(&self.dev, self.p));
             self.all_dev[i * n..(i + 1) * n].copy_from_slice(&self.dev);
+            if self.contraction.is_some() {
+                let r = deviation_support(self.model, i);
+                rounding = rounding.max(self.rounding(t, i, &y[r]));
+            }
         }
-        if let Some(b) = self.bound {
-            let bt = b.at(t);
-            let ratio = dp_max / bt;
-            if ratio.is_nan() {
-                self.nan = true;
-            } else if ratio > self.worst.0 {
-                self.worst = (ratio, t, dp_max, bt);
+        if self.contraction.is_some() {
+            let a = self.allowance_at(dp_max, rounding);
+            self.max_allowance = max_keeping_nan(self.max_allowance, a);
+            self.final_allowance = a;
+            if let Some(b) = self.bound {
+                self.judge.judge(t, dp_max, b.at(t), a);
             }
         }
         if let Some(limit) = self.box_limit {
@@ -191,7 +408,8 @@ impl Recorder<'_> {
         d2
     }
 
-    /// |dev_i|_2 at time s from the step's continuous extension.
+    /// |dev_i|_2 at time s from the step's continuous extension (leaves the deviation vector
+    /// in `dev` and agent i's support of the state in `full`).
     fn dev_at(&mut self, view: &StepView<'_>, i: usize, s: f64) -> f64 {
         for c in deviation_support(self.model, i) {
             self.full[c] = view.dense_component(s, c);
@@ -200,8 +418,9 @@ impl Recorder<'_> {
         norm_of(&self.dev, Norm::Two)
     }
 
-    /// Golden-section search for the maximum of |dev_i| on [a, b] (unimodal there).
-    fn refine(&mut self, view: &StepView<'_>, i: usize, a: f64, b: f64) -> f64 {
+    /// Golden-section search for the maximum of |dev_i| on [a, b] (unimodal there): the
+    /// value and where it is.
+    fn refine(&mut self, view: &StepView<'_>, i: usize, a: f64, b: f64) -> (f64, f64) {
         let g = 0.5 * (5f64.sqrt() - 1.0);
         let (mut a, mut b) = (a, b);
         let mut c = b - g * (b - a);
@@ -225,15 +444,19 @@ impl Recorder<'_> {
                 fd = self.dev_at(view, i, d);
             }
         }
-        fc.max(fd)
+        if fc > fd {
+            (fc, c)
+        } else {
+            (fd, d)
+        }
     }
 }
 
 impl Recorder<'_> {
-    /// Between samples: the bound (5) decreases in t, so a step's peak deviation (the refined
-    /// peak of the agent largest in this step, the sampled maxima of the others; in the
-    /// p-norm through |v|_inf <= |v|_2 <= |v|_1 <= sqrt(n) |v|_2) must stay below the bound
-    /// at the step's end.
+    /// Between samples: the agent largest in this step may peak between two samples; its
+    /// peak is located on the continuous extension and judged at its own time, with its
+    /// p-norm deviation there (a lower bound of the max over agents, so a violation found
+    /// there is one).
     fn check_step(&mut self, view: &StepView<'_>, b: &BoundTerms) {
         let (t0, t1) = (view.t_prev(), view.t());
         let h = t1 - t0;
@@ -246,26 +469,24 @@ impl Recorder<'_> {
         else {
             return;
         };
-        let mut peak = self.sample_max.iter().fold(0.0_f64, |m, v| m.max(v.0));
         if j < SAMPLES {
             let a = t0 + h * j.saturating_sub(1) as f64 / SAMPLES as f64;
             let c = (t0 + h * (j + 1) as f64 / SAMPLES as f64).min(t1);
-            peak = peak.max(self.refine(view, top, a, c));
-        }
-        let scale = match self.p {
-            Norm::One => (self.dev.len() as f64).sqrt(),
-            Norm::Two | Norm::Inf => 1.0,
-        };
-        let dev = peak * scale;
-        let bound = b.at(t1);
-        if dev.is_nan() || dev > bound {
-            self.step_violation.get_or_insert((t1, dev, bound));
+            let (_, s) = self.refine(view, top, a, c);
+            self.dev_at(view, top, s);
+            let dp = norm_of(&self.dev, self.p);
+            let r = deviation_support(self.model, top);
+            let rounding = self.rounding(s, top, &self.full[r]);
+            let a = self.allowance_at(dp, rounding);
+            self.judge.judge(s, dp, b.at(s), a);
         }
     }
 }
 
 impl Observer for Recorder<'_> {
     fn start(&mut self, t0: f64, y0: &[f64]) {
+        // The history is exact: no integration error yet.
+        self.allowance = 0.0;
         let d = self.sample(t0, y0);
         for (m, v) in self.max_dev.iter_mut().zip(&d) {
             *m = max_keeping_nan(*m, *v);
@@ -288,6 +509,11 @@ impl Observer for Recorder<'_> {
         let (t0, t1) = (view.t_prev(), view.t());
         let h = t1 - t0;
         let agents = self.model.agents();
+        if let Some((kappa, lambda)) = self.contraction {
+            let delta = self.step_error(view);
+            self.allowance = ALLOWANCE_SAFETY * kappa * (self.global + delta);
+            self.global = (-lambda * h).exp() * self.global + delta;
+        }
         // Sample 0 is the step start, seen as the previous step's end.
         for (m, &v) in self.sample_max.iter_mut().zip(&self.prev) {
             *m = (v, 0);
@@ -324,12 +550,12 @@ impl Observer for Recorder<'_> {
                     // A maximum inside the step: locate it on the continuous extension.
                     let a = t0 + h * j.saturating_sub(1) as f64 / SAMPLES as f64;
                     let b = t0 + h * (j + 1) as f64 / SAMPLES as f64;
-                    best = best.max(self.refine(view, i, a, b.min(t1)));
+                    best = best.max(self.refine(view, i, a, b.min(t1)).0);
                 } else if self.dev_at(view, i, t1 - h / 64.0) > v {
                     // Largest at the end but falling there: the peak lies in the last
                     // sample interval (the next step cannot see it).
                     let a = t0 + h * (SAMPLES - 1) as f64 / SAMPLES as f64;
-                    best = best.max(self.refine(view, i, a, t1));
+                    best = best.max(self.refine(view, i, a, t1).0);
                 }
             }
             if best > self.max_dev[i] {
@@ -424,9 +650,15 @@ pub fn simulate(
         max_dev: vec![0.0; agents],
         final_dev: 0.0,
         bound: bound_ref,
-        worst: (0.0, 0.0, 0.0, 0.0),
-        nan: false,
-        step_violation: None,
+        judge: Judge::default(),
+        contraction: match (cert.certified(), cert.lambda_hat) {
+            (true, Some(lambda)) => Some((cert.kappa, lambda)),
+            _ => None,
+        },
+        global: 0.0,
+        allowance: 0.0,
+        max_allowance: 0.0,
+        final_allowance: 0.0,
         box_limit: spec.certificate.coupling_box,
         left_box: false,
         record: opts.record_every.map(|dt| {
@@ -455,14 +687,20 @@ pub fn simulate(
         max_steps: 10_000_000,
     };
     let stats = integrate(&model, &settings, &mut rec, cancel)?;
-    let bound = bound_terms.map(|t| BoundCheck {
-        holds: !rec.nan && rec.worst.0 <= 1.0 && rec.step_violation.is_none(),
-        tightness: rec.worst.0,
-        worst: rec
-            .step_violation
-            .unwrap_or((rec.worst.1, rec.worst.2, rec.worst.3)),
-        terms: t,
-    });
+    let bound = bound_terms.map(|t| rec.judge.conclude(t));
+    // The allowance is in the certificate's p-norm; the printed deviations are 2-norms, and
+    // |v|_2 <= |v|_1, |v|_2 <= sqrt(n) |v|_inf.
+    let to_two = match cert.norm {
+        Norm::Inf => (n as f64).sqrt(),
+        Norm::One | Norm::Two => 1.0,
+    };
+    let (final_allowance, max_allowance) = match rec.contraction {
+        Some(_) => (
+            Some(rec.final_allowance * to_two),
+            Some(rec.max_allowance * to_two),
+        ),
+        None => (None, None),
+    };
     let per_circle = net.circle_indices().map(|circ| {
         let k = circ.iter().copied().max().unwrap_or(0) as usize;
         let mut m = vec![0.0_f64; k];
@@ -478,6 +716,8 @@ pub fn simulate(
         max_deviation: rec.max_dev,
         max_deviation_per_circle: per_circle,
         final_deviation: rec.final_dev,
+        final_allowance,
+        max_allowance,
         bound,
         stayed_in_box: spec.certificate.coupling_box.map(|_| !rec.left_box),
         steps: stats.steps,

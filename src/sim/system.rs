@@ -40,4 +40,14 @@ pub trait DdeSystem {
     fn rhs(&self, t: f64, y: &[f64], z: &[f64], dy: &mut [f64]);
     /// The initial function phi(t) for t in [t0 - tau_max, t0] (all `dim()` components).
     fn history(&self, t: f64, y: &mut [f64]);
+    /// The origin c(t) of the error coordinates the step-size control measures against: the
+    /// weight of component i is atol + rtol max(|y_i - c_i(t)|, |y_new_i - c_i(t_new)|). A
+    /// component that tracks a known, large, moving reference (an absolute position next to
+    /// x_i*(t), an integrator state converging to a polynomial) gives that reference, so
+    /// that rtol acts on the size of what is computed, not on the reference's size. Writes
+    /// all `dim()` entries of `c` and returns true; the default returns false (c = 0, the
+    /// usual weights) and leaves `c` alone.
+    fn tolerance_origin(&self, _t: f64, _c: &mut [f64]) -> bool {
+        false
+    }
 }

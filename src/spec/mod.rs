@@ -191,6 +191,14 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
         Some(n) => settings::design(ctx, n).map(Some),
         None => Some(None),
     };
+    if let (Some(p), Some(sim)) = (&protocol, &simulation) {
+        let delay = top.get("protocol").and_then(|n| match &n.value {
+            Value::Table(t) => t.get("delay"),
+            _ => None,
+        });
+        let tau_max = p.protocol.delay.max();
+        settings::check_horizon(ctx, top.get("simulation"), delay, sim.horizon, tau_max);
+    }
     if let (Some(p), Some(c)) = (&protocol, &certificate) {
         if let Some((psi, node)) = &p.coupling {
             expression::check_coupling(ctx, psi, node, c.coupling_box);

@@ -218,6 +218,79 @@ pub(crate) fn simulation(
     })
 }
 
+/// The horizon against the integrator's resolution of time ([`crate::sim::longest_horizon`]):
+/// past it the steps and the delay's breakpoints fall below the resolution of t, so such a
+/// horizon is refused here rather than by the integrator mid-run. Reported at
+/// `simulation.horizon`, or at `protocol.delay` when the delay is too short for any horizon
+/// (or the horizon is the default).
+pub(crate) fn check_horizon(
+    ctx: &mut Ctx<'_>,
+    simulation: Option<&Node>,
+    delay: Option<&Node>,
+    horizon: f64,
+    tau_max: f64,
+) {
+    use crate::report::numbers::{format_ascii, Rounding};
+    let longest = crate::sim::longest_horizon(tau_max);
+    if longest.is_some_and(|t| horizon <= t) {
+        return;
+    }
+    let resolution = crate::sim::time_resolution(0.0, horizon);
+    let span = crate::sim::DELAY_SPAN;
+    let why = format!(
+        "the integrator resolves time over [0, {}] s to 16 ulps of the horizon, {} s, and the \
+         delay scale ({}) must span at least {span} of those units, else the steps and the \
+         delay's breakpoints fall below the resolution of t",
+        format_ascii(horizon, 3, Rounding::Nearest),
+        format_ascii(resolution, 2, Rounding::Nearest),
+        if tau_max > 0.0 {
+            format!("tau_max = {tau_max} s")
+        } else {
+            "1 s without a delay".to_string()
+        },
+    );
+    let horizon_node = simulation.and_then(|n| match &n.value {
+        Value::Table(t) => t.get("horizon"),
+        _ => None,
+    });
+    match (longest, horizon_node, delay) {
+        (Some(t), Some(n), _) => ctx.error(
+            "simulation.horizon",
+            n,
+            format!(
+                "simulation.horizon = {} s is beyond what the integrator resolves: {why}",
+                format_ascii(horizon, 3, Rounding::Nearest)
+            ),
+            Some(format!(
+                "use a horizon of at most {} s",
+                format_ascii(t, 3, Rounding::Down)
+            )),
+        ),
+        (_, _, Some(n)) => ctx.error(
+            "protocol.delay",
+            n,
+            format!("protocol.delay = {tau_max} s is too short for the integrator: {why}"),
+            Some(match longest {
+                Some(t) => format!(
+                    "use a horizon of at most {} s or a longer delay",
+                    format_ascii(t, 3, Rounding::Down)
+                ),
+                None => format!(
+                    "no horizon works with a delay this short; use a delay of at least {} s",
+                    format_ascii(span * resolution, 2, Rounding::Up)
+                ),
+            }),
+        ),
+        (_, Some(n), None) => ctx.error(
+            "simulation.horizon",
+            n,
+            format!("simulation.horizon is beyond what the integrator resolves: {why}"),
+            None,
+        ),
+        (_, None, None) => {}
+    }
+}
+
 /// `[design]`, optional; its fields have defaults.
 pub(crate) fn design(ctx: &mut Ctx<'_>, node: &Node) -> Option<DesignSettings> {
     let table = ctx.table("design", node, "a table ([design])")?;

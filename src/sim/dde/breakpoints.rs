@@ -19,7 +19,7 @@ pub const MAX_BREAKPOINTS: usize = 2000;
 /// 6 levels (for one delay, the chain xi_{j+1} - tau(xi_{j+1}) = xi_j).
 pub fn breakpoints<S: DdeSystem + ?Sized>(sys: &S, t0: f64, t_end: f64) -> Vec<f64> {
     let mut taus = vec![0.0; sys.delay_count()];
-    let merge = 16.0 * f64::EPSILON * t0.abs().max(t_end.abs()).max(1.0);
+    let merge = super::settings::time_resolution(t0, t_end);
     if sys.constant_delay() {
         sys.delays(t0, &mut taus);
         let mut positive: Vec<f64> = taus

@@ -12,19 +12,33 @@ const MAX_GROWTH: f64 = 10.0;
 const BETA: f64 = 0.04;
 const EXPO1: f64 = 0.2 - 0.75 * BETA;
 
-/// err = sqrt(mean((e_i / (atol + rtol max(|y_i|, |y_new_i|)))^2)).
+/// err = sqrt(mean((e_i / (atol + rtol max(|y_i - c_i|, |y_new_i - c_new_i|)))^2)), with
+/// (c, c_new) the origin of the system's error coordinates at the step's two ends (`None`:
+/// c = c_new = 0).
 pub fn error_norm(
     e: impl Iterator<Item = f64>,
     y: &[f64],
     y_new: &[f64],
+    origin: Option<(&[f64], &[f64])>,
     rtol: f64,
     atol: f64,
 ) -> f64 {
     let mut sum = 0.0;
-    for ((e, y), y_new) in e.zip(y).zip(y_new) {
-        let sk = atol + rtol * y.abs().max(y_new.abs());
-        let q = e / sk;
-        sum += q * q;
+    match origin {
+        None => {
+            for ((e, y), y_new) in e.zip(y).zip(y_new) {
+                let sk = atol + rtol * y.abs().max(y_new.abs());
+                let q = e / sk;
+                sum += q * q;
+            }
+        }
+        Some((c, c_new)) => {
+            for ((((e, y), y_new), c), c_new) in e.zip(y).zip(y_new).zip(c).zip(c_new) {
+                let sk = atol + rtol * (y - c).abs().max((y_new - c_new).abs());
+                let q = e / sk;
+                sum += q * q;
+            }
+        }
     }
     (sum / y.len().max(1) as f64).sqrt()
 }

@@ -62,6 +62,6 @@ mod view;
 
 pub use driver::{integrate, Observer};
 pub use error::SimError;
-pub use settings::{DdeSettings, Stats};
+pub use settings::{longest_horizon, time_resolution, DdeSettings, Stats, DELAY_SPAN};
 pub use step::Integrator;
 pub use view::StepView;

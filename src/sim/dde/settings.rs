@@ -2,6 +2,29 @@
 
 use super::SimError;
 
+/// The integrator's resolution of time over [t0, t_end]: 16 ulps of the time scale,
+/// 16 eps max(|t0|, |t_end|, 1). Times closer than this are the same time (breakpoints are
+/// merged, a delayed argument this close to t0 is at t0) and no step is shorter.
+pub fn time_resolution(t0: f64, t_end: f64) -> f64 {
+    16.0 * f64::EPSILON * t0.abs().max(t_end.abs()).max(1.0)
+}
+
+/// How many units of [`time_resolution`] the delay scale must span.
+pub const DELAY_SPAN: f64 = 1024.0;
+
+/// The longest t_end (from t0 = 0) the integrator resolves for a system whose largest delay
+/// is `tau_max`: the delay scale s = tau_max (1 s without a delay, the unit the gains are
+/// rates in) must span [`DELAY_SPAN`] units of the time resolution, s >= 1024 * 16 eps T.
+/// Below that the breakpoints j tau (j <= 6) and the steps between them are not resolved:
+/// the first breakpoint lies closer than a step may be, or the step the dynamics needs is
+/// below the resolution of t. `None` when no horizon works (tau_max below 1024 * 16 eps s,
+/// about 3.6e-12 s).
+pub fn longest_horizon(tau_max: f64) -> Option<f64> {
+    let scale = if tau_max > 0.0 { tau_max } else { 1.0 };
+    let longest = scale / (DELAY_SPAN * 16.0 * f64::EPSILON);
+    (longest >= 1.0).then_some(longest)
+}
+
 /// Settings of one integration over [t0, t_end].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DdeSettings {

@@ -4,6 +4,7 @@ use super::breakpoints::breakpoints;
 use super::controller::{error_norm, initial_step, Controller};
 use super::history::History;
 use super::tableau::{dense_coefficients, A, C, E};
+use super::settings::{longest_horizon, time_resolution, DELAY_SPAN};
 use super::{DdeSettings, SimError, Stats, StepView};
 use crate::sim::DdeSystem;
 
@@ -117,6 +118,9 @@ pub struct Integrator<'a, S: DdeSystem + ?Sized> {
     landed: bool,
     steps: usize,
     rejected_steps: usize,
+    /// The origin of the system's error coordinates at t and at the end of the step being
+    /// attempted ([`DdeSystem::tolerance_origin`]); `None` when the system has none.
+    origin: Option<[Vec<f64>; 2]>,
 }
 
 impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
@@ -129,8 +133,21 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
         let m = sys.delay_count();
         check_system(dim, delayed, m, sys.max_delay())?;
         let t0 = settings.t0;
-        let scale = settings.t0.abs().max(settings.t_end.abs()).max(1.0);
-        let snap = 16.0 * f64::EPSILON * scale;
+        let snap = time_resolution(settings.t0, settings.t_end);
+        let tau_max = sys.max_delay();
+        let scale = if tau_max > 0.0 { tau_max } else { 1.0 };
+        if DELAY_SPAN * snap > scale {
+            return Err(SimError::Settings(format!(
+                "t_end = {} is beyond the horizon the integrator resolves: time is resolved \
+                 to {snap:e} s there, and the delay scale {scale} s must span {DELAY_SPAN} \
+                 such units{}",
+                settings.t_end,
+                match longest_horizon(tau_max) {
+                    Some(t) => format!(" (a horizon of at most {t:e} s)"),
+                    None => " (no horizon does: the delay is too short)".to_string(),
+                }
+            )));
+        }
         let mut rhs = Rhs {
             sys,
             delayed,
@@ -172,6 +189,10 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             }
         };
         let breakpoints = breakpoints(sys, t0, settings.t_end - snap);
+        let mut c0 = vec![0.0; dim];
+        let origin = sys
+            .tolerance_origin(t0, &mut c0)
+            .then(|| [c0.clone(), c0]);
         Ok(Integrator {
             rhs,
             settings: *settings,
@@ -192,6 +213,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             landed: false,
             steps: 0,
             rejected_steps: 0,
+            origin,
         })
     }
 
@@ -252,6 +274,9 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
                 } else {
                     SimError::StepTooSmall { t: self.t, h }
                 });
+            }
+            if let Some([_, c_new]) = &mut self.origin {
+                self.rhs.sys.tolerance_origin(t_new, c_new);
             }
             self.attempt_with_overlap(h, t_new)?;
             let err = self.error(h);
@@ -320,6 +345,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
                 self.y_sweep.iter().zip(&self.y_new).map(|(a, b)| a - b),
                 &self.y,
                 &self.y_new,
+                self.origin.as_ref().map(|[c, c_new]| (&c[..], &c_new[..])),
                 self.settings.rtol,
                 self.settings.atol,
             );
@@ -383,6 +409,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             e,
             &self.y,
             &self.y_new,
+            self.origin.as_ref().map(|[c, c_new]| (&c[..], &c_new[..])),
             self.settings.rtol,
             self.settings.atol,
         )
@@ -396,6 +423,9 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
         self.t = t_new;
         self.steps += 1;
         self.stepped = true;
+        if let Some([c, c_new]) = &mut self.origin {
+            std::mem::swap(c, c_new);
+        }
         self.landed = landing;
         let coeffs = self.rhs.history.push(self.t_prev, t_new);
         fill_segment(coeffs, self.rhs.delayed, h, &self.y_prev, &self.y, &self.k);

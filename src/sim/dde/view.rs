@@ -1,6 +1,6 @@
 //! What an observer sees of one accepted step.
 
-use super::tableau::{dense_coefficients, dense_eval};
+use super::tableau::{dense_coefficients, dense_eval, E};
 
 /// One accepted step [t_prev, t] with its continuous extension, borrowed from the integrator
 /// until its next step.
@@ -66,5 +66,23 @@ impl StepView<'_> {
             k[0][i], k[1][i], k[2][i], k[3][i], k[4][i], k[5][i], k[6][i],
         ];
         dense_eval(theta, dense_coefficients(h, self.y_prev[i], self.y[i], ki))
+    }
+
+    /// Component i of the step's local error estimate, h sum_j e_j k_j with e = b - b_hat:
+    /// the difference of the 5th- and embedded 4th-order solutions, the estimate the step-size
+    /// controller accepted the step on (it estimates the error of the 4th-order solution, so
+    /// it over-estimates that of the 5th-order one the integrator continues with).
+    ///
+    /// # Panics
+    /// If i is not a component index.
+    pub fn local_error(&self, i: usize) -> f64 {
+        let k = self.k;
+        self.h()
+            * (E[0] * k[0][i]
+                + E[2] * k[2][i]
+                + E[3] * k[3][i]
+                + E[4] * k[4][i]
+                + E[5] * k[5][i]
+                + E[6] * k[6][i])
     }
 }

@@ -72,6 +72,20 @@ impl Disturbed {
             .fold(0.0, |acc, dbar| acc * t + dbar[c])
     }
 
+    /// Component c of the `order`-th derivative of sum_m dbar_{i,m} t^m, by Horner's rule on
+    /// the coefficients m!/(m - order)! dbar_{i,m}.
+    pub(super) fn polynomial_derivative(&self, c: usize, order: usize, t: f64) -> f64 {
+        self.polynomial
+            .iter()
+            .enumerate()
+            .skip(order)
+            .rev()
+            .fold(0.0, |acc, (m, dbar)| {
+                let falling: f64 = ((m - order + 1)..=m).map(|v| v as f64).product();
+                acc * t + falling * dbar[c]
+            })
+    }
+
     /// Component c of d_i(t).
     #[inline]
     pub(super) fn value(&self, c: usize, t: f64) -> f64 {

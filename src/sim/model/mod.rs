@@ -423,6 +423,48 @@ impl DdeSystem for ClosedLoop {
         self.add_disturbances(t, dy);
     }
 
+    /// The error coordinates the tolerance measures: the hand-position model integrates e_i
+    /// already; the unicycle's wheel axis p_i is measured from where it sits when the hand is
+    /// in place, x_i*(t) - l (cos theta_r, sin theta_r), and theta_i from theta_r, the
+    /// leader's heading (0 when the leader stands still). Both models measure r_{i,k} from
+    /// -dbar_i^{(k-1)}(t), where it settles once the polynomial part is rejected (the seed's
+    /// zeta_{i,k} = r_{i,k} + dbar_i^{(k-1)}). So rtol scales with the deviations, not with
+    /// the positions or the ramp's size.
+    fn tolerance_origin(&self, t: f64, c: &mut [f64]) -> bool {
+        let polynomial = self.disturbances.iter().any(|d| !d.polynomial.is_empty());
+        if matches!(self.kind, Kind::HandPosition) && !polynomial {
+            return false;
+        }
+        c.fill(0.0);
+        if let Kind::Unicycle { hand_offset: l } = self.kind {
+            let (vx, vy) = (self.leader_velocity[0], self.leader_velocity[1]);
+            let speed = vx.hypot(vy);
+            let (cos, sin, theta) = if speed > 0.0 {
+                (vx / speed, vy / speed, vy.atan2(vx))
+            } else {
+                (1.0, 0.0, 0.0)
+            };
+            let mut star = [0.0; 2];
+            for i in 0..self.agents {
+                self.desired(t, i, &mut star);
+                let base = i * self.block;
+                c[base] = star[0] - l * cos;
+                c[base + 1] = star[1] - l * sin;
+                c[base + 2] = theta;
+            }
+        }
+        let first = self.first_layer();
+        for d in self.disturbances.iter() {
+            let base = d.agent * self.block + first;
+            for k in 1..=self.q {
+                for comp in 0..self.n {
+                    c[base + (k - 1) * self.n + comp] = -d.polynomial_derivative(comp, k - 1, t);
+                }
+            }
+        }
+        true
+    }
+
     fn history(&self, t: f64, y: &mut [f64]) {
         assert_eq!(y.len(), self.dim(), "history: y must have dim() entries");
         match self.kind {

@@ -1,0 +1,96 @@
+//! The bound (5) check against integration error: its allowance must not hide a genuine
+//! violation. Each test evaluates (5) with constants that do not hold for the simulated
+//! system, by a wide margin, and expects `Violated` beyond the allowance.
+
+use scalecert::certify::{certify, Certificate, CertifyOptions};
+use scalecert::network::Network;
+use scalecert::sim::{simulate, BoundVerdict, SimOptions, Simulation};
+use scalecert::spec::{self, Override, Spec};
+
+fn load(path: &str, sets: &[&str]) -> (Spec, Network, Certificate) {
+    let src = std::fs::read_to_string(path).expect("example exists");
+    let ov: Vec<Override> = sets.iter().map(|s| s.parse().expect("override")).collect();
+    let spec = spec::parse(&src, path, &ov).unwrap_or_else(|d| panic!("{}", d.render(path, &src)));
+    let net = Network::build(&spec.topology).expect("network");
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).expect("certify");
+    (spec, net, cert)
+}
+
+fn run(spec: &Spec, net: &Network, cert: &Certificate) -> Simulation {
+    simulate(spec, net, cert, &SimOptions::from_spec(spec), None).expect("simulation runs")
+}
+
+/// The verdict, and that a violation is resolved: deviation - allowance > bound there.
+fn assert_violated(sim: &Simulation, what: &str) {
+    let b = sim.bound.as_ref().expect("bound applies");
+    assert_eq!(b.verdict, BoundVerdict::Violated, "{what}: {b:?}");
+    assert!(!b.holds, "{what}");
+    let (_, dev, bound) = b.worst;
+    assert!(dev - b.allowance > bound, "{what}: {b:?}");
+    assert!(sim.render().contains("BOUND (5) VIOLATED"), "{what}");
+}
+
+// The seed over its first 20 s (the transient, where the residual's term gamma W and the
+// history term kappa e^{-lambda_hat t} H carry the bound): with the true constants the bound
+// holds there; with either constant 10 times too small it must not.
+
+#[test]
+fn the_seed_keeps_its_bound_over_the_transient() {
+    let (spec, net, cert) = load("examples/seed.toml", &["simulation.horizon=20"]);
+    let sim = run(&spec, &net, &cert);
+    let b = sim.bound.as_ref().expect("bound applies");
+    assert_eq!(b.verdict, BoundVerdict::Holds, "{b:?}");
+}
+
+#[test]
+fn gamma_ten_times_too_small_is_a_violation_of_the_seed() {
+    let (spec, net, mut cert) = load("examples/seed.toml", &["simulation.horizon=20"]);
+    cert.gamma = cert.gamma.map(|g| g / 10.0);
+    assert_violated(&run(&spec, &net, &cert), "gamma / 10");
+}
+
+#[test]
+fn kappa_ten_times_too_small_is_a_violation_of_the_seed() {
+    let (spec, net, mut cert) = load("examples/seed.toml", &["simulation.horizon=20"]);
+    cert.kappa /= 10.0;
+    assert_violated(&run(&spec, &net, &cert), "kappa / 10");
+}
+
+#[test]
+fn a_formation_driven_past_its_limit_violates_the_certified_bound() {
+    // The seed certifies uniformly in N; its certificate says nothing about the seed with the
+    // delayed gains times 40, which C3 rejects and which the delayed loop destabilises
+    // (tests/sim_seed.rs). Evaluated with the seed's constants anyway, the bound must be found
+    // violated: the deviation grows past 1 m while the bound stays near gamma W.
+    let (_, _, seed_cert) = load("examples/seed.toml", &["topology.circles=3"]);
+    assert!(seed_cert.certified());
+    let (spec, net, own) = load(
+        "examples/seed.toml",
+        &[
+            "topology.circles=3",
+            "protocol.delayed_gains=[12.84, 17.44, 8.52]",
+            "simulation.horizon=40",
+        ],
+    );
+    assert!(!own.certified());
+    assert_violated(&run(&spec, &net, &seed_cert), "delayed gains x 40");
+}
+
+#[test]
+fn an_uncertified_run_has_no_allowance_to_hide_behind() {
+    // Without C1-C3 nothing damps the integration error: no resolution is claimed, and (5)
+    // does not apply.
+    let (spec, net, cert) = load(
+        "examples/seed.toml",
+        &[
+            "topology.circles=1",
+            "protocol.delayed_gains=[12.84, 17.44, 8.52]",
+            "simulation.horizon=5",
+        ],
+    );
+    let sim = run(&spec, &net, &cert);
+    assert!(sim.bound.is_err());
+    assert_eq!(sim.final_allowance, None);
+    assert_eq!(sim.max_allowance, None);
+    assert!(sim.render().contains("no integration allowance"));
+}
