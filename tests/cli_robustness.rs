@@ -363,6 +363,12 @@ fn a_horizon_the_integrator_cannot_resolve_is_refused_up_front() {
     let text = seed().replace("delay = 0.33 ", "delay = 1e-300 ");
     let (dir, _) = scratch(&text);
     let err = refused_in(dir.path(), &["simulate", "spec.toml"]);
-    assert!(err.contains("protocol.delay = 1e-300 s is too short"), "{err}");
-    assert!(err.contains("no horizon works with a delay this short"), "{err}");
+    assert!(
+        err.contains("protocol.delay = 1e-300 s is too short"),
+        "{err}"
+    );
+    assert!(
+        err.contains("no horizon works with a delay this short"),
+        "{err}"
+    );
 }

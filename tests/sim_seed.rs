@@ -31,7 +31,10 @@ fn seed_and_reference() -> &'static (Simulation, Simulation) {
     RUNS.get_or_init(|| {
         let (spec, net, cert) = load("examples/seed.toml", &[]);
         assert!(cert.certified());
-        (run(&spec, &net, &cert, 1e-8), run(&spec, &net, &cert, 1e-12))
+        (
+            run(&spec, &net, &cert, 1e-8),
+            run(&spec, &net, &cert, 1e-12),
+        )
     })
 }
 
@@ -104,13 +107,19 @@ fn every_printed_deviation_of_the_seed_is_right_to_one_percent_or_marked_below_r
         );
         // A value the output prints as a number (allowance <= 1% of it) is right to 1%.
         if a_max <= 0.01 * x {
-            assert!((x - x_ref).abs() <= 0.01 * x_ref, "agent {i}: {x:e} vs {x_ref:e}");
+            assert!(
+                (x - x_ref).abs() <= 0.01 * x_ref,
+                "agent {i}: {x:e} vs {x_ref:e}"
+            );
         }
     }
     // The reference resolves the final deviation (its allowance is below 1% of it) and
     // agrees with the independent value quoted in the issue, 6.61e-12 m, to its 3 digits.
     assert!(ref_final <= 0.01 * d_ref, "{d_ref:e} +- {ref_final:e}");
-    assert!((d_ref - 6.61e-12).abs() <= 0.005e-12 + ref_final, "{d_ref:e}");
+    assert!(
+        (d_ref - 6.61e-12).abs() <= 0.005e-12 + ref_final,
+        "{d_ref:e}"
+    );
     // The rtol 1e-8 run prints its final deviation either right to 1% or as "< r" with
     // r >= the true value.
     let text = sim.render();
@@ -126,7 +135,10 @@ fn every_printed_deviation_of_the_seed_is_right_to_one_percent_or_marked_below_r
         assert!(text.contains("below the integrator's resolution"), "{text}");
     }
     let json = sim.to_json();
-    assert_eq!(json["final_deviation_resolution"], serde_json::json!(a_final));
+    assert_eq!(
+        json["final_deviation_resolution"],
+        serde_json::json!(a_final)
+    );
     assert_eq!(
         json["final_deviation_resolved"],
         serde_json::json!(a_final <= 0.01 * d)

@@ -10,8 +10,8 @@ mod sweep;
 mod system;
 
 pub use dde::{
-    integrate, longest_horizon, time_resolution, DdeSettings, Integrator, Observer, SimError, Stats,
-    StepView, DELAY_SPAN,
+    integrate, longest_horizon, time_resolution, DdeSettings, Integrator, Observer, SimError,
+    Stats, StepView, DELAY_SPAN,
 };
 pub use model::{ClosedLoop, ModelError, ModelOptions};
 pub use run::{simulate, BoundCheck, BoundVerdict, RunError, SimOptions, Simulation, Trajectory};

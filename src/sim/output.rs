@@ -90,7 +90,9 @@ impl Simulation {
             shown(self.final_deviation, self.final_allowance, 3)
         );
         let mut below = !self.max_allowance.is_none_or(|a| resolved(peak, a))
-            || !self.final_allowance.is_none_or(|a| resolved(self.final_deviation, a));
+            || !self
+                .final_allowance
+                .is_none_or(|a| resolved(self.final_deviation, a));
         if let Some(pc) = &self.max_deviation_per_circle {
             let _ = writeln!(
                 s,

@@ -3,8 +3,8 @@
 use super::breakpoints::breakpoints;
 use super::controller::{error_norm, initial_step, Controller};
 use super::history::History;
-use super::tableau::{dense_coefficients, A, C, E};
 use super::settings::{longest_horizon, time_resolution, DELAY_SPAN};
+use super::tableau::{dense_coefficients, A, C, E};
 use super::{DdeSettings, SimError, Stats, StepView};
 use crate::sim::DdeSystem;
 
@@ -190,9 +190,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
         };
         let breakpoints = breakpoints(sys, t0, settings.t_end - snap);
         let mut c0 = vec![0.0; dim];
-        let origin = sys
-            .tolerance_origin(t0, &mut c0)
-            .then(|| [c0.clone(), c0]);
+        let origin = sys.tolerance_origin(t0, &mut c0).then(|| [c0.clone(), c0]);
         Ok(Integrator {
             rhs,
             settings: *settings,
