@@ -42,18 +42,15 @@ fn the_seed_keeps_its_bound_over_the_transient() {
     assert_eq!(b.verdict, BoundVerdict::Holds, "{b:?}");
 }
 
+// Measured: the seed's bound is loose (tightness 0.005), so gamma / 10 alone (tightness 0.13)
+// or kappa / 10 alone (0.049) still hold; kappa and gamma both / 100 put the bound near
+// 0.0043 m at t = 3.9 s against a deviation of 0.055 m.
 #[test]
-fn gamma_ten_times_too_small_is_a_violation_of_the_seed() {
+fn kappa_and_gamma_a_hundred_times_too_small_are_a_violation_of_the_seed() {
     let (spec, net, mut cert) = load("examples/seed.toml", &["simulation.horizon=20"]);
-    cert.gamma = cert.gamma.map(|g| g / 10.0);
-    assert_violated(&run(&spec, &net, &cert), "gamma / 10");
-}
-
-#[test]
-fn kappa_ten_times_too_small_is_a_violation_of_the_seed() {
-    let (spec, net, mut cert) = load("examples/seed.toml", &["simulation.horizon=20"]);
-    cert.kappa /= 10.0;
-    assert_violated(&run(&spec, &net, &cert), "kappa / 10");
+    cert.gamma = cert.gamma.map(|g| g / 100.0);
+    cert.kappa /= 100.0;
+    assert_violated(&run(&spec, &net, &cert), "kappa, gamma / 100");
 }
 
 #[test]
