@@ -1,7 +1,7 @@
 //! Every bound `certify` prints in its text output is rounded to its safe side: lower bounds
 //! (sigma_bar, margin, lambda_hat) print a decimal <= the certificate's double, upper bounds
 //! (sigma_under, kappa, gamma, the C2_i / C3_i table, the slope range's upper end) a decimal
-//! >= it. The double is read from `certify --json` (serde_json's float_roundtrip: the JSON
+//! at least it. The double is read from `certify --json` (serde_json's float_roundtrip: the JSON
 //! number parses to exactly the double); both sides are compared as exact rationals.
 
 use assert_cmd::Command;

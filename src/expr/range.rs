@@ -138,7 +138,7 @@ impl Side {
     }
 
     /// The part of D covered by [u_lo, u_hi], or `None` when it holds no point of D.
-    fn to_x(&self, u: Interval) -> Option<Interval> {
+    fn covered(&self, u: Interval) -> Option<Interval> {
         if !self.compact {
             return Some(u);
         }
@@ -207,7 +207,7 @@ impl Boxes<'_> {
         self.sides
             .iter()
             .zip(&b.u)
-            .map(|(s, u)| s.to_x(*u))
+            .map(|(s, u)| s.covered(*u))
             .collect()
     }
 

@@ -181,7 +181,7 @@ impl Interval {
         let mut left = k.clamp(-4200, 4200);
         while left != 0 {
             let step = left.clamp(-1000, 1000);
-            out = out * Interval::point(2f64.powi(step));
+            out *= Interval::point(2f64.powi(step));
             left -= step;
         }
         out

@@ -244,7 +244,7 @@ pub(crate) fn check_horizon(
         format_ascii(horizon, 3, Rounding::Nearest),
         format_ascii(resolution, 2, Rounding::Nearest),
         if tau_max > 0.0 {
-            format!("tau_max = {tau_max} s")
+            format!("tau_max = {} s", super::expression::num(tau_max))
         } else {
             "1 s without a delay".to_string()
         },
@@ -269,7 +269,10 @@ pub(crate) fn check_horizon(
         (_, _, Some(n)) => ctx.error(
             "protocol.delay",
             n,
-            format!("protocol.delay = {tau_max} s is too short for the integrator: {why}"),
+            format!(
+                "protocol.delay = {} s is too short for the integrator: {why}",
+                super::expression::num(tau_max)
+            ),
             Some(match longest {
                 Some(t) => format!(
                     "use a horizon of at most {} s or a longer delay",
