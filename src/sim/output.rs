@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 
 /// Significant digits, rounded up: the printed decimal is >= x.
 fn up(x: f64, digits: usize) -> String {
-    crate::report::numbers::format_ascii(x, digits, crate::report::numbers::Rounding::Up)
+    crate::numfmt::format(x, digits, crate::numfmt::Rounding::Up)
 }
 
 /// Whether `v`, known to within the allowance `a`, is right to 1%.

@@ -230,7 +230,7 @@ pub(crate) fn check_horizon(
     horizon: f64,
     tau_max: f64,
 ) {
-    use crate::report::numbers::{format_ascii, Rounding};
+    use crate::numfmt::{format as format_ascii, Rounding};
     let longest = crate::sim::longest_horizon(tau_max);
     if longest.is_some_and(|t| horizon <= t) {
         return;
