@@ -10,6 +10,7 @@
 mod centered;
 mod evaluate;
 mod explicit;
+pub mod headroom;
 mod rate;
 mod report;
 mod search;

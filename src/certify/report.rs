@@ -111,6 +111,8 @@ pub struct Certificate {
     pub search: Option<SearchReport>,
     pub coupling: String,
     pub topology: String,
+    /// The headroom of the delayed coupling, when it was computed (`certify` computes it).
+    pub headroom: Option<super::headroom::Headroom>,
 }
 
 impl Certificate {
@@ -251,6 +253,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             search: search.clone(),
             coupling: inp.spec.protocol.coupling.to_string(),
             topology: topology_text(inp.spec),
+            headroom: None,
         }
     };
     let ev = match &inp.rigorous {
@@ -422,7 +425,7 @@ impl Certificate {
             Objective::Margin => "margin",
             Objective::Rate => "rate",
         };
-        json!({
+        let mut v = json!({
             "name": self.name,
             "certified": self.certified(),
             "verdict": verdict,
@@ -468,7 +471,9 @@ impl Certificate {
                 "optimality_gap": opt(s.gap),
                 "complete": s.complete,
             })),
-        })
+        });
+        self.headroom.iter().for_each(|h| h.add_json(&mut v));
+        v
     }
 
     /// The human summary `certify` prints: a short table and the verdict.
@@ -614,6 +619,7 @@ impl Certificate {
                 let _ = writeln!(s, "INCONCLUSIVE: {reason}");
             }
         }
+        s.extend(self.headroom.as_ref().map(|h| h.render()));
         s
     }
 }

@@ -136,11 +136,45 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
         opts.transform = args::parse_transform(t)
             .map_err(|e| input_error(format!("error: --transform {t}: {e}")))?;
     }
-    let cert = certify(&spec, &net, &opts).map_err(|e| input_error(format!("error: {e}")))?;
+    let mut cert = certify(&spec, &net, &opts).map_err(|e| input_error(format!("error: {e}")))?;
+    let start = cert.transform.clone();
+    cert.headroom = Some(
+        crate::certify::headroom::headroom(&spec, &net, &opts, &start)
+            .map_err(|e| input_error(format!("error: {e}")))?,
+    );
+    // The commands the hints print reproduce this run: --norm and --transform as overrides.
+    let mut sets = a.set.clone();
+    if let Some(n) = a.norm {
+        sets.push(match crate::spec::Norm::from(n) {
+            crate::spec::Norm::Inf => "certificate.norm=\"inf\"".to_string(),
+            other => format!("certificate.norm={}", other.as_str()),
+        });
+    }
+    if a.transform.is_some() {
+        sets.push(match &opts.transform {
+            crate::spec::TransformChoice::Auto => "certificate.transform=\"auto\"".to_string(),
+            crate::spec::TransformChoice::Fixed(v) => format!(
+                "certificate.transform=[{}]",
+                v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ")
+            ),
+        });
+    }
+    let spec_arg = a.spec.display().to_string();
+    let inv = crate::design::hints::Invocation {
+        spec_arg: &spec_arg,
+        sets: &sets,
+    };
+    let hints =
+        crate::design::hints::certify_hints(&spec, &net, &opts, &cert, cert.headroom.as_ref(), &inv);
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&cert.to_json())?);
+        let mut v = cert.to_json();
+        v["hints"] = serde_json::json!(hints);
+        println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print!("{}", cert.render(&opts.transform));
+        for h in &hints {
+            println!("  what would help: {h}");
+        }
     }
     Ok(if cert.certified() { EXIT_OK } else { EXIT_FAIL })
 }
@@ -155,14 +189,18 @@ fn run_design(a: args::DesignArgs) -> Result<u8> {
         Err(crate::design::DesignError::Certify(e)) => {
             return Err(input_error(format!("error: {e}")))
         }
-        Err(e @ crate::design::DesignError::Infeasible { .. }) => {
+        Err(
+            e @ (crate::design::DesignError::Infeasible { .. }
+            | crate::design::DesignError::Obstructed(_)),
+        ) => {
             if a.json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&serde_json::json!({
-                        "feasible": false, "message": e.to_string(),
-                    }))?
-                );
+                let mut v = serde_json::json!({
+                    "feasible": false, "message": e.to_string(),
+                });
+                if let crate::design::DesignError::Obstructed(o) = &e {
+                    v["obstruction"] = o.to_json();
+                }
+                println!("{}", serde_json::to_string_pretty(&v)?);
             }
             eprintln!("{spec_name}: INFEASIBLE: {e}", spec_name = spec.name);
             return Ok(EXIT_FAIL);

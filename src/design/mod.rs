@@ -6,9 +6,12 @@
 //! floating point left it a hair outside, moved towards the most robust gains at the same T
 //! until the certificate holds with the requested margin.
 
+pub mod hints;
 pub mod model;
+pub mod obstruction;
 pub mod output;
 pub mod solve;
+pub mod warnings;
 
 use crate::certify::{certify, problem, Certificate, CertifyError, CertifyOptions};
 use crate::network::Network;
@@ -33,6 +36,9 @@ pub struct Design {
     /// towards the interior (0 = the convex optimum itself certified).
     pub evaluations: usize,
     pub backoff: f64,
+    /// Why the optimum may be vacuous (margin at its floor with a huge gamma, no delayed
+    /// coupling left).
+    pub warnings: Vec<warnings::Warning>,
 }
 
 /// Why there is no design.
@@ -51,6 +57,9 @@ pub enum DesignError {
         q: usize,
         evaluations: usize,
     },
+    /// An agent class fails C2 for every design with the free gains (proven in closed form).
+    #[error("{}", .0.message())]
+    Obstructed(obstruction::Obstruction),
     #[error("the best design found does not certify rigorously even after backing off to the most robust gains at its transform (margin {margin:e}); this should not happen, please report it")]
     NotCertified { margin: f64 },
 }
@@ -230,6 +239,9 @@ pub fn design(
         ));
     }
     let (prob, _) = problem(spec, net, spec.certificate.norm)?;
+    if let Some(o) = obstruction::find(&prob, net, &st.free) {
+        return Err(DesignError::Obstructed(o));
+    }
     let layout = Layout::new(&prob.gains, &st.free);
     let coupling_vars: Vec<usize> = layout
         .vars
@@ -346,7 +358,7 @@ pub fn design(
                 DesignObjective::Margin => cert.margin,
                 DesignObjective::Gain => cert.gamma.unwrap_or(f64::INFINITY),
             };
-            return Ok(Design {
+            let mut d = Design {
                 objective,
                 settings: st,
                 spec: candidate,
@@ -355,7 +367,10 @@ pub fn design(
                 certificate: cert,
                 evaluations,
                 backoff: theta,
-            });
+                warnings: Vec::new(),
+            };
+            d.warnings = warnings::check(&d);
+            return Ok(d);
         }
     }
     Err(DesignError::NotCertified {

@@ -13,6 +13,15 @@ fn objective_name(o: DesignObjective) -> &'static str {
     }
 }
 
+/// The name of a gain vector in design.free.
+pub fn gain_name(k: GainKind) -> &'static str {
+    match k {
+        GainKind::Leader => "leader",
+        GainKind::Delayed => "delayed",
+        GainKind::Instant => "instant",
+    }
+}
+
 impl Design {
     /// The object of `design --json`.
     pub fn to_json(&self) -> Value {
@@ -30,6 +39,7 @@ impl Design {
             "transform_box": self.settings.transform_box,
             "transforms_evaluated": self.evaluations,
             "backoff": self.backoff,
+            "warnings": self.warnings.iter().map(|w| json!({ "kind": w.kind(), "message": w.message() })).collect::<Vec<_>>(),
             "certificate": self.certificate.to_json(),
         })
     }
@@ -69,6 +79,9 @@ impl Design {
             c.margin,
             c.gamma.map_or("-".to_string(), |g| format!("{g:.6}"))
         );
+        for w in &self.warnings {
+            let _ = writeln!(s, "WARNING: {}", w.message());
+        }
         s
     }
 
