@@ -133,8 +133,12 @@ fn check_json_agrees_with_certify_and_sweep() {
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     // The uniform certificate is `certify --json` of the spec, and the explicit check of the
     // spec's own instance (10 circles) is the one `certify` runs.
-    let cert: serde_json::Value =
+    // `certify` adds what the gate does not compute: the headroom and the hints.
+    let mut cert: serde_json::Value =
         serde_json::from_str(&scalecert(&["certify", SEED, "--json"]).stdout).unwrap();
+    for key in ["delayed_scale", "delayed_scale_tight", "hints"] {
+        assert!(cert.as_object_mut().unwrap().remove(key).is_some(), "{key}");
+    }
     assert_eq!(v["certificate"], cert);
     let inst = v["instances"].as_array().unwrap();
     assert_eq!(inst.len(), 10);

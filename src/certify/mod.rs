@@ -10,6 +10,7 @@
 mod centered;
 mod evaluate;
 mod explicit;
+pub mod headroom;
 mod rate;
 mod report;
 mod search;
@@ -20,8 +21,8 @@ pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Prob
 pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
 pub use rate::{lambda_approx, lambda_lower, lambda_upper};
 pub use report::{
-    Certificate, ClassReport, ConditionReport, Failure, PolynomialCheck, SearchClaim, SearchReport,
-    Verdict,
+    Certificate, ClassReport, Condition, ConditionReport, Failure, PolynomialCheck, SearchClaim,
+    SearchReport, Verdict,
 };
 pub use search::{score, score_lower, search, Score, SearchOutcome, SearchSettings};
 pub use transform::{t_inverse, t_matrix};

@@ -194,6 +194,8 @@ pub struct Certificate {
     pub topology: String,
     /// Whether the layers reject the spec's polynomial disturbances (independent of C1-C3).
     pub polynomial: PolynomialCheck,
+    /// The headroom of the delayed coupling, when it was computed (`certify` computes it).
+    pub headroom: Option<super::headroom::Headroom>,
 }
 
 impl Certificate {
@@ -346,6 +348,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             coupling: inp.spec.protocol.coupling.to_string(),
             topology: topology_text(inp.spec),
             polynomial: PolynomialCheck::of(inp.spec),
+            headroom: None,
         }
     };
     let ev = match &inp.rigorous {
@@ -544,7 +547,7 @@ impl Certificate {
             Objective::Margin => "margin",
             Objective::Rate => "rate",
         };
-        json!({
+        let mut v = json!({
             "name": self.name,
             "certified": self.certified(),
             "verdict": verdict,
@@ -592,7 +595,9 @@ impl Certificate {
                 "optimality_gap": opt(s.gap),
                 "complete": s.complete,
             })),
-        })
+        });
+        self.headroom.iter().for_each(|h| h.add_json(&mut v));
+        v
     }
 
     /// The human summary `certify` prints: a short table and the verdict.
@@ -769,6 +774,7 @@ impl Certificate {
             };
             let _ = writeln!(s, "{head}: {text}.");
         }
+        s.extend(self.headroom.as_ref().map(|h| h.render()));
         s
     }
 }

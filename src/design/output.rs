@@ -14,6 +14,15 @@ fn objective_name(o: DesignObjective) -> &'static str {
     }
 }
 
+/// The name of a gain vector in design.free.
+pub fn gain_name(k: GainKind) -> &'static str {
+    match k {
+        GainKind::Leader => "leader",
+        GainKind::Delayed => "delayed",
+        GainKind::Instant => "instant",
+    }
+}
+
 impl Design {
     /// The object of `design --json`.
     pub fn to_json(&self) -> Value {
@@ -31,6 +40,7 @@ impl Design {
             "transform_box": self.settings.transform_box,
             "transforms_evaluated": self.evaluations,
             "backoff": self.backoff,
+            "warnings": self.warnings.iter().map(|w| json!({ "kind": w.kind(), "message": w.message() })).collect::<Vec<_>>(),
             "certificate": self.certificate.to_json(),
         })
     }
@@ -76,6 +86,9 @@ impl Design {
             numfmt::lower(c.margin),
             c.gamma.map_or("-".to_string(), numfmt::upper)
         );
+        for w in &self.warnings {
+            let _ = writeln!(s, "WARNING: {}", w.message());
+        }
         s
     }
 
