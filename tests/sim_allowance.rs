@@ -42,15 +42,60 @@ fn the_seed_keeps_its_bound_over_the_transient() {
     assert_eq!(b.verdict, BoundVerdict::Holds, "{b:?}");
 }
 
-// Measured: the seed's bound is loose (tightness 0.005), so gamma / 10 alone (tightness 0.13)
-// or kappa / 10 alone (0.049) still hold; kappa and gamma both / 100 put the bound near
-// 0.0043 m at t = 3.9 s against a deviation of 0.055 m.
+// Measured on the seed as bundled (at formation at t <= 0, the residual drives it): its
+// tightness is 0.039, the gamma W term carries the bound, and a trajectory that stays at 4%
+// of the bound also stays below a tenth of it: gamma / 10 alone gives tightness 0.13, kappa
+// and gamma both / 10 give 0.39, both true statements about this run, not violations.
+// Kappa and gamma both / 100 put the bound near 0.0043 m at t = 3.9 s against a deviation of
+// 0.055 m.
 #[test]
 fn kappa_and_gamma_a_hundred_times_too_small_are_a_violation_of_the_seed() {
     let (spec, net, mut cert) = load("examples/seed.toml", &["simulation.horizon=20"]);
     cert.gamma = cert.gamma.map(|g| g / 100.0);
     cert.kappa /= 100.0;
     assert_violated(&run(&spec, &net, &cert), "kappa, gamma / 100");
+}
+
+// The kappa e^{-lambda_hat t} H term carries the bound when the seed starts away from its
+// formation: agent 0 displaced by 10 m (tightness 0.20 with the true constants, measured).
+// kappa ten times too small, gamma kept, puts the bound at 6.0 m against the 10 m deviation
+// at t = 0 (tightness 1.66); with gamma = kappa / margin ten times too small as well, a 2 m
+// displacement suffices (bound 1.15 m, tightness 1.74).
+#[test]
+fn kappa_ten_times_too_small_is_a_violation_of_the_displaced_seed() {
+    let (spec, net, cert) = load(
+        "examples/seed.toml",
+        &[
+            "simulation.horizon=20",
+            "simulation.offsets=[{ agent = 0, value = [10.0, 0.0] }]",
+        ],
+    );
+    let sim = run(&spec, &net, &cert);
+    let b = sim.bound.as_ref().expect("bound applies");
+    assert_eq!(b.verdict, BoundVerdict::Holds, "true constants: {b:?}");
+    let mut wrong = cert.clone();
+    wrong.kappa /= 10.0;
+    assert_violated(&run(&spec, &net, &wrong), "kappa / 10, 10 m offset");
+}
+
+#[test]
+fn kappa_and_gamma_ten_times_too_small_are_a_violation_of_the_displaced_seed() {
+    let (spec, net, cert) = load(
+        "examples/seed.toml",
+        &[
+            "simulation.horizon=20",
+            "simulation.offsets=[{ agent = 0, value = [2.0, 0.0] }]",
+        ],
+    );
+    let sim = run(&spec, &net, &cert);
+    assert_eq!(
+        sim.bound.as_ref().expect("bound applies").verdict,
+        BoundVerdict::Holds
+    );
+    let mut wrong = cert.clone();
+    wrong.kappa /= 10.0;
+    wrong.gamma = wrong.gamma.map(|g| g / 10.0);
+    assert_violated(&run(&spec, &net, &wrong), "kappa, gamma / 10, 2 m offset");
 }
 
 #[test]
@@ -91,3 +136,4 @@ fn an_uncertified_run_has_no_allowance_to_hide_behind() {
     assert_eq!(sim.max_allowance, None);
     assert!(sim.render().contains("no integration allowance"));
 }
+
