@@ -12,6 +12,9 @@
 //! every polynomial part has degree < q: then zeta_q' carries no polynomial remainder.
 //! H_zeta and W are rigorous upper bounds by interval evaluation (W on 4,096 pieces of
 //! [t0, T]); the history of the closed loop is constant (offsets, r = 0).
+//! The offsets and polynomial coefficients are the spec's doubles, not enclosures of its
+//! decimals: (5) is checked against the simulated trajectory, and the simulation integrates
+//! exactly those doubles.
 
 use crate::certify::Certificate;
 use crate::expr::Expr;
@@ -124,17 +127,11 @@ pub fn terms(
     let mut h_zeta = 0.0_f64;
     let mut w = 0.0_f64;
     for d in disturbances {
-        let degree = d
-            .polynomial
-            .iter()
-            .rposition(|v| v.iter().any(|&c| c != 0.0))
-            .map_or(0, |m| m + 1);
-        // `degree` counts coefficients up to the last non-zero one: q layers reject
-        // polynomials of degree < q, i.e. at most q coefficients.
-        if degree > layers {
+        let degree = crate::spec::polynomial_degree(d.polynomial);
+        if let Some(degree) = degree.filter(|_| !crate::spec::layers_reject(layers, degree)) {
             return Err(NotApplicable::PolynomialDegree {
                 agent: d.agent,
-                degree: degree - 1,
+                degree,
                 layers,
             });
         }

@@ -139,10 +139,16 @@ impl Disturbance {
     /// The degree of the polynomial part dbar_i(t): the largest power with a non-zero
     /// coefficient, `None` when every coefficient is zero (or none is given).
     pub fn degree(&self) -> Option<usize> {
-        self.polynomial
-            .iter()
-            .rposition(|v| v.iter().any(|&c| c != 0.0))
+        polynomial_degree(&self.polynomial)
     }
+}
+
+/// The degree of a polynomial given by one coefficient vector per power of t: the largest
+/// power with a non-zero coefficient, `None` when every coefficient is zero.
+pub fn polynomial_degree(coefficients: &[Vec<f64>]) -> Option<usize> {
+    coefficients
+        .iter()
+        .rposition(|v| v.iter().any(|&c| c != 0.0))
 }
 
 /// Whether q integral layers reject a polynomial disturbance of this degree: q layers reject
