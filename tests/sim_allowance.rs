@@ -136,4 +136,3 @@ fn an_uncertified_run_has_no_allowance_to_hide_behind() {
     assert_eq!(sim.max_allowance, None);
     assert!(sim.render().contains("no integration allowance"));
 }
-

@@ -20,7 +20,7 @@ use crate::fields::Fields;
 use crate::interval::Interval;
 use crate::network::Network;
 use crate::numfmt::{self, Rounding};
-use crate::sim::{conclude, instance, simulate, SimOptions, Sweep, SweepRun};
+use crate::sim::{conclude, instance, simulate, Amplification, SimOptions, Sweep, SweepRun};
 use crate::spec::{Spec, TopologyKind};
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -456,25 +456,42 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
 /// The sweep's amplification rule as an outcome.
 fn amplification_outcome(check: &str, s: &Sweep) -> Outcome {
     let per = &s.per_circle_max;
-    match s.amplification {
-        Some((near, far)) => Outcome::new(
+    let res = &s.per_circle_resolution;
+    let tol = format!(
+        "the relative tolerance {:e} and the integration allowances",
+        crate::sim::REL_TOL
+    );
+    match s.verdict {
+        Amplification::Amplified { near, far } => Outcome::new(
             check,
             Status::Failed,
             "amplification",
             format!(
-                "circle {far} reaches {:.6e}, more than the nearer circle {near} ({:.6e}), beyond the relative tolerance {:e}",
+                "circle {far} reaches {:.6e} (allowance {:.1e}), more than the nearer circle {near} ({:.6e}, allowance {:.1e}), beyond {tol}",
                 per[far - 1],
+                res[far - 1],
                 per[near - 1],
-                crate::sim::REL_TOL
+                res[near - 1],
             ),
         ),
-        None => Outcome::new(
+        Amplification::BelowResolution { near, far } => Outcome::new(
+            check,
+            Status::Passed,
+            "",
+            format!(
+                "no circle exceeds a nearer one beyond {tol}; below the integrator's resolution: circle {far} ({:.3e}) against the nearer circle {near} ({:.3e}) is within the allowance {:.1e}",
+                per[far - 1],
+                per[near - 1],
+                res[far - 1].max(res[near - 1]),
+            ),
+        ),
+        Amplification::NotAmplified => Outcome::new(
             check,
             Status::Passed,
             "",
             match (per.first(), per.last()) {
                 (Some(a), Some(b)) if per.len() > 1 => format!(
-                    "no circle exceeds a nearer one: {a:.3e} on circle 1 to {b:.3e} on circle {}",
+                    "no circle exceeds a nearer one beyond {tol}: {a:.3e} on circle 1 to {b:.3e} on circle {}",
                     per.len()
                 ),
                 (Some(a), _) => format!("one circle: {a:.3e}"),
@@ -809,6 +826,7 @@ mod tests {
                 max_deviation_per_circle: vec![0.1 + 0.2, 1e-300, f64::INFINITY],
                 disturbed_circles: vec![1],
                 bound_holds: false,
+                resolution: Some(0.1 + 0.7),
                 steps: 7,
                 rhs_evaluations: 42,
             }),

@@ -6,6 +6,7 @@ use super::analysis::Analysis;
 use super::document::{Drawn, Provenance, Skipped};
 use super::numbers::{format, Rounding};
 use crate::certify::{SearchClaim, Verdict};
+use crate::sim::Amplification;
 use serde::Serialize;
 use serde_json::{json, Value};
 
@@ -125,11 +126,40 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
         "per-circle" => {
             let sw = a.sweep.as_ref();
             let vals = sw.map(|s| s.per_circle_max.clone()).unwrap_or_default();
-            let first = vals.first().copied().unwrap_or(f64::NAN);
-            let last = vals.last().copied().unwrap_or(f64::NAN);
-            let verdict = match sw {
-                Some(s) if s.amplified => "The deviation grows away from the disturbance: amplification.",
-                _ => "The deviation decreases away from the disturbed circle: the residual disturbance is not amplified.",
+            let res = sw
+                .map(|s| s.per_circle_resolution.clone())
+                .unwrap_or_default();
+            // A maximum the integrator does not resolve to 1% is quoted as the upper end of
+            // its allowance, "below v".
+            let value = |k: usize, digits: usize| match (vals.get(k), res.get(k)) {
+                (Some(&v), Some(&a)) if a > 0.01 * v => format!(
+                    "below {}",
+                    format(crate::interval::add_up(v, a), 2, Rounding::Up)
+                ),
+                (Some(&v), _) => near(v, digits),
+                _ => near(f64::NAN, digits),
+            };
+            let last_k = vals.len().saturating_sub(1);
+            let (first, last) = (value(0, 3), value(last_k, 3));
+            let (first2, last2) = (value(0, 2), value(last_k, 2));
+            let resolved = vals
+                .iter()
+                .zip(&res)
+                .take_while(|(&v, &a)| a <= 0.01 * v)
+                .count();
+            let verdict = match sw.map(|s| s.verdict) {
+                Some(Amplification::Amplified { .. }) => "The deviation grows away from the disturbance: amplification.".to_string(),
+                Some(Amplification::BelowResolution { .. }) => format!(
+                    "The deviation decreases away from the disturbed circle where the integrator \
+                     resolves it to 1% ({}) and nowhere grows beyond the integration allowance; \
+                     farther out the run cannot tell.",
+                    match resolved {
+                        0 => "on no circle".to_string(),
+                        1 => "circle 1".to_string(),
+                        n => format!("circles 1 to {n}"),
+                    }
+                ),
+                _ => "The deviation decreases away from the disturbed circle: the residual disturbance is not amplified.".to_string(),
             };
             (
                 "Maximum deviation on each circle".into(),
@@ -138,16 +168,16 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                      1 to {} circles (log scale), from {} m on circle 1 to {} m on circle {}. \
                      {verdict} Compare Fig. 3 of the seed paper.",
                     vals.len(),
-                    near(first, 3),
-                    near(last, 3),
+                    first,
+                    last,
                     vals.len()
                 ),
                 format!(
                     "Line plot on a log scale of the maximum deviation against the circle \
                      index 1 to {}, falling from {} to {} metres.",
                     vals.len(),
-                    near(first, 2),
-                    near(last, 2)
+                    first2,
+                    last2
                 ),
             )
         }
@@ -446,6 +476,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
             "from": s.circles.first().copied().unwrap_or(0),
             "to": s.circles.last().copied().unwrap_or(0),
             "amplified": s.amplified,
+            "below_resolution": matches!(s.verdict, Amplification::BelowResolution { .. }),
             "bound_holds": s.bound_holds,
             "per_circle": s.per_circle_max.iter().enumerate().map(|(k, x)| json!({ "circle": k + 1, "value": near(*x, 4) })).collect::<Vec<_>>(),
         })

@@ -16,6 +16,7 @@ pub use dde::{
 pub use model::{ClosedLoop, ModelError, ModelOptions};
 pub use run::{simulate, BoundCheck, BoundVerdict, RunError, SimOptions, Simulation, Trajectory};
 pub use sweep::{
-    conclude, instance, simulate_instances, sweep, Sweep, SweepError, SweepRun, ABS_TOL, REL_TOL,
+    conclude, instance, simulate_instances, sweep, Amplification, Sweep, SweepError, SweepRun,
+    ABS_TOL, REL_TOL,
 };
 pub use system::DdeSystem;

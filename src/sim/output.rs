@@ -2,7 +2,7 @@
 //! writes them).
 
 use super::run::{BoundVerdict, Simulation};
-use super::sweep::{Sweep, SweepRun};
+use super::sweep::{Amplification, Sweep, SweepRun};
 use crate::fields::Fields;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -199,6 +199,7 @@ impl SweepRun {
             "max_deviation_per_circle": self.max_deviation_per_circle.iter().map(|&x| num(x)).collect::<Vec<_>>(),
             "disturbed_circles": self.disturbed_circles,
             "bound_holds": self.bound_holds,
+            "resolution": self.resolution.map(num),
             "steps": self.steps,
             "rhs_evaluations": self.rhs_evaluations,
         })
@@ -224,6 +225,13 @@ impl SweepRun {
             max_deviation_per_circle: per,
             disturbed_circles: f.counts("disturbed_circles")?,
             bound_holds: f.flag("bound_holds")?,
+            resolution: match f.get("resolution")? {
+                Value::Null => None,
+                x => Some(
+                    x.as_f64()
+                        .ok_or_else(|| "`resolution` must be a number or null".to_string())?,
+                ),
+            },
             steps: f.count("steps")?,
             rhs_evaluations: f.count("rhs_evaluations")?,
         })
@@ -236,8 +244,14 @@ impl Sweep {
         json!({
             "circles": self.circles,
             "per_circle_max": self.per_circle_max.iter().map(|&x| num(x)).collect::<Vec<_>>(),
+            "per_circle_resolution": self.per_circle_resolution.iter().map(|&x| num(x)).collect::<Vec<_>>(),
             "amplified": self.amplified,
             "amplification": self.amplification.map(|(near, far)| json!({ "nearer_circle": near, "farther_circle": far })),
+            "amplification_verdict": self.verdict.as_str(),
+            "unresolved": match self.verdict {
+                Amplification::BelowResolution { near, far } => json!({ "nearer_circle": near, "farther_circle": far }),
+                _ => Value::Null,
+            },
             "bound_holds": self.bound_holds,
             "tolerance": { "relative": super::sweep::REL_TOL, "absolute": super::sweep::ABS_TOL },
             "runs": self.runs.iter().map(SweepRun::to_json).collect::<Vec<_>>(),
@@ -252,18 +266,46 @@ impl Sweep {
             self.circles.first().unwrap_or(&0),
             self.circles.last().unwrap_or(&0)
         );
-        for (c, v) in self.per_circle_max.iter().enumerate() {
-            let _ = writeln!(s, "  circle {:>3}: {v:.6e}", c + 1);
+        let res = |c: usize| self.per_circle_resolution.get(c).copied();
+        for (c, &v) in self.per_circle_max.iter().enumerate() {
+            let _ = writeln!(s, "  circle {:>3}: {}", c + 1, shown(v, res(c), 6));
         }
-        match self.amplification {
-            Some((near, far)) => {
+        let largest = self
+            .per_circle_resolution
+            .iter()
+            .fold(0.0_f64, |m, &a| m.max(a));
+        if (0..self.per_circle_max.len())
+            .any(|c| !resolved(self.per_circle_max[c], res(c).unwrap_or(0.0)))
+        {
+            let _ = writeln!(
+                s,
+                "  values marked < are below the integrator's resolution (not right to 1%): the integration allowance is up to {} m",
+                up(largest, 2)
+            );
+        }
+        let tol = format!(
+            "relative tolerance {:e}, absolute {:e}, and each circle's integration allowance",
+            super::sweep::REL_TOL,
+            super::sweep::ABS_TOL
+        );
+        match self.verdict {
+            Amplification::Amplified { near, far } => {
                 let _ = writeln!(
                     s,
-                    "AMPLIFIED: circle {far} has a larger maximum than the nearer circle {near}"
+                    "AMPLIFIED: circle {far} has a larger maximum than the nearer circle {near}, beyond the {tol}"
                 );
             }
-            None => {
-                let _ = writeln!(s, "NOT AMPLIFIED: no circle exceeds a circle nearer the disturbance (relative tolerance {:e})", super::sweep::REL_TOL);
+            Amplification::BelowResolution { near, far } => {
+                let _ = writeln!(
+                    s,
+                    "NOT AMPLIFIED, to the integrator's resolution: no circle exceeds a nearer one beyond the {tol}; circle {far} against the nearer circle {near} is within the allowance, so the run cannot tell there (below the integrator's resolution)"
+                );
+            }
+            Amplification::NotAmplified => {
+                let _ = writeln!(
+                    s,
+                    "NOT AMPLIFIED: every circle stays below every circle nearer the disturbance, beyond the {tol}"
+                );
             }
         }
         if !self.bound_holds {

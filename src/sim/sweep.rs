@@ -2,11 +2,16 @@
 //! circles K in a range, in parallel, and flag amplification.
 //!
 //! For circle c, `per_circle_max[c]` is the largest maximum deviation on circle c over all
-//! simulations that contain it. A formation amplifies when a circle farther from the
-//! disturbed circles has a larger maximum than a nearer one: per_circle_max[far] >
-//! per_circle_max[near] (1 + REL_TOL) + ABS_TOL. The tolerances absorb integration error:
-//! the deviations are computed at rtol (default 1e-8), far below REL_TOL = 1e-3, and
-//! ABS_TOL = 1e-9 ignores circles the disturbance never reaches measurably.
+//! simulations that contain it, and `per_circle_resolution[c]` the largest integration
+//! allowance of those simulations (the bound (5) check's allowance: the true maximum lies
+//! within it of the computed one). A formation amplifies when a circle farther from the
+//! disturbed circles has a larger maximum than a nearer one beyond the tolerances,
+//! M_far > M_near (1 + REL_TOL) + ABS_TOL, with REL_TOL = 1e-3 and ABS_TOL = 1e-9 (circles the
+//! disturbance never reaches measurably). Each comparison is resolved against the
+//! allowances a_far, a_near:
+//! - amplified: M_far - a_far > (M_near + a_near) (1 + REL_TOL) + ABS_TOL;
+//! - not amplified: M_far + a_far <= (M_near - a_near) (1 + REL_TOL) + ABS_TOL;
+//! - otherwise below the integrator's resolution: the run cannot tell, and says so.
 
 use super::run::{simulate, RunError, SimOptions, Simulation};
 use crate::certify::Certificate;
@@ -29,6 +34,9 @@ pub struct SweepRun {
     /// The 1-based circles of the disturbed agents, ascending, without repeats.
     pub disturbed_circles: Vec<usize>,
     pub bound_holds: bool,
+    /// The simulation's integration allowance on its maximum deviations (`None` when none is
+    /// claimed: an uncertified spec).
+    pub resolution: Option<f64>,
     pub steps: usize,
     pub rhs_evaluations: usize,
 }
@@ -60,8 +68,31 @@ impl SweepRun {
             max_deviation_per_circle: per_circle,
             disturbed_circles: disturbed,
             bound_holds: matches!(&sim.bound, Ok(b) if b.holds),
+            resolution: sim.max_allowance,
             steps: sim.steps,
             rhs_evaluations: sim.rhs_evaluations,
+        }
+    }
+}
+
+/// What the comparisons of circles conclude (see the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Amplification {
+    /// Every farther circle stays below every nearer one, beyond the allowances.
+    NotAmplified,
+    /// No comparison shows amplification beyond the allowances, but some (the worst:
+    /// nearer, farther, 1-based) cannot be told apart from it.
+    BelowResolution { near: usize, far: usize },
+    /// The worst amplification beyond the allowances (nearer, farther, 1-based).
+    Amplified { near: usize, far: usize },
+}
+
+impl Amplification {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Amplification::NotAmplified => "not-amplified",
+            Amplification::BelowResolution { .. } => "below-resolution",
+            Amplification::Amplified { .. } => "amplified",
         }
     }
 }
@@ -71,9 +102,13 @@ impl SweepRun {
 pub struct Sweep {
     pub circles: Vec<usize>,
     pub per_circle_max: Vec<f64>,
+    /// The largest integration allowance on each circle's maximum (0 where none is claimed).
+    pub per_circle_resolution: Vec<f64>,
+    /// `verdict` is [`Amplification::Amplified`].
     pub amplified: bool,
     /// (nearer circle, farther circle) of the worst amplification, 1-based.
     pub amplification: Option<(usize, usize)>,
+    pub verdict: Amplification,
     /// The simulations, in the order of `circles`.
     pub runs: Vec<SweepRun>,
     /// Whether every simulation kept the bound (5) (false also when it does not apply).
@@ -161,9 +196,11 @@ pub fn conclude(runs: Vec<SweepRun>) -> Sweep {
         .max()
         .unwrap_or(0);
     let mut per = vec![0.0_f64; kmax];
+    let mut res = vec![0.0_f64; kmax];
     for r in &runs {
         for (c, v) in r.max_deviation_per_circle.iter().enumerate() {
             per[c] = per[c].max(*v);
+            res[c] = res[c].max(r.resolution.unwrap_or(0.0));
         }
     }
     let dist = |c: usize| {
@@ -173,23 +210,104 @@ pub fn conclude(runs: Vec<SweepRun>) -> Sweep {
             .min()
             .unwrap_or(c - 1)
     };
-    let mut worst: Option<(usize, usize, f64)> = None;
+    // The largest excess of a farther circle over a nearer one: resolved (beyond both
+    // allowances) and unresolved (beyond the computed values only).
+    let mut resolved: Option<(usize, usize, f64)> = None;
+    let mut unresolved: Option<(usize, usize, f64)> = None;
+    let keep = |w: &mut Option<(usize, usize, f64)>, near, far, excess: f64| {
+        if excess > 0.0 && w.is_none_or(|w| excess > w.2) {
+            *w = Some((near, far, excess));
+        }
+    };
     for near in 1..=kmax {
         for far in 1..=kmax {
             if dist(far) > dist(near) {
-                let excess = per[far - 1] - (per[near - 1] * (1.0 + REL_TOL) + ABS_TOL);
-                if excess > 0.0 && worst.is_none_or(|w| excess > w.2) {
-                    worst = Some((near, far, excess));
-                }
+                let (f, n) = (far - 1, near - 1);
+                let limit = |m: f64| m * (1.0 + REL_TOL) + ABS_TOL;
+                keep(
+                    &mut resolved,
+                    near,
+                    far,
+                    (per[f] - res[f]) - limit(per[n] + res[n]),
+                );
+                keep(
+                    &mut unresolved,
+                    near,
+                    far,
+                    (per[f] + res[f]) - limit(per[n] - res[n]),
+                );
             }
         }
     }
+    let verdict = match (resolved, unresolved) {
+        (Some((near, far, _)), _) => Amplification::Amplified { near, far },
+        (None, Some((near, far, _))) => Amplification::BelowResolution { near, far },
+        (None, None) => Amplification::NotAmplified,
+    };
     Sweep {
         circles: runs.iter().map(|r| r.circles).collect(),
         per_circle_max: per,
-        amplified: worst.is_some(),
-        amplification: worst.map(|w| (w.0, w.1)),
+        per_circle_resolution: res,
+        amplified: resolved.is_some(),
+        amplification: resolved.map(|w| (w.0, w.1)),
+        verdict,
         bound_holds: runs.iter().all(|r| r.bound_holds),
         runs,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(circles: usize, per: &[f64], resolution: f64) -> SweepRun {
+        SweepRun {
+            circles,
+            agents: 6 * circles,
+            max_deviation_per_circle: per.to_vec(),
+            disturbed_circles: vec![1],
+            bound_holds: true,
+            resolution: Some(resolution),
+            steps: 1,
+            rhs_evaluations: 1,
+        }
+    }
+
+    #[test]
+    fn a_decay_resolved_everywhere_is_not_amplified() {
+        let s = conclude(vec![run(3, &[1e-2, 1e-3, 1e-4], 1e-7)]);
+        assert_eq!(s.verdict, Amplification::NotAmplified);
+        assert!(!s.amplified);
+        assert_eq!(s.per_circle_resolution, [1e-7; 3]);
+    }
+
+    #[test]
+    fn a_growth_within_the_allowance_is_below_resolution_not_amplification() {
+        // Circle 3 exceeds circle 2 by 5e-8 (far beyond 1e-3 relative and 1e-9 absolute),
+        // but both are known to 1e-7 only.
+        let s = conclude(vec![run(3, &[1e-2, 1e-7, 1.5e-7], 1e-7)]);
+        assert_eq!(s.verdict, Amplification::BelowResolution { near: 2, far: 3 });
+        assert!(!s.amplified);
+        assert_eq!(s.amplification, None);
+        // The same numbers without an allowance are an amplification.
+        let s = conclude(vec![run(3, &[1e-2, 1e-7, 1.5e-7], 0.0)]);
+        assert_eq!(s.verdict, Amplification::Amplified { near: 2, far: 3 });
+        assert_eq!(s.amplification, Some((2, 3)));
+    }
+
+    #[test]
+    fn a_growth_beyond_the_allowance_is_amplification() {
+        // 1e-5 + 1e-7 on circle 2 against at least 1e-3 - 1e-7 on circle 3.
+        let s = conclude(vec![run(3, &[1e-2, 1e-5, 1e-3], 1e-7)]);
+        assert_eq!(s.verdict, Amplification::Amplified { near: 2, far: 3 });
+        assert!(s.amplified);
+    }
+
+    #[test]
+    fn each_circle_takes_the_largest_allowance_of_the_runs_that_contain_it() {
+        let s = conclude(vec![run(1, &[1e-2], 1e-9), run(2, &[5e-3, 1e-4], 1e-6)]);
+        assert_eq!(s.per_circle_max, [1e-2, 1e-4]);
+        assert_eq!(s.per_circle_resolution, [1e-6, 1e-6]);
+        assert_eq!(s.verdict, Amplification::NotAmplified);
     }
 }
