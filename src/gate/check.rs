@@ -244,7 +244,7 @@ fn check_one(
                     "",
                     format!(
                         "max_i |x_i - x_i*|_{p} / bound (5) <= {} over [0, {} s] (largest at t = {} s), beyond the integration allowance",
-                        b.tightness, sim.horizon, b.worst.0, p = cert.norm.as_str()
+                        numfmt::format(b.tightness, 4, Rounding::Up), sim.horizon, b.worst.0, p = cert.norm.as_str()
                     ),
                 ),
                 Ok(b) if b.verdict == crate::sim::BoundVerdict::BelowResolution => Outcome::new(
@@ -252,8 +252,11 @@ fn check_one(
                     Status::Passed,
                     "",
                     format!(
-                        "the bound (5) is nowhere exceeded by more than the integration allowance over [0, {} s]; at t = {} s the deviation {:e} and the bound {:e} differ by less than the allowance {:e}: below the integrator's resolution",
-                        sim.horizon, b.worst.0, b.worst.1, b.worst.2, b.allowance
+                        "the bound (5) is nowhere exceeded by more than the integration allowance over [0, {} s]; at t = {} s the deviation {} and the bound {} differ by less than the allowance {}: below the integrator's resolution",
+                        sim.horizon, b.worst.0,
+                        numfmt::format(b.worst.1, 4, Rounding::Nearest),
+                        numfmt::format(b.worst.2, 4, Rounding::Up),
+                        numfmt::format(b.allowance, 2, Rounding::Up)
                     ),
                 ),
                 Ok(b) => Outcome::new(
@@ -261,8 +264,11 @@ fn check_one(
                     Status::Failed,
                     "bound (5)",
                     format!(
-                        "at t = {} s the deviation {:e} exceeds the bound (5) {:e} by more than the integration allowance {:e}",
-                        b.worst.0, b.worst.1, b.worst.2, b.allowance
+                        "at t = {} s the deviation {} exceeds the bound (5) {} by more than the integration allowance {}",
+                        b.worst.0,
+                        numfmt::format(b.worst.1, 7, Rounding::Nearest),
+                        numfmt::format(b.worst.2, 7, Rounding::Up),
+                        numfmt::format(b.allowance, 3, Rounding::Up)
                     ),
                 ),
                 // Without the uniform certificate nothing is proven for this instance's

@@ -12,6 +12,11 @@ fn up(x: f64, digits: usize) -> String {
     crate::numfmt::format(x, digits, crate::numfmt::Rounding::Up)
 }
 
+/// An estimate to `digits` significant digits, rounded to nearest.
+fn near(x: f64, digits: usize) -> String {
+    crate::numfmt::format(x, digits, crate::numfmt::Rounding::Nearest)
+}
+
 /// Whether `v`, known to within the allowance `a`, is right to 1%.
 fn resolved(v: f64, a: f64) -> bool {
     a <= 0.01 * v
@@ -146,21 +151,24 @@ impl Simulation {
                 let _ = writeln!(
                     s,
                     "BOUND (5) NOT VIOLATED, to the integrator's resolution: at t = {:.4} s the \
-                     deviation {:.3e} and the bound {:.3e} differ by less than the integration \
+                     deviation {} and the bound {} differ by less than the integration \
                      allowance {}, so the run cannot tell there (below the integrator's \
                      resolution); nowhere is the bound exceeded by more than the allowance",
                     b.worst.0,
-                    b.worst.1,
-                    b.worst.2,
+                    near(b.worst.1, 4),
+                    up(b.worst.2, 4),
                     up(b.allowance, 2)
                 );
             }
             Ok(b) => {
                 let _ = writeln!(
                     s,
-                    "BOUND (5) VIOLATED at t = {:.4} s: deviation {:.6e} > bound {:.6e} + \
-                     integration allowance {:.2e}",
-                    b.worst.0, b.worst.1, b.worst.2, b.allowance
+                    "BOUND (5) VIOLATED at t = {:.4} s: deviation {} > bound {} + \
+                     integration allowance {}",
+                    b.worst.0,
+                    near(b.worst.1, 7),
+                    up(b.worst.2, 7),
+                    up(b.allowance, 3)
                 );
             }
             Err(why) => {

@@ -286,7 +286,10 @@ mod tests {
         // Circle 3 exceeds circle 2 by 5e-8 (far beyond 1e-3 relative and 1e-9 absolute),
         // but both are known to 1e-7 only.
         let s = conclude(vec![run(3, &[1e-2, 1e-7, 1.5e-7], 1e-7)]);
-        assert_eq!(s.verdict, Amplification::BelowResolution { near: 2, far: 3 });
+        assert_eq!(
+            s.verdict,
+            Amplification::BelowResolution { near: 2, far: 3 }
+        );
         assert!(!s.amplified);
         assert_eq!(s.amplification, None);
         // The same numbers without an allowance are an amplification.
