@@ -3,28 +3,15 @@
 //! on both sides of it, a fixed transform, no delayed coupling, and the text and JSON of
 //! `certify`.
 
-use assert_cmd::Command;
 use nalgebra::{Matrix3, Vector3};
 use predicates::prelude::*;
 use scalecert::certify::headroom::{headroom, Headroom, Scope, Status};
 use scalecert::certify::{certify, CertifyOptions};
 use scalecert::network::Network;
-use scalecert::spec::{self, Override, TransformChoice};
-use std::path::PathBuf;
+use scalecert::spec::{self, TransformChoice};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn load(path: &str, sets: &[&str]) -> spec::Spec {
-    let src = std::fs::read_to_string(repo().join(path)).expect("example exists");
-    let ov: Vec<Override> = sets.iter().map(|s| s.parse().expect("override")).collect();
-    spec::parse(&src, path, &ov).expect("example parses")
-}
-
-fn scalecert() -> Command {
-    Command::cargo_bin("scalecert").expect("binary built")
-}
+mod common;
+use common::examples::{example as load, scalecert};
 
 /// The certificate of `spec` and the headroom `certify` reports with it.
 fn measure(spec: &spec::Spec) -> (bool, Headroom) {

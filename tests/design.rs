@@ -7,18 +7,10 @@ use nalgebra::{Matrix3, Vector3};
 use scalecert::certify::{certify, CertifyOptions};
 use scalecert::design::design;
 use scalecert::network::Network;
-use scalecert::spec::{self, DesignObjective, Override, TransformChoice};
-use std::path::PathBuf;
+use scalecert::spec::{DesignObjective, TransformChoice};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn load(path: &str, sets: &[&str]) -> spec::Spec {
-    let src = std::fs::read_to_string(repo().join(path)).expect("example exists");
-    let ov: Vec<Override> = sets.iter().map(|s| s.parse().expect("override")).collect();
-    spec::parse(&src, path, &ov).expect("example parses")
-}
+mod common;
+use common::examples::{example as load, repo};
 
 /// The authors' problem at one transform (alpha_1, alpha_2), solved independently of the
 /// library: with b = 0 and every robot hearing the leader it separates.

@@ -1,39 +1,13 @@
 //! What `design` (and `certify`) say when no design can help, and when a design's optimum is
 //! vacuous: the messages with their text, and the closed-form obstruction on small cases.
 
-use assert_cmd::Command;
 use scalecert::certify::problem;
 use scalecert::design::obstruction::{find, Cause};
 use scalecert::network::Network;
-use scalecert::spec::{self, GainKind, Override};
-use std::path::PathBuf;
+use scalecert::spec::{self, GainKind};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn load(path: &str, sets: &[&str]) -> spec::Spec {
-    let src = std::fs::read_to_string(repo().join(path)).expect("example exists");
-    let ov: Vec<Override> = sets.iter().map(|s| s.parse().expect("override")).collect();
-    spec::parse(&src, path, &ov).expect("example parses")
-}
-
-fn scalecert() -> Command {
-    Command::cargo_bin("scalecert").expect("binary built")
-}
-
-fn run(args: &[&str], code: i32) -> (String, String) {
-    let out = scalecert()
-        .args(args)
-        .assert()
-        .code(code)
-        .get_output()
-        .clone();
-    (
-        String::from_utf8(out.stdout).expect("utf-8"),
-        String::from_utf8(out.stderr).expect("utf-8"),
-    )
-}
+mod common;
+use common::examples::{example as load, repo, run};
 
 const PLATOON: &str = "examples/path-one-layer.toml";
 

@@ -2,19 +2,13 @@
 //! violation. Each test evaluates (5) with constants that do not hold for the simulated
 //! system, by a wide margin, and expects `Violated` beyond the allowance.
 
-use scalecert::certify::{certify, Certificate, CertifyOptions};
+use scalecert::certify::Certificate;
 use scalecert::network::Network;
 use scalecert::sim::{simulate, BoundVerdict, SimOptions, Simulation};
-use scalecert::spec::{self, Override, Spec};
+use scalecert::spec::Spec;
 
-fn load(path: &str, sets: &[&str]) -> (Spec, Network, Certificate) {
-    let src = std::fs::read_to_string(path).expect("example exists");
-    let ov: Vec<Override> = sets.iter().map(|s| s.parse().expect("override")).collect();
-    let spec = spec::parse(&src, path, &ov).unwrap_or_else(|d| panic!("{}", d.render(path, &src)));
-    let net = Network::build(&spec.topology).expect("network");
-    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).expect("certify");
-    (spec, net, cert)
-}
+mod common;
+use common::examples::certified as load;
 
 fn run(spec: &Spec, net: &Network, cert: &Certificate) -> Simulation {
     simulate(spec, net, cert, &SimOptions::from_spec(spec), None).expect("simulation runs")

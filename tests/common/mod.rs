@@ -1,2 +1,3 @@
+pub mod examples;
 pub mod reference;
 pub mod spec_cases;
