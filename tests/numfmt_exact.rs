@@ -123,3 +123,24 @@ fn huge_values_print_in_scientific_notation() {
     assert_eq!(format(1.0e300, 10, Rounding::Down), "1e300");
     assert!(format(f64::MAX, 10, Rounding::Up).len() <= 16);
 }
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// The bound (5)'s enclosure of a spec number holds the decimal as written, compared as
+    /// exact rationals: mantissas of up to 17 digits and exponents across the whole range,
+    /// underflow to 0 included.
+    #[test]
+    fn written_holds_the_decimal_it_was_read_from(
+        mantissa in 1u64..=99_999_999_999_999_999,
+        exponent in -420i32..=290,
+        negative: bool,
+    ) {
+        let text = format!("{}{mantissa}e{exponent}", if negative { "-" } else { "" });
+        let v: f64 = text.parse().expect("a decimal");
+        prop_assume!(v.is_finite());
+        let (decimal, _) = exact(&text);
+        let e = scalecert::sim::bound5::written(v);
+        prop_assert!(rat(e.lo()) <= decimal && decimal <= rat(e.hi()), "{text}: {e:?}");
+    }
+}

@@ -12,9 +12,10 @@
 //! every polynomial part has degree < q: then zeta_q' carries no polynomial remainder.
 //! H_zeta and W are rigorous upper bounds by interval evaluation (W on 4,096 pieces of
 //! [t0, T]); the history of the closed loop is constant (offsets, r = 0).
-//! The offsets and polynomial coefficients are the spec's doubles, not enclosures of its
-//! decimals: (5) is checked against the simulated trajectory, and the simulation integrates
-//! exactly those doubles.
+//! The offsets and polynomial coefficients enter as [`written`] enclosures: each double
+//! widened by one ulp on either side, which holds both the double the simulation integrates
+//! and the decimal the spec wrote (a decimal parses to a neighbouring double), so the bound
+//! holds for both systems.
 
 use crate::certify::Certificate;
 use crate::expr::Expr;
@@ -84,14 +85,21 @@ fn norm_up(v: &[Interval], p: Norm) -> f64 {
     crate::measure::vec_norm_upper(v, p)
 }
 
+/// An enclosure of the number a spec gave as the double `v`: the decimal it was read from
+/// rounds to `v`, so it lies within one ulp of it (and an exact double is inside too).
+pub fn written(v: f64) -> Interval {
+    // Also for 0: a decimal such as 1e-400 underflows to it.
+    Interval::new(v.next_down(), v.next_up())
+}
+
 /// An enclosure of the (k-1)-th derivative of sum_m c_m s^m over s in `s` (one component).
 fn poly_derivative(coeffs: &[f64], order: usize, s: Interval) -> Interval {
     let mut acc = Interval::ZERO;
     for (m, &c) in coeffs.iter().enumerate().skip(order) {
-        // d^order/ds^order s^m = m!/(m - order)! s^(m - order)
+        // d^order/ds^order s^m = m!/(m - order)! s^(m - order), exact for the small m here.
         let falling: f64 = ((m - order + 1)..=m).map(|v| v as f64).product();
         let pw = s.powi((m - order) as i32).unwrap_or(Interval::ENTIRE);
-        acc += Interval::point(c) * Interval::point(falling) * pw;
+        acc += written(c) * Interval::point(falling) * pw;
     }
     acc
 }

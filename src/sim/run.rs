@@ -607,7 +607,7 @@ pub fn simulate(
         .map(|(_, v)| {
             crate::measure::vec_norm_upper(
                 &v.iter()
-                    .map(|&x| crate::interval::Interval::point(x))
+                    .map(|&x| super::bound5::written(x))
                     .collect::<Vec<_>>(),
                 cert.norm,
             )
