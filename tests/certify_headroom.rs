@@ -18,7 +18,7 @@ fn measure(spec: &spec::Spec) -> (bool, Headroom) {
     let net = Network::build(&spec.topology).expect("builds");
     let opts = CertifyOptions::from_spec(spec);
     let cert = certify(spec, &net, &opts).expect("certificate");
-    let h = headroom(spec, &net, &opts, &cert.transform).expect("headroom");
+    let h = headroom(spec, &net, &opts, &cert).expect("headroom");
     (cert.certified(), h)
 }
 

@@ -30,7 +30,7 @@
 
 use super::evaluate::{evaluate, positive, Mode, Problem};
 use super::search::{search, SearchSettings};
-use super::{c2_only, condition_c1, problem, CertifyError, CertifyOptions};
+use super::{c2_only, condition_c1, problem, Certificate, CertifyError, CertifyOptions};
 use crate::interval::{add_up, div_down, div_up, mul_down, mul_up, sub_down, sub_up, Interval};
 use crate::network::Network;
 use crate::numfmt::{self, Rounding};
@@ -224,14 +224,18 @@ fn is_tight(lo: f64, hi: f64) -> bool {
     sub_up(div_up(hi, lo), 1.0) <= HEADROOM_REL_TOL
 }
 
-/// The headroom of `spec`'s delayed coupling, for the options `certify` used; `start` is the
-/// transform of its certificate (a good first witness).
+/// The headroom of `spec`'s delayed coupling, for the options `certify` used and the
+/// certificate `cert` it gave: its transform is the first witness, and when its own search
+/// ran out of boxes the headroom's would too (the same box, a harder problem near s*), so
+/// only the lower end at that transform is computed.
 pub fn headroom(
     spec: &Spec,
     net: &Network,
     opts: &CertifyOptions,
-    start: &[f64],
+    cert: &Certificate,
 ) -> Result<Headroom, CertifyError> {
+    let start = &cert.transform[..];
+    let searchable = cert.search.as_ref().is_none_or(|s| s.complete);
     let (p, _) = problem(spec, net, opts.norm)?;
     let q = p.gains.layers();
     let scope = match (&opts.transform, q) {
@@ -300,7 +304,8 @@ pub fn headroom(
         return Ok(none(Status::NoneFound, start.to_vec()));
     };
     let mut upper = None;
-    for _ in 0..MAX_STEPS {
+    let steps = if searchable { MAX_STEPS } else { 0 };
+    for _ in 0..steps {
         let hi = mul_down(lo, 1.0 + 0.99 * HEADROOM_REL_TOL);
         let o = search(&scaled(&p, hi), &settings);
         if !o.score.feasible {

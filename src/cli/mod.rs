@@ -137,9 +137,8 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
             .map_err(|e| input_error(format!("error: --transform {t}: {e}")))?;
     }
     let mut cert = certify(&spec, &net, &opts).map_err(|e| input_error(format!("error: {e}")))?;
-    let start = cert.transform.clone();
     cert.headroom = Some(
-        crate::certify::headroom::headroom(&spec, &net, &opts, &start)
+        crate::certify::headroom::headroom(&spec, &net, &opts, &cert)
             .map_err(|e| input_error(format!("error: {e}")))?,
     );
     // The commands the hints print reproduce this run: --norm and --transform as overrides.
