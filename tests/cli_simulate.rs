@@ -201,20 +201,31 @@ fn a_formation_without_disturbance_meets_its_zero_bound() {
         .args(["simulate", "examples/grid.toml"])
         .assert()
         .code(0)
-        .stdout(predicate::str::contains("VIOLATED").not());
+        .stdout(predicate::str::contains("VIOLATED").not())
+        .stdout(predicate::str::contains(
+            "BOUND (5) HOLDS: deviation + integration allowance <= bound at every sample",
+        ));
 }
 
 #[test]
 fn a_deviation_that_is_zero_to_rounding_is_below_resolution_not_a_violation() {
-    // The unicycle integrates absolute positions (about 3 m at t = 80 s): its hand error is
-    // zero to rounding (8.9e-16 = 1 ulp of 4), against a bound of exactly 0.
-    let v = not_violated(&["examples/authors-design.toml"]);
-    let b = &v["bound"];
-    assert_eq!(b["worst"]["bound"], 0.0);
-    let dev = b["worst"]["deviation"].as_f64().unwrap();
-    let allowance = b["allowance"].as_f64().unwrap();
-    assert!(dev <= allowance, "{b}");
-    assert!(allowance >= 8.881784197001252e-16, "{b}");
+    // The unicycle's hand error is zero in exact arithmetic, against a bound of exactly 0.
+    // The computed one is integration error: measured 7.8e-9, 1.5e-10, 6.3e-13 and 8.0e-15 at
+    // rtol 1e-6, 1e-8, 1e-10 and 1e-12 (its steps of about 2 s are longer than the delay, so
+    // each runs the fixed-point sweeps). At every rtol it must stay within the allowance.
+    for rtol in ["1e-6", "1e-8", "1e-10", "1e-12"] {
+        let v = not_violated(&[
+            "examples/authors-design.toml",
+            "--set",
+            &format!("simulation.rtol={rtol}"),
+        ]);
+        let b = &v["bound"];
+        assert_eq!(b["worst"]["bound"], 0.0);
+        assert_eq!(b["verdict"], "below-resolution", "rtol {rtol}: {b}");
+        let dev = b["worst"]["deviation"].as_f64().unwrap();
+        let allowance = b["allowance"].as_f64().unwrap();
+        assert!(dev <= allowance, "rtol {rtol}: {b}");
+    }
     scalecert()
         .args(["simulate", "examples/authors-design.toml"])
         .assert()

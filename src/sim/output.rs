@@ -138,6 +138,14 @@ impl Simulation {
             );
         }
         match &self.bound {
+            Ok(b) if b.verdict == BoundVerdict::Holds && b.tightness == 0.0 => {
+                let _ = writeln!(
+                    s,
+                    "BOUND (5) HOLDS: deviation + integration allowance <= bound at every \
+                     sample; the deviation never exceeds its allowance (it is 0 to the \
+                     integrator's resolution)"
+                );
+            }
             Ok(b) if b.verdict == BoundVerdict::Holds => {
                 let _ = writeln!(
                     s,
