@@ -23,12 +23,80 @@ fn check(fig: &Figure, width_px: u32, name: &str) {
     check_ink(fig, width_px, name, 0.5);
 }
 
+/// The number in `attr="..."` of an SVG tag.
+fn attr(tag: &str, name: &str) -> Option<String> {
+    let key = format!(" {name}=\"");
+    let at = tag.find(&key)? + key.len();
+    Some(tag[at..].split('"').next()?.to_string())
+}
+
+/// The SVG as print would have it: a physical size in inches (3.5 in or the page's 7.153 in,
+/// a wide one at most 0.75 as tall as wide), coordinates on a grid of at most 1/20 pt (no
+/// staircase curves), every text at least 8 pt, every line at least 0.5 pt, and no
+/// code-style exponent (`1e-2`, `6.0e-2`) in any text.
+fn check_print(svg: &str, name: &str) {
+    let root = &svg[..svg.find('>').expect("an <svg> tag")];
+    let width = attr(root, "width").expect("width");
+    let height = attr(root, "height").expect("height");
+    let inches = |v: &str| -> f64 {
+        v.strip_suffix("in")
+            .unwrap_or_else(|| panic!("{name}: size {v} has no unit"))
+            .parse()
+            .expect("a number")
+    };
+    let (w_in, h_in) = (inches(&width), inches(&height));
+    assert!(
+        (w_in - 3.5).abs() < 1e-9 || (w_in - 515.0 / 72.0).abs() < 1e-4,
+        "{name}: width {width}"
+    );
+    if w_in > 4.0 {
+        assert!(h_in <= 0.75 * w_in, "{name}: {width} x {height}");
+    }
+    let view: Vec<f64> = attr(root, "viewBox")
+        .expect("viewBox")
+        .split(' ')
+        .map(|v| v.parse().expect("a number"))
+        .collect();
+    let pt_per_unit = 72.0 * w_in / view[2];
+    assert!(
+        pt_per_unit <= 0.05 * (1.0 + 1e-6),
+        "{name}: a unit is {pt_per_unit} pt"
+    );
+    let mut texts = 0;
+    for (k, tag) in svg.split('<').enumerate().skip(1) {
+        let opaque = attr(tag, "opacity").is_none_or(|o| o != "0");
+        if let Some(size) = attr(tag, "font-size") {
+            let pt = size.parse::<f64>().expect("font-size") * pt_per_unit;
+            assert!(pt >= 8.0 - 1e-9, "{name}: text {k} at {pt} pt: <{tag}");
+            texts += 1;
+            let body = tag.split_once('>').map_or("", |(_, b)| b).trim();
+            let code_exp = body.char_indices().any(|(i, c)| {
+                (c == 'e' || c == 'E')
+                    && i > 0
+                    && body[..i].ends_with(|d: char| d.is_ascii_digit())
+                    && body[i + 1..]
+                        .starts_with(|d: char| d.is_ascii_digit() || d == '-' || d == '+')
+            });
+            assert!(!code_exp, "{name}: code-style exponent in {body:?}");
+        }
+        if let Some(sw) = attr(tag, "stroke-width") {
+            let stroked = attr(tag, "stroke").is_none_or(|s| s != "none");
+            let pt = sw.parse::<f64>().expect("stroke-width") * pt_per_unit;
+            if stroked && opaque && pt > 0.0 {
+                assert!(pt >= 0.5 - 1e-9, "{name}: line {k} at {pt} pt: <{tag}");
+            }
+        }
+    }
+    assert!(texts > 0, "{name}: no text");
+}
+
 /// As [`check`], with at most `max_ink` of the pixels inked (a heat map fills most).
 fn check_ink(fig: &Figure, width_px: u32, name: &str, max_ink: f64) {
     assert!(
         fig.svg.contains("DejaVu Sans"),
         "the SVG names the embedded font family"
     );
+    check_print(&fig.svg, name);
     let img = image::load_from_memory(&fig.png)
         .expect("valid PNG")
         .to_rgb8();

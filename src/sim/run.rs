@@ -135,6 +135,10 @@ pub struct Trajectory {
     pub deviations: Vec<f64>,
     /// Per time: max_i |x_i - x_i*|_p in the certificate's norm p, the left side of (5).
     pub max_norm: Vec<f64>,
+    /// Per time: the integration allowance on `max_norm` (the bound check's A(t), without
+    /// the evaluation's rounding); meaningful only where the run claims one
+    /// ([`Simulation::max_allowance`] is `Some`).
+    pub allowance: Vec<f64>,
 }
 
 /// The outcome of one simulation.
@@ -502,6 +506,7 @@ impl Observer for Recorder<'_> {
                 .chunks_exact(n)
                 .fold(0.0_f64, |m, v| m.max(norm_of(v, self.p)));
             traj.max_norm.push(dp);
+            traj.allowance.push(0.0);
         }
     }
 
@@ -566,6 +571,7 @@ impl Observer for Recorder<'_> {
         if let Some(b) = self.bound {
             self.check_step(view, b);
         }
+        let allowance = self.allowance;
         if let Some((every, next, traj)) = &mut self.record {
             while (*next as f64) * *every <= t1 + 1e-12 * t1.abs() {
                 let s = (*next as f64) * *every;
@@ -583,6 +589,7 @@ impl Observer for Recorder<'_> {
                     dp = dp.max(norm_of(&self.dev, self.p));
                 }
                 traj.max_norm.push(dp);
+                traj.allowance.push(allowance);
             }
         }
         ControlFlow::Continue(())
@@ -669,6 +676,7 @@ pub fn simulate(
                     times: vec![],
                     deviations: vec![],
                     max_norm: vec![],
+                    allowance: vec![],
                 },
             )
         }),

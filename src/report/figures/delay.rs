@@ -2,7 +2,7 @@
 
 use super::{
     colour, draw_err, draw_mark, draw_rich, legend_row, render, stroke, tick_label, Figure,
-    FigureError, Mark, Width, FONT_FAMILY,
+    FigureError, Mark, Width,
 };
 use crate::report::delay::{DelayTradeoff, NotCertified};
 use plotters::coord::Shift;
@@ -33,7 +33,7 @@ pub fn delay_figure(d: &DelayTradeoff, width: Width) -> Result<Figure, FigureErr
     render(size, &|r, s| plot(r, s, d), &|r, s| plot(r, s, d))
 }
 
-fn plot<DB: DrawingBackend>(
+fn plot<DB: DrawingBackend + super::Typeface>(
     root: &DrawingArea<DB, Shift>,
     s: f64,
     d: &DelayTradeoff,
@@ -41,7 +41,7 @@ fn plot<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let font = |pt: f64| super::font::<DB>(pt, s);
     let (top, body) = super::legend_and_body(root, s);
     let mut items = vec![
         (Mark::Line(colour(0), 1.0), "λ\u{302}(τ)".to_string()),
@@ -64,15 +64,17 @@ where
         .map_err(draw_err)?;
     chart
         .configure_mesh()
+        .light_line_style(super::grid_lines(s).0)
+        .bold_line_style(super::grid_lines(s).1)
+        .axis_style(super::grid_lines(s).2)
+        .set_all_tick_mark_size(super::tick_size(s))
         .x_desc("delay τ (s)")
         .y_desc("convergence rate (1/s)")
-        .label_style(font(7.0))
-        .axis_desc_style(font(8.0))
+        .label_style(font(super::TEXT_PT))
+        .axis_desc_style(font(super::TEXT_PT))
         .x_label_formatter(&|x| format_tau(*x))
         .y_labels(7)
         .y_label_formatter(&|y| tick_label(*y))
-        .light_line_style(RGBColor(235, 235, 235))
-        .bold_line_style(RGBColor(225, 225, 225))
         .draw()
         .map_err(draw_err)?;
     chart
@@ -97,7 +99,7 @@ where
         let at = chart.backend_coord(&(d.tau_spec, d.lambda_spec));
         draw_mark(root, Mark::Dot(SPEC), at, 6.0, s)?;
         let label = format!("λ\u{302} = {:.4} 1/s", d.lambda_spec);
-        let f7 = TextStyle::from(font(7.0)).color(&SPEC);
+        let f7 = TextStyle::from(font(super::TEXT_PT)).color(&SPEC);
         draw_rich(
             root,
             &label,
@@ -116,7 +118,7 @@ where
     root.draw(&Text::new(
         note,
         (corner.0 + (5.0 * s) as i32, corner.1 - (5.0 * s) as i32),
-        TextStyle::from(font(7.0)).pos(plotters::style::text_anchor::Pos::new(
+        TextStyle::from(font(super::TEXT_PT)).pos(plotters::style::text_anchor::Pos::new(
             plotters::style::text_anchor::HPos::Left,
             plotters::style::text_anchor::VPos::Bottom,
         )),

@@ -2,7 +2,7 @@
 
 use super::{
     colour, draw_err, draw_mark, legend_row, render, stroke, tick_label, Figure, FigureError, Mark,
-    Width, FONT_FAMILY,
+    Width,
 };
 use crate::network::Network;
 use plotters::coord::Shift;
@@ -79,7 +79,8 @@ pub fn formation_figure(
     // within [0.45, 1.0] of the width, and the shorter axis range grows to fill.
     let w = width.points(1.0).0 as f64;
     let pw = w - 2.0 * MARGIN - LEFT - RIGHT;
-    let ph = (pw * (y.1 - y.0) / (x.1 - x.0)).clamp(0.45 * w, 1.0 * w);
+    let ph = (pw * (y.1 - y.0) / (x.1 - x.0))
+        .clamp(0.45 * w * width.max_aspect(), width.max_aspect() * w);
     let want_dy = (x.1 - x.0) * ph / pw;
     if want_dy > y.1 - y.0 {
         let grow = 0.5 * (want_dy - (y.1 - y.0));
@@ -103,7 +104,7 @@ pub fn formation_figure(
     render(size, &|r, s| plot(r, s, &scene), &|r, s| plot(r, s, &scene))
 }
 
-fn plot<DB: DrawingBackend>(
+fn plot<DB: DrawingBackend + super::Typeface>(
     root: &DrawingArea<DB, Shift>,
     s: f64,
     sc: &Scene<'_>,
@@ -111,7 +112,7 @@ fn plot<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let font = |pt: f64| super::font::<DB>(pt, s);
     let inner = root.margin(
         (MARGIN * s) as u32,
         (MARGIN * s) as u32,
@@ -150,10 +151,14 @@ where
         .map_err(draw_err)?;
     chart
         .configure_mesh()
+        .light_line_style(super::grid_lines(s).0)
+        .bold_line_style(super::grid_lines(s).1)
+        .axis_style(super::grid_lines(s).2)
+        .set_all_tick_mark_size(super::tick_size(s))
         .x_desc("x (m)")
         .y_desc("y (m)")
-        .label_style(font(7.0))
-        .axis_desc_style(font(8.0))
+        .label_style(font(super::TEXT_PT))
+        .axis_desc_style(font(super::TEXT_PT))
         .disable_mesh()
         .x_labels(8)
         .y_labels(8)
@@ -161,7 +166,7 @@ where
         .y_label_formatter(&|v| tick_label(*v))
         .draw()
         .map_err(draw_err)?;
-    let thin = ShapeStyle::from(&LINK).stroke_width(stroke(0.4, s));
+    let thin = ShapeStyle::from(&LINK).stroke_width(stroke(0.5, s));
     let p = sc.positions;
     chart
         .draw_series(

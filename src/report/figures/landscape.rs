@@ -2,7 +2,7 @@
 
 use super::{
     colour, draw_err, draw_mark, draw_rich, legend_row, render, stroke, tick_label, viridis,
-    Figure, FigureError, Mark, Width, FONT_FAMILY,
+    Figure, FigureError, Mark, Width,
 };
 use crate::report::landscape::{Landscape, LandscapeKind};
 use plotters::coord::Shift;
@@ -188,7 +188,7 @@ fn alpha_name(k: usize) -> String {
     format!("α{digits}")
 }
 
-fn plot_map<DB: DrawingBackend>(
+fn plot_map<DB: DrawingBackend + super::Typeface>(
     root: &DrawingArea<DB, Shift>,
     s: f64,
     l: &Landscape,
@@ -197,7 +197,7 @@ fn plot_map<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let font = |pt: f64| super::font::<DB>(pt, s);
     let m = (5.0 * s) as u32;
     let inner = root.margin(m, m, m, m);
     let (top, body) = inner.split_vertically((12.0 * s) as u32);
@@ -230,10 +230,14 @@ where
         .map_err(draw_err)?;
     chart
         .configure_mesh()
+        .light_line_style(super::grid_lines(s).0)
+        .bold_line_style(super::grid_lines(s).1)
+        .axis_style(super::grid_lines(s).2)
+        .set_all_tick_mark_size(super::tick_size(s))
         .x_desc(alpha_name(0))
         .y_desc(alpha_name(1))
-        .label_style(font(7.0))
-        .axis_desc_style(font(8.0))
+        .label_style(font(super::TEXT_PT))
+        .axis_desc_style(font(super::TEXT_PT))
         .disable_mesh()
         .x_labels(8)
         .y_labels(10)
@@ -258,7 +262,7 @@ where
         fmt3(l.optimum[1]),
         l.optimum_margin
     );
-    let f7 = TextStyle::from(font(7.0));
+    let f7 = TextStyle::from(font(super::TEXT_PT));
     let (tw, th) = root.estimate_text_size(&label, &f7).map_err(draw_err)?;
     let plot = chart.plotting_area().get_pixel_range();
     let gap = (5.0 * s) as i32;
@@ -292,7 +296,7 @@ where
     colour_bar(&right, s, map.max)
 }
 
-fn colour_bar<DB: DrawingBackend>(
+fn colour_bar<DB: DrawingBackend + super::Typeface>(
     area: &DrawingArea<DB, Shift>,
     s: f64,
     max: f64,
@@ -300,9 +304,9 @@ fn colour_bar<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let font = |pt: f64| super::font::<DB>(pt, s);
     let top = if max > 0.0 { max } else { 1.0 };
-    let f8 = TextStyle::from(font(8.0));
+    let f8 = TextStyle::from(font(super::TEXT_PT));
     draw_rich(area, MARGIN_SYMBOL, (0, (5.0 * s) as i32), &f8, s)?;
     let mut bar = ChartBuilder::on(area)
         .margin_top((13.0 * s) as u32)
@@ -323,11 +327,15 @@ where
     }))
     .map_err(draw_err)?;
     bar.configure_mesh()
+        .light_line_style(super::grid_lines(s).0)
+        .bold_line_style(super::grid_lines(s).1)
+        .axis_style(super::grid_lines(s).2)
+        .set_all_tick_mark_size(super::tick_size(s))
         .disable_mesh()
         .disable_x_axis()
         .y_desc("margin")
-        .label_style(font(7.0))
-        .axis_desc_style(font(8.0))
+        .label_style(font(super::TEXT_PT))
+        .axis_desc_style(font(super::TEXT_PT))
         .y_labels(7)
         .y_label_formatter(&|v| tick_label(*v))
         .draw()
@@ -335,7 +343,7 @@ where
     Ok(())
 }
 
-fn plot_slices<DB: DrawingBackend>(
+fn plot_slices<DB: DrawingBackend + super::Typeface>(
     root: &DrawingArea<DB, Shift>,
     s: f64,
     l: &Landscape,
@@ -347,7 +355,7 @@ where
     let LandscapeKind::Slices(slices) = &l.kind else {
         return Ok(());
     };
-    let font = |pt: f64| (FONT_FAMILY, pt * s).into_font();
+    let font = |pt: f64| super::font::<DB>(pt, s);
     let (top, body) = super::legend_and_body(root, s);
     let mut items: Vec<(Mark, String)> = slices
         .iter()
@@ -369,20 +377,22 @@ where
         .map_err(draw_err)?;
     chart
         .configure_mesh()
+        .light_line_style(super::grid_lines(s).0)
+        .bold_line_style(super::grid_lines(s).1)
+        .axis_style(super::grid_lines(s).2)
+        .set_all_tick_mark_size(super::tick_size(s))
         .x_desc(if slices.len() == 1 {
             alpha_name(0)
         } else {
             "αₖ (others at T)".to_string()
         })
         .y_desc("certificate margin")
-        .label_style(font(7.0))
-        .axis_desc_style(font(8.0))
+        .label_style(font(super::TEXT_PT))
+        .axis_desc_style(font(super::TEXT_PT))
         .x_labels(8)
         .y_labels(7)
         .x_label_formatter(&|v| tick_label(*v))
         .y_label_formatter(&|v| tick_label(*v))
-        .light_line_style(RGBColor(235, 235, 235))
-        .bold_line_style(RGBColor(225, 225, 225))
         .draw()
         .map_err(draw_err)?;
     chart

@@ -44,13 +44,25 @@ pub enum Width {
 }
 
 impl Width {
-    /// (width, height) in points (1/72 in).
+    /// The tallest a figure of this width is drawn, as a fraction of its width: a column
+    /// figure may be square, a page-wide one at most half as tall as wide (it shares the page
+    /// with text; the limit for a wide figure is 0.75).
+    pub(crate) fn max_aspect(self) -> f64 {
+        match self {
+            Width::Column => 1.0,
+            Width::Double => 0.5,
+        }
+    }
+
+    /// (width, height) in points (1/72 in), the height `aspect` times the width (at most
+    /// [`Width::max_aspect`]): 252 pt = 3.5 in, or 515 pt = 7.153 in, within the 7.16 in page
+    /// text width.
     pub(crate) fn points(self, aspect: f64) -> (u32, u32) {
         let w = match self {
             Width::Column => 252.0,
-            Width::Double => 515.5,
+            Width::Double => 515.0,
         };
-        (w as u32, (w * aspect) as u32)
+        (w as u32, (w * aspect.min(self.max_aspect())) as u32)
     }
 }
 
@@ -95,6 +107,120 @@ pub(crate) fn colour(k: usize) -> RGBColor {
     RGBColor(r, g, b)
 }
 
+/// Every text of a figure, in points at print size (SciencePlots' `ieee` style and IEEE's
+/// 8-10 pt rule).
+pub(crate) const TEXT_PT: f64 = 8.0;
+
+/// The SVG is drawn with `s` = this many units per point, so that the backend's whole-unit
+/// coordinates are 1/20 pt apart (curves are smooth at any zoom); its `width` and `height`
+/// say the physical size in inches and its `viewBox` maps the units onto it.
+pub(crate) const SVG_UNITS_PER_PT: f64 = 20.0;
+
+/// How a backend turns a plotters font size into the em of the text it draws: the SVG
+/// backend writes `font-size` = size / 1.24, ab_glyph (the bitmap backend) scales the font's
+/// line height, ascent - descent = 1.164 em for DejaVu Sans, to the size.
+pub(crate) trait Typeface {
+    const SIZE_PER_EM: f64;
+}
+
+impl Typeface for SVGBackend<'_> {
+    const SIZE_PER_EM: f64 = 1.24;
+}
+
+impl Typeface for BitMapBackend<'_> {
+    const SIZE_PER_EM: f64 = 1.164;
+}
+
+/// The figure font at `pt` points (em) at print size, on a canvas of `s` units per point.
+pub(crate) fn font<DB: Typeface>(pt: f64, s: f64) -> FontDesc<'static> {
+    (FONT_FAMILY, pt * s * DB::SIZE_PER_EM).into_font()
+}
+
+/// The grid and axis lines of every figure: no minor grid, a light major grid at 0.5 pt
+/// (lighter lines form grey bands in print), black axes at 0.6 pt.
+pub(crate) fn grid_lines(s: f64) -> (ShapeStyle, ShapeStyle, ShapeStyle) {
+    let none = ShapeStyle::from(&TRANSPARENT);
+    let major = ShapeStyle::from(&RGBColor(228, 228, 228)).stroke_width(stroke(0.5, s));
+    let axis = ShapeStyle::from(&BLACK).stroke_width(stroke(0.6, s));
+    (none, major, axis)
+}
+
+/// Tick marks, in backend units: 3 pt.
+pub(crate) fn tick_size(s: f64) -> i32 {
+    (3.0 * s) as i32
+}
+
+/// The decades 10^k to label on a log axis over [lo, hi] (both > 0): every decade when there
+/// are at most six, else every second one (those with an even k).
+pub(crate) fn decades(lo: f64, hi: f64) -> Vec<i32> {
+    let (a, b) = (lo.log10().ceil() as i32, hi.log10().floor() as i32);
+    let all: Vec<i32> = (a..=b).collect();
+    if all.len() <= 6 {
+        all
+    } else {
+        all.into_iter().filter(|k| k % 2 == 0).collect()
+    }
+}
+
+/// Labels 10^k of a log y axis, typeset as "10" with a raised exponent (U+2212 for minus),
+/// right-aligned 3 pt left of the axis point `at(10^k)` (backend units), both at 8 pt.
+pub(crate) fn draw_decade_labels<DB: DrawingBackend + Typeface>(
+    area: &DrawingArea<DB, Shift>,
+    ks: &[i32],
+    at: &dyn Fn(f64) -> (i32, i32),
+    s: f64,
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let style = TextStyle::from(font::<DB>(TEXT_PT, s)).pos(Pos::new(HPos::Right, VPos::Center));
+    for &k in ks {
+        let (x, y) = at(10f64.powi(k));
+        let exp = k.to_string().replace('-', "\u{2212}");
+        let (w, _) = area.estimate_text_size(&exp, &style).map_err(draw_err)?;
+        let right = x - (3.0 * s) as i32;
+        let raise = (0.38 * TEXT_PT * s) as i32;
+        area.draw(&Text::new(exp, (right, y - raise), style.clone()))
+            .map_err(draw_err)?;
+        area.draw(&Text::new(
+            "10".to_string(),
+            (right - w as i32, y),
+            style.clone(),
+        ))
+        .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// A length unit for values up to `max` metres that keeps tick labels plain decimals:
+/// (metres per unit, name).
+pub(crate) fn length_unit(max: f64) -> (f64, &'static str) {
+    if max >= 0.1 || max.is_nan() || max <= 0.0 {
+        (1.0, "m")
+    } else if max >= 1e-4 {
+        (1e-3, "mm")
+    } else {
+        (1e-6, "µm")
+    }
+}
+
+/// The root element of plotters' SVG with its size in inches: `<svg width="W" height="H"
+/// viewBox="0 0 W H"` (units) becomes `<svg width="w in" height="h in" viewBox="0 0 W H"`.
+fn physical_size(svg: String, units: (u32, u32), points: (u32, u32)) -> String {
+    let old = format!("<svg width=\"{}\" height=\"{}\" ", units.0, units.1);
+    let inches = |p: u32| {
+        let t = format!("{:.6}", p as f64 / 72.0);
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
+    let new = format!(
+        "<svg width=\"{}in\" height=\"{}in\" ",
+        inches(points.0),
+        inches(points.1)
+    );
+    svg.replacen(&old, &new, 1)
+}
+
 /// Render `draw` (which works in points, scaled by `s`) to SVG and PNG.
 // The closures must be higher-ranked over the backends' buffer lifetimes, which a type
 // alias cannot express without naming them; hence the long types.
@@ -106,12 +232,17 @@ pub(crate) fn render(
 ) -> Result<Figure, FigureError> {
     register_font();
     let mut svg = String::new();
+    let units = (
+        (size.0 as f64 * SVG_UNITS_PER_PT) as u32,
+        (size.1 as f64 * SVG_UNITS_PER_PT) as u32,
+    );
     {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, units).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
-        draw(&root, 1.0)?;
+        draw(&root, SVG_UNITS_PER_PT)?;
         root.present().map_err(draw_err)?;
     }
+    let svg = physical_size(svg, units, size);
     let s = 300.0 / 72.0;
     let px = ((size.0 as f64 * s) as u32, (size.1 as f64 * s) as u32);
     let mut buf = vec![0u8; (px.0 * px.1 * 3) as usize];
@@ -181,7 +312,7 @@ pub(crate) enum Mark {
 }
 
 /// Draw `mark` centred at (x, y) in backend pixels, `r` points across, scale `s`.
-pub(crate) fn draw_mark<DB: DrawingBackend>(
+pub(crate) fn draw_mark<DB: DrawingBackend + Typeface>(
     area: &DrawingArea<DB, Shift>,
     mark: Mark,
     (x, y): (i32, i32),
@@ -244,9 +375,9 @@ where
     }
 }
 
-/// A one-line legend across the top strip `area`: mark, label, mark, label, ... at 7 pt,
+/// A one-line legend across the top strip `area`: mark, label, mark, label, ... at 8 pt,
 /// starting at `left` points from the strip's left edge.
-pub(crate) fn legend_row<DB: DrawingBackend>(
+pub(crate) fn legend_row<DB: DrawingBackend + Typeface>(
     area: &DrawingArea<DB, Shift>,
     s: f64,
     left: f64,
@@ -255,15 +386,43 @@ pub(crate) fn legend_row<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let font = TextStyle::from((FONT_FAMILY, 7.0 * s).into_font());
+    let font = TextStyle::from(font::<DB>(TEXT_PT, s));
     let (_, hgt) = area.dim_in_pixel();
     let y = hgt as i32 / 2;
     let mut x = (left * s) as i32;
     for (mark, text) in items {
-        draw_mark(area, *mark, (x + (5.0 * s) as i32, y), 4.0, s)?;
-        x += (12.0 * s) as i32;
+        draw_mark(area, *mark, (x + (4.0 * s) as i32, y), 3.5, s)?;
+        x += (10.0 * s) as i32;
         let tw = draw_rich(area, text, (x, y), &font, s)?;
-        x += tw + (8.0 * s) as i32;
+        x += tw + (6.0 * s) as i32;
+    }
+    Ok(())
+}
+
+/// A legend key across the top strip `area`: the first item, then `title` and the rest as a
+/// compact run of marks with their labels (the circles' colours), at 8 pt.
+pub(crate) fn legend_key<DB: DrawingBackend + Typeface>(
+    area: &DrawingArea<DB, Shift>,
+    s: f64,
+    title: &str,
+    items: &[(Mark, String)],
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let font = TextStyle::from(font::<DB>(TEXT_PT, s));
+    let (_, hgt) = area.dim_in_pixel();
+    let y = hgt as i32 / 2;
+    let mut x = 0;
+    for (k, (mark, text)) in items.iter().enumerate() {
+        if k == 1 {
+            x += draw_rich(area, title, (x, y), &font, s)? + (3.0 * s) as i32;
+        }
+        draw_mark(area, *mark, (x + (3.0 * s) as i32, y), 3.0, s)?;
+        x += (7.5 * s) as i32;
+        let tw = draw_rich(area, text, (x, y), &font, s)?;
+        let gap = if k == 0 { 8.0 } else { 3.0 };
+        x += tw + (gap * s) as i32;
     }
     Ok(())
 }
@@ -283,7 +442,7 @@ pub(crate) fn tick_label(v: f64) -> String {
 /// base letter followed by U+0304 (macron) gets a line above it, by U+0332 (low line) a line
 /// below it, by U+0302 (circumflex) a hat, all drawn as strokes (sigma_bar, sigma_under and
 /// lambda_hat as the paper writes them).
-pub(crate) fn draw_rich<DB: DrawingBackend>(
+pub(crate) fn draw_rich<DB: DrawingBackend + Typeface>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
     (x, y): (i32, i32),
@@ -348,7 +507,7 @@ where
 
 /// The frame of a figure with a legend strip above the plot: margins of 5 pt (10 pt on the
 /// right, where the last tick label overhangs), a 12 pt strip on top; returns (strip, plot).
-pub(crate) fn legend_and_body<DB: DrawingBackend>(
+pub(crate) fn legend_and_body<DB: DrawingBackend + Typeface>(
     root: &DrawingArea<DB, Shift>,
     s: f64,
 ) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
