@@ -166,7 +166,7 @@ fn formation_figure_draws_the_seed_formation_and_other_families() {
     let net = Network::build(&spec.topology).unwrap();
     let v = &spec.simulation.leader_velocity;
     check_both(
-        &|w| formation_figure(&net, v, spec.simulation.horizon, w).unwrap(),
+        &|w| formation_figure(&net, v, spec.simulation.horizon, &[0], w).unwrap(),
         "fig2-formation",
         0.5,
     );
@@ -181,7 +181,7 @@ fn formation_figure_draws_the_seed_formation_and_other_families() {
             .replacen("circles = 10 ", "", 1);
         let sp = spec::parse(&src, "family.toml", &[]).unwrap();
         let net = Network::build(&sp.topology).unwrap();
-        let f = formation_figure(&net, &[0.04, 0.0], 40.0, Width::Column).unwrap();
+        let f = formation_figure(&net, &[0.04, 0.0], 40.0, &[], Width::Column).unwrap();
         check(&f, 1050, name);
     }
 }
@@ -190,7 +190,7 @@ fn formation_figure_draws_the_seed_formation_and_other_families() {
 fn formation_figure_refuses_other_dimensions_with_a_message() {
     let spec = load(&["topology.circles=2"]);
     let net = Network::build(&spec.topology).unwrap();
-    match formation_figure(&net, &[0.04, 0.0, 0.0], 80.0, Width::Column) {
+    match formation_figure(&net, &[0.04, 0.0, 0.0], 80.0, &[], Width::Column) {
         Err(FigureError::Data(m)) => assert_eq!(
             m,
             "the formation figure is drawn for planar formations only (dimension 2), this one has dimension 3"

@@ -93,6 +93,19 @@ pub fn figure_entries(a: &Analysis, drawn: &[Drawn], skipped: &[Skipped]) -> Vec
     out
 }
 
+/// The deviation at the horizon as the run resolves it: the value when its integration
+/// allowance is within 1% of it, else "below v + a" (rounded up).
+fn final_text(a: &Analysis, digits: usize) -> String {
+    let v = a.sim.final_deviation;
+    match a.sim.final_allowance {
+        Some(al) if al > 0.01 * v => format!(
+            "below {}",
+            format(crate::interval::add_up(v, al), 2, Rounding::Up)
+        ),
+        _ => near(v, digits),
+    }
+}
+
 fn peak(a: &Analysis) -> (usize, f64) {
     a.sim
         .max_deviation
@@ -183,21 +196,22 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
         }
         "deviations" => {
             let (who, p) = peak(a);
+            let last = final_text(a, 2);
             (
                 "Deviation of every robot over time".into(),
                 format!(
-                    "|xᵢ(t) − xᵢ*(t)| of all {n} agents (top) and of the agents not directly \
-                     disturbed (bottom), coloured by circle, the disturbed agent in black. \
-                     Peak {} m on agent {who}; {} m at t = {} s. Compare Fig. 4 of the seed paper.",
+                    "|xᵢ(t) − xᵢ*(t)| of all {n} agents on a linear axis (top, while the \
+                     deviations exceed 1% of the peak) and on a log axis down to the \
+                     integrator's resolution (bottom), coloured by circle, the disturbed agent \
+                     in black. Peak {} m on agent {who}; {last} m at t = {} s. Compare Fig. 4 \
+                     of the seed paper.",
                     near(p, 3),
-                    near(a.sim.final_deviation, 2),
                     plain(a.sim.horizon)
                 ),
                 format!(
                     "Two stacked time plots of the deviation of each agent: a peak of {} metres, \
-                     {} metres at the end of the {} second run.",
+                     {last} metres at the end of the {} second run.",
                     near(p, 2),
-                    near(a.sim.final_deviation, 2),
                     plain(a.sim.horizon)
                 ),
             )
@@ -213,7 +227,9 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                 "The bound (5) against the simulation".into(),
                 format!(
                     "The right-hand side of the bound (5) and the simulated \
-                     maxᵢ |xᵢ(t) − xᵢ*(t)|{} (log scale). {}",
+                     maxᵢ |xᵢ(t) − xᵢ*(t)|{} (log scale), drawn where it exceeds the \
+                     integration allowance (grey, the integrator's resolution) and ended where \
+                     it falls below. {}",
                     norm_sub(a.cert.norm),
                     match &a.sim.bound {
                         Ok(b) if b.verdict == crate::sim::BoundVerdict::Holds => format!(
@@ -464,7 +480,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "horizon": plain(a.sim.horizon),
         "peak": near(p, 4),
         "peak_agent": who,
-        "final": near(a.sim.final_deviation, 3),
+        "final": final_text(a, 3),
         "steps": a.sim.steps,
         "rejected": a.sim.rejected_steps,
         "rhs": a.sim.rhs_evaluations,

@@ -70,6 +70,7 @@ pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderEr
                 &a.net,
                 &a.spec.simulation.leader_velocity,
                 a.spec.simulation.horizon,
+                &disturbed,
                 w,
             )
         })),

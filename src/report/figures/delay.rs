@@ -45,16 +45,13 @@ where
     let (top, body) = super::legend_and_body(root, s);
     let mut items = vec![
         (Mark::Line(colour(0), 1.0), "λ\u{302}(τ)".to_string()),
-        (
-            Mark::Dashed(GUIDE, 0.8),
-            "σ\u{304} − σ\u{332} (τ = 0)".to_string(),
-        ),
-        (Mark::Dot(SPEC), format!("spec τ = {} s", d.tau_spec)),
+        (Mark::Dashed(GUIDE, 0.8), "σ\u{304} − σ\u{332}".to_string()),
+        (Mark::Dot(SPEC), format!("τ = {} s", d.tau_spec)),
     ];
     if d.tau_half.is_some() {
-        items.push((Mark::Ring(GUIDE), "λ\u{302} halved".to_string()));
+        items.push((Mark::Ring(GUIDE), "λ\u{302} / 2".to_string()));
     }
-    legend_row(&top, s, 36.0, &items)?;
+    legend_row(&top, s, 0.0, &items)?;
     let tau = (d.taus[0], d.taus[d.taus.len() - 1]);
     let ymax = d.lambda_zero * 1.12;
     let mut chart = ChartBuilder::on(&body)
@@ -98,13 +95,19 @@ where
     if d.tau_spec > tau.0 {
         let at = chart.backend_coord(&(d.tau_spec, d.lambda_spec));
         draw_mark(root, Mark::Dot(SPEC), at, 6.0, s)?;
-        let label = format!("λ\u{302} = {:.4} 1/s", d.lambda_spec);
-        let f7 = TextStyle::from(font(super::TEXT_PT)).color(&SPEC);
+        // Below and to the left of the dot, where the curve is flat near sigma_bar -
+        // sigma_under: a lower bound, rounded down.
+        let label = format!(
+            "λ\u{302} = {} 1/s",
+            crate::numfmt::format(d.lambda_spec, 4, crate::numfmt::Rounding::Down)
+        );
+        let f8 = TextStyle::from(font(super::TEXT_PT)).color(&SPEC);
+        let (tw, _) = root.estimate_text_size(&label, &f8).map_err(draw_err)?;
         draw_rich(
             root,
             &label,
-            (at.0 - (4.0 * s) as i32, at.1 + (9.0 * s) as i32),
-            &f7,
+            (at.0 - tw as i32 - (4.0 * s) as i32, at.1 + (9.0 * s) as i32),
+            &f8,
             s,
         )
         .map(|_| ())?;
@@ -112,8 +115,8 @@ where
     // gamma does not depend on the delay: one note, bottom left of the plot.
     let corner = chart.backend_coord(&(tau.0, 0.0));
     let note = format!(
-        "γ = {:.3} and the certificate hold for every delay",
-        d.gamma
+        "γ = {} for every delay",
+        crate::numfmt::format(d.gamma, 4, crate::numfmt::Rounding::Up)
     );
     root.draw(&Text::new(
         note,

@@ -68,11 +68,11 @@ pub fn deviations_figure(
     {
         let font = |pt: f64| super::font::<DB>(pt, s);
         let (top, body) = super::legend_and_body(root, s);
-        let mut items = vec![(super::Mark::Line(BLACK, 1.0), "disturbed".to_string())];
-        items.extend(
-            (0..circles).map(|k| (super::Mark::Line(colour(k), 1.0), format!("{}", k + 1))),
-        );
-        super::legend_key(&top, s, "circle", &items)?;
+        let lead = [(super::Mark::Line(BLACK, 1.0), "disturbed".to_string())];
+        let key: Vec<(super::Mark, String)> = (0..circles)
+            .map(|k| (super::Mark::Line(colour(k), 1.0), format!("{}", k + 1)))
+            .collect();
+        super::legend_key(&top, s, &lead, "circle", &key)?;
         let (none, major, axis) = super::grid_lines(s);
         let (unit, unit_name) = super::length_unit(top_max);
         let panels = body.split_evenly((2, 1));

@@ -17,19 +17,21 @@ const RIGHT: f64 = 8.0;
 
 const LINK: RGBColor = RGBColor(175, 175, 175);
 const REFERENCE: RGBColor = RGBColor(40, 40, 40);
+const DISTURBED: RGBColor = RGBColor(0, 0, 0);
 
 struct Scene<'a> {
     positions: &'a [[f64; 2]],
     links: Vec<(usize, usize)>,
     circle: Option<&'a [u32]>,
+    disturbed: &'a [usize],
     end: [f64; 2],
     horizon: f64,
     x: (f64, f64),
     y: (f64, f64),
 }
 
-/// The desired formation (agents coloured by circle, links of N_i as thin grey segments, the
-/// leader at the origin) and the leader's reference trajectory over [0, horizon] with
+/// The desired formation (agents coloured by circle with a key, the disturbed agents ringed,
+/// links of N_i as thin grey segments, the leader at the origin) and the leader's reference trajectory over [0, horizon] with
 /// constant `leader_velocity`, in metres with equal aspect. Links are directed (i hears j)
 /// but drawn as plain segments: on the seed formation and the families every link but the
 /// inner-circle ones is mutual, and an arrow per link would clutter the figure. Leader links
@@ -41,6 +43,7 @@ pub fn formation_figure(
     net: &Network,
     leader_velocity: &[f64],
     horizon: f64,
+    disturbed: &[usize],
     width: Width,
 ) -> Result<Figure, FigureError> {
     let &[vx, vy] = leader_velocity else {
@@ -90,12 +93,18 @@ pub fn formation_figure(
         let grow = 0.5 * (want_dx - (x.1 - x.0));
         x = (x.0 - grow, x.1 + grow);
     }
-    let height = ph + 2.0 * MARGIN + LEGEND + BOTTOM;
+    let rows = if net.circle_indices().is_some() {
+        2.0
+    } else {
+        1.0
+    };
+    let height = ph + 2.0 * MARGIN + rows * LEGEND + BOTTOM;
     let size = (w as u32, height.round() as u32);
     let scene = Scene {
         positions,
         links,
         circle: net.circle_indices(),
+        disturbed,
         end,
         horizon,
         x,
@@ -119,30 +128,30 @@ where
         (MARGIN * s) as u32,
         (MARGIN * s) as u32,
     );
-    let (top, body) = inner.split_vertically((LEGEND * s) as u32);
-    let mut legend = vec![
+    let rows = if sc.circle.is_some() { 2.0 } else { 1.0 };
+    let (top, body) = inner.split_vertically((rows * LEGEND * s) as u32);
+    let lead = vec![
         (Mark::Triangle(BLACK), "leader".to_string()),
         (
             Mark::Line(REFERENCE, 1.0),
             format!("reference ({:.0} s)", sc.horizon),
         ),
+        (Mark::Ring(DISTURBED), "disturbed".to_string()),
     ];
-    match sc.circle {
-        Some(c) if c.iter().copied().max().unwrap_or(0) <= 4 => {
-            let k = c.iter().copied().max().unwrap_or(0);
-            for j in 1..=k {
-                let label = if j == 1 {
-                    "circle 1".to_string()
-                } else {
-                    j.to_string()
-                };
-                legend.push((Mark::Dot(colour(j as usize - 1)), label));
-            }
-        }
-        Some(_) => legend.push((Mark::Dot(colour(0)), "robots by circle".into())),
-        None => legend.push((Mark::Dot(colour(0)), "agents".into())),
+    let circles = sc
+        .circle
+        .map_or(0, |c| c.iter().copied().max().unwrap_or(0) as usize);
+    let key: Vec<(Mark, String)> = (0..circles.min(12))
+        .map(|k| (Mark::Dot(colour(k)), (k + 1).to_string()))
+        .collect();
+    if key.is_empty() {
+        legend_row(&top, s, 0.0, &lead)?;
+    } else {
+        // Two rows: the marks, then the circles' colours.
+        let (a, b) = top.split_vertically((LEGEND * s) as u32);
+        legend_row(&a, s, 0.0, &lead)?;
+        super::legend_key(&b, s, &[], "circle", &key)?;
     }
-    legend_row(&top, s, 0.0, &legend)?;
     let mut chart = ChartBuilder::on(&body)
         .margin_right((RIGHT * s) as u32)
         .x_label_area_size((BOTTOM * s) as u32)
@@ -211,6 +220,10 @@ where
             Circle::new(tuple(q), r, c.filled())
         }))
         .map_err(draw_err)?;
+    for &i in sc.disturbed.iter().filter(|&&i| i < p.len()) {
+        let at = chart.backend_coord(&tuple(p[i]));
+        draw_mark(root, Mark::Ring(DISTURBED), at, 6.0, s)?;
+    }
     let origin = chart.backend_coord(&(0.0, 0.0));
     draw_mark(root, Mark::Triangle(BLACK), origin, 5.0, s)?;
     Ok(())

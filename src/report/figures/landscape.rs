@@ -207,11 +207,14 @@ where
     legend_row(
         &top,
         s,
-        34.0,
+        0.0,
         &[
             (Mark::Line(CONTOUR, 0.7), "margin = 0".into()),
-            (Mark::Dot(UNCERTIFIED), "not certified".into()),
-            (Mark::Cross(BLACK), format!("T ({})", l.objective_label)),
+            (Mark::Swatch(UNCERTIFIED), "not certified".into()),
+            (
+                Mark::Cross(BLACK),
+                format!("α = ({}, {})", fmt3(l.optimum[0]), fmt3(l.optimum[1])),
+            ),
         ],
     )?;
     let (x, y) = (l.axes[0], l.axes[1]);
@@ -256,43 +259,6 @@ where
     let at = chart.backend_coord(&(l.optimum[0], l.optimum[1]));
     draw_mark(root, Mark::Cross(WHITE), (at.0 + 1, at.1 + 1), 6.0, s)?;
     draw_mark(root, Mark::Cross(BLACK), at, 6.0, s)?;
-    let label = format!(
-        "T = ({}, {}), margin {:.3}",
-        fmt3(l.optimum[0]),
-        fmt3(l.optimum[1]),
-        l.optimum_margin
-    );
-    let f7 = TextStyle::from(font(super::TEXT_PT));
-    let (tw, th) = root.estimate_text_size(&label, &f7).map_err(draw_err)?;
-    let plot = chart.plotting_area().get_pixel_range();
-    let gap = (5.0 * s) as i32;
-    // Centred above the cross (below it when that leaves the plot), kept inside the plot.
-    let tx = (at.0 - tw as i32 / 2)
-        .min(plot.0.end - gap - tw as i32)
-        .max(plot.0.start + gap);
-    let ty = if at.1 - gap - (th as i32) >= plot.1.start {
-        at.1 - gap - th as i32
-    } else {
-        at.1 + gap
-    };
-    let pad = (1.5 * s) as i32;
-    root.draw(&Rectangle::new(
-        [
-            (tx - pad, ty - pad),
-            (tx + tw as i32 + pad, ty + th as i32 + pad),
-        ],
-        RGBAColor(255, 255, 255, 0.8).filled(),
-    ))
-    .map_err(draw_err)?;
-    root.draw(&Text::new(
-        label,
-        (tx, ty),
-        f7.pos(plotters::style::text_anchor::Pos::new(
-            plotters::style::text_anchor::HPos::Left,
-            plotters::style::text_anchor::VPos::Top,
-        )),
-    ))
-    .map_err(draw_err)?;
     colour_bar(&right, s, map.max)
 }
 
@@ -333,7 +299,6 @@ where
         .set_all_tick_mark_size(super::tick_size(s))
         .disable_mesh()
         .disable_x_axis()
-        .y_desc("margin")
         .label_style(font(super::TEXT_PT))
         .axis_desc_style(font(super::TEXT_PT))
         .y_labels(7)
@@ -424,5 +389,5 @@ where
 }
 
 fn fmt3(v: f64) -> String {
-    format!("{v:.3}")
+    format!("{v:.3}").replace('-', "\u{2212}")
 }

@@ -309,6 +309,8 @@ pub(crate) enum Mark {
     Cross(RGBColor),
     /// An open circle.
     Ring(RGBColor),
+    /// A filled square with a thin grey border (an area colour, visible even when light).
+    Swatch(RGBColor),
 }
 
 /// Draw `mark` centred at (x, y) in backend pixels, `r` points across, scale `s`.
@@ -365,6 +367,18 @@ where
             ))
             .map_err(draw_err)
         }
+        Mark::Swatch(c) => {
+            area.draw(&Rectangle::new(
+                [(x - h, y - h), (x + h, y + h)],
+                c.filled(),
+            ))
+            .map_err(draw_err)?;
+            area.draw(&Rectangle::new(
+                [(x - h, y - h), (x + h, y + h)],
+                ShapeStyle::from(&RGBColor(110, 110, 110)).stroke_width(stroke(0.5, s)),
+            ))
+            .map_err(draw_err)
+        }
         Mark::Ring(c) => area
             .draw(&Circle::new(
                 (x, y),
@@ -399,13 +413,15 @@ where
     Ok(())
 }
 
-/// A legend key across the top strip `area`: the first item, then `title` and the rest as a
-/// compact run of marks with their labels (the circles' colours), at 8 pt.
+/// A legend across the strip `area` at 8 pt: the `lead` items as in [`legend_row`], then
+/// `title` and the `key` items as a compact run of marks with their labels (the circles'
+/// colours).
 pub(crate) fn legend_key<DB: DrawingBackend + Typeface>(
     area: &DrawingArea<DB, Shift>,
     s: f64,
+    lead: &[(Mark, String)],
     title: &str,
-    items: &[(Mark, String)],
+    key: &[(Mark, String)],
 ) -> Result<(), FigureError>
 where
     DB::ErrorType: 'static,
@@ -414,15 +430,16 @@ where
     let (_, hgt) = area.dim_in_pixel();
     let y = hgt as i32 / 2;
     let mut x = 0;
-    for (k, (mark, text)) in items.iter().enumerate() {
-        if k == 1 {
-            x += draw_rich(area, title, (x, y), &font, s)? + (3.0 * s) as i32;
-        }
+    for (mark, text) in lead {
+        draw_mark(area, *mark, (x + (4.0 * s) as i32, y), 3.5, s)?;
+        x += (10.0 * s) as i32;
+        x += draw_rich(area, text, (x, y), &font, s)? + (6.0 * s) as i32;
+    }
+    x += draw_rich(area, title, (x, y), &font, s)? + (3.0 * s) as i32;
+    for (mark, text) in key {
         draw_mark(area, *mark, (x + (3.0 * s) as i32, y), 3.0, s)?;
         x += (7.5 * s) as i32;
-        let tw = draw_rich(area, text, (x, y), &font, s)?;
-        let gap = if k == 0 { 8.0 } else { 3.0 };
-        x += tw + (gap * s) as i32;
+        x += draw_rich(area, text, (x, y), &font, s)? + (3.0 * s) as i32;
     }
     Ok(())
 }
@@ -433,7 +450,8 @@ pub(crate) fn tick_label(v: f64) -> String {
     let t = t.trim_end_matches('0').trim_end_matches('.');
     match t {
         "-0" | "" => "0".to_string(),
-        other => other.to_string(),
+        // The typographic minus, as the paper sets it.
+        other => other.replace('-', "\u{2212}"),
     }
 }
 
@@ -458,14 +476,29 @@ where
     let mut x = x;
     let x_start = x;
     let mut run = String::new();
+    // Leading and trailing spaces of a run: neither SVG (which collapses them) nor the width
+    // estimate keeps them, so they advance x by the width of a space each.
+    let space = {
+        let (a, _) = area.estimate_text_size("a a", style).map_err(draw_err)?;
+        let (b, _) = area.estimate_text_size("aa", style).map_err(draw_err)?;
+        a as i32 - b as i32
+    };
     let flush = |run: &mut String, x: &mut i32| -> Result<(), FigureError> {
-        if run.is_empty() {
-            return Ok(());
+        let body = run.trim_matches(' ');
+        if !body.is_empty() {
+            let lead = run.len() - run.trim_start_matches(' ').len();
+            *x += lead as i32 * space;
+            let (w, _) = area.estimate_text_size(body, style).map_err(draw_err)?;
+            area.draw(&Text::new(body.to_string(), (*x, y), anchored.clone()))
+                .map_err(draw_err)?;
+            *x += w as i32;
         }
-        let (w, _) = area.estimate_text_size(run, style).map_err(draw_err)?;
-        area.draw(&Text::new(run.clone(), (*x, y), anchored.clone()))
-            .map_err(draw_err)?;
-        *x += w as i32;
+        let trail = if body.is_empty() {
+            run.len()
+        } else {
+            run.len() - run.trim_end_matches(' ').len()
+        };
+        *x += trail as i32 * space;
         run.clear();
         Ok(())
     };
