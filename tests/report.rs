@@ -137,8 +137,11 @@ fn report_directory_has_every_promised_file() {
         tex.contains("\\toprule") && tex.contains("\\bottomrule"),
         "{tex}"
     );
-    // sigma_bar = 0.44286184..., a lower bound: printed rounded down at 7 digits.
-    assert!(tex.contains("$\\bar\\sigma$ & $0.4428618$"), "{tex}");
+    // sigma_bar = 0.44286181..., a lower bound: printed rounded down at five decimals.
+    assert!(
+        tex.contains("$\\bar\\sigma$ & lower bound, s$^{-1}$ & $0.44286$"),
+        "{tex}"
+    );
 }
 
 #[test]
