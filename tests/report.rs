@@ -169,6 +169,20 @@ fn html_is_self_contained_and_leads_with_the_verdict() {
     }
     assert!(html.contains("scalecert report examples/seed.toml --out reports/seed"));
     assert!(html.contains("aria-label="), "figures carry alt text");
+    // Every data file the report writes is linked from the page.
+    for file in [
+        "report.pdf",
+        "certificate.tex",
+        "certificate.json",
+        "simulation.json",
+        "sweep.json",
+    ] {
+        assert!(seed_report().join(file).exists(), "{file}");
+        assert!(
+            html.contains(&format!("href=\"{file}\"")),
+            "{file} is not linked"
+        );
+    }
 }
 
 #[test]
