@@ -117,18 +117,9 @@ pub fn deviations_figure(
                     .filter(|p| p.0 <= t_linear)
                     .map(|&(t, d)| (t, d / unit))
                     .collect();
-                let px: Vec<(f64, f64)> = scaled
-                    .iter()
-                    .map(|p| {
-                        let (x, y) = chart.backend_coord(p);
-                        (f64::from(x), f64::from(y))
-                    })
-                    .collect();
-                // Drop points that move the drawn line by less than 0.2 pt: invisible at any
-                // zoom a paper is read at, and it keeps the SVG of 220 robots small.
-                let keep = super::simplify(&px, 0.2 * s);
+                let kept = super::visible_points(&scaled, |p| chart.backend_coord(p), s);
                 chart
-                    .draw_series(LineSeries::new(keep.iter().map(|&k| scaled[k]), line(*i)))
+                    .draw_series(LineSeries::new(kept, line(*i)))
                     .map_err(draw_err)?;
             }
         }
@@ -166,16 +157,9 @@ pub fn deviations_figure(
             let mut run: Vec<(f64, f64)> = Vec::new();
             let mut flush = |run: &mut Vec<(f64, f64)>| -> Result<(), FigureError> {
                 if run.len() > 1 {
-                    let px: Vec<(f64, f64)> = run
-                        .iter()
-                        .map(|p| {
-                            let (x, y) = chart.backend_coord(p);
-                            (f64::from(x), f64::from(y))
-                        })
-                        .collect();
-                    let keep = super::simplify(&px, 0.2 * s);
+                    let kept = super::visible_points(run, |p| chart.backend_coord(p), s);
                     chart
-                        .draw_series(LineSeries::new(keep.iter().map(|&k| run[k]), line(*i)))
+                        .draw_series(LineSeries::new(kept, line(*i)))
                         .map_err(draw_err)?;
                 }
                 run.clear();

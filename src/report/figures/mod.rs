@@ -549,6 +549,24 @@ pub(crate) fn legend_and_body<DB: DrawingBackend + Typeface>(
     inner.split_vertically((12.0 * s) as u32)
 }
 
+/// The points of the polyline `pts` (data coordinates, `to_px` maps them to backend units)
+/// that move the drawn line by at least 0.2 pt: the others are invisible at any zoom a paper
+/// is read at, and dropping them keeps the SVG of hundreds of robots small.
+pub(crate) fn visible_points(
+    pts: &[(f64, f64)],
+    to_px: impl Fn(&(f64, f64)) -> (i32, i32),
+    s: f64,
+) -> Vec<(f64, f64)> {
+    let px: Vec<(f64, f64)> = pts
+        .iter()
+        .map(|p| {
+            let (x, y) = to_px(p);
+            (f64::from(x), f64::from(y))
+        })
+        .collect();
+    simplify(&px, 0.2 * s).into_iter().map(|k| pts[k]).collect()
+}
+
 /// Ramer-Douglas-Peucker: the indices of the points of the polyline `pts` to keep so that no
 /// dropped point lies farther than `eps` from the simplified line (both in drawing units).
 /// The first and last points are always kept; the result is in order.
