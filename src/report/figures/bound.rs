@@ -129,15 +129,13 @@ where
         ),
     ));
     legend_row(&top, s, 0.0, &items)?;
-    let (none, major, axis) = super::grid_lines(s);
     let mut chart = ChartBuilder::on(&body)
         .margin_top((6.0 * s) as u32)
         .x_label_area_size((26.0 * s) as u32)
         .y_label_area_size((38.0 * s) as u32)
         .build_cartesian_2d(0.0..d.t_end, (d.y.0..d.y.1).log_scale())
         .map_err(draw_err)?;
-    chart
-        .configure_mesh()
+    super::print_lines(&mut chart.configure_mesh(), s)
         .x_desc("t (s)")
         .y_desc(format!(
             "max\u{1d62} |x\u{1d62} − x\u{1d62}*|{} (m)",
@@ -148,10 +146,6 @@ where
         .x_labels(6)
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_label_formatter(&|_| String::new())
-        .light_line_style(none)
-        .bold_line_style(major)
-        .axis_style(axis)
-        .set_all_tick_mark_size(super::tick_size(s))
         .draw()
         .map_err(draw_err)?;
     let ks = super::decades(d.y.0, d.y.1);

@@ -59,12 +59,7 @@ where
         .y_label_area_size((36.0 * s) as u32)
         .build_cartesian_2d((tau.0..tau.1).log_scale(), 0.0..ymax)
         .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(super::grid_lines(s).0)
-        .bold_line_style(super::grid_lines(s).1)
-        .axis_style(super::grid_lines(s).2)
-        .set_all_tick_mark_size(super::tick_size(s))
+    super::print_lines(&mut chart.configure_mesh(), s)
         .x_desc("delay τ (s)")
         .y_desc("convergence rate (1/s)")
         .label_style(font(super::TEXT_PT))

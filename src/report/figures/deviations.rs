@@ -73,7 +73,6 @@ pub fn deviations_figure(
             .map(|k| (super::Mark::Line(colour(k), 1.0), format!("{}", k + 1)))
             .collect();
         super::legend_key(&top, s, &lead, "circle", &key)?;
-        let (none, major, axis) = super::grid_lines(s);
         let (unit, unit_name) = super::length_unit(top_max);
         let panels = body.split_evenly((2, 1));
         // Outer circles first, so the inner, larger deviations stay visible on top.
@@ -97,18 +96,13 @@ pub fn deviations_figure(
                 .y_label_area_size((38.0 * s) as u32)
                 .build_cartesian_2d(0.0..t_linear, 0.0..ymax)
                 .map_err(draw_err)?;
-            chart
-                .configure_mesh()
+            super::print_lines(&mut chart.configure_mesh(), s)
                 .y_desc(format!("deviation ({unit_name})"))
                 .label_style(font(super::TEXT_PT))
                 .axis_desc_style(font(super::TEXT_PT))
                 .y_labels(4)
                 .x_label_formatter(&|x| format!("{x:.0}"))
                 .y_label_formatter(&|y| super::tick_label(*y))
-                .light_line_style(none)
-                .bold_line_style(major)
-                .axis_style(axis)
-                .set_all_tick_mark_size(super::tick_size(s))
                 .draw()
                 .map_err(draw_err)?;
             for (i, pts) in &order {
@@ -136,18 +130,13 @@ pub fn deviations_figure(
             .y_label_area_size((38.0 * s) as u32)
             .build_cartesian_2d(0.0..t_end, (y.0..y.1).log_scale())
             .map_err(draw_err)?;
-        chart
-            .configure_mesh()
+        super::print_lines(&mut chart.configure_mesh(), s)
             .x_desc("t (s)")
             .y_desc("deviation (m)")
             .label_style(font(super::TEXT_PT))
             .axis_desc_style(font(super::TEXT_PT))
             .x_label_formatter(&|x| format!("{x:.0}"))
             .y_label_formatter(&|_| String::new())
-            .light_line_style(none)
-            .bold_line_style(major)
-            .axis_style(axis)
-            .set_all_tick_mark_size(super::tick_size(s))
             .draw()
             .map_err(draw_err)?;
         let ks = super::decades(y.0, y.1);

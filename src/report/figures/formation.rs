@@ -158,12 +158,7 @@ where
         .y_label_area_size((LEFT * s) as u32)
         .build_cartesian_2d(sc.x.0..sc.x.1, sc.y.0..sc.y.1)
         .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(super::grid_lines(s).0)
-        .bold_line_style(super::grid_lines(s).1)
-        .axis_style(super::grid_lines(s).2)
-        .set_all_tick_mark_size(super::tick_size(s))
+    super::print_lines(&mut chart.configure_mesh(), s)
         .x_desc("x (m)")
         .y_desc("y (m)")
         .label_style(font(super::TEXT_PT))

@@ -231,12 +231,7 @@ where
                 .map(|&(x0, x1, y0, y1, c)| Rectangle::new([(x0, y0), (x1, y1)], c.filled())),
         )
         .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(super::grid_lines(s).0)
-        .bold_line_style(super::grid_lines(s).1)
-        .axis_style(super::grid_lines(s).2)
-        .set_all_tick_mark_size(super::tick_size(s))
+    super::print_lines(&mut chart.configure_mesh(), s)
         .x_desc(alpha_name(0))
         .y_desc(alpha_name(1))
         .label_style(font(super::TEXT_PT))
@@ -292,11 +287,7 @@ where
         )
     }))
     .map_err(draw_err)?;
-    bar.configure_mesh()
-        .light_line_style(super::grid_lines(s).0)
-        .bold_line_style(super::grid_lines(s).1)
-        .axis_style(super::grid_lines(s).2)
-        .set_all_tick_mark_size(super::tick_size(s))
+    super::print_lines(&mut bar.configure_mesh(), s)
         .disable_mesh()
         .disable_x_axis()
         .label_style(font(super::TEXT_PT))
@@ -340,12 +331,7 @@ where
         .y_label_area_size((40.0 * s) as u32)
         .build_cartesian_2d(x.0..x.1, y.0 - pad..y.1 + pad)
         .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .light_line_style(super::grid_lines(s).0)
-        .bold_line_style(super::grid_lines(s).1)
-        .axis_style(super::grid_lines(s).2)
-        .set_all_tick_mark_size(super::tick_size(s))
+    super::print_lines(&mut chart.configure_mesh(), s)
         .x_desc(if slices.len() == 1 {
             alpha_name(0)
         } else {

@@ -18,6 +18,8 @@ pub use formation::formation_figure;
 pub use landscape::landscape_figure;
 pub use per_circle::per_circle_figure;
 
+use plotters::chart::MeshStyle;
+use plotters::coord::ranged1d::Ranged;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::sync::Once;
@@ -136,18 +138,16 @@ pub(crate) fn font<DB: Typeface>(pt: f64, s: f64) -> FontDesc<'static> {
     (FONT_FAMILY, pt * s * DB::SIZE_PER_EM).into_font()
 }
 
-/// The grid and axis lines of every figure: no minor grid, a light major grid at 0.5 pt
-/// (lighter lines form grey bands in print), black axes at 0.6 pt.
-pub(crate) fn grid_lines(s: f64) -> (ShapeStyle, ShapeStyle, ShapeStyle) {
-    let none = ShapeStyle::from(&TRANSPARENT);
-    let major = ShapeStyle::from(&RGBColor(228, 228, 228)).stroke_width(stroke(0.5, s));
-    let axis = ShapeStyle::from(&BLACK).stroke_width(stroke(0.6, s));
-    (none, major, axis)
-}
-
-/// Tick marks, in backend units: 3 pt.
-pub(crate) fn tick_size(s: f64) -> i32 {
-    (3.0 * s) as i32
+/// The grid and axis lines of every figure on its mesh: no minor grid, a light major grid at
+/// 0.5 pt (lighter lines form grey bands in print), black axes at 0.6 pt, 3 pt tick marks.
+pub(crate) fn print_lines<'m, 'a, 'b, X: Ranged, Y: Ranged, DB: DrawingBackend>(
+    mesh: &'m mut MeshStyle<'a, 'b, X, Y, DB>,
+    s: f64,
+) -> &'m mut MeshStyle<'a, 'b, X, Y, DB> {
+    mesh.light_line_style(ShapeStyle::from(&TRANSPARENT))
+        .bold_line_style(ShapeStyle::from(&RGBColor(228, 228, 228)).stroke_width(stroke(0.5, s)))
+        .axis_style(ShapeStyle::from(&BLACK).stroke_width(stroke(0.6, s)))
+        .set_all_tick_mark_size((3.0 * s) as i32)
 }
 
 /// The decades 10^k to label on a log axis over [lo, hi] (both > 0): every decade when there
@@ -400,17 +400,28 @@ pub(crate) fn legend_row<DB: DrawingBackend + Typeface>(
 where
     DB::ErrorType: 'static,
 {
+    legend_items(area, s, (left * s) as i32, items).map(|_| ())
+}
+
+/// Draws `items` (mark, label) from x = `x` along the middle of the strip `area` at 8 pt and
+/// returns the x where the next item would start.
+fn legend_items<DB: DrawingBackend + Typeface>(
+    area: &DrawingArea<DB, Shift>,
+    s: f64,
+    mut x: i32,
+    items: &[(Mark, String)],
+) -> Result<i32, FigureError>
+where
+    DB::ErrorType: 'static,
+{
     let font = TextStyle::from(font::<DB>(TEXT_PT, s));
-    let (_, hgt) = area.dim_in_pixel();
-    let y = hgt as i32 / 2;
-    let mut x = (left * s) as i32;
+    let y = area.dim_in_pixel().1 as i32 / 2;
     for (mark, text) in items {
         draw_mark(area, *mark, (x + (4.0 * s) as i32, y), 3.5, s)?;
         x += (10.0 * s) as i32;
-        let tw = draw_rich(area, text, (x, y), &font, s)?;
-        x += tw + (6.0 * s) as i32;
+        x += draw_rich(area, text, (x, y), &font, s)? + (6.0 * s) as i32;
     }
-    Ok(())
+    Ok(x)
 }
 
 /// A legend across the strip `area` at 8 pt: the `lead` items as in [`legend_row`], then
@@ -427,14 +438,8 @@ where
     DB::ErrorType: 'static,
 {
     let font = TextStyle::from(font::<DB>(TEXT_PT, s));
-    let (_, hgt) = area.dim_in_pixel();
-    let y = hgt as i32 / 2;
-    let mut x = 0;
-    for (mark, text) in lead {
-        draw_mark(area, *mark, (x + (4.0 * s) as i32, y), 3.5, s)?;
-        x += (10.0 * s) as i32;
-        x += draw_rich(area, text, (x, y), &font, s)? + (6.0 * s) as i32;
-    }
+    let y = area.dim_in_pixel().1 as i32 / 2;
+    let mut x = legend_items(area, s, 0, lead)?;
     x += draw_rich(area, title, (x, y), &font, s)? + (3.0 * s) as i32;
     for (mark, text) in key {
         draw_mark(area, *mark, (x + (3.0 * s) as i32, y), 3.0, s)?;

@@ -67,9 +67,7 @@ pub fn per_circle_figure(sweep: &Sweep, width: Width) -> Result<Figure, FigureEr
                 (range.0 / 2.0..range.1 * 2.0).log_scale(),
             )
             .map_err(draw_err)?;
-        let (none, major, axis) = super::grid_lines(s);
-        chart
-            .configure_mesh()
+        super::print_lines(&mut chart.configure_mesh(), s)
             .x_desc("circle")
             .y_desc("max deviation (m)")
             .label_style(font(super::TEXT_PT))
@@ -77,10 +75,6 @@ pub fn per_circle_figure(sweep: &Sweep, width: Width) -> Result<Figure, FigureEr
             .x_labels(range.2 as usize)
             .x_label_formatter(&|x| format!("{x:.0}"))
             .y_label_formatter(&|_| String::new())
-            .light_line_style(none)
-            .bold_line_style(major)
-            .axis_style(axis)
-            .set_all_tick_mark_size(super::tick_size(s))
             .draw()
             .map_err(draw_err)?;
         let ks = super::decades(range.0 / 2.0, range.1 * 2.0);
