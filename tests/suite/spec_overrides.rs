@@ -1,9 +1,8 @@
 //! `--set KEY=VALUE` overrides that go wrong: each error names the override and points at
 //! its column within `KEY=VALUE`.
 
-mod common;
 
-use common::spec_cases::*;
+use crate::common::spec_cases::*;
 use scalecert::spec::{parse, Origin, Override};
 
 #[test]

@@ -6,8 +6,7 @@ use scalecert::design::obstruction::{find, Cause};
 use scalecert::network::Network;
 use scalecert::spec::{self, GainKind};
 
-mod common;
-use common::examples::{example as load, repo, run};
+use crate::common::examples::{example as load, repo, run};
 
 const PLATOON: &str = "examples/path-one-layer.toml";
 

@@ -7,7 +7,7 @@ use scalecert::spec::{parse, Diagnostic, Override};
 /// A valid spec; cases edit one line of it. Line numbers:
 /// 1 `[topology]`, 2 `kind`, 3 `circles`, 4 blank, 5 `[protocol]`, 6 `delay`,
 /// 7 `leader_gains`, 8 `delayed_gains`, 9 `coupling`.
-pub const BASE: &str = include_str!("../fixtures/spec/minimal.toml");
+pub const BASE: &str = include_str!("../../fixtures/spec/minimal.toml");
 
 /// BASE without its comment line, so that line numbers match the list above.
 pub fn base() -> String {

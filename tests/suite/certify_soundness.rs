@@ -6,9 +6,8 @@
 //! eigen/SVD on matrices of norm <= ~1e3), so "safe side" is checked with a slack of
 //! 1e-12 * scale and tightness with 1e-9 * scale.
 
-mod common;
 
-use common::reference::{Model, P};
+use crate::common::reference::{Model, P};
 use proptest::prelude::*;
 use scalecert::bound::Gains;
 use scalecert::certify::{evaluate, Mode, Problem};
@@ -173,7 +172,7 @@ proptest! {
                     let o = match objective {
                         Objective::Margin => m,
                         Objective::Gain => -kappa / m,
-                        Objective::Rate => common::reference::lambda_hat(sb, su, problem.tau_max),
+                        Objective::Rate => crate::common::reference::lambda_hat(sb, su, problem.tau_max),
                     };
                     prop_assert!(o <= o_up + 1e-9 * (1.0 + o.abs()), "{objective:?} {o} above centred bound {o_up} at {pt:?}");
                 }

@@ -1,14 +1,13 @@
 //! Disturbances d_i(t) = w_i(t) + sum_m dbar_{i,m} t^m: values against closed forms, the
 //! options that switch parts off, how they enter the rhs; delays; spec/network mismatches.
 
-mod model_support;
 
-use model_support::*;
+use crate::model_support::*;
 use scalecert::network::Network;
 use scalecert::sim::{ClosedLoop, DdeSystem, ModelError, ModelOptions};
 use scalecert::spec::{AgentModel, TopologyKind};
 
-const SEED: &str = include_str!("../examples/seed.toml");
+const SEED: &str = include_str!("../../examples/seed.toml");
 
 /// The seed's eq. (11) at t: [0.07 + 0.02 t + 0.05 sin(t) e^{-0.3 t},
 /// 0.06 - 0.04 t + 0.06 sin(t) e^{-0.3 t}], split into (polynomial, residual).

@@ -6,8 +6,7 @@ use std::ops::ControlFlow;
 use scalecert::sim::dde::{integrate, DdeSettings, Integrator, StepView};
 use scalecert::sim::DdeSystem;
 
-mod dde_support;
-use dde_support::Scalar;
+use crate::dde_support::Scalar;
 
 /// u' = -sum_k a_k u(t - tau_k) with constant delays, u = 0 before 0 and u(0) = 1.
 struct Constant {

@@ -7,8 +7,7 @@ use scalecert::network::Network;
 use scalecert::sim::{simulate, sweep, SimOptions, Simulation};
 use scalecert::spec::Spec;
 
-mod common;
-use common::examples::certified as load;
+use crate::common::examples::certified as load;
 
 fn run(spec: &Spec, net: &Network, cert: &Certificate, rtol: f64) -> Simulation {
     let mut opts = SimOptions::from_spec(spec);

@@ -8,8 +8,8 @@ use scalecert::spec::{
     Override, TopologyKind, TransformChoice,
 };
 
-const SEED: &str = include_str!("../examples/seed.toml");
-const MINIMAL: &str = include_str!("fixtures/spec/minimal.toml");
+const SEED: &str = include_str!("../../examples/seed.toml");
+const MINIMAL: &str = include_str!("../fixtures/spec/minimal.toml");
 
 fn ov(s: &str) -> Override {
     s.parse().expect("test override is KEY=VALUE")
@@ -105,7 +105,7 @@ fn default_coupling_is_the_identity() {
 
 #[test]
 fn edge_list_infers_the_agent_count_and_reads_a_varying_delay() {
-    let spec = parse(include_str!("fixtures/spec/edges_ok.toml"), "t", &[]).expect("valid");
+    let spec = parse(include_str!("../fixtures/spec/edges_ok.toml"), "t", &[]).expect("valid");
     assert_eq!(
         spec.topology.kind,
         TopologyKind::Edges {

@@ -1,9 +1,8 @@
 //! Bad `[topology]` tables: graph families below their minimum size, fields of another kind,
 //! bad edges and leader links, the agent limit. Exact messages and hand-counted positions.
 
-mod common;
 
-use common::spec_cases::*;
+use crate::common::spec_cases::*;
 use scalecert::spec::parse;
 
 #[test]
@@ -24,7 +23,7 @@ fn empty_graph() {
 
 #[test]
 fn bad_edges_are_each_reported_at_the_edge() {
-    let d = errors(include_str!("fixtures/spec/bad_edges.toml"));
+    let d = errors(include_str!("../fixtures/spec/bad_edges.toml"));
     assert_eq!(d.len(), 3, "{d:#?}");
     // Line 4: `edges = [[0, 1], [3, 7], [2, 2], [0, 1]]`, the edges start at columns
     // 10, 18, 26 and 34.

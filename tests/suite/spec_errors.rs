@@ -1,9 +1,8 @@
 //! Bad specs: each case checks the exact message, the field, the line and the column
 //! (1-based, counted by hand from the source shown).
 
-mod common;
 
-use common::spec_cases::*;
+use crate::common::spec_cases::*;
 use scalecert::spec::parse;
 
 #[test]
@@ -13,7 +12,7 @@ fn the_base_spec_is_valid() {
 
 #[test]
 fn malformed_toml_reports_the_parser_message_and_position() {
-    let src = include_str!("fixtures/spec/malformed.toml");
+    let src = include_str!("../fixtures/spec/malformed.toml");
     let d = only(src);
     // Line 3 is `circles = [1, 2`; the array is still open when the file ends.
     assert!(d.message.starts_with("unclosed array"), "{}", d.message);
@@ -253,7 +252,7 @@ fn infinite_norm_written_as_a_float_gets_a_hint() {
 
 #[test]
 fn two_errors_in_different_tables_are_both_reported() {
-    let d = errors(include_str!("fixtures/spec/two_errors.toml"));
+    let d = errors(include_str!("../fixtures/spec/two_errors.toml"));
     assert_eq!(d.len(), 3, "{d:#?}");
     check(
         &d[0],

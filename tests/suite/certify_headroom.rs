@@ -10,8 +10,7 @@ use scalecert::certify::{certify, CertifyOptions};
 use scalecert::network::Network;
 use scalecert::spec::{self, TransformChoice};
 
-mod common;
-use common::examples::{example as load, scalecert};
+use crate::common::examples::{example as load, scalecert};
 
 /// The certificate of `spec` and the headroom `certify` reports with it.
 fn measure(spec: &spec::Spec) -> (bool, Headroom) {

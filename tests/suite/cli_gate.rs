@@ -1,10 +1,9 @@
 //! The CI gate through the real binary: `check` with JUnit, shards of `sweep` and `check`
 //! merged into exactly the unsharded output, and every way a merge is refused.
 
-mod common;
 
 use assert_cmd::Command;
-use common::reference::{seed_scale_limit, SEED_DELAYED as C};
+use crate::common::reference::{seed_scale_limit, SEED_DELAYED as C};
 use std::path::Path;
 
 const SEED: &str = "examples/seed.toml";

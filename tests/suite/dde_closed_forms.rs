@@ -7,8 +7,7 @@ use std::ops::ControlFlow;
 use scalecert::sim::dde::{integrate, DdeSettings, StepView};
 use scalecert::sim::DdeSystem;
 
-mod dde_support;
-use dde_support::Scalar;
+use crate::dde_support::Scalar;
 
 // ---------------------------------------------------------------------------------------------
 // Exact rationals and the method of steps.

@@ -2,9 +2,8 @@
 //! agent; every bad entry is reported with its exact message, field, line and column
 //! (1-based, counted by hand from the source line shown in each case).
 
-mod common;
 
-use common::spec_cases::*;
+use crate::common::spec_cases::*;
 use scalecert::spec::{parse, Override};
 
 /// `base()` (12 agents: 2 circles, dimension 2; 9 lines) with a `[simulation]` table on

@@ -9,9 +9,8 @@
 //! reference's search cannot follow), that its transform is a local maximum of the
 //! reference objective under random perturbations.
 
-mod common;
 
-use common::reference::{grid_max, lambda_hat, Model, P};
+use crate::common::reference::{grid_max, lambda_hat, Model, P};
 use scalecert::certify::{certify, Certificate, CertifyOptions};
 use scalecert::spec::{self, Norm, Objective, Override};
 

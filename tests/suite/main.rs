@@ -1,0 +1,53 @@
+//! The integration tests, one binary: each file is a module. Every test binary links the
+//! whole crate with its Typst stack, so 45 of them spent most of a clean CI build linking.
+
+mod common;
+mod dde_support;
+mod measure_support;
+mod model_support;
+
+mod certify_claims;
+mod certify_explicit;
+mod certify_headroom;
+mod certify_limit;
+mod certify_reference;
+mod certify_soundness;
+mod cli_bad_input;
+mod cli_certify;
+mod cli_gate;
+mod cli_robustness;
+mod cli_safe_rounding;
+mod cli_simulate;
+mod dde_behaviour;
+mod dde_closed_forms;
+mod dde_multi_delay;
+mod dde_time_varying;
+mod design;
+mod design_hints;
+mod determinism;
+mod fuzz_regressions;
+mod interval_exact;
+mod interval_overflow;
+mod measure_bounds;
+mod measure_closed_forms;
+mod measure_reduced;
+mod model_disturbance;
+mod model_rhs;
+mod model_spec_offsets;
+mod model_unicycle;
+mod network_circles;
+mod network_classes;
+mod network_csr;
+mod network_families;
+mod no_panic;
+mod numfmt_exact;
+mod report;
+mod report_figures;
+mod sim_allowance;
+mod sim_memory;
+mod sim_seed;
+mod slope_couplings;
+mod spec_errors;
+mod spec_overrides;
+mod spec_seed;
+mod spec_topology;
