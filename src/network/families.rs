@@ -31,6 +31,14 @@ pub(super) fn inner_robot(k: usize, j: usize) -> usize {
     q * (k - 1) + s
 }
 
+/// Robots of circles 1..=K with two equally near robots on the circle inside: robot r = k/2
+/// of each quadrant of an even circle k (at angle r/k of the quadrant, midway between inner
+/// robots r - 1 and r). [`inner_robot`] gives them inner robot r - 1, the one at the smaller
+/// angle.
+pub fn circles_ties(circles: usize) -> usize {
+    4 * (circles / 2)
+}
+
 /// The seed formation (DESIGN.md, "The seed formation"): circle k = 1..K holds 4k robots at
 /// radius spacing*k, robot j at angle 90 deg + j*90/k deg. Robot j hears robots (j+1) mod 4k
 /// and (j-1) mod 4k of its own circle and, for k > 1, [`inner_robot`] of circle k-1.

@@ -11,6 +11,7 @@ mod families;
 
 pub use classes::{family_classes, AgentClass, ClassInfo};
 pub use csr::{Csr, DegreeStats};
+pub use families::circles_ties;
 
 use crate::spec::{LeaderLinks, Topology, TopologyKind};
 

@@ -4,22 +4,20 @@
 
 use super::analysis::Analysis;
 use super::document::{Drawn, Provenance, Skipped};
-use super::numbers::{format, Rounding};
+use super::numbers::Quantity;
 use crate::certify::{SearchClaim, Verdict};
 use crate::sim::Amplification;
 use serde::Serialize;
 use serde_json::{json, Value};
 
-const DIGITS: usize = 7;
-
 fn down(x: f64) -> String {
-    format(x, DIGITS, Rounding::Down)
+    Quantity::Lower.text(x)
 }
 fn up(x: f64) -> String {
-    format(x, DIGITS, Rounding::Up)
+    Quantity::Upper.text(x)
 }
-fn near(x: f64, digits: usize) -> String {
-    format(x, digits, Rounding::Nearest)
+fn simulated(x: f64) -> String {
+    Quantity::Simulated.text(x)
 }
 /// A spec input as written: the shortest decimal that reads back as the same number.
 fn plain(x: f64) -> String {
@@ -95,14 +93,14 @@ pub fn figure_entries(a: &Analysis, drawn: &[Drawn], skipped: &[Skipped]) -> Vec
 
 /// The deviation at the horizon as the run resolves it: the value when its integration
 /// allowance is within 1% of it, else "below v + a" (rounded up).
-fn final_text(a: &Analysis, digits: usize) -> String {
+fn final_text(a: &Analysis) -> String {
     let v = a.sim.final_deviation;
     match a.sim.final_allowance {
         Some(al) if al > 0.01 * v => format!(
             "below {}",
-            format(crate::interval::add_up(v, al), 2, Rounding::Up)
+            Quantity::SimulatedBound.text(crate::interval::add_up(v, al))
         ),
-        _ => near(v, digits),
+        _ => simulated(v),
     }
 }
 
@@ -144,17 +142,16 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                 .unwrap_or_default();
             // A maximum the integrator does not resolve to 1% is quoted as the upper end of
             // its allowance, "below v".
-            let value = |k: usize, digits: usize| match (vals.get(k), res.get(k)) {
+            let value = |k: usize| match (vals.get(k), res.get(k)) {
                 (Some(&v), Some(&a)) if a > 0.01 * v => format!(
                     "below {}",
-                    format(crate::interval::add_up(v, a), 2, Rounding::Up)
+                    Quantity::SimulatedBound.text(crate::interval::add_up(v, a))
                 ),
-                (Some(&v), _) => near(v, digits),
-                _ => near(f64::NAN, digits),
+                (Some(&v), _) => simulated(v),
+                _ => simulated(f64::NAN),
             };
             let last_k = vals.len().saturating_sub(1);
-            let (first, last) = (value(0, 3), value(last_k, 3));
-            let (first2, last2) = (value(0, 2), value(last_k, 2));
+            let (first, last) = (value(0), value(last_k));
             let resolved = vals
                 .iter()
                 .zip(&res)
@@ -189,14 +186,14 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                     "Line plot on a log scale of the maximum deviation against the circle \
                      index 1 to {}, falling from {} to {} metres.",
                     vals.len(),
-                    first2,
-                    last2
+                    first,
+                    last
                 ),
             )
         }
         "deviations" => {
             let (who, p) = peak(a);
-            let last = final_text(a, 2);
+            let last = final_text(a);
             (
                 "Deviation of every robot over time".into(),
                 format!(
@@ -205,13 +202,13 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                      integrator's resolution (bottom), coloured by circle, the disturbed agent \
                      in black. Peak {} m on agent {who}; {last} m at t = {} s. Compare Fig. 4 \
                      of the seed paper.",
-                    near(p, 3),
+                    simulated(p),
                     plain(a.sim.horizon)
                 ),
                 format!(
                     "Two stacked time plots of the deviation of each agent: a peak of {} metres, \
                      {last} metres at the end of the {} second run.",
-                    near(p, 2),
+                    simulated(p),
                     plain(a.sim.horizon)
                 ),
             )
@@ -221,7 +218,7 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                 .sim
                 .bound
                 .as_ref()
-                .map(|b| near(b.tightness, 3))
+                .map(|b| simulated(b.tightness))
                 .unwrap_or_else(|_| "—".into());
             (
                 "The bound (5) against the simulation".into(),
@@ -240,13 +237,13 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                             "The simulation never exceeds the bound by more than the \
                              integration allowance; at t = {} s the two differ by less than \
                              the allowance {} (below the integrator's resolution).",
-                            near(b.worst.0, 4),
-                            format(b.allowance, 2, Rounding::Up)
+                            Quantity::Time.text(b.worst.0),
+                            Quantity::SimulatedBound.text(b.allowance)
                         ),
                         Ok(b) => format!(
                             "The simulation crosses the bound by more than the integration \
                              allowance {}: the largest ratio of the two is {tight}.",
-                            format(b.allowance, 2, Rounding::Up)
+                            Quantity::SimulatedBound.text(b.allowance)
                         ),
                         Err(_) => String::new(),
                     }
@@ -260,7 +257,7 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                 .cert
                 .transform
                 .iter()
-                .map(|x| near(*x, 4))
+                .map(|x| Quantity::Transform.text(*x))
                 .collect::<Vec<_>>()
                 .join(", ");
             (
@@ -359,6 +356,120 @@ fn certified_detail(c: &crate::certify::Certificate) -> String {
     }
 }
 
+/// A vector as the reports print spec inputs: `(0.04, 0)`.
+fn vector(v: &[f64]) -> String {
+    format!(
+        "({})",
+        v.iter().map(|x| plain(*x)).collect::<Vec<_>>().join(", ")
+    )
+}
+
+/// What the paper leaves open and this report assumes: the geometry and links of the
+/// family (with the tie-break rule of the circles), the leader, the agent model, the initial
+/// history and the disturbances.
+fn assumptions(a: &Analysis) -> Vec<String> {
+    use crate::spec::{AgentModel, LeaderLinks, TopologyKind};
+    let spec = &a.spec;
+    let d = plain(spec.topology.spacing);
+    let mut out = vec![match &spec.topology.kind {
+        TopologyKind::Circles { circles } => {
+            let inner = a.net.agents().saturating_sub(4);
+            format!(
+                "Circles 1 to {circles}: circle k holds 4k robots at radius {d}·k m, robot j at \
+                 angle 90° + 90°·j/k. Each robot hears its two neighbours on its circle and, \
+                 from circle 2 on, the nearest robot of circle k − 1; where two are equally \
+                 near (robot k/2 of each quadrant of an even circle, {} of the {inner} links \
+                 to an inner circle), it hears the one at the smaller angle.",
+                crate::network::circles_ties(*circles)
+            )
+        }
+        TopologyKind::Ring { agents } => format!(
+            "A ring of {agents} agents {d} m apart on a circle; each hears the agents before \
+             and after it."
+        ),
+        TopologyKind::Path { agents } => format!(
+            "A path of {agents} agents {d} m apart on a line; each hears the agents before and \
+             after it."
+        ),
+        TopologyKind::Grid { rows, cols } => {
+            format!("A {rows} × {cols} grid {d} m apart; each agent hears its 4-neighbours.")
+        }
+        TopologyKind::Edges { agents, edges } => format!(
+            "{agents} agents with the spec's {} links (agent i hears agent j for each edge \
+             [i, j]); the desired positions of the figures are points {d} m apart on a circle.",
+            edges.len()
+        ),
+    }];
+    out.push(match &spec.topology.leader {
+        LeaderLinks::All => "Every agent hears the virtual leader.".to_string(),
+        LeaderLinks::None => "No agent hears the virtual leader.".to_string(),
+        LeaderLinks::Agents(v) => format!(
+            "Agents {} hear the virtual leader.",
+            v.iter()
+                .map(|i| i.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    });
+    out.push(format!(
+        "The leader moves at the constant velocity v_l = {} m/s, from the origin.",
+        vector(&spec.simulation.leader_velocity)
+    ));
+    out.push(match spec.agent {
+        AgentModel::HandPosition => {
+            "Each agent is the hand-position model x_i' = v_l + u_i + d_i (the seed's eq. (10))."
+                .to_string()
+        }
+        AgentModel::Unicycle { hand_offset } => format!(
+            "Each agent is a unicycle, feedback-linearised at a hand {} m ahead of its wheel axis.",
+            plain(hand_offset)
+        ),
+    });
+    out.push(if spec.simulation.offsets.is_empty() {
+        "The history on [−τ_max, 0] is the desired formation (zero initial error) with every \
+         integral layer at r = 0."
+            .to_string()
+    } else {
+        format!(
+            "The history on [−τ_max, 0] is the desired formation with every integral layer at \
+             r = 0, except the initial errors the spec gives for agents {}.",
+            spec.simulation
+                .offsets
+                .iter()
+                .map(|(i, _)| i.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    });
+    let disturbed: Vec<String> = spec
+        .disturbances
+        .iter()
+        .map(|d| d.agent.to_string())
+        .collect();
+    out.push(match disturbed.len() {
+        0 => "No agent is disturbed.".to_string(),
+        1 => format!(
+            "Only agent {} is disturbed, as the spec gives.",
+            disturbed[0]
+        ),
+        _ => format!(
+            "Agents {} are disturbed, as the spec gives.",
+            disturbed.join(", ")
+        ),
+    });
+    out
+}
+
+/// The SHA-256 of the spec's text, in hex: the spec a report was made from, without a
+/// timestamp (reports stay byte-identical).
+pub fn digest(source: &str) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(source.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
 fn class_label(hears_leader: bool, in_degree: usize) -> String {
     format!(
         "in-degree {in_degree}, {}",
@@ -374,24 +485,21 @@ fn class_label(hears_leader: bool, in_degree: usize) -> String {
 pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value {
     let c = &a.cert;
     let opt = |v: Option<f64>, f: fn(f64) -> String| v.map(f).unwrap_or_else(|| "—".into());
+    // What each constant is; their definitions are typeset by the templates, under (5).
     let rows = vec![
-        json!({ "key": "sigma_bar", "html": "σ̄", "typst": "overline(sigma)", "latex": "\\bar\\sigma",
-                "value": down(c.sigma_bar), "note": "lower bound of −maxᵢ C2ᵢ (rounded down)" }),
-        json!({ "key": "sigma_under", "html": "σ̲", "typst": "underline(sigma)", "latex": "\\underline{\\sigma}",
-                "value": up(c.sigma_under), "note": "upper bound of maxᵢ C3ᵢ (rounded up)" }),
-        json!({ "key": "margin", "html": "σ̄ − σ̲", "typst": "overline(sigma) - underline(sigma)", "latex": "\\bar\\sigma - \\underline{\\sigma}",
-                "value": down(c.margin), "note": "certified when positive (rounded down)" }),
-        json!({ "key": "lambda_hat", "html": "λ̂", "typst": "hat(lambda)", "latex": "\\hat\\lambda",
-                "value": opt(c.lambda_hat, down), "note": "convergence rate: the positive root of λ − σ̄ + σ̲ exp(λ τmax) = 0 (rounded down)" }),
-        json!({ "key": "kappa", "html": "κ", "typst": "kappa", "latex": "\\kappa",
-                "value": up(c.kappa), "note": "maxᵢ ‖Tᵢ‖ · maxᵢ ‖Tᵢ⁻¹‖ (rounded up)" }),
-        json!({ "key": "gamma", "html": "γ", "typst": "gamma", "latex": "\\gamma",
-                "value": opt(c.gamma, up), "note": "gain from the residual disturbance to the deviation, κ/(σ̄ − σ̲) (rounded up)" }),
+        json!({ "key": "sigma_bar", "html": "σ̄", "typst": "overline(sigma)", "value": down(c.sigma_bar),
+                "unit": "1/s", "kind": "lower bound", "note": "rate of C2: how fast each agent's undelayed part contracts" }),
+        json!({ "key": "sigma_under", "html": "σ̲", "typst": "underline(sigma)", "value": up(c.sigma_under),
+                "unit": "1/s", "kind": "upper bound", "note": "gain of C3: how strongly the delayed couplings act" }),
+        json!({ "key": "margin", "html": "σ̄ − σ̲", "typst": "overline(sigma) - underline(sigma)", "value": down(c.margin),
+                "unit": "1/s", "kind": "lower bound", "note": "certified when positive" }),
+        json!({ "key": "lambda_hat", "html": "λ̂", "typst": "hat(lambda)", "value": opt(c.lambda_hat, down),
+                "unit": "1/s", "kind": "lower bound", "note": "convergence rate of (5) at the spec's delay bound" }),
+        json!({ "key": "kappa", "html": "κ", "typst": "kappa", "value": up(c.kappa),
+                "unit": "", "kind": "upper bound", "note": "condition number of the transform T" }),
+        json!({ "key": "gamma", "html": "γ", "typst": "gamma", "value": opt(c.gamma, up),
+                "unit": "s", "kind": "upper bound", "note": "gain from the residual disturbance to the deviation" }),
     ];
-    let worst = [&c.c2, &c.c3]
-        .iter()
-        .filter_map(|r| r.worst_class)
-        .collect::<Vec<_>>();
     let classes: Vec<Value> = c
         .classes
         .iter()
@@ -402,7 +510,8 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
                 "first_agent": k.first_agent.map(|i| i.to_string()).unwrap_or_else(|| "—".into()),
                 "c2": up(k.c2),
                 "c3": up(k.c3),
-                "worst": worst.contains(&k.class),
+                "c2_worst": c.c2.worst_class == Some(k.class),
+                "c3_worst": c.c3.worst_class == Some(k.class),
             })
         })
         .collect();
@@ -431,7 +540,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
     let alphas = c
         .transform
         .iter()
-        .map(|x| near(*x, 6))
+        .map(|x| Quantity::Transform.text(*x))
         .collect::<Vec<_>>()
         .join(", ");
     let search = c.search.as_ref().map(|s| {
@@ -468,9 +577,10 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
     let (who, p) = peak(a);
     let bound = match &a.sim.bound {
         Ok(b) => json!({ "applicable": true, "holds": b.holds, "verdict": b.verdict.as_str(),
-                         "allowance": format(b.allowance, 2, Rounding::Up),
-                         "tightness": near(b.tightness, 3),
-                         "t": near(b.worst.0, 4), "reason": "" }),
+                         "h_x": up(b.terms.h_x), "h_zeta": up(b.terms.h_zeta), "w": up(b.terms.residual),
+                         "allowance": Quantity::SimulatedBound.text(b.allowance),
+                         "tightness": simulated(b.tightness),
+                         "t": Quantity::Time.text(b.worst.0), "reason": "" }),
         Err(why) => {
             json!({ "applicable": false, "holds": false, "tightness": "—", "t": "—", "reason": why.to_string() })
         }
@@ -478,14 +588,14 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
     let sim = json!({
         "agents": a.sim.agents,
         "horizon": plain(a.sim.horizon),
-        "peak": near(p, 4),
+        "peak": simulated(p),
         "peak_agent": who,
-        "final": final_text(a, 3),
+        "final": final_text(a),
         "steps": a.sim.steps,
         "rejected": a.sim.rejected_steps,
         "rhs": a.sim.rhs_evaluations,
         "bound": bound,
-        "per_circle": a.sim.max_deviation_per_circle.as_ref().map(|v| v.iter().map(|x| near(*x, 3)).collect::<Vec<_>>()),
+        "per_circle": a.sim.max_deviation_per_circle.as_ref().map(|v| v.iter().map(|x| simulated(*x)).collect::<Vec<_>>()),
     });
     let sweep = a.sweep.as_ref().map(|s| {
         json!({
@@ -494,7 +604,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
             "amplified": s.amplified,
             "below_resolution": matches!(s.verdict, Amplification::BelowResolution { .. }),
             "bound_holds": s.bound_holds,
-            "per_circle": s.per_circle_max.iter().enumerate().map(|(k, x)| json!({ "circle": k + 1, "value": near(*x, 4) })).collect::<Vec<_>>(),
+            "per_circle": s.per_circle_max.iter().enumerate().map(|(k, x)| json!({ "circle": k + 1, "value": simulated(*x) })).collect::<Vec<_>>(),
         })
     });
     let delay = json!({
@@ -516,9 +626,9 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
             "norm": c.norm.as_str(),
             "tau": plain(c.tau_max),
             "coupling": c.coupling,
-            "slopes": format!("[{}, {}]", format(c.slopes.0, DIGITS, Rounding::Down), format(c.slopes.1, DIGITS, Rounding::Up)),
+            "slopes": format!("[{}, {}]", down(c.slopes.0), up(c.slopes.1)),
             "domain": match c.coupling_box {
-                Some(b) => format!("|argument| ≤ {} (local certificate)", near(b, 6)),
+                Some(b) => format!("|argument| ≤ {} (local certificate)", plain(b)),
                 None => "all states (global certificate)".into(),
             },
             "uniform": c.uniform_in_n,
@@ -534,6 +644,11 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "sweep": sweep,
         "delay": delay,
         "figures": figures,
+        "decimals": super::numbers::DECIMALS,
+        "assumptions": assumptions(a),
+        "design_unused": a.spec.design.is_some(),
+        "digest": digest(&prov.spec_source),
+        "version": env!("CARGO_PKG_VERSION"),
         "spec_path": prov.spec_path,
         "spec_source": prov.spec_source,
         "command": prov.command,

@@ -52,14 +52,10 @@ pub struct NotCertified;
 impl DelayTradeoff {
     /// A caption for the figure, with the numbers.
     pub fn caption(&self) -> String {
-        use super::numbers::{format, Rounding};
-        // gamma is an upper bound, lambda_hat a lower one: printed on their safe sides.
-        let (up, down) = (
-            |x: f64| format(x, 5, Rounding::Up),
-            |x: f64| format(x, 5, Rounding::Down),
-        );
+        use super::numbers::Quantity;
+        let (up, down) = (|x| Quantity::Upper.text(x), |x| Quantity::Lower.text(x));
         let half = match self.tau_half {
-            Some(t) => format!("; it halves at τ = {} s", format(t, 4, Rounding::Nearest)),
+            Some(t) => format!("; it halves at τ = {} s", Quantity::Time.text(t)),
             None => String::new(),
         };
         format!(
@@ -68,7 +64,7 @@ impl DelayTradeoff {
             up(self.gamma),
             down(self.lambda_zero),
             down(self.lambda_spec),
-            self.tau_spec
+            std::format!("{}", self.tau_spec).replace('-', "−")
         )
     }
 }

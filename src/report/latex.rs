@@ -1,7 +1,7 @@
 //! `certificate.tex`: the certificate as a booktabs table for papers (`\usepackage{booktabs}`),
 //! with the bounds rounded to their safe side like every other rendering.
 
-use super::numbers::{format_ascii, Rounding};
+use super::numbers::Quantity;
 use crate::certify::Certificate;
 use std::fmt::Write as _;
 
@@ -24,40 +24,15 @@ pub fn escape(s: &str) -> String {
     out
 }
 
-/// Decimals of every bound in the table: one fixed count, so that the right-aligned column
-/// lines the decimal points up (digits are of equal width in TeX's fonts).
-const DECIMALS: usize = 5;
-
-/// `x` with exactly [`DECIMALS`] decimals, rounded as `dir` asks (scientific notation, which
-/// does not align, only where fixed notation would print no significant digit).
-fn fixed(x: f64, dir: Rounding) -> String {
-    if !x.is_finite() || x == 0.0 {
-        return format!("{:.*}", DECIMALS, 0.0);
-    }
-    let int_digits = x.abs().log10().floor() as i64 + 1;
-    let digits = (DECIMALS as i64 + int_digits).max(1) as usize;
-    let text = format_ascii(x, digits, dir);
-    if text.contains('e') {
-        return text;
-    }
-    let (int, frac) = text.split_once('.').unwrap_or((&text, ""));
-    let frac: String = frac
-        .chars()
-        .chain(std::iter::repeat('0'))
-        .take(DECIMALS)
-        .collect();
-    format!("{int}.{frac}")
-}
-
 /// The table, a complete `table` environment with caption and label.
 pub fn certificate_table(c: &Certificate) -> String {
-    let down = |x: f64| fixed(x, Rounding::Down);
-    let up = |x: f64| fixed(x, Rounding::Up);
+    let down = |x: f64| Quantity::Lower.ascii(x);
+    let up = |x: f64| Quantity::Upper.ascii(x);
     let opt = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map(f).unwrap_or_else(|| "--".into());
     let alphas = c
         .transform
         .iter()
-        .map(|a| format_ascii(*a, 6, Rounding::Nearest))
+        .map(|a| Quantity::Transform.ascii(*a))
         .collect::<Vec<_>>()
         .join(", ");
     let verdict = if c.certified() {
@@ -83,7 +58,7 @@ pub fn certificate_table(c: &Certificate) -> String {
         "  \\caption{{Certificate of Proposition~1 ({verdict}): {} agents, $q = {}$, $\\tau_{{\\max}} = {}$\\,s, $p = {}$.}}",
         c.agents,
         c.layers,
-        format_ascii(c.tau_max, 6, Rounding::Nearest),
+        c.tau_max,
         if c.norm.as_str() == "inf" { "\\infty" } else { c.norm.as_str() }
     );
     let _ = writeln!(s, "  \\label{{tab:scalecert-certificate}}");
@@ -109,7 +84,7 @@ pub fn certificate_table(c: &Certificate) -> String {
             opt(c.lambda_hat, &down),
         ),
         ("$\\kappa$", "upper bound", up(c.kappa)),
-        ("$\\gamma$", "upper bound", opt(c.gamma, &up)),
+        ("$\\gamma$", "upper bound, s", opt(c.gamma, &up)),
     ];
     for (k, what, v) in rows {
         let v = if v == "--" { v } else { format!("${v}$") };
@@ -126,19 +101,7 @@ pub fn certificate_table(c: &Certificate) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn fixed_decimals_round_to_the_safe_side_and_keep_trailing_zeros() {
-        assert_eq!(fixed(0.44286181599076, Rounding::Down), "0.44286");
-        assert_eq!(fixed(0.44286181599076, Rounding::Up), "0.44287");
-        assert_eq!(fixed(4.8311535004990676, Rounding::Up), "4.83116");
-        assert_eq!(fixed(21.781141262051484, Rounding::Up), "21.78115");
-        // 0.2 is the double above 1/5: rounded up it is not "0.20000".
-        assert_eq!(fixed(0.2, Rounding::Up), "0.20001");
-        assert_eq!(fixed(0.25, Rounding::Down), "0.25000");
-        assert_eq!(fixed(9.999999, Rounding::Up), "10.00000");
-        assert_eq!(fixed(-0.5, Rounding::Down), "-0.50000");
-    }
+    use crate::report::numbers::DECIMALS;
 
     /// The seed's table: every bound with the same five decimals (so the decimal points line
     /// up in the right-aligned column), its unit or kind named, and a label that names the

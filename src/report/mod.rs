@@ -12,6 +12,7 @@ pub mod landscape;
 pub mod latex;
 pub mod numbers;
 pub mod pdf;
+pub mod prose;
 pub mod typeset;
 pub mod versions;
 

@@ -11,8 +11,33 @@ const TEMPLATE: &str = include_str!("../../templates/report.typ.tera");
 
 /// Escape text for Typst markup: every ASCII punctuation character that markup could read
 /// as syntax gets a backslash (Typst reads `\` + any non-space character as that character),
-/// line breaks become spaces.
+/// line breaks become spaces. As prose ([`super::prose`]): numbers bound to their units and
+/// relations to their operands, scientific notation as a superscript power of ten, `x_i` and
+/// `τ_max` as math.
 pub fn escape_markup(input: &str, out: &mut dyn Write) -> std::io::Result<()> {
+    let bound = super::prose::bind(input);
+    for piece in super::prose::pieces(&bound) {
+        match piece {
+            super::prose::Piece::Text(t) => escape_text(t, out)?,
+            super::prose::Piece::Power { mantissa, exponent } => write!(
+                out,
+                "{mantissa}×10#super[{}];",
+                super::prose::exponent_text(exponent)
+            )?,
+            super::prose::Piece::Subscript { base, sub, primes } => {
+                let primes = "'".repeat(primes);
+                if sub.chars().count() == 1 {
+                    write!(out, "${base}{primes}_{sub}$")?
+                } else {
+                    write!(out, "${base}{primes}_\"{sub}\"$")?
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn escape_text(input: &str, out: &mut dyn Write) -> std::io::Result<()> {
     let mut buf = [0u8; 4];
     for c in input.chars() {
         match c {

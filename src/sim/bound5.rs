@@ -29,7 +29,12 @@ pub struct BoundTerms {
     pub lambda_hat: f64,
     pub gamma: f64,
     pub norm: Norm,
-    /// H_x + H_zeta.
+    /// H_x: the largest initial error over the history (an upper bound).
+    pub h_x: f64,
+    /// H_zeta: the largest sum over the layers of |zeta_{i,k}| over the history (an upper
+    /// bound).
+    pub h_zeta: f64,
+    /// H_x + H_zeta, rounded up.
     pub history: f64,
     /// W.
     pub residual: f64,
@@ -179,6 +184,8 @@ pub fn terms(
         lambda_hat,
         gamma,
         norm: p,
+        h_x: offsets,
+        h_zeta,
         history: add_up(offsets, h_zeta),
         residual: w,
     })

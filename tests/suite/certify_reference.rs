@@ -9,7 +9,6 @@
 //! reference's search cannot follow), that its transform is a local maximum of the
 //! reference objective under random perturbations.
 
-
 use crate::common::reference::{grid_max, lambda_hat, Model, P};
 use scalecert::certify::{certify, Certificate, CertifyOptions};
 use scalecert::spec::{self, Norm, Objective, Override};

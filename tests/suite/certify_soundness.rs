@@ -6,7 +6,6 @@
 //! eigen/SVD on matrices of norm <= ~1e3), so "safe side" is checked with a slack of
 //! 1e-12 * scale and tightness with 1e-9 * scale.
 
-
 use crate::common::reference::{Model, P};
 use proptest::prelude::*;
 use scalecert::bound::Gains;

@@ -1,9 +1,8 @@
 //! The CI gate through the real binary: `check` with JUnit, shards of `sweep` and `check`
 //! merged into exactly the unsharded output, and every way a merge is refused.
 
-
-use assert_cmd::Command;
 use crate::common::reference::{seed_scale_limit, SEED_DELAYED as C};
+use assert_cmd::Command;
 use std::path::Path;
 
 const SEED: &str = "examples/seed.toml";

@@ -1,7 +1,6 @@
 //! Rigorous bounds against independent double-double references (tests/measure_support):
 //! point matrices (sound and tight) and sampled members of interval matrices (enclosed).
 
-
 use crate::measure_support::{diff, ge, ref_mu2, ref_mu_row, ref_norm2, ref_norm_row, Dd};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};

@@ -1,7 +1,6 @@
 //! Bounds and approximations against closed forms derived by hand (derivations in comments),
 //! edge cases (1 x 1, zero, huge, tiny) and error messages.
 
-
 use crate::measure_support::{ref_mu2, ref_norm2};
 use scalecert::interval::Interval;
 use scalecert::measure::{

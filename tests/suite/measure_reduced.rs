@@ -1,7 +1,6 @@
 //! The reduced matrices of Lemma 1 against a direct dense computation, and the approximate
 //! measures against the double-double references.
 
-
 use crate::measure_support::{ref_mu2, ref_mu_row, ref_norm2, ref_norm_row};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};

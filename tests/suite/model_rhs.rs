@@ -2,7 +2,6 @@
 //! the absolute-coordinate reference (tests/model_support) for q = 0, 1, 3 and every psi
 //! form, the layer chain, and the desired formation as an equilibrium (C1).
 
-
 use crate::model_support::*;
 use scalecert::network::Network;
 use scalecert::sim::{ClosedLoop, DdeSystem, ModelOptions};

@@ -2,7 +2,6 @@
 //! agent; every bad entry is reported with its exact message, field, line and column
 //! (1-based, counted by hand from the source line shown in each case).
 
-
 use crate::common::spec_cases::*;
 use scalecert::spec::{parse, Override};
 

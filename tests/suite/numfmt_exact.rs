@@ -95,13 +95,21 @@ proptest! {
         }
     }
 
-    /// The report prints through the same formatter (typographic signs aside).
+    /// The report's certificate bounds (five fixed decimals): a lower bound prints a decimal
+    /// <= the double, an upper bound one >= it, with exactly five decimals in fixed notation
+    /// and within one unit of the last printed digit.
     #[cfg(feature = "report")]
     #[test]
-    fn the_report_and_the_text_round_alike(x in double(), digits in 1usize..=12) {
-        use scalecert::report::numbers;
-        for dir in [Rounding::Down, Rounding::Up, Rounding::Nearest] {
-            prop_assert_eq!(numbers::format_ascii(x, digits, dir), format(x, digits, dir));
+    fn the_report_bounds_round_to_their_safe_side(x in double()) {
+        use scalecert::report::numbers::{Quantity, DECIMALS};
+        let (lo, hi) = (Quantity::Lower.ascii(x), Quantity::Upper.ascii(x));
+        let ((l, _), (h, _)) = (exact(&lo), exact(&hi));
+        prop_assert!(l <= rat(x) && rat(x) <= h, "{x:e}: {lo} .. {hi}");
+        if !lo.contains('e') && !hi.contains('e') {
+            for t in [&lo, &hi] {
+                prop_assert_eq!(t.split_once('.').map_or(0, |(_, f)| f.len()), DECIMALS, "{}", t);
+            }
+            prop_assert!(&h - &l <= pow10(-(DECIMALS as i32)), "{x:e}: {lo} .. {hi}");
         }
     }
 }

@@ -153,7 +153,21 @@ fn html_is_self_contained_and_leads_with_the_verdict() {
         .expect("certificate section");
     assert!(verdict < table, "the verdict comes first");
     assert!(html.contains("Certified for every number of agents"));
-    assert_eq!(html.matches("<svg").count(), 6, "six inline figures");
+    assert_eq!(
+        html.matches("<svg").count(),
+        12,
+        "six inline figures at both widths"
+    );
+    // Prose: no code-style exponent, numbers bound to their units and relations.
+    assert!(
+        html.contains("3.8×10<sup>−9</sup>&nbsp;m at the horizon"),
+        "the deviation at the horizon"
+    );
+    assert!(
+        html.contains("σ̄\u{a0}=\u{a0}0.44286\u{a0}&gt;\u{a0}σ̲"),
+        "the headline"
+    );
+    assert!(html.contains("over the 80\u{a0}s horizon"), "a caption");
     for forbidden in [
         "<script",
         "<link",
@@ -190,7 +204,7 @@ fn pdf_has_pages_text_and_embedded_fonts() {
     let bytes = std::fs::read(seed_report().join("report.pdf")).expect("report.pdf");
     let doc = lopdf::Document::load_mem(&bytes).expect("the PDF parses");
     let pages = doc.get_pages();
-    assert!((3..=12).contains(&pages.len()), "{} pages", pages.len());
+    assert!((3..=6).contains(&pages.len()), "{} pages", pages.len());
     // Text: lopdf cannot read the ToUnicode maps Typst writes, so poppler's pdftotext reads
     // it (CI installs poppler-utils and requires this part).
     match std::process::Command::new("pdftotext")
@@ -208,12 +222,7 @@ fn pdf_has_pages_text_and_embedded_fonts() {
             // The certificate's numbers, rounded to their safe side (sigma_bar, the margin
             // and lambda_hat down; sigma_under, kappa and gamma up).
             for number in [
-                "0.4428618",
-                "0.2210574",
-                "0.2218044",
-                "0.2062359",
-                "4.831154",
-                "21.78115",
+                "0.44286", "0.22106", "0.22180", "0.20623", "4.83116", "21.78115",
             ] {
                 assert!(flat.contains(number), "certificate number {number} missing");
             }
@@ -225,6 +234,23 @@ fn pdf_has_pages_text_and_embedded_fonts() {
             );
             skipped(
                 "PDF text check: no pdftotext on PATH (CI installs poppler-utils and requires it)",
+            );
+        }
+    }
+    if let Ok(out) = std::process::Command::new("pdftotext")
+        .arg("-bbox")
+        .arg(seed_report().join("report.pdf"))
+        .arg("-")
+        .output()
+    {
+        let blank = page_blanks(&String::from_utf8_lossy(&out.stdout));
+        assert_eq!(blank.len(), pages.len(), "{blank:?}");
+        for (k, b) in blank.iter().enumerate() {
+            assert!(
+                *b <= 0.40,
+                "page {} is {:.0}% empty: {blank:?}",
+                k + 1,
+                b * 100.0
             );
         }
     }
@@ -246,6 +272,35 @@ fn pdf_has_pages_text_and_embedded_fonts() {
         assert!(embedded, "font {name} is not embedded");
     }
     assert!(fonts >= 2, "{fonts} font descriptors");
+}
+
+/// The blank part of each page below its last line of text, as a fraction of the text area
+/// (A4 with the template's 2.4 cm top and bottom margins; the header and the page number
+/// sit in the margins and do not count), from `pdftotext -bbox`.
+fn page_blanks(bbox: &str) -> Vec<f64> {
+    const MARGIN: f64 = 2.4 / 2.54 * 72.0;
+    let num = |tag: &str, k: &str| -> f64 {
+        let key = format!("{k}=\"");
+        let at = tag.find(&key).map(|i| i + key.len()).unwrap_or(0);
+        tag[at..]
+            .split('"')
+            .next()
+            .unwrap_or("0")
+            .parse()
+            .unwrap_or(0.0)
+    };
+    let mut out = Vec::new();
+    for page in bbox.split("<page ").skip(1) {
+        let height = num(page, "height");
+        let bottom = page
+            .split("<word ")
+            .skip(1)
+            .map(|w| num(w, "yMax"))
+            .filter(|&y| y > MARGIN && y < height - MARGIN)
+            .fold(MARGIN, f64::max);
+        out.push((height - MARGIN - bottom) / (height - 2.0 * MARGIN));
+    }
+    out
 }
 
 #[test]
@@ -306,15 +361,43 @@ fn browser_renders_the_html_report() {
         &harness,
         r#"<!DOCTYPE html><html><body><pre id="out">pending</pre>
 <iframe id="f" src="index.html" style="width:1200px;height:900px"></iframe>
+<iframe id="p" src="index.html" style="width:420px;height:900px"></iframe>
 <script>
-document.getElementById('f').addEventListener('load', function () {
-  var d = this.contentDocument;
-  var sizes = Array.prototype.map.call(d.querySelectorAll('figure .plot svg'), function (s) {
-    var r = s.getBoundingClientRect(); return [Math.round(r.width), Math.round(r.height)];
+var results = {};
+function measure(d) {
+  var figs = Array.prototype.filter.call(d.querySelectorAll('figure .plot'), function (p) {
+    return p.getBoundingClientRect().width > 0;
+  });
+  var sizes = figs.map(function (p) {
+    var s = p.querySelector('svg'); var r = s.getBoundingClientRect();
+    return [Math.round(r.width), Math.round(r.height)];
+  });
+  var text = 1e9;
+  figs.forEach(function (p) {
+    var s = p.querySelector('svg'); var r = s.getBoundingClientRect();
+    var scale = r.width / s.viewBox.baseVal.width;
+    Array.prototype.forEach.call(s.querySelectorAll('text'), function (t) {
+      text = Math.min(text, parseFloat(t.getAttribute('font-size')) * scale);
+    });
+  });
+  var lines = Array.prototype.map.call(d.querySelectorAll('#tab-classes td.label'), function (td) {
+    var st = d.defaultView.getComputedStyle(td);
+    var inner = td.getBoundingClientRect().height - parseFloat(st.paddingTop) - parseFloat(st.paddingBottom);
+    return inner / parseFloat(st.lineHeight);
   });
   var v = d.getElementById('verdict');
-  document.getElementById('out').textContent =
-    'RESULT ' + JSON.stringify({ sizes: sizes, verdict: v ? v.textContent.trim() : '' }) + ' END';
+  return { sizes: sizes, column: figs.filter(function (p) { return p.classList.contains('column'); }).length,
+           text_px: text, scroll: d.documentElement.scrollWidth, width: d.documentElement.clientWidth,
+           label_lines: Math.max.apply(null, lines), verdict: v ? v.textContent.trim() : '' };
+}
+function done(id, doc) {
+  results[id] = measure(doc);
+  if (results.f && results.p) {
+    document.getElementById('out').textContent = 'RESULT ' + JSON.stringify(results) + ' END';
+  }
+}
+['f', 'p'].forEach(function (id) {
+  document.getElementById(id).addEventListener('load', function () { done(id, this.contentDocument); });
 });
 </script></body></html>"#,
     )
@@ -329,9 +412,12 @@ document.getElementById('f').addEventListener('load', function () {
         .replace("&amp;", "&")
         .replace("&lt;", "<")
         .replace("&gt;", ">");
-    let v: serde_json::Value = serde_json::from_str(&json).expect("harness JSON");
+    let all: serde_json::Value = serde_json::from_str(&json).expect("harness JSON");
+    // A desktop window: the six wide figures, text at least 8 pt (10.7 CSS px).
+    let v = &all["f"];
     let sizes = v["sizes"].as_array().expect("sizes");
     assert_eq!(sizes.len(), 6, "six figures laid out: {v}");
+    assert_eq!(v["column"], 0, "{v}");
     for s in sizes {
         let (w, h) = (s[0].as_f64().unwrap_or(0.0), s[1].as_f64().unwrap_or(0.0));
         assert!(w > 300.0 && h > 150.0, "figure rendered at {w} x {h}");
@@ -339,6 +425,27 @@ document.getElementById('f').addEventListener('load', function () {
     assert!(
         v["verdict"].as_str().unwrap_or("").starts_with("Certified"),
         "{v}"
+    );
+    // A phone, 420 px: nothing wider than the screen, the column figures with legible
+    // text (at least 9 CSS px; the wide figures would shrink it to about 6), and the class
+    // labels on at most two lines.
+    let p = &all["p"];
+    assert_eq!(p["column"], 6, "the column figures on a phone: {p}");
+    assert!(
+        p["scroll"].as_f64().unwrap() <= p["width"].as_f64().unwrap(),
+        "the page scrolls sideways at 420 px: {p}"
+    );
+    assert!(
+        p["text_px"].as_f64().unwrap() >= 9.0,
+        "figure text at 420 px: {p}"
+    );
+    assert!(
+        p["label_lines"].as_f64().unwrap() <= 2.2,
+        "class labels wrap: {p}"
+    );
+    assert!(
+        v["text_px"].as_f64().unwrap() >= 10.0,
+        "figure text at 1200 px: {v}"
     );
 }
 

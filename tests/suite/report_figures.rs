@@ -88,6 +88,169 @@ fn check_print(svg: &str, name: &str) {
         }
     }
     assert!(texts > 0, "{name}: no text");
+    check_text_boxes(svg, name);
+}
+
+/// The embedded font, read here from the repository (not through the library).
+static DEJAVU: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// One text of an SVG: its string and its ink box in SVG units (x0, y0, x1, y1; y down).
+#[derive(Debug)]
+struct TextBox {
+    text: String,
+    rotated: bool,
+    ink: [f64; 4],
+}
+
+/// The ink box of every `<text>` of an SVG as a renderer lays it out: DejaVu Sans at the
+/// element's font-size (the em), advances and kerning from the font's tables, the anchor
+/// (`text-anchor`), the baseline shift (`dy` in em or ex, the ex from the font's `x`) and a
+/// `rotate(a, x, y)` about the anchor. Ink, not advance: the union of the glyph outlines.
+fn text_boxes(svg: &str) -> Vec<TextBox> {
+    use ab_glyph::{Font, FontRef, ScaleFont};
+    let font = FontRef::try_from_slice(DEJAVU).expect("DejaVu Sans parses");
+    let upem = f64::from(font.units_per_em().expect("units per em"));
+    let x_height = font.outline(font.glyph_id('x')).expect("an x").bounds.max.y as f64 / upem;
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    let num = |n: roxmltree::Node, k: &str| -> f64 {
+        n.attribute(k).map_or(0.0, |v| v.parse().expect("a number"))
+    };
+    let mut out = Vec::new();
+    for n in doc.descendants().filter(|n| n.has_tag_name("text")) {
+        let text: String = n.text().unwrap_or("").trim().to_string();
+        if text.is_empty() {
+            continue;
+        }
+        let size = num(n, "font-size");
+        let (x, y) = (num(n, "x"), num(n, "y"));
+        let scaled = font.as_scaled(size as f32 * font.height_unscaled() / upem as f32);
+        let (mut pen, mut prev) = (0.0_f32, None);
+        let mut ink = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for c in text.chars() {
+            let id = font.glyph_id(c);
+            assert_ne!(id.0, 0, "{text:?}: {c:?} is not in the font");
+            if let Some(p) = prev {
+                pen += scaled.kern(p, id);
+            }
+            let glyph = id.with_scale_and_position(scaled.scale(), ab_glyph::point(pen, 0.0));
+            if let Some(o) = font.outline_glyph(glyph) {
+                let b = o.px_bounds();
+                ink[0] = ink[0].min(f64::from(b.min.x));
+                ink[1] = ink[1].min(f64::from(b.min.y));
+                ink[2] = ink[2].max(f64::from(b.max.x));
+                ink[3] = ink[3].max(f64::from(b.max.y));
+            }
+            pen += scaled.h_advance(id);
+            prev = Some(id);
+        }
+        if !ink[0].is_finite() {
+            continue;
+        }
+        let shift = match n.attribute("text-anchor") {
+            Some("middle") => -f64::from(pen) / 2.0,
+            Some("end") => -f64::from(pen),
+            _ => 0.0,
+        };
+        let dy = match n.attribute("dy") {
+            Some(v) if v.ends_with("em") => v[..v.len() - 2].parse::<f64>().unwrap() * size,
+            Some(v) if v.ends_with("ex") => {
+                v[..v.len() - 2].parse::<f64>().unwrap() * x_height * size
+            }
+            Some(v) => v.parse().unwrap(),
+            None => 0.0,
+        };
+        // Relative to the anchor (x, y).
+        let rel = [ink[0] + shift, ink[1] + dy, ink[2] + shift, ink[3] + dy];
+        let rotated = n
+            .attribute("transform")
+            .is_some_and(|t| t.starts_with("rotate"));
+        let ink = match n.attribute("transform") {
+            None => [x + rel[0], y + rel[1], x + rel[2], y + rel[3]],
+            Some(t) => {
+                let args: Vec<f64> = t
+                    .trim_start_matches("rotate(")
+                    .trim_end_matches(')')
+                    .split(',')
+                    .map(|v| v.trim().parse().expect("rotate(a, x, y)"))
+                    .collect();
+                assert_eq!(args[1..], [x, y], "{t}: rotation about the anchor");
+                // (dx, dy) -> (dx cos a - dy sin a, dx sin a + dy cos a).
+                let a = args[0].to_radians();
+                let (c, s) = (a.cos(), a.sin());
+                let corners = [
+                    (rel[0], rel[1]),
+                    (rel[2], rel[1]),
+                    (rel[0], rel[3]),
+                    (rel[2], rel[3]),
+                ];
+                let px: Vec<f64> = corners.iter().map(|(u, v)| x + u * c - v * s).collect();
+                let py: Vec<f64> = corners.iter().map(|(u, v)| y + u * s + v * c).collect();
+                let lo = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                [lo(&px), lo(&py), hi(&px), hi(&py)]
+            }
+        };
+        out.push(TextBox { text, rotated, ink });
+    }
+    out
+}
+
+/// The gap between two ink boxes (negative when they overlap): the larger of the
+/// horizontal and vertical gaps.
+fn gap(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    let gx = (b[0] - a[2]).max(a[0] - b[2]);
+    let gy = (b[1] - a[3]).max(a[1] - b[3]);
+    gx.max(gy)
+}
+
+/// No two texts of a figure overlap, and the axis titles (the rotated y titles and each
+/// x title, the lowest text of its panel's tick row) keep at least 1 pt from every other text,
+/// as print needs them.
+fn check_text_boxes(svg: &str, name: &str) {
+    let boxes = text_boxes(svg);
+    let root = roxmltree::Document::parse(svg).expect("SVG");
+    let width: f64 = root
+        .root_element()
+        .attribute("width")
+        .unwrap()
+        .trim_end_matches("in")
+        .parse()
+        .unwrap();
+    let view_w: f64 = root
+        .root_element()
+        .attribute("viewBox")
+        .unwrap()
+        .split(' ')
+        .nth(2)
+        .unwrap()
+        .parse()
+        .unwrap();
+    let unit_pt = 72.0 * width / view_w;
+    let bottom = boxes
+        .iter()
+        .filter(|b| !b.rotated)
+        .map(|b| b.ink[3])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let title = |b: &TextBox| b.rotated || b.ink[3] == bottom;
+    for (i, a) in boxes.iter().enumerate() {
+        for b in &boxes[i + 1..] {
+            let g = gap(&a.ink, &b.ink) * unit_pt;
+            let need = if title(a) || title(b) { 1.0 } else { 0.0 };
+            assert!(
+                g > need - 1e-9,
+                "{name}: {:?} and {:?} are {g:.2} pt apart (at least {need} pt needed): {:?} {:?}",
+                a.text,
+                b.text,
+                a.ink,
+                b.ink
+            );
+        }
+    }
 }
 
 /// As [`check`], with at most `max_ink` of the pixels inked (a heat map fills most).
@@ -404,4 +567,36 @@ proptest! {
         // Both are lower bounds within a few ulps of the roots; allow that slack.
         prop_assert!(b <= a * (1.0 + 1e-12) + 1e-300);
     }
+}
+
+/// The text-box check sees what a reader sees: an axis title drawn over a tick label
+/// overlaps, the same title 2 pt lower does not, and a title rotated about its anchor
+/// takes the height of its string.
+#[test]
+fn text_boxes_find_a_title_on_a_tick_label() {
+    let svg = |title_y: f64, rotate: bool| {
+        format!(
+            r#"<svg width="3.5in" height="2in" viewBox="0 0 5040 2880" xmlns="http://www.w3.org/2000/svg">
+<text x="1000" y="1000" dy="0.76em" text-anchor="middle" font-family="DejaVu Sans" font-size="160">40</text>
+<text x="1000" y="{title_y}" dy="0.76em" text-anchor="middle" font-family="DejaVu Sans" font-size="160"{}>t (s)</text>
+</svg>"#,
+            if rotate {
+                r#" transform="rotate(270, 1000, 2000)""#
+            } else {
+                ""
+            }
+        )
+    };
+    let b = text_boxes(&svg(1100.0, false));
+    assert_eq!(b.len(), 2);
+    assert!(gap(&b[0].ink, &b[1].ink) < 0.0, "{b:?}");
+    // The digits' ink is 0.73 em tall (DejaVu Sans): 116.6 units; a title 200 units lower
+    // clears them by about 200 - 116.6 - 0 (the title's top is its cap height below y).
+    let b = text_boxes(&svg(1200.0, false));
+    let g = gap(&b[0].ink, &b[1].ink);
+    assert!(g > 60.0 && g < 100.0, "{g}: {b:?}");
+    // Rotated by 270 degrees about (1000, 2000): the string runs upwards from the anchor.
+    let b = text_boxes(&svg(2000.0, true));
+    let [x0, y0, x1, y1] = b[1].ink;
+    assert!(x1 - x0 < 200.0 && y1 - y0 > 300.0, "{:?}", b[1]);
 }

@@ -125,7 +125,7 @@ where
         Mark::Ring(WORST),
         format!(
             "max ratio {}",
-            crate::numfmt::format(d.tightness, 2, crate::numfmt::Rounding::Up)
+            crate::report::numbers::Quantity::Simulated.text(d.tightness)
         ),
     ));
     legend_row(&top, s, 0.0, &items)?;

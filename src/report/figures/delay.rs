@@ -94,7 +94,7 @@ where
         // sigma_under: a lower bound, rounded down.
         let label = format!(
             "λ\u{302} = {} 1/s",
-            crate::numfmt::format(d.lambda_spec, 4, crate::numfmt::Rounding::Down)
+            crate::report::numbers::Quantity::Lower.text(d.lambda_spec)
         );
         let f8 = TextStyle::from(font(super::TEXT_PT)).color(&SPEC);
         let (tw, _) = root.estimate_text_size(&label, &f8).map_err(draw_err)?;
@@ -111,7 +111,7 @@ where
     let corner = chart.backend_coord(&(tau.0, 0.0));
     let note = format!(
         "γ = {} for every delay",
-        crate::numfmt::format(d.gamma, 4, crate::numfmt::Rounding::Up)
+        crate::report::numbers::Quantity::Upper.text(d.gamma)
     );
     root.draw(&Text::new(
         note,

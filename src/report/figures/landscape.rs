@@ -5,6 +5,7 @@ use super::{
     Figure, FigureError, Mark, Width,
 };
 use crate::report::landscape::{Landscape, LandscapeKind};
+use crate::report::numbers::Quantity;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -57,13 +58,74 @@ pub fn landscape_figure(l: &Landscape, width: Width) -> Result<Figure, FigureErr
     }
 }
 
-/// The map's cells, colours and contour, computed once for both renderings.
+/// The map's cells, colours and contour, computed once for both renderings. A cell spans
+/// four neighbouring samples; its colour is the level of their mean. The certified part of
+/// a cell the contour crosses is the polygon the contour cuts from it (the marching squares
+/// of [`zero_contour`], saddles resolved alike), so no colour pokes past the contour.
 struct Map {
-    /// Runs of equal colour per row: (x0, x1, y0, y1, colour).
+    /// The data extent (alpha_1 range, alpha_2 range), grey where not certified.
+    extent: [(f64, f64); 2],
+    /// Cells whose four corners certify, as runs of equal colour per row: (x0, x1, y0, y1,
+    /// colour), each run widened into the certified cells after it and above it so that
+    /// abutting edges leave no anti-aliasing seam.
     runs: Vec<(f64, f64, f64, f64, RGBColor)>,
+    /// The certified part of each cell the contour crosses, with its colour.
+    cut: Vec<(Vec<(f64, f64)>, RGBColor)>,
     /// Segments of margin = 0.
     contour: Vec<[(f64, f64); 2]>,
     max: f64,
+}
+
+/// A sample's margin, NaN counted as not certified.
+fn signed(x: f64) -> f64 {
+    if x.is_nan() {
+        -1.0
+    } else {
+        x
+    }
+}
+
+/// Where margin = 0 between the samples p (value fp) and q (value fq), linearly.
+fn crossing(p: (f64, f64), fp: f64, q: (f64, f64), fq: f64) -> (f64, f64) {
+    let t = (fp / (fp - fq)).clamp(0.0, 1.0);
+    (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1))
+}
+
+/// The certified polygons of a cell with corners `p` (counter-clockwise from bottom left)
+/// and values `f`: the corners with f > 0 and the crossings between, in order around the
+/// cell; a saddle whose centre does not certify splits into a triangle per certified corner.
+fn certified_part(p: &[(f64, f64); 4], f: &[f64; 4]) -> Vec<Vec<(f64, f64)>> {
+    let pos = f.map(|v| v > 0.0);
+    let saddle = pos[0] == pos[2] && pos[1] == pos[3] && pos[0] != pos[1];
+    let centre = f.iter().sum::<f64>() / 4.0;
+    if saddle && centre <= 0.0 {
+        return (0..4)
+            .filter(|&i| pos[i])
+            .map(|i| {
+                let (before, after) = ((i + 3) % 4, (i + 1) % 4);
+                vec![
+                    crossing(p[before], f[before], p[i], f[i]),
+                    p[i],
+                    crossing(p[i], f[i], p[after], f[after]),
+                ]
+            })
+            .collect();
+    }
+    let mut poly = Vec::with_capacity(6);
+    for i in 0..4 {
+        let j = (i + 1) % 4;
+        if pos[i] {
+            poly.push(p[i]);
+        }
+        if pos[i] != pos[j] {
+            poly.push(crossing(p[i], f[i], p[j], f[j]));
+        }
+    }
+    if poly.len() < 3 {
+        Vec::new()
+    } else {
+        vec![poly]
+    }
 }
 
 impl Map {
@@ -79,43 +141,67 @@ impl Map {
             .copied()
             .filter(|v| v.is_finite())
             .fold(0.0_f64, f64::max);
-        let level = |v: f64| -> Option<usize> {
-            (v > 0.0 && max > 0.0)
-                .then(|| ((v / max * LEVELS as f64).ceil() as usize).clamp(1, LEVELS))
-        };
-        let cell = |a: &[f64], k: usize| -> (f64, f64) {
-            let lo = if k == 0 {
-                a[0]
+        let colour = |v: f64| -> RGBColor {
+            let k = if max > 0.0 {
+                ((v / max * LEVELS as f64).ceil() as usize).clamp(1, LEVELS)
             } else {
-                0.5 * (a[k - 1] + a[k])
+                1
             };
-            let hi = if k + 1 == a.len() {
-                a[k]
-            } else {
-                0.5 * (a[k] + a[k + 1])
-            };
-            (lo, hi)
+            viridis((k as f64 - 0.5) / LEVELS as f64)
         };
+        let v = |r: usize, c: usize| signed(m[r * n1 + c]);
+        let corners = |r: usize, c: usize| {
+            (
+                [
+                    (a1[c], a2[r]),
+                    (a1[c + 1], a2[r]),
+                    (a1[c + 1], a2[r + 1]),
+                    (a1[c], a2[r + 1]),
+                ],
+                [v(r, c), v(r, c + 1), v(r + 1, c + 1), v(r + 1, c)],
+            )
+        };
+        let interior = |r: usize, c: usize| corners(r, c).1.iter().all(|&x| x > 0.0);
+        // A cell's colour: the level of its corners' mean, at least the first level.
+        let level = |f: &[f64; 4]| colour(f.iter().map(|x| x.max(0.0)).sum::<f64>() / 4.0);
+        let (cells1, cells2) = (n1 - 1, n2 - 1);
         let mut runs = Vec::new();
-        for r in 0..n2 {
-            let (y0, y1) = cell(a2, r);
+        let mut cut = Vec::new();
+        for r in 0..cells2 {
             let mut c = 0;
-            while c < n1 {
-                let lv = level(m[r * n1 + c]);
+            while c < cells1 {
+                let (p, f) = corners(r, c);
+                if !interior(r, c) {
+                    let col = level(&f);
+                    cut.extend(certified_part(&p, &f).into_iter().map(|poly| (poly, col)));
+                    c += 1;
+                    continue;
+                }
+                let col = level(&f);
                 let mut e = c + 1;
-                while e < n1 && level(m[r * n1 + e]) == lv {
+                while e < cells1 && interior(r, e) && level(&corners(r, e).1) == col {
                     e += 1;
                 }
-                let col = match lv {
-                    Some(k) => viridis((k as f64 - 0.5) / LEVELS as f64),
-                    None => UNCERTIFIED,
+                // Widen into the next cell when it is certified (it is drawn later and covers
+                // the overlap) and into the row above when all of it is.
+                let x1 = if e < cells1 && interior(r, e) {
+                    0.5 * (a1[e] + a1[e + 1])
+                } else {
+                    a1[e]
                 };
-                runs.push((cell(a1, c).0, cell(a1, e - 1).1, y0, y1, col));
+                let y1 = if r + 1 < cells2 && (c..e).all(|k| interior(r + 1, k)) {
+                    0.5 * (a2[r + 1] + a2[r + 2])
+                } else {
+                    a2[r + 1]
+                };
+                runs.push((a1[c], x1, a2[r], y1, col));
                 c = e;
             }
         }
         Ok(Map {
+            extent: [(a1[0], a1[n1 - 1]), (a2[0], a2[n2 - 1])],
             runs,
+            cut,
             contour: zero_contour(a1, a2, m),
             max,
         })
@@ -127,18 +213,7 @@ impl Map {
 /// interpolation, joined in pairs; a saddle (four crossings) is resolved by the cell mean.
 fn zero_contour(a1: &[f64], a2: &[f64], m: &[f64]) -> Vec<[(f64, f64); 2]> {
     let n1 = a1.len();
-    let v = |r: usize, c: usize| {
-        let x = m[r * n1 + c];
-        if x.is_nan() {
-            -1.0
-        } else {
-            x
-        }
-    };
-    let cross = |p: (f64, f64), fp: f64, q: (f64, f64), fq: f64| {
-        let t = (fp / (fp - fq)).clamp(0.0, 1.0);
-        (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1))
-    };
+    let v = |r: usize, c: usize| signed(m[r * n1 + c]);
     let mut out = Vec::new();
     for r in 0..a2.len() - 1 {
         for c in 0..n1 - 1 {
@@ -154,7 +229,7 @@ fn zero_contour(a1: &[f64], a2: &[f64], m: &[f64]) -> Vec<[(f64, f64); 2]> {
             for e in 0..4 {
                 let (i, j) = (e, (e + 1) % 4);
                 if (f[i] > 0.0) != (f[j] > 0.0) {
-                    pts.push(cross(p[i], f[i], p[j], f[j]));
+                    pts.push(crossing(p[i], f[i], p[j], f[j]));
                 }
             }
             match pts.len() {
@@ -213,7 +288,11 @@ where
             (Mark::Swatch(UNCERTIFIED), "not certified".into()),
             (
                 Mark::Cross(BLACK),
-                format!("α = ({}, {})", fmt3(l.optimum[0]), fmt3(l.optimum[1])),
+                format!(
+                    "α = ({}, {})",
+                    Quantity::Transform.text(l.optimum[0]),
+                    Quantity::Transform.text(l.optimum[1])
+                ),
             ),
         ],
     )?;
@@ -224,6 +303,13 @@ where
         .y_label_area_size((34.0 * s) as u32)
         .build_cartesian_2d(x.0..x.1, y.0..y.1)
         .map_err(draw_err)?;
+    let [ex, ey] = map.extent;
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [(ex.0, ey.0), (ex.1, ey.1)],
+            UNCERTIFIED.filled(),
+        )))
+        .map_err(draw_err)?;
     chart
         .draw_series(
             map.runs
@@ -231,6 +317,21 @@ where
                 .map(|&(x0, x1, y0, y1, c)| Rectangle::new([(x0, y0), (x1, y1)], c.filled())),
         )
         .map_err(draw_err)?;
+    // The cut cells, filled and outlined in their own colour (the outline closes the seams
+    // between abutting polygons; it spills 0.25 pt past the contour, whose 0.7 pt line covers it).
+    for (poly, c) in &map.cut {
+        chart
+            .draw_series(std::iter::once(Polygon::new(poly.clone(), c.filled())))
+            .map_err(draw_err)?;
+        let mut ring = poly.clone();
+        ring.push(poly[0]);
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                ring,
+                ShapeStyle::from(c).stroke_width(stroke(0.5, s)),
+            )))
+            .map_err(draw_err)?;
+    }
     super::print_lines(&mut chart.configure_mesh(), s)
         .x_desc(alpha_name(0))
         .y_desc(alpha_name(1))
@@ -372,8 +473,4 @@ where
         draw_mark(root, Mark::Cross(BLACK), at, 6.0, s)?;
     }
     Ok(())
-}
-
-fn fmt3(v: f64) -> String {
-    format!("{v:.3}").replace('-', "\u{2212}")
 }
