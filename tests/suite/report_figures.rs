@@ -237,6 +237,24 @@ fn check_text_boxes(svg: &str, name: &str) {
         .map(|b| b.ink[3])
         .fold(f64::NEG_INFINITY, f64::max);
     let title = |b: &TextBox| b.rotated || b.ink[3] == bottom;
+    let view_h: f64 = root
+        .root_element()
+        .attribute("viewBox")
+        .unwrap()
+        .split(' ')
+        .nth(3)
+        .unwrap()
+        .parse()
+        .unwrap();
+    for b in &boxes {
+        let [x0, y0, x1, y1] = b.ink;
+        assert!(
+            x0 >= 0.0 && y0 >= 0.0 && x1 <= view_w && y1 <= view_h,
+            "{name}: {:?} runs off the figure ({view_w} x {view_h}): {:?}",
+            b.text,
+            b.ink
+        );
+    }
     for (i, a) in boxes.iter().enumerate() {
         for b in &boxes[i + 1..] {
             let g = gap(&a.ink, &b.ink) * unit_pt;
@@ -599,4 +617,21 @@ fn text_boxes_find_a_title_on_a_tick_label() {
     let b = text_boxes(&svg(2000.0, true));
     let [x0, y0, x1, y1] = b[1].ink;
     assert!(x1 - x0 < 200.0 && y1 - y0 > 300.0, "{:?}", b[1]);
+}
+
+/// The figures of the committed seed report (which `report.rs` regenerates byte for byte),
+/// at both widths, as print needs them.
+#[test]
+fn the_seed_report_figures_are_fit_for_print() {
+    let dir = std::path::Path::new("reports/seed/figures");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).expect("reports/seed/figures") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "svg") {
+            let svg = std::fs::read_to_string(&path).expect("SVG");
+            check_print(&svg, &path.display().to_string());
+            n += 1;
+        }
+    }
+    assert_eq!(n, 12, "six figures at two widths");
 }

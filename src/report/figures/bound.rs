@@ -19,7 +19,6 @@ struct Data {
     /// The integration allowance, where the run claims one and it is on the axis.
     resolution: Vec<(f64, f64)>,
     worst: (f64, f64, f64),
-    tightness: f64,
     norm: &'static str,
     t_end: f64,
     y: (f64, f64),
@@ -27,7 +26,7 @@ struct Data {
 
 /// The right-hand side of (5), bound(t), and the simulated max_i |x_i(t) - x_i*(t)|_p in the
 /// certificate's norm, log scale, with the sample where deviation / bound is largest marked
-/// and the tightness (that ratio) in the legend. Needs a trajectory (`record_every`).
+/// (the caption gives that ratio). Needs a trajectory (`record_every`).
 ///
 /// # Errors
 /// [`FigureError::Data`] when the bound does not apply (with the reason) or nothing was
@@ -91,7 +90,6 @@ pub fn bound_figure(sim: &Simulation, width: Width) -> Result<Figure, FigureErro
         sim: runs,
         resolution,
         worst: check.worst,
-        tightness: check.tightness,
         norm: b.norm.as_str(),
         t_end: tr.times.last().copied().unwrap_or(1.0),
         y,
@@ -121,13 +119,8 @@ where
     if !d.resolution.is_empty() {
         items.push((Mark::Line(RESOLUTION, 0.6), "resolution".into()));
     }
-    items.push((
-        Mark::Ring(WORST),
-        format!(
-            "max ratio {}",
-            crate::report::numbers::Quantity::Simulated.text(d.tightness)
-        ),
-    ));
+    // The ratio's value is in the caption: the legend names the mark.
+    items.push((Mark::Ring(WORST), "largest ratio".into()));
     legend_row(&top, s, 0.0, &items)?;
     let mut chart = ChartBuilder::on(&body)
         .margin_top((6.0 * s) as u32)

@@ -5,7 +5,6 @@ use super::{
     Figure, FigureError, Mark, Width,
 };
 use crate::report::landscape::{Landscape, LandscapeKind};
-use crate::report::numbers::Quantity;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -286,14 +285,7 @@ where
         &[
             (Mark::Line(CONTOUR, 0.7), "margin = 0".into()),
             (Mark::Swatch(UNCERTIFIED), "not certified".into()),
-            (
-                Mark::Cross(BLACK),
-                format!(
-                    "α = ({}, {})",
-                    Quantity::Transform.text(l.optimum[0]),
-                    Quantity::Transform.text(l.optimum[1])
-                ),
-            ),
+            (Mark::Cross(BLACK), "chosen α".into()),
         ],
     )?;
     let (x, y) = (l.axes[0], l.axes[1]);
