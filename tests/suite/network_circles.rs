@@ -163,3 +163,66 @@ fn inner_neighbour_is_nearest_on_inner_circle() {
         );
     }
 }
+
+/// The tie-break the report states: a robot with two equally near robots on the inner circle
+/// (within the 1e-9 slack argued above) hears the one at the smaller angle, and the ties
+/// number `circles_ties(K)`, 20 of the 216 inner links for the seed's 10 circles, counted
+/// here from the geometry alone.
+#[test]
+fn ties_for_the_nearest_inner_robot_go_to_the_smaller_angle() {
+    for k_max in [2usize, 3, 7, 10] {
+        let n = circles(k_max);
+        let circle = n.circle_indices().expect("circle indices");
+        let pos = n.positions();
+        // Angle from the +y axis counter-clockwise, in [0, 2 pi): the layout's own order.
+        let angle = |p: [f64; 2]| {
+            let a = p[1].atan2(p[0]) - std::f64::consts::FRAC_PI_2;
+            a.rem_euclid(std::f64::consts::TAU)
+        };
+        let mut ties = 0;
+        for i in 0..n.agents() {
+            let k = circle[i];
+            if k < 2 {
+                continue;
+            }
+            let inner: Vec<usize> = (0..n.agents()).filter(|&m| circle[m] + 1 == k).collect();
+            let best = inner
+                .iter()
+                .map(|&m| dist(pos[i], pos[m]))
+                .fold(f64::INFINITY, f64::min);
+            let nearest: Vec<usize> = inner
+                .iter()
+                .copied()
+                .filter(|&m| dist(pos[i], pos[m]) <= best + 1e-9)
+                .collect();
+            if nearest.len() < 2 {
+                continue;
+            }
+            assert_eq!(nearest.len(), 2, "agent {i}: {nearest:?}");
+            ties += 1;
+            let chosen = *n
+                .graph()
+                .neighbours(i)
+                .iter()
+                .find(|&&j| circle[j as usize] + 1 == k)
+                .expect("one inner neighbour") as usize;
+            // The smaller angle, measured relative to the robot (the pair never straddles
+            // the robot's own angle by more than half a turn).
+            let rel = |m: usize| {
+                (angle(pos[m]) - angle(pos[i]) + std::f64::consts::PI)
+                    .rem_euclid(std::f64::consts::TAU)
+            };
+            let smaller = *nearest
+                .iter()
+                .min_by(|&&a, &&b| rel(a).total_cmp(&rel(b)))
+                .expect("two");
+            assert_eq!(chosen, smaller, "agent {i} of circle {k}: {nearest:?}");
+        }
+        assert_eq!(
+            ties,
+            scalecert::network::circles_ties(k_max),
+            "{k_max} circles"
+        );
+    }
+    assert_eq!(scalecert::network::circles_ties(10), 20);
+}

@@ -568,3 +568,102 @@ fn user_strings_are_escaped_in_html_and_typst() {
         }
     }
 }
+
+/// One rounding per quantity everywhere (issue: gamma was 21.781 in the delay figure, 21.782
+/// in a caption, 21.78115 in the table): every occurrence of a constant's leading digits in
+/// the page, the LaTeX table, the figures and the PDF's text continues as the one rounding
+/// the certificate table prints.
+#[test]
+fn every_rendering_prints_a_constant_alike() {
+    let dir = seed_report();
+    let mut texts: Vec<(String, String)> = ["index.html", "certificate.tex"]
+        .iter()
+        .map(|f| {
+            (
+                f.to_string(),
+                std::fs::read_to_string(dir.join(f)).expect(f),
+            )
+        })
+        .collect();
+    for entry in std::fs::read_dir(dir.join("figures")).expect("figures") {
+        let p = entry.expect("entry").path();
+        if p.extension().is_some_and(|e| e == "svg") {
+            texts.push((
+                p.display().to_string(),
+                std::fs::read_to_string(&p).unwrap(),
+            ));
+        }
+    }
+    match std::process::Command::new("pdftotext")
+        .arg(dir.join("report.pdf"))
+        .arg("-")
+        .output()
+    {
+        Ok(out) if out.status.success() => {
+            texts.push((
+                "report.pdf".into(),
+                String::from_utf8_lossy(&out.stdout).into(),
+            ));
+        }
+        _ => assert!(
+            std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
+            "SCALECERT_REQUIRE_TOOLS is set but pdftotext is missing"
+        ),
+    }
+    // (leading digits, the one printed value): sigma_bar, sigma_under, the margin,
+    // lambda_hat, kappa, gamma (five decimals on their safe side) and the transform.
+    let constants = [
+        ("0.4428", "0.44286"),
+        ("0.2210", "0.22106"),
+        ("0.2218", "0.22180"),
+        ("0.2062", "0.20623"),
+        ("4.831", "4.83116"),
+        ("21.78", "21.78115"),
+        ("0.6087", "0.608753"),
+        ("1.525", "1.52586"),
+    ];
+    let mut seen = [0usize; 8];
+    for (name, text) in &texts {
+        for (k, (lead, full)) in constants.iter().enumerate() {
+            for (at, _) in text.match_indices(lead) {
+                let before = text[..at].chars().next_back();
+                if before.is_some_and(|c| c.is_ascii_digit() || c == '.') {
+                    continue;
+                }
+                // The number: digits, and a point only where a digit follows it.
+                let b = text.as_bytes();
+                let mut end = at;
+                while end < b.len()
+                    && (b[end].is_ascii_digit()
+                        || (b[end] == b'.' && b.get(end + 1).is_some_and(u8::is_ascii_digit)))
+                {
+                    end += 1;
+                }
+                assert_eq!(
+                    &text[at..end],
+                    *full,
+                    "{name}: {lead}... printed as {}",
+                    &text[at..end]
+                );
+                seen[k] += 1;
+            }
+        }
+    }
+    // Each is printed in the page, the LaTeX table and the PDF at least.
+    assert!(seen.iter().all(|&n| n >= 3), "{seen:?}");
+}
+
+/// The report names the spec it was made from by its SHA-256, as `sha256sum` computes it.
+#[test]
+fn the_report_names_the_spec_by_its_sha256() {
+    let out = std::process::Command::new("sha256sum")
+        .arg(repo().join("examples/seed.toml"))
+        .output()
+        .expect("sha256sum (coreutils) runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let digest = text.split_whitespace().next().expect("a digest");
+    assert_eq!(digest.len(), 64);
+    let html = std::fs::read_to_string(seed_report().join("index.html")).expect("index.html");
+    assert!(html.contains(&format!("content=\"{digest}\"")), "{digest}");
+    assert!(html.contains(&format!(">{digest}</code>")), "{digest}");
+}
