@@ -29,21 +29,28 @@ fn escape_text(input: &str, out: &mut dyn Write) -> std::io::Result<()> {
 /// to their units and relations to their operands, scientific notation as 1.8×10<sup>−5</sup>,
 /// `x_i` as <i>x</i><sub>i</sub>.
 fn escape_prose(input: &str, out: &mut dyn Write) -> std::io::Result<()> {
-    let bound = super::prose::bind(input);
-    for piece in super::prose::pieces(&bound) {
-        match piece {
-            super::prose::Piece::Text(t) => escape_text(t, out)?,
-            super::prose::Piece::Power { mantissa, exponent } => write!(
-                out,
-                "{mantissa}×10<sup>{}</sup>",
-                super::prose::exponent_text(exponent)
-            )?,
-            super::prose::Piece::Subscript { base, sub, primes } => {
-                write!(out, "<i>{base}</i>{}<sub>{sub}</sub>", "′".repeat(primes))?
-            }
-        }
+    super::prose::write(input, &Html, out)
+}
+
+/// Prose in HTML.
+struct Html;
+
+impl super::prose::Markup for Html {
+    fn text(&self, text: &str, out: &mut dyn Write) -> std::io::Result<()> {
+        escape_text(text, out)
     }
-    Ok(())
+    fn power(&self, mantissa: &str, exponent: &str, out: &mut dyn Write) -> std::io::Result<()> {
+        write!(out, "{mantissa}×10<sup>{exponent}</sup>")
+    }
+    fn subscript(
+        &self,
+        base: &str,
+        sub: &str,
+        primes: usize,
+        out: &mut dyn Write,
+    ) -> std::io::Result<()> {
+        write!(out, "<i>{base}</i>{}<sub>{sub}</sub>", "′".repeat(primes))
+    }
 }
 
 /// The `plain` filter: code (the spec, the command, the coupling) and attribute values

@@ -15,26 +15,33 @@ const TEMPLATE: &str = include_str!("../../templates/report.typ.tera");
 /// relations to their operands, scientific notation as a superscript power of ten, `x_i` and
 /// `τ_max` as math.
 pub fn escape_markup(input: &str, out: &mut dyn Write) -> std::io::Result<()> {
-    let bound = super::prose::bind(input);
-    for piece in super::prose::pieces(&bound) {
-        match piece {
-            super::prose::Piece::Text(t) => escape_text(t, out)?,
-            super::prose::Piece::Power { mantissa, exponent } => write!(
-                out,
-                "{mantissa}×10#super[{}];",
-                super::prose::exponent_text(exponent)
-            )?,
-            super::prose::Piece::Subscript { base, sub, primes } => {
-                let primes = "'".repeat(primes);
-                if sub.chars().count() == 1 {
-                    write!(out, "${base}{primes}_{sub}$")?
-                } else {
-                    write!(out, "${base}{primes}_\"{sub}\"$")?
-                }
-            }
+    super::prose::write(input, &Typst, out)
+}
+
+/// Prose in Typst markup.
+struct Typst;
+
+impl super::prose::Markup for Typst {
+    fn text(&self, text: &str, out: &mut dyn Write) -> std::io::Result<()> {
+        escape_text(text, out)
+    }
+    fn power(&self, mantissa: &str, exponent: &str, out: &mut dyn Write) -> std::io::Result<()> {
+        write!(out, "{mantissa}×10#super[{exponent}];")
+    }
+    fn subscript(
+        &self,
+        base: &str,
+        sub: &str,
+        primes: usize,
+        out: &mut dyn Write,
+    ) -> std::io::Result<()> {
+        let primes = "'".repeat(primes);
+        if sub.chars().count() == 1 {
+            write!(out, "${base}{primes}_{sub}$")
+        } else {
+            write!(out, "${base}{primes}_\"{sub}\"$")
         }
     }
-    Ok(())
 }
 
 fn escape_text(input: &str, out: &mut dyn Write) -> std::io::Result<()> {

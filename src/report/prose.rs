@@ -4,6 +4,8 @@
 //! context string they print, so no sentence of either report breaks "80 | s" or prints a
 //! code-style exponent; code (the spec, the command, the coupling) is escaped without them.
 
+use std::io::Write;
+
 /// U+00A0: a space no line breaks at, in HTML and in Typst alike.
 pub const NBSP: char = '\u{a0}';
 
@@ -172,9 +174,35 @@ fn scientific_at(b: &[u8], i: usize) -> Option<(usize, usize)> {
     (!inside_word).then_some((e, end))
 }
 
-/// The exponent with a typographic minus.
-pub fn exponent_text(exponent: &str) -> String {
-    exponent.replace('-', "−")
+/// How a markup language writes the pieces of prose.
+pub trait Markup {
+    /// Plain text, escaped.
+    fn text(&self, text: &str, out: &mut dyn Write) -> std::io::Result<()>;
+    /// mantissa × 10^exponent (the exponent with a typographic minus).
+    fn power(&self, mantissa: &str, exponent: &str, out: &mut dyn Write) -> std::io::Result<()>;
+    /// A one-letter symbol with a subscript and `primes` primes.
+    fn subscript(
+        &self,
+        base: &str,
+        sub: &str,
+        primes: usize,
+        out: &mut dyn Write,
+    ) -> std::io::Result<()>;
+}
+
+/// `input` as prose in `markup`: [`bind`], then each of its [`pieces`].
+pub fn write(input: &str, markup: &dyn Markup, out: &mut dyn Write) -> std::io::Result<()> {
+    let bound = bind(input);
+    for piece in pieces(&bound) {
+        match piece {
+            Piece::Text(t) => markup.text(t, out)?,
+            Piece::Power { mantissa, exponent } => {
+                markup.power(mantissa, &exponent.replace('-', "−"), out)?
+            }
+            Piece::Subscript { base, sub, primes } => markup.subscript(base, sub, primes, out)?,
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
