@@ -135,7 +135,9 @@ pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderEr
                     reason: why.clone(),
                 }));
             };
-            let pair = draw(Width::Column).and_then(|c| Ok((c, draw(Width::Double)?)));
+            let pair = figures::with_font(a.spec.report.font, || {
+                draw(Width::Column).and_then(|c| Ok((c, draw(Width::Double)?)))
+            });
             match pair {
                 Ok((column, wide)) => Ok(Ok(Drawn { id, column, wide })),
                 Err(FigureError::Data(reason)) => Ok(Err(Skipped { id, reason })),

@@ -54,6 +54,7 @@ const TOP_FIELDS: &[&str] = &[
     "certificate",
     "simulation",
     "design",
+    "report",
 ];
 
 /// Parses and validates a spec. `source` is the file's text, `origin` its name as the user
@@ -190,6 +191,7 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
     };
     let certificate = settings::certificate(ctx, top.get("certificate"), layers);
     let simulation = settings::simulation(ctx, top.get("simulation"), dimension, agents);
+    let report = settings::report(ctx, top.get("report"));
     let design = match top.get("design") {
         Some(n) => settings::design(ctx, n).map(Some),
         None => Some(None),
@@ -219,6 +221,7 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
         certificate: certificate?,
         simulation: simulation?,
         design: design?,
+        report: report?,
         decimals: std::mem::take(&mut ctx.decimals),
     })
 }

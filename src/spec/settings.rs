@@ -3,8 +3,8 @@
 use super::reader::Ctx;
 use super::tree::{Node, Value};
 use super::types::{
-    AgentModel, CertificateSettings, DesignObjective, DesignSettings, GainKind, Norm, Objective,
-    SimulationSettings, TransformChoice,
+    AgentModel, CertificateSettings, DesignObjective, DesignSettings, FigureFont, GainKind, Norm,
+    Objective, ReportSettings, SimulationSettings, TransformChoice,
 };
 
 /// Default distance l_i of the unicycle's hand to its wheel axis, metres.
@@ -292,6 +292,20 @@ pub(crate) fn check_horizon(
         ),
         (_, None, None) => {}
     }
+}
+
+/// `[report]`, optional: `font = "sans"` (the default) or `"serif"` for the figures.
+pub(crate) fn report(ctx: &mut Ctx<'_>, node: Option<&Node>) -> Option<ReportSettings> {
+    let Some(node) = node else {
+        return Some(ReportSettings::default());
+    };
+    let table = ctx.table("report", node, "a table ([report])")?;
+    ctx.check_fields("report", "in [report]", table, &["font"]);
+    let fonts = [("sans", FigureFont::Sans), ("serif", FigureFont::Serif)];
+    let font = table.get("font").map_or(Some(FigureFont::default()), |n| {
+        ctx.choice("report.font", n, &fonts)
+    });
+    Some(ReportSettings { font: font? })
 }
 
 /// `[design]`, optional; its fields have defaults.

@@ -18,6 +18,8 @@ pub struct Spec {
     pub simulation: SimulationSettings,
     /// The optional `[design]` table.
     pub design: Option<DesignSettings>,
+    /// The optional `[report]` table (defaults when absent).
+    pub report: ReportSettings,
     /// Enclosures of the numbers above that the spec wrote as decimals which are not
     /// doubles; the certifier certifies the numbers as written.
     pub decimals: super::Decimals,
@@ -251,4 +253,19 @@ pub struct DesignSettings {
     pub min_margin: f64,
     pub transform_box: f64,
     pub objective: DesignObjective,
+}
+
+/// The typeface of the report's figures: DejaVu Sans, or Libertinus Serif to match a paper's
+/// serif body text (both embedded in the binary).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FigureFont {
+    #[default]
+    Sans,
+    Serif,
+}
+
+/// The optional `[report]` table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ReportSettings {
+    pub font: FigureFont,
 }

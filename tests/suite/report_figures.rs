@@ -102,15 +102,15 @@ struct TextBox {
     ink: [f64; 4],
 }
 
-/// The ink box of every `<text>` of an SVG as a renderer lays it out: DejaVu Sans at the
-/// element's font-size (the em), advances and kerning from the font's tables, the anchor
+/// The ink box of every `<text>` of an SVG as a renderer lays it out: the embedded font it
+/// names (DejaVu Sans or Libertinus Serif) at the element's font-size (the em), advances and kerning from the font's tables, the anchor
 /// (`text-anchor`), the baseline shift (`dy` in em or ex, the ex from the font's `x`) and a
 /// `rotate(a, x, y)` about the anchor. Ink, not advance: the union of the glyph outlines.
 fn text_boxes(svg: &str) -> Vec<TextBox> {
     use ab_glyph::{Font, FontRef, ScaleFont};
-    let font = FontRef::try_from_slice(DEJAVU).expect("DejaVu Sans parses");
-    let upem = f64::from(font.units_per_em().expect("units per em"));
-    let x_height = font.outline(font.glyph_id('x')).expect("an x").bounds.max.y as f64 / upem;
+    let dejavu = FontRef::try_from_slice(DEJAVU).expect("DejaVu Sans parses");
+    let serif = FontRef::try_from_slice(scalecert::report::figures::libertinus())
+        .expect("Libertinus Serif parses");
     let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
     let num = |n: roxmltree::Node, k: &str| -> f64 {
         n.attribute(k).map_or(0.0, |v| v.parse().expect("a number"))
@@ -121,6 +121,13 @@ fn text_boxes(svg: &str) -> Vec<TextBox> {
         if text.is_empty() {
             continue;
         }
+        let font = match n.attribute("font-family") {
+            Some("DejaVu Sans") => &dejavu,
+            Some("Libertinus Serif") => &serif,
+            other => panic!("{text:?}: font-family {other:?} is not an embedded font"),
+        };
+        let upem = f64::from(font.units_per_em().expect("units per em"));
+        let x_height = font.outline(font.glyph_id('x')).expect("an x").bounds.max.y as f64 / upem;
         let size = num(n, "font-size");
         let (x, y) = (num(n, "x"), num(n, "y"));
         let scaled = font.as_scaled(size as f32 * font.height_unscaled() / upem as f32);
@@ -634,4 +641,34 @@ fn the_seed_report_figures_are_fit_for_print() {
         }
     }
     assert_eq!(n, 12, "six figures at two widths");
+}
+
+/// `[report] font = "serif"`: the figures name Libertinus Serif (no other family), carry
+/// every glyph they print in it, and are as fit for print as the sans ones; the PNG is drawn
+/// in it too (its pixels differ from the sans PNG's).
+#[test]
+fn serif_figures_are_set_in_libertinus() {
+    use scalecert::report::figures::{with_font, FigureFont};
+    let spec = load(&["topology.circles=3"]);
+    let net = Network::build(&spec.topology).unwrap();
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
+    let d = delay_tradeoff(&cert).unwrap();
+    let v = &spec.simulation.leader_velocity;
+    for w in [Width::Column, Width::Double] {
+        let sans = delay_figure(&d, w).unwrap();
+        let serif = with_font(FigureFont::Serif, || delay_figure(&d, w).unwrap());
+        assert!(serif.svg.contains("font-family=\"Libertinus Serif\""));
+        assert!(!serif.svg.contains("DejaVu"), "one family");
+        check_print(&serif.svg, "delay-serif");
+        assert_ne!(serif.png, sans.png);
+        let f = with_font(FigureFont::Serif, || {
+            formation_figure(&net, v, spec.simulation.horizon, &[0], w).unwrap()
+        });
+        check_print(&f.svg, "formation-serif");
+    }
+    // The choice does not outlive the call.
+    assert!(delay_figure(&d, Width::Column)
+        .unwrap()
+        .svg
+        .contains("DejaVu Sans"));
 }

@@ -484,3 +484,35 @@ fn display_lists_every_error_without_source_lines() {
         = help: a delay is a number of seconds >= 0, or { expr = \"...\", max = ... }\n";
     assert_eq!(diags.to_string(), expected);
 }
+
+/// `[report] font`: "sans" (the default) or "serif"; anything else, or an unknown field, is
+/// named with its line and column and what would be valid.
+#[test]
+fn report_font_choices_and_errors() {
+    let ok = |extra: &str| {
+        scalecert::spec::parse(&(base() + extra), "test.toml", &[])
+            .expect("valid")
+            .report
+            .font
+    };
+    use scalecert::spec::FigureFont;
+    assert_eq!(ok(""), FigureFont::Sans);
+    assert_eq!(ok("[report]\nfont = \"sans\"\n"), FigureFont::Sans);
+    assert_eq!(ok("[report]\nfont = \"serif\"\n"), FigureFont::Serif);
+    let d = errors(&(base() + "[report]\nfont = \"times\"\nsize = 9\n"));
+    assert_eq!(d.len(), 2, "{d:#?}");
+    check(
+        &d[0],
+        "report.font",
+        11,
+        8,
+        "report.font must be one of \"sans\", \"serif\", found \"times\"",
+    );
+    check(
+        &d[1],
+        "report.size",
+        12,
+        1,
+        "unknown field `size` in [report]",
+    );
+}

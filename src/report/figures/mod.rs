@@ -22,18 +22,85 @@ use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::Ranged;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::sync::Once;
+use std::sync::{Once, OnceLock};
 
-/// The embedded font and the family name figures use.
+/// The embedded sans font (the figures' default) and its family name.
 pub(crate) static DEJAVU: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 pub const FONT_FAMILY: &str = "DejaVu Sans";
+/// The serif family (`[report] font = "serif"`): Typst's own Libertinus Serif, the body font
+/// of report.pdf, embedded with Typst's fonts.
+pub const SERIF_FAMILY: &str = "Libertinus Serif";
+
+pub use crate::spec::FigureFont;
+
+/// The family name a figure's SVG names and plotters draws with.
+pub fn family(font: FigureFont) -> &'static str {
+    match font {
+        FigureFont::Sans => FONT_FAMILY,
+        FigureFont::Serif => SERIF_FAMILY,
+    }
+}
+
+/// The regular Libertinus Serif among Typst's embedded fonts.
+pub fn libertinus() -> &'static [u8] {
+    static BYTES: OnceLock<&'static [u8]> = OnceLock::new();
+    BYTES.get_or_init(|| {
+        typst_assets::fonts()
+            .find(|data| {
+                typst::text::Font::new(typst::foundations::Bytes::new(*data), 0).is_some_and(|f| {
+                    let info = f.info();
+                    info.family == SERIF_FAMILY
+                        && info.variant.style == typst::text::FontStyle::Normal
+                        && info.variant.weight == typst::text::FontWeight::REGULAR
+                })
+            })
+            .unwrap_or_else(|| panic!("internal: Typst's fonts hold no regular {SERIF_FAMILY}"))
+    })
+}
+
+/// (ascent - descent) / em from a font's `hhea` and `head` tables: how ab_glyph (the bitmap
+/// backend) sizes its text. Read from the OpenType table directory (big-endian: the table
+/// count at byte 4, 16-byte records from byte 12; hhea's ascender and descender at bytes 4
+/// and 6, head's unitsPerEm at byte 18).
+fn line_height_per_em(data: &[u8]) -> f64 {
+    let u16_at = |i: usize| u16::from_be_bytes([data[i], data[i + 1]]);
+    let u32_at = |i: usize| u32::from_be_bytes([data[i], data[i + 1], data[i + 2], data[i + 3]]);
+    let table = |tag: &[u8; 4]| {
+        (0..usize::from(u16_at(4)))
+            .map(|k| 12 + 16 * k)
+            .find(|&r| &data[r..r + 4] == tag)
+            .map(|r| u32_at(r + 8) as usize)
+            .unwrap_or_else(|| panic!("internal: an embedded font has no {tag:?} table"))
+    };
+    let (hhea, head) = (table(b"hhea"), table(b"head"));
+    let ascender = f64::from(u16_at(hhea + 4) as i16);
+    let descender = f64::from(u16_at(hhea + 6) as i16);
+    (ascender - descender) / f64::from(u16_at(head + 18))
+}
 
 fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, DEJAVU)
             .unwrap_or_else(|_| panic!("internal: the embedded DejaVu Sans font does not load"));
+        plotters::style::register_font(SERIF_FAMILY, FontStyle::Normal, libertinus())
+            .unwrap_or_else(|_| panic!("internal: the embedded {SERIF_FAMILY} does not load"));
     });
+}
+
+thread_local! {
+    /// The typeface of the figure being drawn on this thread ([`with_font`]).
+    static FONT: std::cell::Cell<FigureFont> = const { std::cell::Cell::new(FigureFont::Sans) };
+}
+
+/// Runs `draw` with every text of the figures it draws in `font`, then restores the
+/// previous typeface. A figure is drawn on one thread from start to end, so the choice
+/// cannot leak into another figure.
+pub fn with_font<R>(font: FigureFont, draw: impl FnOnce() -> R) -> R {
+    let before = FONT.with(|f| f.replace(font));
+    let out = draw();
+    FONT.with(|f| f.set(before));
+    out
 }
 
 /// Figure width.
@@ -120,22 +187,32 @@ pub(crate) const SVG_UNITS_PER_PT: f64 = 20.0;
 
 /// How a backend turns a plotters font size into the em of the text it draws: the SVG
 /// backend writes `font-size` = size / 1.24, ab_glyph (the bitmap backend) scales the font's
-/// line height, ascent - descent = 1.164 em for DejaVu Sans, to the size.
+/// line height, ascent - descent (1.164 em for DejaVu Sans), to the size.
 pub(crate) trait Typeface {
-    const SIZE_PER_EM: f64;
+    fn size_per_em(font: FigureFont) -> f64;
 }
 
 impl Typeface for SVGBackend<'_> {
-    const SIZE_PER_EM: f64 = 1.24;
+    fn size_per_em(_: FigureFont) -> f64 {
+        1.24
+    }
 }
 
 impl Typeface for BitMapBackend<'_> {
-    const SIZE_PER_EM: f64 = 1.164;
+    fn size_per_em(font: FigureFont) -> f64 {
+        static SERIF: OnceLock<f64> = OnceLock::new();
+        match font {
+            FigureFont::Sans => line_height_per_em(DEJAVU),
+            FigureFont::Serif => *SERIF.get_or_init(|| line_height_per_em(libertinus())),
+        }
+    }
 }
 
-/// The figure font at `pt` points (em) at print size, on a canvas of `s` units per point.
+/// The figure font at `pt` points (em) at print size, on a canvas of `s` units per point, in
+/// the typeface of [`with_font`].
 pub(crate) fn font<DB: Typeface>(pt: f64, s: f64) -> FontDesc<'static> {
-    (FONT_FAMILY, pt * s * DB::SIZE_PER_EM).into_font()
+    let face = FONT.with(|f| f.get());
+    (family(face), pt * s * DB::size_per_em(face)).into_font()
 }
 
 /// The grid and axis lines of every figure on its mesh: no minor grid, a light major grid at
@@ -611,7 +688,15 @@ pub(crate) fn simplify(pts: &[(f64, f64)], eps: f64) -> Vec<usize> {
 
 #[cfg(test)]
 mod tests {
-    use super::simplify;
+    use super::{libertinus, line_height_per_em, simplify, DEJAVU};
+
+    /// DejaVu Sans: hhea ascender 1901, descender -483, 2048 units per em.
+    #[test]
+    fn line_heights_are_read_from_the_fonts() {
+        assert_eq!(line_height_per_em(DEJAVU), (1901.0 + 483.0) / 2048.0);
+        let serif = line_height_per_em(libertinus());
+        assert!((1.0..1.6).contains(&serif), "{serif}");
+    }
 
     #[test]
     fn simplify_keeps_every_point_farther_than_eps_and_drops_collinear_ones() {
