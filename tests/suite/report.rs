@@ -321,7 +321,15 @@ fn browser_renders_the_html_report() {
         skipped("browser test: no chromium on PATH (CI installs it and requires this test)");
         return;
     };
-    let dir = seed_report();
+    // A copy of the report: the harness page written next to it must not show up in the
+    // shared report directory, which other tests compare file by file.
+    let copy = tempfile::tempdir().expect("temp dir");
+    for (name, bytes) in files_under(&seed_report()) {
+        let to = copy.path().join(&name);
+        std::fs::create_dir_all(to.parent().expect("a parent")).expect("mkdir");
+        std::fs::write(to, bytes).expect("copy the report");
+    }
+    let dir = copy.path().to_path_buf();
     let run = |url: &str, extra: &[&str]| {
         let profile = tempfile::tempdir().expect("profile dir");
         let out = std::process::Command::new(chromium)
