@@ -91,7 +91,12 @@ pub fn certificate_table(c: &Certificate) -> String {
         let _ = writeln!(s, "    {k} & {what} & {v} \\\\");
     }
     let _ = writeln!(s, "    \\midrule");
-    let _ = writeln!(s, "    Transform $\\alpha$ & & $({alphas})$ \\\\");
+    // Across the three columns: in the value column it made the table 1.2 pt wider than an
+    // IEEE column (pdflatex's overfull box, tests/suite/report.rs).
+    let _ = writeln!(
+        s,
+        "    \\multicolumn{{3}}{{@{{}}l@{{}}}}{{Transform $\\alpha = ({alphas})$}} \\\\"
+    );
     let _ = writeln!(s, "    \\bottomrule");
     let _ = writeln!(s, "  \\end{{tabular}}");
     let _ = writeln!(s, "\\end{{table}}");

@@ -675,3 +675,94 @@ fn the_report_names_the_spec_by_its_sha256() {
     assert!(html.contains(&format!("content=\"{digest}\"")), "{digest}");
     assert!(html.contains(&format!(">{digest}</code>")), "{digest}");
 }
+
+/// The figure PDFs and `certificate.tex` go into a paper as they are: a two-column page with
+/// IEEE's measures (7.16 in of text, 3.5 in columns) includes every figure at its natural size
+/// (the column ones in a column, the wide ones across the page) and inputs the table, and
+/// `pdflatex` compiles it without a warning, an overfull box or a missing font, every font of
+/// the result embedded. CI installs TeX Live's LaTeX base from Debian and requires this test;
+/// the product itself never needs TeX.
+#[test]
+fn pdflatex_includes_the_figures_and_the_table_without_warnings() {
+    let has = |tool: &str| {
+        std::process::Command::new(tool)
+            .arg("-v")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if !has("pdflatex") {
+        assert!(
+            std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
+            "SCALECERT_REQUIRE_TOOLS is set but pdflatex is missing"
+        );
+        skipped("LaTeX test: no pdflatex on PATH (CI installs texlive-latex-base and requires it)");
+        return;
+    }
+    let work = tempfile::tempdir().expect("temp dir");
+    let report = seed_report();
+    std::fs::copy(
+        report.join("certificate.tex"),
+        work.path().join("certificate.tex"),
+    )
+    .expect("copy the table");
+    let mut body = String::new();
+    for id in [
+        "formation",
+        "per-circle",
+        "deviations",
+        "bound",
+        "landscape",
+        "delay",
+    ] {
+        for (file, env) in [
+            (id.to_string(), "figure"),
+            (format!("{id}-wide"), "figure*"),
+        ] {
+            std::fs::copy(
+                report.join(format!("figures/{file}.pdf")),
+                work.path().join(format!("{file}.pdf")),
+            )
+            .expect("copy a figure");
+            body.push_str(&format!(
+                "\\begin{{{env}}}[t]\\centering\\includegraphics{{{file}.pdf}}\\caption{{{id}}}\\end{{{env}}}\n"
+            ));
+        }
+        body.push_str("\\clearpage\n");
+    }
+    let paper = format!(
+        "\\documentclass[10pt,twocolumn]{{article}}\n\
+         \\usepackage[paperwidth=8.5in,paperheight=11in,textwidth=7.16in,textheight=9.5in,columnsep=0.16in]{{geometry}}\n\
+         \\usepackage{{graphicx}}\n\\usepackage{{booktabs}}\n\
+         \\begin{{document}}\n\\input{{certificate.tex}}\n{body}\\end{{document}}\n"
+    );
+    std::fs::write(work.path().join("paper.tex"), paper).expect("write paper.tex");
+    // Twice, as a paper is compiled: the table's label settles on the second run.
+    for _ in 0..2 {
+        let out = std::process::Command::new("pdflatex")
+            .current_dir(work.path())
+            .args(["-interaction=nonstopmode", "-halt-on-error", "paper.tex"])
+            .output()
+            .expect("pdflatex runs");
+        let log = std::fs::read_to_string(work.path().join("paper.log")).unwrap_or_default();
+        assert!(out.status.success(), "pdflatex failed:\n{log}");
+    }
+    let log = std::fs::read_to_string(work.path().join("paper.log")).expect("paper.log");
+    for bad in ["Warning", "Overfull", "Underfull", "Missing character"] {
+        let lines: Vec<&str> = log.lines().filter(|l| l.contains(bad)).collect();
+        assert!(lines.is_empty(), "{bad} in the log: {lines:?}");
+    }
+    if has("pdffonts") {
+        let fonts = std::process::Command::new("pdffonts")
+            .arg(work.path().join("paper.pdf"))
+            .output()
+            .expect("pdffonts runs");
+        let text = String::from_utf8_lossy(&fonts.stdout);
+        let rows: Vec<&str> = text.lines().skip(2).collect();
+        assert!(!rows.is_empty(), "{text}");
+        for row in rows {
+            let cols: Vec<&str> = row.split_whitespace().collect();
+            // name type [encoding] emb sub uni object ID: "emb" is the fifth column from the end.
+            assert_eq!(cols[cols.len() - 5], "yes", "not embedded: {row}");
+        }
+    }
+}
