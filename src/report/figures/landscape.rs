@@ -183,12 +183,15 @@ impl Map {
                 }
                 // Widen into the next cell when it is certified (it is drawn later and covers
                 // the overlap) and into the row above when all of it is.
-                let x1 = if e < cells1 && interior(r, e) {
+                let wide = e < cells1 && interior(r, e);
+                let x1 = if wide {
                     0.5 * (a1[e] + a1[e + 1])
                 } else {
                     a1[e]
                 };
-                let y1 = if r + 1 < cells2 && (c..e).all(|k| interior(r + 1, k)) {
+                // The row above under the whole widened run, its corner cell included.
+                let last = if wide { e } else { e - 1 };
+                let y1 = if r + 1 < cells2 && (c..=last).all(|k| interior(r + 1, k)) {
                     0.5 * (a2[r + 1] + a2[r + 2])
                 } else {
                     a2[r + 1]
@@ -465,4 +468,70 @@ where
         draw_mark(root, Mark::Cross(BLACK), at, 6.0, s)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A disc of margin 1 - x^2 - y^2 on a coarse grid, NaN in one corner: every coloured
+    /// run covers only cells whose four samples certify, every vertex of a cut polygon is a
+    /// certified sample or a point of the contour (where the linear interpolation along its
+    /// cell edge is 0). The first check found a run widened both sideways and upwards whose
+    /// corner reached a cell the contour crosses.
+    #[test]
+    fn colour_stays_inside_the_contour() {
+        let a: Vec<f64> = (0..13).map(|k| -1.2 + 0.2 * f64::from(k)).collect();
+        let mut m = Vec::new();
+        for y in &a {
+            for x in &a {
+                m.push(1.0 - x * x - y * y);
+            }
+        }
+        m[0] = f64::NAN;
+        let map = Map::new(&a, &a, &m).expect("a map");
+        let index = |v: f64| ((v - a[0]) / 0.2).round() as usize;
+        let sample = |x: f64, y: f64| 1.0 - x * x - y * y;
+        assert!(!map.runs.is_empty() && !map.cut.is_empty());
+        for &(x0, x1, y0, y1, _) in &map.runs {
+            // The run's cells, including the half cell it overlaps into its neighbours.
+            let (c0, c1) = (index(x0), (x1 - a[0]) / 0.2);
+            let (r0, r1) = (index(y0), (y1 - a[0]) / 0.2);
+            for r in r0..=(r1.ceil() as usize) {
+                for c in c0..=(c1.ceil() as usize) {
+                    assert!(
+                        sample(a[c], a[r]) > 0.0,
+                        "run ({x0}, {x1}, {y0}, {y1}) covers ({c}, {r})"
+                    );
+                }
+            }
+        }
+        for (poly, _) in &map.cut {
+            assert!(poly.len() >= 3);
+            for &(x, y) in poly {
+                let on_grid = |v: f64| ((v - a[0]) / 0.2 - ((v - a[0]) / 0.2).round()).abs() < 1e-9;
+                if on_grid(x) && on_grid(y) {
+                    // A certified sample, or one exactly on the contour (margin 0).
+                    assert!(sample(x, y) > -1e-12, "uncertified corner ({x}, {y})");
+                } else {
+                    // On a cell edge between two samples: the linear interpolation is 0.
+                    let (p, q) = if on_grid(x) {
+                        let r = ((y - a[0]) / 0.2).floor() as usize;
+                        ((x, a[r]), (x, a[r + 1]))
+                    } else {
+                        let c = ((x - a[0]) / 0.2).floor() as usize;
+                        ((a[c], y), (a[c + 1], y))
+                    };
+                    let (fp, fq) = (sample(p.0, p.1), sample(q.0, q.1));
+                    let t = if on_grid(x) {
+                        (y - p.1) / 0.2
+                    } else {
+                        (x - p.0) / 0.2
+                    };
+                    let f = fp + t * (fq - fp);
+                    assert!(f.abs() < 1e-9, "({x}, {y}) is not on the contour: {f}");
+                }
+            }
+        }
+    }
 }
