@@ -168,6 +168,29 @@ fn html_is_self_contained_and_leads_with_the_verdict() {
         "the headline"
     );
     assert!(html.contains("over the 80\u{a0}s horizon"), "a caption");
+    // What a reader needs (issue items 8 and 12): numbered tables with captions, the terms
+    // of (5) defined with the run's values, the class attaining each condition marked (not
+    // every row), the tie-break rule, the unused [design] table marked.
+    for needle in [
+        "<b>Table 1.</b> Certificate constants of Proposition 1.",
+        "<b>Table 3.</b>",
+        "the largest initial error (at most 0.00000&nbsp;m in the simulated run)",
+        "the largest residual disturbance (at most 0.05127&nbsp;m/s)",
+        "20 of the 216 links to an inner circle), it hears the one at the smaller angle",
+        "its <code>[design]</code> table is read by <code>scalecert design</code> only",
+    ] {
+        assert!(html.contains(needle), "missing: {needle}");
+    }
+    assert_eq!(
+        html.matches("num worst\"").count(),
+        2,
+        "one marked cell per condition"
+    );
+    let prose = &html[..html.find("id=\"spec\"").expect("the spec section")];
+    assert!(
+        !prose.contains("exp(") && !prose.contains("tau_max"),
+        "fake math"
+    );
     for forbidden in [
         "<script",
         "<link",
