@@ -70,6 +70,31 @@ fn skipped(what: &str) {
     let _ = writeln!(std::io::stderr(), "SKIPPED {what}");
 }
 
+/// The text of a PDF by poppler's `pdftotext` (`-bbox` among `args` for word boxes): lopdf
+/// cannot read the ToUnicode maps Typst writes. `None`, announced, where pdftotext is
+/// missing; CI installs poppler-utils and sets SCALECERT_REQUIRE_TOOLS, which makes that a
+/// failure.
+fn pdf_text(pdf: &Path, args: &[&str]) -> Option<String> {
+    match std::process::Command::new("pdftotext")
+        .args(args)
+        .arg(pdf)
+        .arg("-")
+        .output()
+    {
+        Ok(out) if out.status.success() => Some(String::from_utf8_lossy(&out.stdout).into()),
+        _ => {
+            assert!(
+                std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
+                "SCALECERT_REQUIRE_TOOLS is set but pdftotext is missing"
+            );
+            skipped(
+                "PDF text check: no pdftotext on PATH (CI installs poppler-utils and requires it)",
+            );
+            None
+        }
+    }
+}
+
 fn seed_report() -> PathBuf {
     generated().join("reports/seed")
 }
@@ -228,45 +253,23 @@ fn pdf_has_pages_text_and_embedded_fonts() {
     let doc = lopdf::Document::load_mem(&bytes).expect("the PDF parses");
     let pages = doc.get_pages();
     assert!((3..=6).contains(&pages.len()), "{} pages", pages.len());
-    // Text: lopdf cannot read the ToUnicode maps Typst writes, so poppler's pdftotext reads
-    // it (CI installs poppler-utils and requires this part).
-    match std::process::Command::new("pdftotext")
-        .arg(seed_report().join("report.pdf"))
-        .arg("-")
-        .output()
-    {
-        Ok(out) if out.status.success() => {
-            let text = String::from_utf8_lossy(&out.stdout);
-            let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
-            assert!(
-                flat.contains("Certified for every number of agents"),
-                "verdict text: {flat:.400}"
-            );
-            // The certificate's numbers, rounded to their safe side (sigma_bar, the margin
-            // and lambda_hat down; sigma_under, kappa and gamma up).
-            for number in [
-                "0.44286", "0.22106", "0.22180", "0.20623", "4.83116", "21.78115",
-            ] {
-                assert!(flat.contains(number), "certificate number {number} missing");
-            }
-        }
-        _ => {
-            assert!(
-                std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
-                "SCALECERT_REQUIRE_TOOLS is set but pdftotext is missing"
-            );
-            skipped(
-                "PDF text check: no pdftotext on PATH (CI installs poppler-utils and requires it)",
-            );
+    let pdf = seed_report().join("report.pdf");
+    if let Some(text) = pdf_text(&pdf, &[]) {
+        let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(
+            flat.contains("Certified for every number of agents"),
+            "verdict text: {flat:.400}"
+        );
+        // The certificate's numbers, rounded to their safe side (sigma_bar, the margin
+        // and lambda_hat down; sigma_under, kappa and gamma up).
+        for number in [
+            "0.44286", "0.22106", "0.22180", "0.20623", "4.83116", "21.78115",
+        ] {
+            assert!(flat.contains(number), "certificate number {number} missing");
         }
     }
-    if let Ok(out) = std::process::Command::new("pdftotext")
-        .arg("-bbox")
-        .arg(seed_report().join("report.pdf"))
-        .arg("-")
-        .output()
-    {
-        let blank = page_blanks(&String::from_utf8_lossy(&out.stdout));
+    if let Some(bbox) = pdf_text(&pdf, &["-bbox"]) {
+        let blank = page_blanks(&bbox);
         assert_eq!(blank.len(), pages.len(), "{blank:?}");
         for (k, b) in blank.iter().enumerate() {
             assert!(
@@ -585,18 +588,11 @@ fn user_strings_are_escaped_in_html_and_typst() {
         lopdf::Document::load(&pdf).is_ok(),
         "the PDF typeset and parses"
     );
-    if let Ok(o) = std::process::Command::new("pdftotext")
-        .arg(&pdf)
-        .arg("-")
-        .output()
-    {
-        if o.status.success() {
-            let text = String::from_utf8_lossy(&o.stdout);
-            assert!(
-                text.contains("#set text(red) $x$ *y* _z_"),
-                "the name is printed literally"
-            );
-        }
+    if let Some(text) = pdf_text(&pdf, &[]) {
+        assert!(
+            text.contains("#set text(red) $x$ *y* _z_"),
+            "the name is printed literally"
+        );
     }
 }
 
@@ -625,21 +621,8 @@ fn every_rendering_prints_a_constant_alike() {
             ));
         }
     }
-    match std::process::Command::new("pdftotext")
-        .arg(dir.join("report.pdf"))
-        .arg("-")
-        .output()
-    {
-        Ok(out) if out.status.success() => {
-            texts.push((
-                "report.pdf".into(),
-                String::from_utf8_lossy(&out.stdout).into(),
-            ));
-        }
-        _ => assert!(
-            std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
-            "SCALECERT_REQUIRE_TOOLS is set but pdftotext is missing"
-        ),
+    if let Some(text) = pdf_text(&dir.join("report.pdf"), &[]) {
+        texts.push(("report.pdf".into(), text));
     }
     // (leading digits, the one printed value): sigma_bar, sigma_under, the margin,
     // lambda_hat, kappa, gamma (five decimals on their safe side) and the transform.
