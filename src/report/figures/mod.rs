@@ -422,8 +422,10 @@ where
             }
             Ok(())
         }
+        // As large as a ring of the same size: in a legend a dot keys the plotted dots
+        // (1.7 to 2 pt), which the former 0.7 h (1.2 pt) understated.
         Mark::Dot(c) => area
-            .draw(&Circle::new((x, y), (h as f64 * 0.7) as i32, c.filled()))
+            .draw(&Circle::new((x, y), h, c.filled()))
             .map_err(draw_err),
         Mark::Triangle(c) => area
             .draw(&Polygon::new(
