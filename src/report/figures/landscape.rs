@@ -59,8 +59,8 @@ pub fn landscape_figure(l: &Landscape, width: Width) -> Result<Figure, FigureErr
 
 /// The map's cells, colours and contour, computed once for both renderings. A cell spans
 /// four neighbouring samples; its colour is the level of their mean. The certified part of
-/// a cell the contour crosses is the polygon the contour cuts from it (the marching squares
-/// of [`zero_contour`], saddles resolved alike), so no colour pokes past the contour.
+/// a cell the contour crosses and the contour itself come from the same marching squares
+/// ([`certified_part`]), so no colour pokes past the contour.
 struct Map {
     /// The data extent (alpha_1 range, alpha_2 range), grey where not certified.
     extent: [(f64, f64); 2],
@@ -90,10 +90,17 @@ fn crossing(p: (f64, f64), fp: f64, q: (f64, f64), fq: f64) -> (f64, f64) {
     (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1))
 }
 
-/// The certified polygons of a cell with corners `p` (counter-clockwise from bottom left)
-/// and values `f`: the corners with f > 0 and the crossings between, in order around the
-/// cell; a saddle whose centre does not certify splits into a triangle per certified corner.
-fn certified_part(p: &[(f64, f64); 4], f: &[f64; 4]) -> Vec<Vec<(f64, f64)>> {
+/// A vertex of a cell's certified part, and whether it lies on the contour (a crossing) or
+/// is a certified sample.
+type Vertex = ((f64, f64), bool);
+
+/// Marching squares on one cell with corners `p` (counter-clockwise from bottom left) and
+/// values `f` (NaN counted as not certified, see [`signed`]): the certified polygons, each
+/// the corners with f > 0 and the crossings between, in order around the cell. A saddle (the
+/// diagonal corners share a sign, the neighbours not) is resolved by the cell mean: when the
+/// centre does not certify it splits into a triangle per certified corner. The contour is
+/// the polygons' edges between two crossings.
+fn certified_part(p: &[(f64, f64); 4], f: &[f64; 4]) -> Vec<Vec<Vertex>> {
     let pos = f.map(|v| v > 0.0);
     let saddle = pos[0] == pos[2] && pos[1] == pos[3] && pos[0] != pos[1];
     let centre = f.iter().sum::<f64>() / 4.0;
@@ -103,9 +110,9 @@ fn certified_part(p: &[(f64, f64); 4], f: &[f64; 4]) -> Vec<Vec<(f64, f64)>> {
             .map(|i| {
                 let (before, after) = ((i + 3) % 4, (i + 1) % 4);
                 vec![
-                    crossing(p[before], f[before], p[i], f[i]),
-                    p[i],
-                    crossing(p[i], f[i], p[after], f[after]),
+                    (crossing(p[before], f[before], p[i], f[i]), true),
+                    (p[i], false),
+                    (crossing(p[i], f[i], p[after], f[after]), true),
                 ]
             })
             .collect();
@@ -114,10 +121,10 @@ fn certified_part(p: &[(f64, f64); 4], f: &[f64; 4]) -> Vec<Vec<(f64, f64)>> {
     for i in 0..4 {
         let j = (i + 1) % 4;
         if pos[i] {
-            poly.push(p[i]);
+            poly.push((p[i], false));
         }
         if pos[i] != pos[j] {
-            poly.push(crossing(p[i], f[i], p[j], f[j]));
+            poly.push((crossing(p[i], f[i], p[j], f[j]), true));
         }
     }
     if poly.len() < 3 {
@@ -164,15 +171,22 @@ impl Map {
         // A cell's colour: the level of its corners' mean, at least the first level.
         let level = |f: &[f64; 4]| colour(f.iter().map(|x| x.max(0.0)).sum::<f64>() / 4.0);
         let (cells1, cells2) = (n1 - 1, n2 - 1);
-        let mut runs = Vec::new();
-        let mut cut = Vec::new();
+        let (mut runs, mut cut, mut contour) = (Vec::new(), Vec::new(), Vec::new());
         for r in 0..cells2 {
             let mut c = 0;
             while c < cells1 {
                 let (p, f) = corners(r, c);
                 if !interior(r, c) {
                     let col = level(&f);
-                    cut.extend(certified_part(&p, &f).into_iter().map(|poly| (poly, col)));
+                    for poly in certified_part(&p, &f) {
+                        for (k, &(u, on_u)) in poly.iter().enumerate() {
+                            let (v, on_v) = poly[(k + 1) % poly.len()];
+                            if on_u && on_v {
+                                contour.push([u, v]);
+                            }
+                        }
+                        cut.push((poly.into_iter().map(|(at, _)| at).collect(), col));
+                    }
                     c += 1;
                     continue;
                 }
@@ -204,55 +218,10 @@ impl Map {
             extent: [(a1[0], a1[n1 - 1]), (a2[0], a2[n2 - 1])],
             runs,
             cut,
-            contour: zero_contour(a1, a2, m),
+            contour,
             max,
         })
     }
-}
-
-/// Marching squares for margin = 0 on the node grid: in each cell, the edges whose end values
-/// differ in sign (NaN counts as not certified, i.e. negative) get a crossing by linear
-/// interpolation, joined in pairs; a saddle (four crossings) is resolved by the cell mean.
-fn zero_contour(a1: &[f64], a2: &[f64], m: &[f64]) -> Vec<[(f64, f64); 2]> {
-    let n1 = a1.len();
-    let v = |r: usize, c: usize| signed(m[r * n1 + c]);
-    let mut out = Vec::new();
-    for r in 0..a2.len() - 1 {
-        for c in 0..n1 - 1 {
-            // Corners counter-clockwise from bottom left.
-            let p = [
-                (a1[c], a2[r]),
-                (a1[c + 1], a2[r]),
-                (a1[c + 1], a2[r + 1]),
-                (a1[c], a2[r + 1]),
-            ];
-            let f = [v(r, c), v(r, c + 1), v(r + 1, c + 1), v(r + 1, c)];
-            let mut pts = Vec::with_capacity(4);
-            for e in 0..4 {
-                let (i, j) = (e, (e + 1) % 4);
-                if (f[i] > 0.0) != (f[j] > 0.0) {
-                    pts.push(crossing(p[i], f[i], p[j], f[j]));
-                }
-            }
-            match pts.len() {
-                2 => out.push([pts[0], pts[1]]),
-                4 => {
-                    // Edges 0..3 all crossed; corners 0 and 2 share a sign. If the centre has
-                    // their sign, the curves cut off corners 1 and 3, else 0 and 2.
-                    let centre = f.iter().sum::<f64>() / 4.0;
-                    if (centre > 0.0) == (f[0] > 0.0) {
-                        out.push([pts[0], pts[1]]);
-                        out.push([pts[2], pts[3]]);
-                    } else {
-                        out.push([pts[3], pts[0]]);
-                        out.push([pts[1], pts[2]]);
-                    }
-                }
-                _ => {}
-            }
-        }
-    }
-    out
 }
 
 fn alpha_name(k: usize) -> String {
@@ -477,7 +446,8 @@ mod tests {
     /// A disc of margin 1 - x^2 - y^2 on a coarse grid, NaN in one corner: every coloured
     /// run covers only cells whose four samples certify, every vertex of a cut polygon is a
     /// certified sample or a point of the contour (where the linear interpolation along its
-    /// cell edge is 0). The first check found a run widened both sideways and upwards whose
+    /// cell edge is 0), and the contour drawn from the same crossings is a closed curve on
+    /// those zeros. The first check found a run widened both sideways and upwards whose
     /// corner reached a cell the contour crosses.
     #[test]
     fn colour_stays_inside_the_contour() {
@@ -506,31 +476,60 @@ mod tests {
                 }
             }
         }
+        let on_grid = |v: f64| ((v - a[0]) / 0.2 - ((v - a[0]) / 0.2).round()).abs() < 1e-9;
+        // The linear interpolation of the margin at a point on a cell edge.
+        let on_edge = |x: f64, y: f64| {
+            let (p, q) = if on_grid(x) {
+                let r = ((y - a[0]) / 0.2).floor() as usize;
+                ((x, a[r]), (x, a[r + 1]))
+            } else {
+                let c = ((x - a[0]) / 0.2).floor() as usize;
+                ((a[c], y), (a[c + 1], y))
+            };
+            let (fp, fq) = (sample(p.0, p.1), sample(q.0, q.1));
+            let t = if on_grid(x) {
+                (y - p.1) / 0.2
+            } else {
+                (x - p.0) / 0.2
+            };
+            fp + t * (fq - fp)
+        };
         for (poly, _) in &map.cut {
             assert!(poly.len() >= 3);
             for &(x, y) in poly {
-                let on_grid = |v: f64| ((v - a[0]) / 0.2 - ((v - a[0]) / 0.2).round()).abs() < 1e-9;
                 if on_grid(x) && on_grid(y) {
                     // A certified sample, or one exactly on the contour (margin 0).
                     assert!(sample(x, y) > -1e-12, "uncertified corner ({x}, {y})");
                 } else {
-                    // On a cell edge between two samples: the linear interpolation is 0.
-                    let (p, q) = if on_grid(x) {
-                        let r = ((y - a[0]) / 0.2).floor() as usize;
-                        ((x, a[r]), (x, a[r + 1]))
-                    } else {
-                        let c = ((x - a[0]) / 0.2).floor() as usize;
-                        ((a[c], y), (a[c + 1], y))
-                    };
-                    let (fp, fq) = (sample(p.0, p.1), sample(q.0, q.1));
-                    let t = if on_grid(x) {
-                        (y - p.1) / 0.2
-                    } else {
-                        (x - p.0) / 0.2
-                    };
-                    let f = fp + t * (fq - fp);
+                    let f = on_edge(x, y);
                     assert!(f.abs() < 1e-9, "({x}, {y}) is not on the contour: {f}");
                 }
+            }
+        }
+        // The contour is drawn from the same crossings: every end on a cell edge where the
+        // interpolated margin is 0, and every end shared by the segment of the next cell
+        // (a closed curve around the disc).
+        assert!(map.contour.len() > 20, "{}", map.contour.len());
+        for seg in &map.contour {
+            for &(x, y) in seg {
+                let f = if on_grid(x) && on_grid(y) {
+                    sample(x, y)
+                } else {
+                    on_edge(x, y)
+                };
+                assert!(f.abs() < 1e-9, "contour end ({x}, {y}): {f}");
+                let shared = map
+                    .contour
+                    .iter()
+                    .flatten()
+                    .filter(|e| (e.0 - x).abs() < 1e-12 && (e.1 - y).abs() < 1e-12)
+                    .count();
+                // Two ends meet at each point; four where the curve passes through a sample
+                // of margin exactly 0, which four cells share.
+                assert!(
+                    shared == 2 || (shared == 4 && on_grid(x) && on_grid(y)),
+                    "contour end ({x}, {y}) meets {shared} ends"
+                );
             }
         }
     }
