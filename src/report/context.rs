@@ -19,9 +19,9 @@ fn up(x: f64) -> String {
 fn simulated(x: f64) -> String {
     Quantity::Simulated.text(x)
 }
-/// A spec input as written: the shortest decimal that reads back as the same number.
+/// A spec input as written ([`Quantity::Input`]).
 fn plain(x: f64) -> String {
-    std::format!("{x}").replace('-', "−")
+    Quantity::Input.text(x)
 }
 
 /// The norm's subscript: ₁, ₂ or ∞.

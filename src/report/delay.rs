@@ -64,7 +64,7 @@ impl DelayTradeoff {
             up(self.gamma),
             down(self.lambda_zero),
             down(self.lambda_spec),
-            std::format!("{}", self.tau_spec).replace('-', "−")
+            Quantity::Input.text(self.tau_spec)
         )
     }
 }

@@ -58,7 +58,7 @@ pub fn certificate_table(c: &Certificate) -> String {
         "  \\caption{{Certificate of Proposition~1 ({verdict}): {} agents, $q = {}$, $\\tau_{{\\max}} = {}$\\,s, $p = {}$.}}",
         c.agents,
         c.layers,
-        c.tau_max,
+        Quantity::Input.ascii(c.tau_max),
         if c.norm.as_str() == "inf" { "\\infty" } else { c.norm.as_str() }
     );
     let _ = writeln!(s, "  \\label{{tab:scalecert-certificate}}");

@@ -31,6 +31,9 @@ pub enum Quantity {
     /// A time or delay the report derives (where a ratio peaks, where lambda_hat halves): 4
     /// significant digits, nearest.
     Time,
+    /// A spec input (the delay, the horizon, a velocity): as written, the shortest decimal
+    /// that reads back as the same double.
+    Input,
 }
 
 impl Quantity {
@@ -43,6 +46,7 @@ impl Quantity {
             Quantity::Simulated => format(x, 3, Rounding::Nearest),
             Quantity::SimulatedBound => format(x, 2, Rounding::Up),
             Quantity::Time => format(x, 4, Rounding::Nearest),
+            Quantity::Input => std::format!("{x}").replace('-', "−"),
         }
     }
 
@@ -143,6 +147,9 @@ mod tests {
         assert_eq!(Quantity::Lower.ascii(1.003e-6), "1e-6");
         assert_eq!(Quantity::Upper.ascii(5.0321456e6), "5.03215e6");
         assert_eq!(Quantity::Upper.text(f64::INFINITY), "∞");
+        // A spec input prints as written.
+        assert_eq!(Quantity::Input.text(0.33), "0.33");
+        assert_eq!(Quantity::Input.ascii(-0.1), "-0.1");
     }
 
     #[test]

@@ -46,7 +46,13 @@ where
     let mut items = vec![
         (Mark::Line(colour(0), 1.0), "λ\u{302}(τ)".to_string()),
         (Mark::Dashed(GUIDE, 0.8), "σ\u{304} − σ\u{332}".to_string()),
-        (Mark::Dot(SPEC), format!("τ = {} s", d.tau_spec)),
+        (
+            Mark::Dot(SPEC),
+            format!(
+                "τ = {} s",
+                crate::report::numbers::Quantity::Input.text(d.tau_spec)
+            ),
+        ),
     ];
     if d.tau_half.is_some() {
         items.push((Mark::Ring(GUIDE), "λ\u{302} / 2".to_string()));
