@@ -648,7 +648,6 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "assumptions": assumptions(a),
         "design_unused": a.spec.design.is_some(),
         "digest": digest(&prov.spec_source),
-        "version": env!("CARGO_PKG_VERSION"),
         "spec_path": prov.spec_path,
         "spec_source": prov.spec_source,
         "command": prov.command,

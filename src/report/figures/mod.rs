@@ -200,10 +200,9 @@ impl Typeface for SVGBackend<'_> {
 
 impl Typeface for BitMapBackend<'_> {
     fn size_per_em(font: FigureFont) -> f64 {
-        static SERIF: OnceLock<f64> = OnceLock::new();
         match font {
             FigureFont::Sans => line_height_per_em(DEJAVU),
-            FigureFont::Serif => *SERIF.get_or_init(|| line_height_per_em(libertinus())),
+            FigureFont::Serif => line_height_per_em(libertinus()),
         }
     }
 }
