@@ -70,6 +70,18 @@ fn skipped(what: &str) {
     let _ = writeln!(std::io::stderr(), "SKIPPED {what}");
 }
 
+/// A test needs `tool`, which is not on PATH: a failure where CI sets SCALECERT_REQUIRE_TOOLS
+/// (it installs every tool these tests use), else the skip is announced.
+fn missing_tool(tool: &str, what: &str) {
+    assert!(
+        std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
+        "SCALECERT_REQUIRE_TOOLS is set but {tool} is missing"
+    );
+    skipped(&format!(
+        "{what}: no {tool} on PATH (CI installs it and requires this test)"
+    ));
+}
+
 /// The text of a PDF by poppler's `pdftotext` (`-bbox` among `args` for word boxes): lopdf
 /// cannot read the ToUnicode maps Typst writes. `None`, announced, where pdftotext is
 /// missing; CI installs poppler-utils and sets SCALECERT_REQUIRE_TOOLS, which makes that a
@@ -83,13 +95,7 @@ fn pdf_text(pdf: &Path, args: &[&str]) -> Option<String> {
     {
         Ok(out) if out.status.success() => Some(String::from_utf8_lossy(&out.stdout).into()),
         _ => {
-            assert!(
-                std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
-                "SCALECERT_REQUIRE_TOOLS is set but pdftotext is missing"
-            );
-            skipped(
-                "PDF text check: no pdftotext on PATH (CI installs poppler-utils and requires it)",
-            );
+            missing_tool("pdftotext", "PDF text check");
             None
         }
     }
@@ -340,11 +346,7 @@ fn browser_renders_the_html_report() {
                 .is_ok_and(|o| o.status.success())
         });
     let Some(chromium) = chromium else {
-        assert!(
-            std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
-            "SCALECERT_REQUIRE_TOOLS is set but no Chromium was found"
-        );
-        skipped("browser test: no chromium on PATH (CI installs it and requires this test)");
+        missing_tool("chromium", "browser test");
         return;
     };
     // A copy of the report: the harness page written next to it must not show up in the
@@ -697,11 +699,7 @@ fn pdflatex_includes_the_figures_and_the_table_without_warnings() {
             .is_ok_and(|o| o.status.success())
     };
     if !has("pdflatex") {
-        assert!(
-            std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
-            "SCALECERT_REQUIRE_TOOLS is set but pdflatex is missing"
-        );
-        skipped("LaTeX test: no pdflatex on PATH (CI installs texlive-latex-base and requires it)");
+        missing_tool("pdflatex", "LaTeX test");
         return;
     }
     let work = tempfile::tempdir().expect("temp dir");
