@@ -18,6 +18,7 @@ pub mod interval;
 pub mod measure;
 pub mod network;
 pub mod numfmt;
+pub mod optimise;
 #[cfg(feature = "report")]
 pub mod report;
 pub mod sim;

@@ -163,6 +163,34 @@ impl Gains {
     }
 }
 
+/// Where the sup over slopes of C2_i lies, for a class with d links (the slope-vertex rule;
+/// it decides soundness, so the certifier, its centred forms and the design all take it from
+/// here). P(S) = T_i A_bar_ii(S) T_i^-1 is affine in the slope sum S and mu_p is convex.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SlopeVertices {
+    /// The diagonal block and the off-diagonal blocks take their worst slopes separately: n >= 2
+    /// components can hold different slopes, d = 0 has no off-diagonal blocks, and without
+    /// instant gains (b = 0) the diagonal block does not depend on S. So
+    /// `C2_i = max_{S in {d s_lo, d s_hi}} mu_p(P(S)) + d beta max|s|`.
+    Endpoints,
+    /// n = 1 with instant gains couples them: C2_i is the sup of a convex function of
+    /// (s_1..s_d) over a box, attained at a vertex, and by symmetry only the number m of links
+    /// at s_hi matters: `max_{m=0..d} mu_p(P(m s_hi + (d-m) s_lo)) + beta (m |s_hi| + (d-m) |s_lo|)`.
+    Counts,
+}
+
+impl SlopeVertices {
+    /// The rule for agent dimension n = `dimension`, in-degree d = `in_degree`, and whether
+    /// every instant gain is zero.
+    pub fn of(dimension: usize, in_degree: usize, instant_zero: bool) -> SlopeVertices {
+        if dimension >= 2 || in_degree == 0 || instant_zero {
+            SlopeVertices::Endpoints
+        } else {
+            SlopeVertices::Counts
+        }
+    }
+}
+
 /// The scalar (q+1) x (q+1) block of A_bar_ii for one component, with sum of slopes `s_sum`:
 /// J + (-a l_i - b S) e_0^T.
 pub fn a_ii(g: &Gains, hears_leader: bool, s_sum: Interval) -> IMat {

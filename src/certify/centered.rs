@@ -24,7 +24,7 @@
 
 use super::evaluate::{evaluate_with, Mode, Problem};
 use super::rate::{lambda_lower, lambda_upper};
-use crate::bound::{a_ii, GainVector};
+use crate::bound::{a_ii, GainVector, SlopeVertices};
 use crate::interval::Interval;
 use crate::measure::{self, mu_approx, Mat};
 use crate::spec::{Norm, Objective, MAX_LAYERS};
@@ -373,23 +373,24 @@ fn pieces(p: &Problem, c: &[f64], objective: Objective) -> Option<Pieces> {
         t.mul(&am).mul(&ti).mid()
     };
     let df = Interval::point(d as f64);
-    let (s_star, off) = if p.dimension >= 2 || d == 0 || instant_free {
-        let (lo, hi) = (df * Interval::point(s_lo), df * Interval::point(s_hi));
-        let s = if mu_approx(&centre_p(lo), p.norm) >= mu_approx(&centre_p(hi), p.norm) {
-            lo
+    let (s_star, off) =
+        if SlopeVertices::of(p.dimension, d, instant_free) == SlopeVertices::Endpoints {
+            let (lo, hi) = (df * Interval::point(s_lo), df * Interval::point(s_hi));
+            let s = if mu_approx(&centre_p(lo), p.norm) >= mu_approx(&centre_p(hi), p.norm) {
+                lo
+            } else {
+                hi
+            };
+            (s, df * Interval::point(p.slopes.mag()))
         } else {
-            hi
+            let m = row.count_high;
+            let mh = Interval::point(m as f64);
+            let ml = Interval::point((d - m) as f64);
+            (
+                mh * Interval::point(s_hi) + ml * Interval::point(s_lo),
+                mh * Interval::point(s_hi.abs()) + ml * Interval::point(s_lo.abs()),
+            )
         };
-        (s, df * Interval::point(p.slopes.mag()))
-    } else {
-        let m = row.count_high;
-        let mh = Interval::point(m as f64);
-        let ml = Interval::point((d - m) as f64);
-        (
-            mh * Interval::point(s_hi) + ml * Interval::point(s_lo),
-            mh * Interval::point(s_hi.abs()) + ml * Interval::point(s_lo.abs()),
-        )
-    };
     let mid = |v: &[Ad]| v.iter().map(|x| x.v.mid()).collect::<Vec<f64>>();
     let b3 = p.classes[ev.c3_worst].in_degree as f64;
     let kappa = (objective == Objective::Gain)

@@ -7,20 +7,17 @@
 //! with P(S) = T_i A_bar_ii(S) T_i^-1, beta = ||T (b e_0^T) T^-1||_p = |T b|_p |e_0^T T^-1|_p*
 //! and gamma_c = |T c|_p |e_0^T T^-1|_p* (rank-one blocks):
 //!
-//! * n >= 2 components can take different slopes, so the worst diagonal block and the worst
-//!   off-diagonal blocks are attained separately and
-//!   `C2_i = max_{S in {d s_lo, d s_hi}} mu_p(P(S)) + d beta max|s|`;
-//!   mu_p is convex and P affine in S, so the sup over S is at an endpoint.
-//! * n = 1 couples them: C2_i is the sup of a convex function of (s_1..s_d) over a box, so it
-//!   is attained at a vertex; by symmetry only the number m of links at s_hi matters:
-//!   `C2_i = max_{m=0..d} mu_p(P(m s_hi + (d-m) s_lo)) + beta (m |s_hi| + (d-m) |s_lo|)`.
+//! * C2_i is the sup of mu_p(P(S)) plus the off-diagonal norms over the slope vertices of
+//!   [`SlopeVertices`]: the endpoints S in {d s_lo, d s_hi} when the blocks take their worst
+//!   slopes separately (n >= 2, d = 0 or no instant gains), else the counts m of links at
+//!   s_hi (n = 1).
 //! * `C3_i = sum_j ||T B_bar_ij T^-1|| = gamma_c (|S_i| + sum_j |s_j|) <= 2 d gamma_c max|s|`,
 //!   attained when all slopes sit at the larger magnitude.
 //!
 //! Both are exact sups over all states (up to the rounding of the chosen mode).
 
 use super::transform::{t_inverse, t_inverse_first_row, t_matrix, t_times};
-use crate::bound::{a_ii, delayed_column, instant_column, Gains};
+use crate::bound::{a_ii, delayed_column, instant_column, Gains, SlopeVertices};
 use crate::interval::{add_down, add_up, max_nan, mul_down, mul_up, Interval};
 use crate::measure::{self, IMat, MeasureError};
 use crate::network::AgentClass;
@@ -203,7 +200,7 @@ pub fn evaluate_with(
     for class in &p.classes {
         let d = class.in_degree;
         let df = Interval::point(d as f64);
-        let row = if p.dimension >= 2 || d == 0 || instant_free {
+        let row = if SlopeVertices::of(p.dimension, d, instant_free) == SlopeVertices::Endpoints {
             let lo = mu_of(class.hears_leader, df * Interval::point(s_lo))?;
             let hi = mu_of(class.hears_leader, df * Interval::point(s_hi))?;
             let diagonal = max_nan(lo, hi);

@@ -15,6 +15,7 @@ use super::centered;
 use super::evaluate::{evaluate_with, positive, Evaluation, Mode, Problem};
 use super::rate::{lambda_approx, lambda_lower, lambda_upper};
 use crate::interval::{div_down, max_nan, Interval};
+use crate::optimise::{self, Budget, Contraction, Grid, NelderMead, XTolerance};
 use crate::spec::Objective;
 use rayon::prelude::*;
 use std::cmp::Ordering;
@@ -122,6 +123,13 @@ pub struct SearchSettings {
     pub rel_tol: f64,
     /// Most boxes the branch and bound may bound before it stops with the gap it has.
     pub max_boxes: usize,
+    /// Nelder-Mead runs from the best grid points that are not neighbours of a better one.
+    pub local_starts: usize,
+    /// Nelder-Mead steps per layer of each of those runs (half as many when a box's
+    /// midpoint beats the incumbent during the branch and bound).
+    pub iterations_per_layer: usize,
+    /// The branch and bound starts from cells^q equal boxes.
+    pub root_cells: usize,
 }
 
 impl SearchSettings {
@@ -131,6 +139,9 @@ impl SearchSettings {
             objective,
             rel_tol: 1e-6,
             max_boxes: 20_000,
+            local_starts: 6,
+            iterations_per_layer: 400,
+            root_cells: 4,
         }
     }
 }
@@ -188,6 +199,7 @@ fn box_upper(p: &Problem, b: &[Interval], objective: Objective) -> Score {
     }
 }
 
+/// Grid points per axis for q layers: about 200-3,400 points in all.
 fn grid_size(q: usize) -> usize {
     match q {
         1 => 201,
@@ -198,104 +210,33 @@ fn grid_size(q: usize) -> usize {
     }
 }
 
+impl crate::optimise::Value for Score {
+    fn compare(&self, other: &Score) -> Ordering {
+        self.cmp(other)
+    }
+    fn level(&self) -> f64 {
+        self.value
+    }
+}
+
 /// Nelder-Mead on the score, clamped to the box, from `start` with initial step `step`.
 fn nelder_mead(
     p: &Problem,
     start: &[f64],
     step: f64,
     s: &SearchSettings,
-    iters: usize,
+    iterations: usize,
 ) -> (Vec<f64>, Score) {
-    let q = start.len();
-    let clamp = |v: &mut Vec<f64>| {
-        for x in v.iter_mut() {
-            *x = x.clamp(-s.half_width, s.half_width);
-        }
+    let solver = NelderMead {
+        step,
+        half_width: Some(s.half_width),
+        x_tolerance: XTolerance::Relative(1e-11),
+        f_tolerance: None,
+        contraction: Contraction::OutsideOrInside,
     };
     let f = |v: &[f64]| point_score(p, v, s.objective);
-    let mut simplex: Vec<(Vec<f64>, Score)> = Vec::with_capacity(q + 1);
-    simplex.push((start.to_vec(), f(start)));
-    for k in 0..q {
-        let mut v = start.to_vec();
-        v[k] += if v[k] + step <= s.half_width {
-            step
-        } else {
-            -step
-        };
-        clamp(&mut v);
-        let sc = f(&v);
-        simplex.push((v, sc));
-    }
-    for _ in 0..iters {
-        simplex.sort_by(|a, b| b.1.cmp(&a.1));
-        let size: f64 = simplex[1..]
-            .iter()
-            .map(|(v, _)| {
-                v.iter()
-                    .zip(&simplex[0].0)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, max_nan)
-            })
-            .fold(0.0, max_nan);
-        if size
-            < 1e-11
-                * (1.0
-                    + simplex[0]
-                        .0
-                        .iter()
-                        .fold(0.0_f64, |m, x| max_nan(m, x.abs())))
-        {
-            break;
-        }
-        let centroid: Vec<f64> = (0..q)
-            .map(|k| simplex[..q].iter().map(|(v, _)| v[k]).sum::<f64>() / q as f64)
-            .collect();
-        let along = |t: f64| -> Vec<f64> {
-            let mut v: Vec<f64> = (0..q)
-                .map(|k| centroid[k] + t * (simplex[q].0[k] - centroid[k]))
-                .collect();
-            clamp(&mut v);
-            v
-        };
-        let r = along(-1.0);
-        let fr = f(&r);
-        if fr.cmp(&simplex[0].1) == Ordering::Greater {
-            let e = along(-2.0);
-            let fe = f(&e);
-            simplex[q] = if fe.cmp(&fr) == Ordering::Greater {
-                (e, fe)
-            } else {
-                (r, fr)
-            };
-            continue;
-        }
-        if fr.cmp(&simplex[q - 1].1) == Ordering::Greater {
-            simplex[q] = (r, fr);
-            continue;
-        }
-        let outside = fr.cmp(&simplex[q].1) == Ordering::Greater;
-        let c = along(if outside { -0.5 } else { 0.5 });
-        let fc = f(&c);
-        let accept = if outside { &fr } else { &simplex[q].1 };
-        if fc.cmp(accept) != Ordering::Less {
-            simplex[q] = (c, fc);
-            continue;
-        }
-        let b0 = simplex[0].0.clone();
-        for item in simplex.iter_mut().skip(1) {
-            let mut v: Vec<f64> = item
-                .0
-                .iter()
-                .zip(&b0)
-                .map(|(x, b)| b + 0.5 * (x - b))
-                .collect();
-            clamp(&mut v);
-            let sc = f(&v);
-            *item = (v, sc);
-        }
-    }
-    simplex.sort_by(|a, b| b.1.cmp(&a.1));
-    simplex.swap_remove(0)
+    let out = optimise::maximise(&solver, &f, start, Budget::Iterations(iterations));
+    (out.x, out.value)
 }
 
 struct Node {
@@ -343,18 +284,14 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
         };
     }
     let b = s.half_width;
-    let g = grid_size(q);
-    let step = 2.0 * b / (g - 1) as f64;
-    let total = g.pow(q as u32);
-    let coords = |mut idx: usize| -> Vec<f64> {
-        (0..q)
-            .map(|_| {
-                let k = idx % g;
-                idx /= g;
-                -b + step * k as f64
-            })
-            .collect()
+    let grid = Grid {
+        points_per_axis: grid_size(q),
+        dimension: q,
+        half_width: b,
     };
+    let step = grid.spacing();
+    let total = grid.len();
+    let coords = |i: usize| grid.point(i);
     let scores: Vec<Score> = (0..total)
         .into_par_iter()
         .map(|i| point_score(p, &coords(i), s.objective))
@@ -371,13 +308,13 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
         if !near {
             starts.push(c);
         }
-        if starts.len() == 6 {
+        if starts.len() == s.local_starts {
             break;
         }
     }
     let refined: Vec<(Vec<f64>, Score)> = starts
         .par_iter()
-        .map(|st| nelder_mead(p, st, 0.5 * step, s, 400 * q))
+        .map(|st| nelder_mead(p, st, 0.5 * step, s, s.iterations_per_layer * q))
         .collect();
     let mut best = refined
         .iter()
@@ -395,7 +332,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
     let tol = |inc: &Score| (s.rel_tol * inc.value.abs()).max(1e-12);
     let mut heap = BinaryHeap::new();
     let mut seq = 0usize;
-    let cells = 4usize;
+    let cells = s.root_cells;
     let cw = 2.0 * b / cells as f64;
     for i in 0..cells.pow(q as u32) {
         let mut idx = i;
@@ -440,7 +377,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
                 .zip(&node.hi)
                 .map(|(a, b)| b - a)
                 .fold(0.0, max_nan);
-            let r = nelder_mead(p, &mid, 0.25 * w, s, 200 * q);
+            let r = nelder_mead(p, &mid, 0.25 * w, s, s.iterations_per_layer / 2 * q);
             best = if r.1.cmp(&ms) == Ordering::Greater {
                 r
             } else {

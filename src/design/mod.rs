@@ -15,6 +15,7 @@ pub mod warnings;
 
 use crate::certify::{certify, problem, Certificate, CertifyError, CertifyOptions};
 use crate::network::Network;
+use crate::optimise::{self, Budget, Contraction, Grid, NelderMead, XTolerance};
 use crate::spec::{DesignObjective, DesignSettings, GainKind, Spec, TransformChoice};
 use model::{Layout, Model};
 use rayon::prelude::*;
@@ -136,83 +137,6 @@ impl Search<'_> {
     }
 }
 
-/// Nelder-Mead maximisation of `f` from `x0` with initial step `step`; returns (best x, f,
-/// evaluations).
-fn nelder_mead(
-    f: &dyn Fn(&[f64]) -> f64,
-    x0: &[f64],
-    step: f64,
-    max_evals: usize,
-) -> (Vec<f64>, f64, usize) {
-    let n = x0.len();
-    let mut pts: Vec<(Vec<f64>, f64)> = Vec::with_capacity(n + 1);
-    pts.push((x0.to_vec(), f(x0)));
-    for i in 0..n {
-        let mut x = x0.to_vec();
-        x[i] += step;
-        let v = f(&x);
-        pts.push((x, v));
-    }
-    let mut evals = n + 1;
-    while evals < max_evals {
-        pts.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let spread = (pts[0].1 - pts[n].1).abs();
-        let size = pts
-            .iter()
-            .map(|p| {
-                p.0.iter()
-                    .zip(&pts[0].0)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max)
-            })
-            .fold(0.0, f64::max);
-        if size < 1e-6 || (spread.is_finite() && spread <= 1e-12 * pts[0].1.abs().max(1e-12)) {
-            break;
-        }
-        let centroid: Vec<f64> = (0..n)
-            .map(|k| pts[..n].iter().map(|p| p.0[k]).sum::<f64>() / n as f64)
-            .collect();
-        let along = |t: f64| -> Vec<f64> {
-            centroid
-                .iter()
-                .zip(&pts[n].0)
-                .map(|(c, w)| c + t * (c - w))
-                .collect()
-        };
-        let xr = along(1.0);
-        let fr = f(&xr);
-        evals += 1;
-        if fr > pts[0].1 {
-            let xe = along(2.0);
-            let fe = f(&xe);
-            evals += 1;
-            pts[n] = if fe > fr { (xe, fe) } else { (xr, fr) };
-        } else if fr > pts[n - 1].1 {
-            pts[n] = (xr, fr);
-        } else {
-            let xc = along(-0.5);
-            let fc = f(&xc);
-            evals += 1;
-            if fc > pts[n].1 {
-                pts[n] = (xc, fc);
-            } else {
-                let best = pts[0].0.clone();
-                for p in pts.iter_mut().skip(1) {
-                    p.0 =
-                        p.0.iter()
-                            .zip(&best)
-                            .map(|(x, b)| b + 0.5 * (x - b))
-                            .collect();
-                    p.1 = f(&p.0);
-                    evals += 1;
-                }
-            }
-        }
-    }
-    pts.sort_by(|a, b| b.1.total_cmp(&a.1));
-    (pts[0].0.clone(), pts[0].1, evals)
-}
-
 /// The spec with the gains of design point x and the transform fixed at alpha.
 fn apply(spec: &Spec, layout: &Layout, x: &[f64], alpha: &[f64]) -> Spec {
     let g = layout.gains(x);
@@ -259,29 +183,14 @@ pub fn design(
     };
     let q = spec.protocol.layers;
     let h = st.transform_box;
-    let k = grid_points(q);
-    let axis: Vec<f64> = (0..k)
-        .map(|i| {
-            if k == 1 {
-                0.0
-            } else {
-                -h + 2.0 * h * i as f64 / (k - 1) as f64
-            }
-        })
-        .collect();
-    let total = k.pow(q as u32);
-    let grid: Vec<Vec<f64>> = (0..total)
-        .map(|mut idx| {
-            (0..q)
-                .map(|_| {
-                    let a = axis[idx % k];
-                    idx /= k;
-                    a
-                })
-                .collect()
-        })
-        .collect();
-    let scores: Vec<f64> = grid
+    let grid = Grid {
+        points_per_axis: grid_points(q),
+        dimension: q,
+        half_width: h,
+    };
+    let total = grid.len();
+    let points: Vec<Vec<f64>> = (0..total).map(|i| grid.point(i)).collect();
+    let scores: Vec<f64> = points
         .par_iter()
         .map(|a| search.at(a, &mut Vec::new(), solve::SEARCH_TOL).0)
         .collect();
@@ -291,11 +200,11 @@ pub fn design(
     let best_alpha = if q == 0 {
         Some(Vec::new())
     } else {
-        let step = if k > 1 { 2.0 * h / (k - 1) as f64 } else { h };
+        let step = grid.spacing();
         // The transform the certifier finds for the spec's own gains is a good start too:
         // certifying islands can be smaller than the grid's spacing (q = 3).
         let own = certify(spec, net, &CertifyOptions::from_spec(spec))?;
-        let mut starts: Vec<&Vec<f64>> = order.iter().take(2).map(|&i| &grid[i]).collect();
+        let mut starts: Vec<&Vec<f64>> = order.iter().take(2).map(|&i| &points[i]).collect();
         if own.transform.len() == q && own.transform.iter().all(|a| a.abs() <= h) {
             starts.push(&own.transform);
         }
@@ -304,7 +213,16 @@ pub fn design(
             .map(|x0| {
                 let pool = std::cell::RefCell::new(Vec::new());
                 let f = |a: &[f64]| search.at(a, &mut pool.borrow_mut(), solve::SEARCH_TOL).0;
-                nelder_mead(&f, x0, 0.5 * step, 40 * (q + 1))
+                let solver = NelderMead {
+                    step: 0.5 * step,
+                    // Transforms outside the box score -inf (`Search::at`): not clamped.
+                    half_width: None,
+                    x_tolerance: XTolerance::Absolute(1e-6),
+                    f_tolerance: Some(1e-12),
+                    contraction: Contraction::Inside,
+                };
+                let out = optimise::maximise(&solver, &f, x0, Budget::Evaluations(40 * (q + 1)));
+                (out.x, out.value, out.evaluations)
             })
             .collect();
         evaluations += runs.iter().map(|r| r.2).sum::<usize>();

@@ -8,12 +8,12 @@
 //! C3_i = 2 d max|s| |r|_p* |T c|_p
 //! ```
 //!
-//! (the same vertex rule as `certify::evaluate`: n >= 2 or b = 0 takes S in {d s_lo, d s_hi}
-//! with w_S = d max|s|; n = 1 with instant gains enumerates m links at s_hi). Every entry is
+//! (the slope-vertex rule [`SlopeVertices`] of the certifier: its endpoints S in
+//! {d s_lo, d s_hi} with w_S = d max|s|, or its counts m of links at s_hi). Every entry is
 //! affine in the gains, so mu_p and the norms are convex in them: the design at fixed T is
 //! a convex program.
 
-use crate::bound::Gains;
+use crate::bound::{Gains, SlopeVertices};
 use crate::certify::Problem;
 use crate::spec::{GainKind, Norm};
 
@@ -224,7 +224,8 @@ impl Model {
         for (ci, class) in problem.classes.iter().enumerate() {
             let d = class.in_degree;
             let l = if class.hears_leader { 1.0 } else { 0.0 };
-            let vertices: Vec<(f64, f64)> = if problem.dimension >= 2 || d == 0 || instant_zero {
+            let rule = SlopeVertices::of(problem.dimension, d, instant_zero);
+            let vertices: Vec<(f64, f64)> = if rule == SlopeVertices::Endpoints {
                 let s = [d as f64 * s_lo, d as f64 * s_hi];
                 let mut v = vec![(s[0], d as f64 * smag)];
                 if !instant_zero && (s[1] - s[0]).abs() > 0.0 {
