@@ -10,10 +10,11 @@ use super::evaluate::{evaluate, Mode, Problem};
 use crate::interval::Interval;
 use crate::measure::{ReducedBuilder, ReducedMatrix};
 use crate::network::{AgentClass, Network};
-use serde_json::{json, Value};
+use serde_json::Value;
 
-/// The result of the explicit check.
-#[derive(Clone, Debug, PartialEq)]
+/// The result of the explicit check (its JSON, in `certify --json` and `check`, is this
+/// struct field by field).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ExplicitCheck {
     pub agents: usize,
     /// mu_inf(A_hat): max_i C2_i over the instance, rounded up.
@@ -32,16 +33,7 @@ pub struct ExplicitCheck {
 
 impl ExplicitCheck {
     pub fn to_json(&self) -> Value {
-        json!({
-            "agents": self.agents,
-            "c2_max": self.c2_max,
-            "c2_worst_agent": self.c2_worst_agent,
-            "c3_max": self.c3_max,
-            "c3_worst_agent": self.c3_worst_agent,
-            "certified": self.certified,
-            "consistent": self.consistent,
-            "nonzeros": self.nonzeros,
-        })
+        serde_json::to_value(self).expect("internal: an explicit check serialises")
     }
 }
 

@@ -30,7 +30,7 @@
 
 use super::evaluate::{evaluate, positive, Mode, Problem};
 use super::search::{search, SearchSettings};
-use super::{c2_only, condition_c1, problem, Certificate, CertifyError, CertifyOptions};
+use super::{c2_only, problem, Certificate, CertifyError, CertifyOptions, C1};
 use crate::interval::{add_up, div_down, div_up, mul_down, mul_up, sub_down, sub_up, Interval};
 use crate::network::Network;
 use crate::numfmt::{self, Rounding};
@@ -130,11 +130,11 @@ impl Headroom {
         let text = match (self.status, self.scale) {
             (Status::Tight, Some(s)) => format!(
                 "the delayed gains can be scaled by up to {} (rigorous lower bound, proven within 1e-6 relative) and still certify{scope}",
-                numfmt::format(s, 7, Rounding::Down)
+                numfmt::format(s, super::verdict::TABLE_DIGITS, Rounding::Down)
             ),
             (Status::LowerOnly, Some(s)) => format!(
                 "the delayed gains can be scaled by up to {} (rigorous lower bound; not proven tight: the upper end could not be proven within the search budget) and still certify{scope}",
-                numfmt::format(s, 7, Rounding::Down)
+                numfmt::format(s, super::verdict::TABLE_DIGITS, Rounding::Down)
             ),
             (Status::NoDelayedCoupling, _) => {
                 "none to measure: there is no delayed coupling (sigma_under = 0 for every scale of the delayed gains)".to_string()
@@ -254,10 +254,10 @@ pub fn headroom(
     if !has_delayed_coupling(&p) {
         return Ok(none(Status::NoDelayedCoupling, start.to_vec()));
     }
-    match condition_c1(spec) {
-        (true, _, true) => {}
-        (false, _, true) => return Ok(none(Status::NoneCertifies, start.to_vec())),
-        _ => return Ok(none(Status::NoneFound, start.to_vec())),
+    match C1::of(&spec.protocol.coupling) {
+        C1::Holds => {}
+        C1::Fails { .. } => return Ok(none(Status::NoneCertifies, start.to_vec())),
+        C1::Undecided { .. } => return Ok(none(Status::NoneFound, start.to_vec())),
     }
     if scope == Scope::Fixed {
         let alpha = match &opts.transform {

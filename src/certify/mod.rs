@@ -8,24 +8,26 @@
 //! sigma_bar > sigma_under >= 0 holds for these bounds and C1 holds exactly.
 
 mod centered;
+mod certificate;
 mod evaluate;
 mod explicit;
 pub mod headroom;
 mod rate;
-mod report;
+mod render;
 mod search;
 mod transform;
+mod verdict;
 
 pub use centered::upper as centred_upper;
+pub use certificate::{
+    Certificate, ClassReport, ConditionReport, PolynomialCheck, SearchClaim, SearchReport,
+};
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
 pub use rate::{lambda_approx, lambda_lower, lambda_upper};
-pub use report::{
-    Certificate, ClassReport, Condition, ConditionReport, Failure, PolynomialCheck, SearchClaim,
-    SearchReport, Verdict,
-};
 pub use search::{score, score_lower, search, Score, SearchOutcome, SearchSettings};
 pub use transform::{t_inverse, t_matrix};
+pub use verdict::{Condition, Failure, Verdict, C1};
 
 use crate::bound::{coupling_slopes, BoundError, Gains};
 use crate::interval::{div_up, Interval};
@@ -100,22 +102,6 @@ pub fn problem(spec: &Spec, net: &Network, norm: Norm) -> Result<(Problem, bool)
     ))
 }
 
-/// C1: psi(0) = 0, evaluated exactly in interval arithmetic. The offsets delta are derived
-/// from the desired positions, so x* makes every coupling argument zero and C1 reduces to
-/// psi(0) = 0. Returns (holds, |psi(0)| upper bound, decided).
-fn condition_c1(spec: &Spec) -> (bool, f64, bool) {
-    match spec
-        .protocol
-        .coupling
-        .eval_interval(Interval::ZERO, Interval::ZERO)
-    {
-        Ok(v) if v.is_point() && v.contains(0.0) => (true, 0.0, true),
-        Ok(v) if !v.contains(0.0) => (false, v.mig(), true),
-        Ok(v) => (false, v.mag(), false),
-        Err(_) => (false, f64::INFINITY, false),
-    }
-}
-
 /// Certify `spec` on the network `net`.
 pub fn certify(
     spec: &Spec,
@@ -146,7 +132,6 @@ pub fn certify(
     let point: Vec<Interval> = alpha.iter().map(|&a| Interval::point(a)).collect();
     let rigorous = evaluate(&p, &point, Mode::Upper);
     let approx = evaluate(&p, &point, Mode::Approx).ok();
-    let (c1_holds, c1_value, c1_decided) = condition_c1(spec);
     let explicit = explicit_check(&p, net, &point);
     // When C2 fails at the best transform, find out whether C2 alone could hold (then the
     // delayed couplings, C3, are what no transform can accommodate) or which agent makes
@@ -161,7 +146,7 @@ pub fn certify(
         }
         _ => (false, None),
     };
-    Ok(report::assemble(report::Inputs {
+    Ok(certificate::assemble(certificate::Inputs {
         spec,
         net,
         problem: &p,
@@ -169,7 +154,7 @@ pub fn certify(
         alpha,
         rigorous,
         approx,
-        c1: (c1_holds, c1_value, c1_decided),
+        c1: C1::of(&spec.protocol.coupling),
         explicit,
         search: outcome,
         opts,

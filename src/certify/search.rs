@@ -135,7 +135,7 @@ pub struct SearchSettings {
 impl SearchSettings {
     pub fn new(objective: Objective) -> SearchSettings {
         SearchSettings {
-            half_width: 10.0,
+            half_width: crate::spec::DEFAULT_TRANSFORM_BOX,
             objective,
             rel_tol: 1e-6,
             max_boxes: 20_000,

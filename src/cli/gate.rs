@@ -139,7 +139,7 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
     bar.finish();
     let report = match a.shard {
         // A shard reports its own instances; the family is concluded by `merge`.
-        Some(_) => gate::CheckReport {
+        Some(_) => gate::CheckRun {
             name: spec.name.clone(),
             certificate: cert.to_json(),
             instances,

@@ -67,13 +67,7 @@ pub enum DesignError {
 
 /// The design settings of `spec` (defaults when it has no `[design]` table).
 pub fn settings(spec: &Spec) -> DesignSettings {
-    spec.design.clone().unwrap_or(DesignSettings {
-        free: vec![GainKind::Leader, GainKind::Delayed],
-        bounds: (0.0, 10.0),
-        min_margin: 1e-6,
-        transform_box: 10.0,
-        objective: DesignObjective::Coupling,
-    })
+    spec.design.clone().unwrap_or_default()
 }
 
 fn grid_points(q: usize) -> usize {

@@ -32,9 +32,7 @@ impl Design {
             "value": self.value,
             "gains": { "leader": p.leader_gains, "delayed": p.delayed_gains, "instant": p.instant_gains },
             "transform": self.transform,
-            "free": self.settings.free.iter().map(|k| match k {
-                GainKind::Leader => "leader", GainKind::Delayed => "delayed", GainKind::Instant => "instant",
-            }).collect::<Vec<_>>(),
+            "free": self.settings.free.iter().map(|&k| gain_name(k)).collect::<Vec<_>>(),
             "bounds": [self.settings.bounds.0, self.settings.bounds.1],
             "min_margin": self.settings.min_margin,
             "transform_box": self.settings.transform_box,

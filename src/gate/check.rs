@@ -13,10 +13,10 @@
 //! sweep's conclusion). The report concludes from per-instance records, so shards of a check
 //! merge into exactly the unsharded report ([`super::shard`]).
 
+use super::outcome::{Check, Failure, Instance, Outcome, Status};
 use crate::certify::{
     explicit_check, problem, same_sum, Certificate, ExplicitCheck, Problem, Verdict,
 };
-use crate::fields::Fields;
 use crate::interval::Interval;
 use crate::network::Network;
 use crate::numfmt::{self, Rounding};
@@ -24,133 +24,6 @@ use crate::sim::{conclude, instance, simulate, Amplification, SimOptions, Sweep,
 use crate::spec::{Spec, TopologyKind};
 use rayon::prelude::*;
 use serde_json::{json, Value};
-use std::fmt::Write as _;
-
-/// The outcome of one check.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    Passed,
-    Failed,
-    /// Does not apply (the bound (5) of an uncertified spec, amplification off the circles).
-    Skipped,
-}
-
-impl Status {
-    fn as_str(self) -> &'static str {
-        match self {
-            Status::Passed => "passed",
-            Status::Failed => "failed",
-            Status::Skipped => "skipped",
-        }
-    }
-}
-
-/// One check of one instance (or of the family).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Outcome {
-    /// `certificate`, `uniform`, `bound`, `amplification` or `non-amplification`.
-    pub check: String,
-    pub status: Status,
-    /// What failed, for a failure: `C1`, `C2`, `C3`, `bound (5)`, ... (JUnit's failure type).
-    pub kind: String,
-    /// The numbers, in words.
-    pub message: String,
-}
-
-impl Outcome {
-    fn new(check: &str, status: Status, kind: &str, message: String) -> Outcome {
-        Outcome {
-            check: check.into(),
-            status,
-            kind: kind.into(),
-            message,
-        }
-    }
-
-    fn to_json(&self) -> Value {
-        json!({
-            "check": self.check,
-            "status": self.status.as_str(),
-            "type": self.kind,
-            "message": self.message,
-        })
-    }
-
-    fn from_json(v: &Value) -> Result<Outcome, String> {
-        let f = Fields(v);
-        let status = match f.text("status")?.as_str() {
-            "passed" => Status::Passed,
-            "failed" => Status::Failed,
-            "skipped" => Status::Skipped,
-            other => {
-                return Err(format!(
-                    "check status `{other}` is not passed, failed or skipped"
-                ))
-            }
-        };
-        Ok(Outcome {
-            check: f.text("check")?,
-            status,
-            kind: f.text("type")?,
-            message: f.text("message")?,
-        })
-    }
-}
-
-/// The checks of one instance.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Instance {
-    /// The number of circles; 0 for a topology that is not the circles family.
-    pub circles: usize,
-    pub agents: usize,
-    pub outcomes: Vec<Outcome>,
-    /// The numbers behind the outcomes (explicit check, bound tightness), as JSON.
-    pub evidence: Value,
-    /// The sweep's record of the simulation (circles only; `None` when it failed).
-    pub run: Option<SweepRun>,
-}
-
-impl Instance {
-    /// `3 circles (66 agents)` or `66 agents`.
-    pub fn label(&self) -> String {
-        if self.circles > 0 {
-            let s = if self.circles == 1 { "" } else { "s" };
-            format!("{} circle{s} ({} agents)", self.circles, self.agents)
-        } else {
-            format!("{} agents", self.agents)
-        }
-    }
-
-    pub fn to_json(&self) -> Value {
-        json!({
-            "circles": self.circles,
-            "agents": self.agents,
-            "checks": self.outcomes.iter().map(Outcome::to_json).collect::<Vec<_>>(),
-            "evidence": self.evidence,
-            "run": self.run.as_ref().map(SweepRun::to_json),
-        })
-    }
-
-    pub fn from_json(v: &Value) -> Result<Instance, String> {
-        let f = Fields(v);
-        let outcomes = f
-            .array("checks")?
-            .iter()
-            .map(Outcome::from_json)
-            .collect::<Result<Vec<_>, _>>()?;
-        let run = match v.get("run") {
-            None | Some(Value::Null) => None,
-            Some(r) => Some(SweepRun::from_json(r).map_err(|e| format!("run: {e}"))?),
-        };
-        Ok(Instance {
-            circles: f.count("circles")?,
-            agents: f.count("agents")?,
-            outcomes,
-            evidence: v.get("evidence").cloned().unwrap_or(Value::Null),
-            run,
-        })
-    }
-}
 
 /// The most circles one run checks (as `--circles` allows).
 pub const MAX_CIRCLES: usize = 1000;
@@ -238,20 +111,12 @@ fn check_one(
                 Err(why) => json!({ "applicable": false, "reason": why.to_string() }),
             };
             let outcome = match &sim.bound {
-                Ok(b) if b.verdict == crate::sim::BoundVerdict::Holds => Outcome::new(
-                    "bound",
-                    Status::Passed,
-                    "",
-                    format!(
+                Ok(b) if b.verdict == crate::sim::BoundVerdict::Holds => Outcome::passed(Check::Bound, format!(
                         "max_i |x_i - x_i*|_{p} / bound (5) <= {} over [0, {} s] (largest at t = {} s), beyond the integration allowance",
                         numfmt::format(b.tightness, 4, Rounding::Up), sim.horizon, b.worst.0, p = cert.norm.as_str()
                     ),
                 ),
-                Ok(b) if b.verdict == crate::sim::BoundVerdict::BelowResolution => Outcome::new(
-                    "bound",
-                    Status::Passed,
-                    "",
-                    format!(
+                Ok(b) if b.verdict == crate::sim::BoundVerdict::BelowResolution => Outcome::passed(Check::Bound, format!(
                         "the bound (5) is nowhere exceeded by more than the integration allowance over [0, {} s]; at t = {} s the deviation {} and the bound {} differ by less than the allowance {}: below the integrator's resolution",
                         sim.horizon, b.worst.0,
                         numfmt::format(b.worst.1, 4, Rounding::Nearest),
@@ -259,11 +124,7 @@ fn check_one(
                         numfmt::format(b.allowance, 2, Rounding::Up)
                     ),
                 ),
-                Ok(b) => Outcome::new(
-                    "bound",
-                    Status::Failed,
-                    "bound (5)",
-                    format!(
+                Ok(b) => Outcome::failed(Check::Bound, Failure::Bound5, format!(
                         "at t = {} s the deviation {} exceeds the bound (5) {} by more than the integration allowance {}",
                         b.worst.0,
                         numfmt::format(b.worst.1, 7, Rounding::Nearest),
@@ -273,27 +134,18 @@ fn check_one(
                 ),
                 // Without the uniform certificate nothing is proven for this instance's
                 // simulation: a failure, so an uncertified spec never passes a check.
-                Err(why) if !cert.certified() => Outcome::new(
-                    "bound",
-                    Status::Failed,
-                    "not certified",
-                    format!("the bound (5) does not apply: {why}"),
+                Err(why) if !cert.certified() => Outcome::failed(Check::Bound, Failure::NotCertified, format!("the bound (5) does not apply: {why}"),
                 ),
-                Err(why) => Outcome::new(
-                    "bound",
-                    Status::Failed,
-                    "bound (5)",
-                    format!("the bound (5) could not be checked: {why}"),
+                Err(why) => Outcome::failed(Check::Bound, Failure::Bound5, format!("the bound (5) could not be checked: {why}"),
                 ),
             };
             let run = (k > 0).then(|| SweepRun::new(spec, net, &sim));
             (outcome, run, ev)
         }
         Err(e) => (
-            Outcome::new(
-                "bound",
-                Status::Failed,
-                "simulation",
+            Outcome::failed(
+                Check::Bound,
+                Failure::Simulation,
                 format!("the simulation failed: {e}"),
             ),
             None,
@@ -302,17 +154,14 @@ fn check_one(
     };
     outcomes.push(bound);
     outcomes.push(match &run {
-        Some(r) => amplification_outcome("amplification", &conclude(vec![r.clone()])),
-        None if k == 0 => Outcome::new(
-            "amplification",
-            Status::Skipped,
-            "",
+        Some(r) => amplification_outcome(Check::Amplification, &conclude(vec![r.clone()])),
+        None if k == 0 => Outcome::skipped(
+            Check::Amplification,
             "amplification across circles needs topology.kind = \"circles\"".into(),
         ),
-        None => Outcome::new(
-            "amplification",
-            Status::Failed,
-            "simulation",
+        None => Outcome::failed(
+            Check::Amplification,
+            Failure::Simulation,
             "no simulation to check (it failed)".into(),
         ),
     });
@@ -329,15 +178,15 @@ fn check_one(
 }
 
 fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: usize) -> Outcome {
-    let fail = |kind: &str, m: String| Outcome::new("certificate", Status::Failed, kind, m);
+    let fail = |failure: Failure, m: String| Outcome::failed(Check::Certificate, failure, m);
     if let Verdict::Inconclusive { reason } = &cert.verdict {
         if !cert.c1.holds {
-            return fail("inconclusive", reason.clone());
+            return fail(Failure::Inconclusive, reason.clone());
         }
     }
     if !cert.c1.holds {
         return fail(
-            "C1",
+            Failure::C1,
             format!(
                 "C1 fails: psi(0) != 0 (|psi(0)| >= {}), the formation is not an equilibrium",
                 numfmt::lower(cert.c1.value)
@@ -346,7 +195,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
     }
     let Some(e) = e else {
         return fail(
-            "inconclusive",
+            Failure::Inconclusive,
             "a verified bound failed on the explicit graph; C2 and C3 are undecided".into(),
         );
     };
@@ -354,7 +203,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
     // NaN (an overflowed sum) fails rather than passes.
     if e.c2_max.is_nan() || e.c2_max >= 0.0 {
         fail(
-            "C2",
+            Failure::C2,
             format!(
                 "C2 fails at agent {}: mu_{p}(T_i A_ii T_i^-1) + sum_j ||T_i A_ij T_j^-1||_{p} <= {} is not negative",
                 e.c2_worst_agent, numfmt::upper(e.c2_max), p = cert.norm.as_str()
@@ -362,18 +211,14 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
         )
     } else if sigma_under.is_nan() || sigma_under >= sigma_bar || !e.certified {
         fail(
-            "C3",
+            Failure::C3,
             format!(
                 "C3 fails at agent {}: sum_j ||T_i B_ij T_j^-1||_{p} <= {} is not below sigma_bar >= {} (agent {})",
                 e.c3_worst_agent, numfmt::upper(sigma_under), numfmt::lower(sigma_bar), e.c2_worst_agent, p = cert.norm.as_str()
             ),
         )
     } else {
-        Outcome::new(
-            "certificate",
-            Status::Passed,
-            "",
-            format!(
+        Outcome::passed(Check::Certificate, format!(
                 "C1-C3 hold for all {agents} agents: sigma_bar >= {} (agent {}) > sigma_under <= {} (agent {}), margin >= {}",
                 numfmt::lower(sigma_bar),
                 e.c2_worst_agent,
@@ -387,10 +232,9 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
 
 fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network) -> Outcome {
     let Some(e) = e else {
-        return Outcome::new(
-            "uniform",
-            Status::Failed,
-            "inconclusive",
+        return Outcome::failed(
+            Check::Uniform,
+            Failure::Inconclusive,
             "no explicit check to compare with the uniform certificate".into(),
         );
     };
@@ -407,26 +251,19 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
         "the certificate of the spec's network"
     };
     if !e.consistent {
-        Outcome::new(
-            "uniform",
-            Status::Failed,
-            "uniform",
-            format!(
+        Outcome::failed(Check::Uniform, Failure::Uniform, format!(
                 "the per-agent maxima (C2 {c2}, C3 {c3}) disagree with the per-class evaluation of this instance"
             ),
         )
     } else if !within(e.c2_max, c2u) || !within(e.c3_max, c3u) {
-        Outcome::new(
-            "uniform",
-            Status::Failed,
-            "uniform",
+        Outcome::failed(
+            Check::Uniform,
+            Failure::Uniform,
             format!("the per-agent maxima exceed {what}: C2 {c2} vs {u2}, C3 {c3} vs {u3}"),
         )
     } else if same_sum(e.c2_max, c2u) && same_sum(e.c3_max, c3u) {
-        Outcome::new(
-            "uniform",
-            Status::Passed,
-            "",
+        Outcome::passed(
+            Check::Uniform,
             format!("per-agent maxima equal {what}: C2 {c2}, C3 {c3}"),
         )
     } else {
@@ -438,20 +275,12 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
         let c2_ok = same_sum(e.c2_max, c2u) || lacks(cert.c2.worst_class);
         let c3_ok = same_sum(e.c3_max, c3u) || lacks(cert.c3.worst_class);
         if c2_ok && c3_ok {
-            Outcome::new(
-                "uniform",
-                Status::Passed,
-                "",
-                format!(
+            Outcome::passed(Check::Uniform, format!(
                     "per-agent maxima are within {what} (this instance lacks its worst class): C2 {c2} <= {u2}, C3 {c3} <= {u3}"
                 ),
             )
         } else {
-            Outcome::new(
-                "uniform",
-                Status::Failed,
-                "uniform",
-                format!(
+            Outcome::failed(Check::Uniform, Failure::Uniform, format!(
                     "the instance has the worst class of {what} but its maxima differ: C2 {c2} vs {u2}, C3 {c3} vs {u3}"
                 ),
             )
@@ -460,7 +289,7 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
 }
 
 /// The sweep's amplification rule as an outcome.
-fn amplification_outcome(check: &str, s: &Sweep) -> Outcome {
+fn amplification_outcome(check: Check, s: &Sweep) -> Outcome {
     let per = &s.per_circle_max;
     let res = &s.per_circle_resolution;
     let tol = format!(
@@ -468,11 +297,7 @@ fn amplification_outcome(check: &str, s: &Sweep) -> Outcome {
         crate::sim::REL_TOL
     );
     match s.verdict {
-        Amplification::Amplified { near, far } => Outcome::new(
-            check,
-            Status::Failed,
-            "amplification",
-            format!(
+        Amplification::Amplified { near, far } => Outcome::failed(check, Failure::Amplification, format!(
                 "circle {far} reaches {:.6e} (allowance {:.1e}), more than the nearer circle {near} ({:.6e}, allowance {:.1e}), beyond {tol}",
                 per[far - 1],
                 res[far - 1],
@@ -480,22 +305,14 @@ fn amplification_outcome(check: &str, s: &Sweep) -> Outcome {
                 res[near - 1],
             ),
         ),
-        Amplification::BelowResolution { near, far } => Outcome::new(
-            check,
-            Status::Passed,
-            "",
-            format!(
+        Amplification::BelowResolution { near, far } => Outcome::passed(check, format!(
                 "no circle exceeds a nearer one beyond {tol}; below the integrator's resolution: circle {far} ({:.3e}) against the nearer circle {near} ({:.3e}) is within the allowance {:.1e}",
                 per[far - 1],
                 per[near - 1],
                 res[far - 1].max(res[near - 1]),
             ),
         ),
-        Amplification::NotAmplified => Outcome::new(
-            check,
-            Status::Passed,
-            "",
-            match (per.first(), per.last()) {
+        Amplification::NotAmplified => Outcome::passed(check, match (per.first(), per.last()) {
                 (Some(a), Some(b)) if per.len() > 1 => format!(
                     "no circle exceeds a nearer one beyond {tol}: {a:.3e} on circle 1 to {b:.3e} on circle {}",
                     per.len()
@@ -509,7 +326,7 @@ fn amplification_outcome(check: &str, s: &Sweep) -> Outcome {
 
 /// A whole check: the instances and the family's conclusion.
 #[derive(Clone, Debug)]
-pub struct CheckReport {
+pub struct CheckRun {
     pub name: String,
     /// The uniform certificate's JSON (`certify --json`).
     pub certificate: Value,
@@ -520,7 +337,7 @@ pub struct CheckReport {
 
 /// Conclude a check from its instances (in the order they are to be reported). The unsharded
 /// check and `merge` both conclude here.
-pub fn conclude_check(name: String, certificate: Value, instances: Vec<Instance>) -> CheckReport {
+pub fn conclude_check(name: String, certificate: Value, instances: Vec<Instance>) -> CheckRun {
     let circles = instances.iter().any(|i| i.circles > 0);
     let family = circles.then(|| {
         let failed: Vec<String> = instances
@@ -531,12 +348,11 @@ pub fn conclude_check(name: String, certificate: Value, instances: Vec<Instance>
         let runs: Vec<SweepRun> = instances.iter().filter_map(|i| i.run.clone()).collect();
         let sweep = conclude(runs);
         let outcome = if failed.is_empty() {
-            amplification_outcome("non-amplification", &sweep)
+            amplification_outcome(Check::NonAmplification, &sweep)
         } else {
-            Outcome::new(
-                "non-amplification",
-                Status::Failed,
-                "simulation",
+            Outcome::failed(
+                Check::NonAmplification,
+                Failure::Simulation,
                 format!(
                     "the simulations of circles {} failed, so the family is not checked",
                     failed.join(", ")
@@ -545,7 +361,7 @@ pub fn conclude_check(name: String, certificate: Value, instances: Vec<Instance>
         };
         (outcome, sweep.per_circle_max)
     });
-    CheckReport {
+    CheckRun {
         name,
         certificate,
         instances,
@@ -553,8 +369,8 @@ pub fn conclude_check(name: String, certificate: Value, instances: Vec<Instance>
     }
 }
 
-impl CheckReport {
-    fn all(&self) -> impl Iterator<Item = &Outcome> {
+impl CheckRun {
+    pub(super) fn all(&self) -> impl Iterator<Item = &Outcome> {
         self.instances
             .iter()
             .flat_map(|i| i.outcomes.iter())
@@ -574,7 +390,7 @@ impl CheckReport {
     }
 
     /// The range of circles, for headings: `1..=10`, or `the spec's network`.
-    fn scope(&self) -> String {
+    pub(super) fn scope(&self) -> String {
         let ks: Vec<usize> = self.instances.iter().map(|i| i.circles).collect();
         match (ks.first(), ks.last()) {
             (Some(&a), Some(&b)) if a > 0 => {
@@ -608,237 +424,9 @@ impl CheckReport {
             "certificate": self.certificate,
             "instances": self.instances.iter().map(Instance::to_json).collect::<Vec<_>>(),
             "family": self.family.as_ref().map(|(o, per)| json!({
-                "checks": [o.to_json()],
+                "checks": [o],
                 "per_circle_max": per.iter().map(|&x| if x.is_finite() { json!(x) } else { Value::Null }).collect::<Vec<_>>(),
             })),
         })
-    }
-
-    /// Human text: one line per instance, then every failure with its numbers.
-    pub fn render(&self) -> String {
-        let mut s = String::new();
-        let _ = writeln!(s, "{}: check over {}", self.name, self.scope());
-        let c = &self.certificate;
-        // sigma_bar is a lower bound and prints rounded down, sigma_under rounded up.
-        let number = |k: &str, dir: Rounding| {
-            c.get(k)
-                .and_then(Value::as_f64)
-                .map_or("-".into(), |x| numfmt::format(x, numfmt::TEXT_DIGITS, dir))
-        };
-        if c.get("certified").and_then(Value::as_bool) == Some(true) {
-            let _ = writeln!(
-                s,
-                "  certificate ({}): CERTIFIED, sigma_bar >= {}, sigma_under <= {}",
-                if c.get("uniform_in_n").and_then(Value::as_bool) == Some(true) {
-                    "every number of agents"
-                } else {
-                    "this network"
-                },
-                number("sigma_bar", Rounding::Down),
-                number("sigma_under", Rounding::Up)
-            );
-        } else {
-            let why = c
-                .pointer("/verdict/message")
-                .or_else(|| c.pointer("/verdict/reason"))
-                .and_then(Value::as_str)
-                .unwrap_or("");
-            let _ = writeln!(s, "  certificate: NOT CERTIFIED: {why}");
-        }
-        let mark = |o: &Outcome| match o.status {
-            Status::Passed => "pass",
-            Status::Failed => "FAIL",
-            Status::Skipped => "skip",
-        };
-        let _ = writeln!(
-            s,
-            "  {:<26} {:<12} {:<8} {:<9} amplification",
-            "instance", "certificate", "uniform", "bound (5)"
-        );
-        for i in &self.instances {
-            let m: Vec<&str> = i.outcomes.iter().map(mark).collect();
-            let get = |k: usize| m.get(k).copied().unwrap_or("-");
-            let _ = writeln!(
-                s,
-                "  {:<26} {:<12} {:<8} {:<9} {}",
-                i.label(),
-                get(0),
-                get(1),
-                get(2),
-                get(3)
-            );
-        }
-        if let Some((o, _)) = &self.family {
-            let _ = writeln!(
-                s,
-                "  family ({}): non-amplification {}",
-                self.scope(),
-                mark(o)
-            );
-        }
-        for i in &self.instances {
-            for o in i.outcomes.iter().filter(|o| o.status == Status::Failed) {
-                let _ = writeln!(s, "FAIL {}: {}: {}", i.label(), o.check, o.message);
-            }
-        }
-        if let Some((o, _)) = self
-            .family
-            .as_ref()
-            .filter(|f| f.0.status == Status::Failed)
-        {
-            let _ = writeln!(
-                s,
-                "FAIL family ({}): {}: {}",
-                self.scope(),
-                o.check,
-                o.message
-            );
-        }
-        let (tests, failures, skipped) = self.counts();
-        let _ = writeln!(
-            s,
-            "{}: {tests} checks, {failures} failed, {skipped} skipped",
-            if failures == 0 {
-                "CHECK PASSED"
-            } else {
-                "CHECK FAILED"
-            }
-        );
-        s
-    }
-
-    /// JUnit XML: one testsuite per instance (and one for the family), one testcase per
-    /// check. No timestamps or durations, so the file is the same on every run.
-    pub fn junit(&self) -> String {
-        let (tests, failures, skipped) = self.counts();
-        let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-        let _ = writeln!(
-            x,
-            "<testsuites name=\"{}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"0\" skipped=\"{skipped}\">",
-            xml(&format!("scalecert check: {}", self.name))
-        );
-        let suite = |x: &mut String, label: &str, class: &str, outcomes: &[&Outcome]| {
-            let f = outcomes
-                .iter()
-                .filter(|o| o.status == Status::Failed)
-                .count();
-            let sk = outcomes
-                .iter()
-                .filter(|o| o.status == Status::Skipped)
-                .count();
-            let _ = writeln!(
-                x,
-                "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{f}\" errors=\"0\" skipped=\"{sk}\">",
-                xml(&format!("{}: {label}", self.name)),
-                outcomes.len()
-            );
-            for o in outcomes {
-                let _ = write!(
-                    x,
-                    "    <testcase name=\"{}\" classname=\"{}\">",
-                    xml(&o.check),
-                    xml(class)
-                );
-                match o.status {
-                    Status::Passed => {
-                        let _ = write!(x, "<system-out>{}</system-out>", xml(&o.message));
-                    }
-                    Status::Failed => {
-                        let _ = write!(
-                            x,
-                            "<failure message=\"{}\" type=\"{}\">{}</failure>",
-                            xml(&o.message),
-                            xml(&o.kind),
-                            xml(&format!("{label}: {}: {}", o.check, o.message))
-                        );
-                    }
-                    Status::Skipped => {
-                        let _ = write!(x, "<skipped message=\"{}\"/>", xml(&o.message));
-                    }
-                }
-                x.push_str("</testcase>\n");
-            }
-            x.push_str("  </testsuite>\n");
-        };
-        for i in &self.instances {
-            let class = if i.circles > 0 {
-                format!("{}.circles_{}", self.name, i.circles)
-            } else {
-                format!("{}.network", self.name)
-            };
-            let outcomes: Vec<&Outcome> = i.outcomes.iter().collect();
-            suite(&mut x, &i.label(), &class, &outcomes);
-        }
-        if let Some((o, _)) = &self.family {
-            let label = format!("family ({})", self.scope());
-            suite(&mut x, &label, &format!("{}.family", self.name), &[o]);
-        }
-        x.push_str("</testsuites>\n");
-        x
-    }
-}
-
-/// Escape text for XML attributes and content; characters XML 1.0 cannot hold become U+FFFD.
-fn xml(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            '\n' => out.push_str("&#10;"),
-            '\t' | '\r' => {
-                let _ = write!(out, "&#{};", c as u32);
-            }
-            c if (c as u32) < 0x20 || c == '\u{FFFE}' || c == '\u{FFFF}' => out.push('\u{FFFD}'),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn xml_escapes_markup_and_drops_what_xml_cannot_hold() {
-        assert_eq!(
-            xml("a<b & \"c\" 'd'>\n\u{1}"),
-            "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;&#10;\u{FFFD}"
-        );
-    }
-
-    #[test]
-    fn outcomes_and_instances_round_trip_through_json() {
-        let i = Instance {
-            circles: 3,
-            agents: 66,
-            outcomes: vec![
-                Outcome::new(
-                    "certificate",
-                    Status::Failed,
-                    "C3",
-                    "C3 fails: 0.1 >= 0.01".into(),
-                ),
-                Outcome::new("bound", Status::Skipped, "", "does not apply".into()),
-            ],
-            evidence: json!({ "x": 0.1 + 0.2 }),
-            run: Some(SweepRun {
-                circles: 3,
-                agents: 66,
-                max_deviation_per_circle: vec![0.1 + 0.2, 1e-300, f64::INFINITY],
-                disturbed_circles: vec![1],
-                bound_holds: false,
-                resolution: Some(0.1 + 0.7),
-                steps: 7,
-                rhs_evaluations: 42,
-            }),
-        };
-        let text = serde_json::to_string(&i.to_json()).unwrap();
-        let back = Instance::from_json(&serde_json::from_str(&text).unwrap()).unwrap();
-        assert_eq!(back, i);
     }
 }

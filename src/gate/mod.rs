@@ -3,9 +3,10 @@
 //! unsharded result.
 
 mod check;
+mod outcome;
+mod render;
 mod shard;
 
-pub use check::{
-    check_instances, conclude_check, instances, CheckError, CheckReport, Instance, Outcome, Status,
-};
+pub use check::{check_instances, conclude_check, instances, CheckError, CheckRun, MAX_CIRCLES};
+pub use outcome::{Check, Failure, Instance, Outcome, Status};
 pub use shard::{digest, merge, partial, Header, Merged, Shard, MAX_SHARDS};

@@ -7,19 +7,22 @@
 //! shard, every number of circles of the whole run, and a digest of the spec text and its
 //! `--set` overrides, so parts of different runs are refused rather than mixed.
 
-use super::check::{conclude_check, CheckReport, Instance};
-use crate::fields::Fields;
+use super::check::{conclude_check, CheckRun};
+use super::outcome::Instance;
 use crate::sim::{conclude, Sweep, SweepRun};
-use serde_json::{json, Map, Value};
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
 use std::str::FromStr;
 
 /// The most shards a run may be split into.
 pub const MAX_SHARDS: usize = 100_000;
 
 /// `--shard I/N`: the I-th (1-based) of N shares.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
+    #[serde(rename = "shard")]
     pub index: usize,
+    #[serde(rename = "of")]
     pub count: usize,
 }
 
@@ -54,38 +57,29 @@ impl Shard {
 }
 
 /// What identifies a run, so that only parts of one run are merged.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Header {
     /// `sweep` or `check`.
     pub command: String,
+    #[serde(flatten)]
     pub shard: Shard,
     /// Every number of circles of the whole run, in its order.
     pub circles: Vec<usize>,
     /// [`digest`] of the spec text and the overrides.
     pub spec: String,
     /// The scalecert version that wrote the part.
+    #[serde(rename = "scalecert")]
     pub version: String,
 }
 
 impl Header {
     pub fn to_json(&self) -> Value {
-        json!({
-            "command": self.command,
-            "shard": self.shard.index,
-            "of": self.shard.count,
-            "circles": self.circles,
-            "spec": self.spec,
-            "scalecert": self.version,
-        })
+        serde_json::to_value(self).expect("internal: a header serialises")
     }
 
     fn from_json(v: &Value) -> Result<Header, String> {
-        let f = Fields(v);
-        let in_header = |e: String| format!("partial header: {e}");
-        let (index, of) = (
-            f.count("shard").map_err(in_header)?,
-            f.count("of").map_err(in_header)?,
-        );
+        let h = Header::deserialize(v).map_err(|e| format!("partial header: {e}"))?;
+        let (index, of) = (h.shard.index, h.shard.count);
         if of > MAX_SHARDS {
             return Err(format!(
                 "partial header: {of} shards, more than {MAX_SHARDS}"
@@ -94,13 +88,7 @@ impl Header {
         if index == 0 || index > of {
             return Err(format!("partial header: shard {index} is not in 1..={of}"));
         }
-        Ok(Header {
-            command: f.text("command").map_err(in_header)?,
-            shard: Shard { index, count: of },
-            circles: f.counts("circles").map_err(in_header)?,
-            spec: f.text("spec").map_err(in_header)?,
-            version: f.text("scalecert").map_err(in_header)?,
-        })
+        Ok(h)
     }
 }
 
@@ -136,7 +124,7 @@ pub fn partial(header: &Header, body: Value) -> Value {
 #[derive(Debug)]
 pub enum Merged {
     Sweep(Sweep),
-    Check(CheckReport),
+    Check(CheckRun),
 }
 
 /// Join parts (each named, for messages, and parsed) into the result of the unsharded run.
@@ -265,7 +253,7 @@ fn merge_sweep(parts: &[(String, Value)], circles: &[usize]) -> Result<Sweep, St
     Ok(conclude(runs))
 }
 
-fn merge_check(parts: &[(String, Value)], circles: &[usize]) -> Result<CheckReport, String> {
+fn merge_check(parts: &[(String, Value)], circles: &[usize]) -> Result<CheckRun, String> {
     let (first_name, first) = &parts[0];
     let same = |k: &str| -> Result<Value, String> {
         let v0 = first

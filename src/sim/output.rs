@@ -3,7 +3,7 @@
 
 use super::run::{BoundVerdict, Simulation};
 use super::sweep::{Amplification, Sweep, SweepRun};
-use crate::fields::Fields;
+use serde::Deserialize;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
@@ -209,48 +209,13 @@ impl Simulation {
 impl SweepRun {
     /// One entry of `runs` in `sweep --json` (and of a shard's partial result).
     pub fn to_json(&self) -> Value {
-        json!({
-            "circles": self.circles,
-            "agents": self.agents,
-            "max_deviation_per_circle": self.max_deviation_per_circle.iter().map(|&x| num(x)).collect::<Vec<_>>(),
-            "disturbed_circles": self.disturbed_circles,
-            "bound_holds": self.bound_holds,
-            "resolution": self.resolution.map(num),
-            "steps": self.steps,
-            "rhs_evaluations": self.rhs_evaluations,
-        })
+        serde_json::to_value(self).expect("internal: a sweep run serialises")
     }
 
     /// The inverse of [`SweepRun::to_json`] (`null` deviations are the diverged +inf); the
     /// error names the missing or mistyped field.
     pub fn from_json(v: &Value) -> Result<SweepRun, String> {
-        let f = Fields(v);
-        let per = f
-            .array("max_deviation_per_circle")?
-            .iter()
-            .map(|x| match x {
-                Value::Null => Ok(f64::INFINITY),
-                x => x
-                    .as_f64()
-                    .ok_or_else(|| "`max_deviation_per_circle` must hold numbers".to_string()),
-            })
-            .collect::<Result<Vec<f64>, String>>()?;
-        Ok(SweepRun {
-            circles: f.count("circles")?,
-            agents: f.count("agents")?,
-            max_deviation_per_circle: per,
-            disturbed_circles: f.counts("disturbed_circles")?,
-            bound_holds: f.flag("bound_holds")?,
-            resolution: match f.get("resolution")? {
-                Value::Null => None,
-                x => Some(
-                    x.as_f64()
-                        .ok_or_else(|| "`resolution` must be a number or null".to_string())?,
-                ),
-            },
-            steps: f.count("steps")?,
-            rhs_evaluations: f.count("rhs_evaluations")?,
-        })
+        SweepRun::deserialize(v).map_err(|e| e.to_string())
     }
 }
 

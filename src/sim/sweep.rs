@@ -24,18 +24,20 @@ pub const ABS_TOL: f64 = 1e-9;
 
 /// What a sweep keeps of one simulation: everything its conclusions use and its JSON shows,
 /// so that shards of a sweep merge into exactly the unsharded result.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SweepRun {
     pub circles: usize,
     pub agents: usize,
     /// The largest deviation on each circle (circle 1 first). A value that is not finite (a
     /// simulation that diverged) is stored as +inf, so it dominates every maximum.
+    #[serde(with = "crate::json::unbounded_vec")]
     pub max_deviation_per_circle: Vec<f64>,
     /// The 1-based circles of the disturbed agents, ascending, without repeats.
     pub disturbed_circles: Vec<usize>,
     pub bound_holds: bool,
     /// The simulation's integration allowance on its maximum deviations (`None` when none is
     /// claimed: an uncertified spec).
+    #[serde(with = "crate::json::finite_option")]
     pub resolution: Option<f64>,
     pub steps: usize,
     pub rhs_evaluations: usize,

@@ -10,11 +10,10 @@
 //! Defaults: `name` = the file stem of `origin` ("unnamed" if empty), `dimension` = 2,
 //! `topology.spacing` = 1.0 m, `topology.leader` = "all", `agent.model` = "hand-position",
 //! `agent.hand_offset` = 0.1 m (unicycle only), `protocol.layers` = 2,
-//! `protocol.instant_gains` = zeros, `protocol.coupling` = "x", no disturbance,
-//! `certificate` = { norm = 2, transform = "auto", objective = "gain", no coupling box },
-//! `simulation` = { horizon = 80 s, leader_velocity = zeros, rtol = 1e-8, no offsets }, and when
-//! `[design]` is present, { free = ["leader", "delayed"], bounds = [0, 10],
-//! min_margin = 1e-6, transform_box = 10, objective = "coupling" }.
+//! `protocol.instant_gains` = zeros, `protocol.coupling` = "x", no disturbance; the tables
+//! `[certificate]`, `[simulation]`, `[design]` and `[report]` take their defaults from
+//! [`CertificateSettings::default`], [`SimulationSettings::default_for`],
+//! [`DesignSettings::default`] and [`ReportSettings::default`].
 
 mod decimals;
 mod diag;
@@ -34,7 +33,6 @@ pub use decimals::Decimals;
 pub use diag::{shorten, Diagnostic, Diagnostics, Origin};
 pub use overrides::{Override, OverrideSyntaxError};
 pub use protocol::DEFAULT_LAYERS;
-pub use settings::{DEFAULT_HAND_OFFSET, DEFAULT_HORIZON, DEFAULT_RTOL};
 pub use topology::{DEFAULT_SPACING, MAX_AGENTS};
 pub use types::*;
 

@@ -4,15 +4,8 @@ use super::reader::Ctx;
 use super::tree::{Node, Value};
 use super::types::{
     AgentModel, CertificateSettings, DesignObjective, DesignSettings, FigureFont, GainKind, Norm,
-    Objective, ReportSettings, SimulationSettings, TransformChoice,
+    Objective, ReportSettings, SimulationSettings, TransformChoice, DEFAULT_HAND_OFFSET,
 };
-
-/// Default distance l_i of the unicycle's hand to its wheel axis, metres.
-pub const DEFAULT_HAND_OFFSET: f64 = 0.1;
-/// Default simulation horizon, seconds.
-pub const DEFAULT_HORIZON: f64 = 80.0;
-/// Default relative tolerance of the integrator.
-pub const DEFAULT_RTOL: f64 = 1e-8;
 
 /// `[agent]`; absent means hand-position.
 pub(crate) fn agent(
@@ -62,12 +55,7 @@ pub(crate) fn certificate(
     node: Option<&Node>,
     layers: Option<usize>,
 ) -> Option<CertificateSettings> {
-    let defaults = CertificateSettings {
-        norm: Norm::Two,
-        transform: TransformChoice::Auto,
-        objective: Objective::Gain,
-        coupling_box: None,
-    };
+    let defaults = CertificateSettings::default();
     let Some(node) = node else {
         return Some(defaults);
     };
@@ -79,7 +67,9 @@ pub(crate) fn certificate(
         .map_or(Some(defaults.norm), |n| norm(ctx, n));
     let transform = table
         .get("transform")
-        .map_or(Some(TransformChoice::Auto), |n| transform(ctx, n, layers));
+        .map_or(Some(defaults.transform.clone()), |n| {
+            transform(ctx, n, layers)
+        });
     let objectives = [
         ("gain", Objective::Gain),
         ("margin", Objective::Margin),
@@ -94,7 +84,7 @@ pub(crate) fn certificate(
         Some(n) => ctx
             .number_where("certificate.coupling_box", n, "> 0", |v| v > 0.0, None)
             .map(Some),
-        None => Some(None),
+        None => Some(defaults.coupling_box),
     };
     Some(CertificateSettings {
         norm: norm?,
@@ -166,6 +156,7 @@ pub(crate) fn simulation(
     agents: Option<usize>,
 ) -> Option<SimulationSettings> {
     let empty = super::tree::Table::default();
+    let defaults = SimulationSettings::default_for(dimension.unwrap_or(0));
     let table = match node {
         Some(n) => ctx.table("simulation", n, "a table ([simulation])")?,
         None => &empty,
@@ -178,7 +169,7 @@ pub(crate) fn simulation(
     );
     let horizon = match table.get("horizon") {
         Some(n) => ctx.number_where("simulation.horizon", n, "> 0 (seconds)", |v| v > 0.0, None),
-        None => Some(DEFAULT_HORIZON),
+        None => Some(defaults.horizon),
     };
     let leader_velocity = match table.get("leader_velocity") {
         Some(n) => ctx.numbers("simulation.leader_velocity", n).and_then(|v| {
@@ -194,7 +185,7 @@ pub(crate) fn simulation(
                 None
             }
         }),
-        None => dimension.map(|n| vec![0.0; n]),
+        None => dimension.map(|_| defaults.leader_velocity.clone()),
     };
     let rtol = match table.get("rtol") {
         Some(n) => ctx.number_where(
@@ -204,11 +195,11 @@ pub(crate) fn simulation(
             |v| v > 0.0 && v < 1.0,
             None,
         ),
-        None => Some(DEFAULT_RTOL),
+        None => Some(defaults.rtol),
     };
     let offsets = match table.get("offsets") {
         Some(n) => super::offsets::read(ctx, n, dimension, agents),
-        None => Some(Vec::new()),
+        None => Some(defaults.offsets.clone()),
     };
     Some(SimulationSettings {
         horizon: horizon?,
@@ -313,21 +304,22 @@ pub(crate) fn design(ctx: &mut Ctx<'_>, node: &Node) -> Option<DesignSettings> {
     let table = ctx.table("design", node, "a table ([design])")?;
     let fields = ["free", "bounds", "min_margin", "transform_box", "objective"];
     ctx.check_fields("design", "in [design]", table, &fields);
+    let defaults = DesignSettings::default();
     let free = match table.get("free") {
         Some(n) => free(ctx, n),
-        None => Some(vec![GainKind::Leader, GainKind::Delayed]),
+        None => Some(defaults.free.clone()),
     };
     let bounds = match table.get("bounds") {
         Some(n) => bounds(ctx, n),
-        None => Some((0.0, 10.0)),
+        None => Some(defaults.bounds),
     };
     let min_margin = match table.get("min_margin") {
         Some(n) => ctx.number_where("design.min_margin", n, "> 0", |v| v > 0.0, None),
-        None => Some(1e-6),
+        None => Some(defaults.min_margin),
     };
     let transform_box = match table.get("transform_box") {
         Some(n) => ctx.number_where("design.transform_box", n, "> 0", |v| v > 0.0, None),
-        None => Some(10.0),
+        None => Some(defaults.transform_box),
     };
     let objectives = [
         ("coupling", DesignObjective::Coupling),
@@ -336,7 +328,7 @@ pub(crate) fn design(ctx: &mut Ctx<'_>, node: &Node) -> Option<DesignSettings> {
     ];
     let objective = match table.get("objective") {
         Some(n) => ctx.choice("design.objective", n, &objectives),
-        None => Some(DesignObjective::Coupling),
+        None => Some(defaults.objective),
     };
     Some(DesignSettings {
         free: free?,

@@ -207,6 +207,18 @@ pub enum Objective {
     Rate,
 }
 
+/// B of the transform box [-B, B]^q that `certify` searches and `design` designs over,
+/// unless `design.transform_box` says otherwise.
+pub const DEFAULT_TRANSFORM_BOX: f64 = 10.0;
+/// Default distance l_i of the unicycle's hand to its wheel axis, metres.
+pub const DEFAULT_HAND_OFFSET: f64 = 0.1;
+/// Default simulation horizon, seconds.
+pub const DEFAULT_HORIZON: f64 = 80.0;
+/// Default relative tolerance of the integrator.
+pub const DEFAULT_RTOL: f64 = 1e-8;
+
+/// `[certificate]`; the default is a global certificate in the 2-norm with the transform
+/// searched for the smallest gain gamma.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CertificateSettings {
     pub norm: Norm,
@@ -216,6 +228,18 @@ pub struct CertificateSettings {
     pub coupling_box: Option<f64>,
 }
 
+impl Default for CertificateSettings {
+    fn default() -> CertificateSettings {
+        CertificateSettings {
+            norm: Norm::Two,
+            transform: TransformChoice::Auto,
+            objective: Objective::Gain,
+            coupling_box: None,
+        }
+    }
+}
+
+/// `[simulation]`; [`SimulationSettings::default_for`] gives the defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimulationSettings {
     pub horizon: f64,
@@ -226,6 +250,19 @@ pub struct SimulationSettings {
     /// per listed agent, sorted by agent, at most one per agent; empty by default (the
     /// history starts at the desired formation).
     pub offsets: Vec<(usize, Vec<f64>)>,
+}
+
+impl SimulationSettings {
+    /// The defaults for agents of dimension n: 80 s with the leader at rest, rtol 1e-8, the
+    /// history at the desired formation.
+    pub fn default_for(dimension: usize) -> SimulationSettings {
+        SimulationSettings {
+            horizon: DEFAULT_HORIZON,
+            leader_velocity: vec![0.0; dimension],
+            rtol: DEFAULT_RTOL,
+            offsets: Vec::new(),
+        }
+    }
 }
 
 /// Which gain vectors `design` may change.
@@ -246,13 +283,28 @@ pub enum DesignObjective {
     Gain,
 }
 
+/// `[design]`; the default designs the leader and delayed gains in [0, 10] for the largest
+/// delayed coupling with a margin of at least 1e-6, transforms in [-10, 10]^q.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DesignSettings {
     pub free: Vec<GainKind>,
     pub bounds: (f64, f64),
     pub min_margin: f64,
+    /// B: transforms are searched in [-B, B]^q.
     pub transform_box: f64,
     pub objective: DesignObjective,
+}
+
+impl Default for DesignSettings {
+    fn default() -> DesignSettings {
+        DesignSettings {
+            free: vec![GainKind::Leader, GainKind::Delayed],
+            bounds: (0.0, 10.0),
+            min_margin: 1e-6,
+            transform_box: DEFAULT_TRANSFORM_BOX,
+            objective: DesignObjective::Coupling,
+        }
+    }
 }
 
 /// The typeface of the report's figures: DejaVu Sans, or Libertinus Serif to match a paper's

@@ -1,54 +1,16 @@
-//! The certificate as a value: verdict, evidence, and its JSON and human renderings.
+//! The certificate as a value: the verdict and every number the bound (5) uses, and its
+//! JSON (the `certify --json` contract).
 
-use super::evaluate::{positive, Evaluation, Problem};
+use super::evaluate::{Evaluation, Problem};
 use super::explicit::ExplicitCheck;
 use super::rate::lambda_lower;
 use super::search::{score_lower, SearchOutcome};
-use super::{gamma_upper, CertifyOptions};
+use super::verdict::{self, Evidence, C1};
+use super::{gamma_upper, CertifyOptions, Condition, Verdict};
 use crate::measure::MeasureError;
 use crate::network::{AgentClass, Network};
-use crate::numfmt::{self, Rounding};
-use crate::spec::{Objective, Spec, TransformChoice};
+use crate::spec::{Objective, Spec};
 use serde_json::{json, Value};
-use std::fmt::Write as _;
-
-/// Which condition of Proposition 1 failed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Condition {
-    C1,
-    C2,
-    C3,
-}
-
-impl Condition {
-    pub fn name(self) -> &'static str {
-        match self {
-            Condition::C1 => "C1",
-            Condition::C2 => "C2",
-            Condition::C3 => "C3",
-        }
-    }
-}
-
-/// Evidence of a failed condition.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Failure {
-    pub condition: Condition,
-    /// The first agent of the worst class in this instance, if the class occurs in it.
-    pub agent: Option<usize>,
-    pub class: Option<AgentClass>,
-    /// By how much the condition is violated (>= 0).
-    pub amount: f64,
-    pub message: String,
-}
-
-/// The outcome of a certification.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Verdict {
-    Certified,
-    NotCertified { failing: Failure },
-    Inconclusive { reason: String },
-}
 
 /// One condition in the JSON contract: `{ holds, value, worst_agent }`.
 #[derive(Clone, Debug, PartialEq)]
@@ -212,7 +174,7 @@ pub(super) struct Inputs<'a> {
     pub alpha: Vec<f64>,
     pub rigorous: Result<Evaluation, MeasureError>,
     pub approx: Option<Evaluation>,
-    pub c1: (bool, f64, bool),
+    pub c1: C1,
     pub explicit: Option<ExplicitCheck>,
     pub search: Option<SearchOutcome>,
     pub opts: &'a CertifyOptions,
@@ -238,10 +200,9 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
     let p = inp.problem;
     let instance = inp.net.classes();
     let first_of = |c: &AgentClass| instance.get(c).map(|info| info.first_agent);
-    let (c1_holds, c1_value, c1_decided) = inp.c1;
     let c1 = ConditionReport {
-        holds: c1_holds,
-        value: c1_value,
+        holds: inp.c1.holds(),
+        value: inp.c1.value(),
         worst_agent: None,
         worst_class: None,
     };
@@ -351,104 +312,20 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             headroom: None,
         }
     };
-    let ev = match &inp.rigorous {
-        Ok(e) => e,
-        Err(e) => {
-            return base(
-                Verdict::Inconclusive {
-                    reason: format!("a verified bound could not be computed: {e}"),
-                },
-                inp.approx.as_ref(),
-            )
-        }
-    };
-    let verdict = if !c1_decided {
-        Verdict::Inconclusive {
-            reason: format!(
-                "C1: psi(0) = 0 could not be decided in interval arithmetic (|psi(0)| <= {})",
-                numfmt::upper(c1_value)
-            ),
-        }
-    } else if !c1_holds {
-        Verdict::NotCertified {
-            failing: Failure {
-                condition: Condition::C1,
-                agent: None,
-                class: None,
-                amount: c1_value,
-                message: format!("C1 fails: psi(0) != 0 (|psi(0)| >= {}), so the desired formation is not an equilibrium of the couplings", numfmt::lower(c1_value)),
-            },
-        }
-    } else if !positive(ev.sigma_bar()) && !inp.c2_fixable {
-        let k = inp
-            .culprit
-            .and_then(|c| p.classes.iter().position(|x| *x == c))
-            .unwrap_or(ev.c2_worst);
-        let cl = p.classes[k];
-        let agent = first_of(&cl);
-        let value = ev.c2[k].value;
-        let why = if inp.culprit.is_some() {
-            format!(
-                "; no transform in [-{0}, {0}]^q makes it negative for this agent alone (proven)",
-                inp.opts.search.half_width
-            )
-        } else {
-            String::new()
-        };
-        Verdict::NotCertified {
-            failing: Failure {
-                condition: Condition::C2,
-                agent,
-                class: Some(cl),
-                amount: value,
-                message: format!(
-                    "C2 fails at {}: mu_{}(T_i A_bar_ii T_i^-1) + sum_j ||T_i A_bar_ij T_j^-1|| = {} >= 0, so no sigma_bar > 0 exists (exceeds by {}){why}",
-                    agent_text(agent, &cl), p.norm.as_str(), table_upper(value), table_upper(value)
-                ),
-            },
-        }
-    } else if !positive(ev.margin()) {
-        let cl = p.classes[ev.c3_worst];
-        let agent = first_of(&cl);
-        let approx_margin = inp.approx.as_ref().map_or(f64::NAN, |a| a.margin());
-        if approx_margin > 0.0 && approx_margin < 1e-12 * ev.sigma_bar().abs().max(1.0) {
-            Verdict::Inconclusive {
-                reason: format!("the margin sigma_bar - sigma_under ~ {approx_margin:e} is within rounding error of zero"),
-            }
-        } else {
-            Verdict::NotCertified {
-                failing: Failure {
-                    condition: Condition::C3,
-                    agent,
-                    class: Some(cl),
-                    amount: ev.sigma_under() - ev.sigma_bar(),
-                    message: format!(
-                        "C3 fails at {}: sum_j ||T_i B_bar_ij T_j^-1||_{} = {} >= sigma_bar = {} (exceeds by {}){}",
-                        agent_text(agent, &cl),
-                        p.norm.as_str(),
-                        table_upper(ev.sigma_under()),
-                        numfmt::format(ev.sigma_bar(), TABLE_DIGITS, Rounding::Down),
-                        numfmt::format(ev.sigma_under() - ev.sigma_bar(), TABLE_DIGITS, Rounding::Nearest),
-                        match (
-                            inp.c2_fixable,
-                            inp.search.as_ref().map(|o| o.complete && o.upper.is_none()),
-                        ) {
-                            (true, Some(true)) => {
-                                "; transforms that make C2 hold exist, but none leaves room for the delayed couplings (proven over the search box)"
-                            }
-                            (true, _) => {
-                                "; transforms that make C2 hold exist, but the search found none that leaves room for the delayed couplings (not proven that none exists)"
-                            }
-                            (false, _) => "",
-                        }
-                    ),
-                },
-            }
-        }
-    } else {
-        Verdict::Certified
-    };
-    let mut cert = base(verdict, Some(ev));
+    let verdict = verdict::decide(&Evidence {
+        problem: p,
+        rigorous: &inp.rigorous,
+        approx: inp.approx.as_ref(),
+        c1: inp.c1,
+        first_agent: &first_of,
+        half_width: inp.opts.search.half_width,
+        culprit: inp.culprit,
+        c2_fixable: inp.c2_fixable,
+        search_proved_none: inp.search.as_ref().map(|o| o.complete && o.upper.is_none()),
+    });
+    // Without rigorous bounds the certificate shows the floating-point estimates.
+    let ev = inp.rigorous.as_ref().ok().or(inp.approx.as_ref());
+    let mut cert = base(verdict, ev);
     // The condition's worst agent is the one the verdict names.
     if let Verdict::NotCertified { failing } = &cert.verdict {
         let named = ConditionReport {
@@ -468,38 +345,6 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         }
     }
     cert
-}
-
-/// Significant digits of the per-class C2_i / C3_i table and the verdict's values.
-const TABLE_DIGITS: usize = 7;
-
-/// An upper bound (a C2_i or C3_i value) as the table prints it: rounded up.
-fn table_upper(x: f64) -> String {
-    numfmt::format(x, TABLE_DIGITS, Rounding::Up)
-}
-
-/// The safe direction of a summary row of `render`: the lower bounds (sigma_bar, the margin,
-/// lambda_hat, delayed_scale) round down, every other row is an upper bound and rounds up.
-fn row_rounding(key: &str) -> Rounding {
-    match key {
-        "sigma_bar" | "margin" | "lambda_hat" | "delayed_scale" => Rounding::Down,
-        _ => Rounding::Up,
-    }
-}
-
-fn agent_text(agent: Option<usize>, cl: &AgentClass) -> String {
-    let lead = if cl.hears_leader {
-        "hears the leader"
-    } else {
-        "no leader link"
-    };
-    match agent {
-        Some(a) => format!("agent {a} (in-degree {}, {lead})", cl.in_degree),
-        None => format!(
-            "agents of in-degree {} ({lead}) in larger instances of the family",
-            cl.in_degree
-        ),
-    }
 }
 
 fn num(x: f64) -> Value {
@@ -598,183 +443,5 @@ impl Certificate {
         });
         self.headroom.iter().for_each(|h| h.add_json(&mut v));
         v
-    }
-
-    /// The human summary `certify` prints: a short table and the verdict.
-    pub fn render(&self, transform_choice: &TransformChoice) -> String {
-        let mut s = String::new();
-        let p = self.norm.as_str();
-        let _ = writeln!(s, "{}", self.name);
-        let _ = writeln!(
-            s,
-            "  {} agents ({}), q = {} layers, n = {}, tau_max = {} s, norm {}",
-            self.agents, self.topology, self.layers, self.dimension, self.tau_max, p
-        );
-        let domain = match self.coupling_box {
-            Some(b) => format!("|argument| <= {b} (local certificate)"),
-            None => "all of R (global certificate)".to_string(),
-        };
-        let _ = writeln!(
-            s,
-            "  coupling psi(x) = {}, slopes in {} over {}",
-            self.coupling,
-            numfmt::enclosure(self.slopes.0, self.slopes.1),
-            domain
-        );
-        let alphas = self
-            .transform
-            .iter()
-            .map(|a| format!("{a:.6}"))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let how = match (transform_choice, &self.search) {
-            (TransformChoice::Auto, Some(sr)) => {
-                let best = match sr.objective {
-                    Objective::Margin => self.margin,
-                    Objective::Gain => self.gamma.unwrap_or(f64::NAN),
-                    Objective::Rate => self.lambda_hat.unwrap_or(f64::NAN),
-                };
-                let rel = |g: f64| format!("{g:.1e}, {:.1e} relative", g / best.abs());
-                let gap = match sr.claim() {
-                    SearchClaim::ProvenOptimal { gap } => {
-                        format!("proven optimal within {}", rel(gap))
-                    }
-                    SearchClaim::GapOpen { gap } => format!(
-                        "best found; optimality gap {} not closed within {} boxes",
-                        rel(gap),
-                        sr.boxes
-                    ),
-                    SearchClaim::ProvenNone => {
-                        "proven: no transform in the box certifies".to_string()
-                    }
-                    SearchClaim::NotFound { exhausted: true } => format!(
-                        "no transform proven to certify; search budget ({} boxes) exhausted",
-                        sr.boxes
-                    ),
-                    SearchClaim::NotFound { exhausted: false } => {
-                        "no transform proven to certify; the best one found fails the rigorous check"
-                            .to_string()
-                    }
-                };
-                format!("searched over [-{0}, {0}]^q, {gap}", sr.half_width)
-            }
-            _ if self.layers == 0 => "q = 0: T_i = I".to_string(),
-            _ => "fixed".to_string(),
-        };
-        let _ = writeln!(s, "  transform alpha = ({alphas})  [{how}]");
-        let _ = writeln!(s);
-        let _ = writeln!(
-            s,
-            "  {:<28} {:>8} {:>14} {:>14}",
-            "class", "agents", "C2_i", "C3_i"
-        );
-        for c in &self.classes {
-            let name = format!(
-                "in-degree {}, {}",
-                c.class.in_degree,
-                if c.class.hears_leader {
-                    "leader"
-                } else {
-                    "no leader"
-                }
-            );
-            let _ = writeln!(
-                s,
-                "  {:<28} {:>8} {:>14} {:>14}",
-                name,
-                c.agents,
-                table_upper(c.c2),
-                table_upper(c.c3)
-            );
-        }
-        let _ = writeln!(s);
-        let row = |s: &mut String, k: &str, v: Option<f64>, note: &str| {
-            let v = v.map_or("-".to_string(), |v| {
-                numfmt::format(v, numfmt::TEXT_DIGITS, row_rounding(k))
-            });
-            let _ = writeln!(s, "  {k:<12} {v:>14}   {note}");
-        };
-        row(
-            &mut s,
-            "sigma_bar",
-            Some(self.sigma_bar),
-            "lower bound of -max_i C2_i",
-        );
-        row(
-            &mut s,
-            "sigma_under",
-            Some(self.sigma_under),
-            "upper bound of max_i C3_i",
-        );
-        row(
-            &mut s,
-            "margin",
-            Some(self.margin),
-            "sigma_bar - sigma_under, lower bound",
-        );
-        row(
-            &mut s,
-            "lambda_hat",
-            self.lambda_hat,
-            "convergence rate, lower bound",
-        );
-        row(
-            &mut s,
-            "kappa",
-            Some(self.kappa),
-            "||T||_G ||T^-1||_G, upper bound",
-        );
-        row(
-            &mut s,
-            "gamma",
-            self.gamma,
-            "kappa / margin: gain on max_i ||w_i||, upper bound",
-        );
-        if let Some(e) = &self.explicit {
-            let _ = writeln!(
-                s,
-                "  explicit check over all {} agents: max C2_i = {} (agent {}), max C3_i = {} (agent {})",
-                e.agents,
-                table_upper(e.c2_max),
-                e.c2_worst_agent,
-                table_upper(e.c3_max),
-                e.c3_worst_agent
-            );
-        }
-        let _ = writeln!(s);
-        match &self.verdict {
-            Verdict::Certified => {
-                let scope = if self.uniform_in_n {
-                    "for every number of agents in the family"
-                } else {
-                    "for this graph"
-                };
-                let local = if self.local {
-                    " (local: while every argument of psi stays within the coupling box)"
-                } else {
-                    ""
-                };
-                let _ = writeln!(
-                    s,
-                    "CERTIFIED {scope}{local}: C1-C3 hold with sigma_bar > sigma_under."
-                );
-            }
-            Verdict::NotCertified { failing } => {
-                let _ = writeln!(s, "NOT CERTIFIED: {}", failing.message);
-            }
-            Verdict::Inconclusive { reason } => {
-                let _ = writeln!(s, "INCONCLUSIVE: {reason}");
-            }
-        }
-        if let Some(text) = self.polynomial.sentence(self.layers) {
-            let head = if self.polynomial.rejects {
-                "Disturbances"
-            } else {
-                "NOT REJECTED"
-            };
-            let _ = writeln!(s, "{head}: {text}.");
-        }
-        s.extend(self.headroom.as_ref().map(|h| h.render()));
-        s
     }
 }

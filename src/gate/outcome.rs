@@ -1,0 +1,274 @@
+//! The results of `check` as values: which check, its status, what failed, and per instance
+//! the evidence; serialised as the `check --json` contract and read back by `merge`.
+
+use crate::sim::SweepRun;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde_json::Value;
+
+/// The checks of one instance, and the family's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Check {
+    /// C1-C3 per agent on the instance's explicit graph.
+    Certificate,
+    /// The per-agent maxima against the uniform certificate.
+    Uniform,
+    /// The simulation keeps the bound (5).
+    Bound,
+    /// No circle farther from the disturbance deviates more than a nearer one.
+    Amplification,
+    /// The same across every simulation of the family.
+    NonAmplification,
+}
+
+impl Check {
+    /// The name in the JSON, the text and the JUnit test case.
+    pub fn name(self) -> &'static str {
+        match self {
+            Check::Certificate => "certificate",
+            Check::Uniform => "uniform",
+            Check::Bound => "bound",
+            Check::Amplification => "amplification",
+            Check::NonAmplification => "non-amplification",
+        }
+    }
+}
+
+/// The outcome of one check.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Passed,
+    Failed,
+    /// Does not apply (the bound (5) of an uncertified spec, amplification off the circles).
+    Skipped,
+}
+
+/// What failed: JUnit's failure type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Failure {
+    C1,
+    C2,
+    C3,
+    /// A rigorous bound could not be computed, or C1 not decided.
+    #[serde(rename = "inconclusive")]
+    Inconclusive,
+    /// The per-agent maxima disagree with the uniform certificate.
+    #[serde(rename = "uniform")]
+    Uniform,
+    /// The simulation exceeds the bound (5), or it could not be checked.
+    #[serde(rename = "bound (5)")]
+    Bound5,
+    /// The spec is not certified, so the bound (5) does not apply.
+    #[serde(rename = "not certified")]
+    NotCertified,
+    /// The simulation failed.
+    #[serde(rename = "simulation")]
+    Simulation,
+    #[serde(rename = "amplification")]
+    Amplification,
+}
+
+impl Failure {
+    /// The JUnit failure type.
+    pub fn name(self) -> &'static str {
+        match self {
+            Failure::C1 => "C1",
+            Failure::C2 => "C2",
+            Failure::C3 => "C3",
+            Failure::Inconclusive => "inconclusive",
+            Failure::Uniform => "uniform",
+            Failure::Bound5 => "bound (5)",
+            Failure::NotCertified => "not certified",
+            Failure::Simulation => "simulation",
+            Failure::Amplification => "amplification",
+        }
+    }
+}
+
+/// One check of one instance (or of the family).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    pub check: Check,
+    pub status: Status,
+    /// What failed, for a failure (`""` in the JSON otherwise).
+    #[serde(rename = "type", with = "failure_or_empty")]
+    pub failure: Option<Failure>,
+    /// The numbers, in words.
+    pub message: String,
+}
+
+impl Outcome {
+    pub(super) fn passed(check: Check, message: String) -> Outcome {
+        Outcome {
+            check,
+            status: Status::Passed,
+            failure: None,
+            message,
+        }
+    }
+
+    pub(super) fn failed(check: Check, failure: Failure, message: String) -> Outcome {
+        Outcome {
+            check,
+            status: Status::Failed,
+            failure: Some(failure),
+            message,
+        }
+    }
+
+    pub(super) fn skipped(check: Check, message: String) -> Outcome {
+        Outcome {
+            check,
+            status: Status::Skipped,
+            failure: None,
+            message,
+        }
+    }
+}
+
+/// `Option<Failure>` as its name, or `""` for none.
+mod failure_or_empty {
+    use super::*;
+
+    pub fn serialize<S: Serializer>(v: &Option<Failure>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(f) => f.serialize(s),
+            None => s.serialize_str(""),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Failure>, D::Error> {
+        let text = String::deserialize(d)?;
+        if text.is_empty() {
+            return Ok(None);
+        }
+        Failure::deserialize(serde::de::value::StrDeserializer::<D::Error>::new(&text)).map(Some)
+    }
+}
+
+/// The checks of one instance.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Instance {
+    /// The number of circles; 0 for a topology that is not the circles family.
+    pub circles: usize,
+    pub agents: usize,
+    #[serde(rename = "checks")]
+    pub outcomes: Vec<Outcome>,
+    /// The numbers behind the outcomes (explicit check, bound tightness), as JSON.
+    #[serde(default)]
+    pub evidence: Value,
+    /// The sweep's record of the simulation (circles only; `None` when it failed).
+    pub run: Option<SweepRun>,
+}
+
+impl Instance {
+    /// `3 circles (66 agents)` or `66 agents`.
+    pub fn label(&self) -> String {
+        if self.circles > 0 {
+            let s = if self.circles == 1 { "" } else { "s" };
+            format!("{} circle{s} ({} agents)", self.circles, self.agents)
+        } else {
+            format!("{} agents", self.agents)
+        }
+    }
+
+    pub fn to_json(&self) -> Value {
+        serde_json::to_value(self).expect("internal: an instance serialises")
+    }
+
+    /// The inverse of [`Instance::to_json`]; the error names the missing or mistyped field.
+    pub fn from_json(v: &Value) -> Result<Instance, String> {
+        Instance::deserialize(v).map_err(|e| e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn outcomes_and_instances_round_trip_through_json() {
+        let i = Instance {
+            circles: 3,
+            agents: 66,
+            outcomes: vec![
+                Outcome::failed(
+                    Check::Certificate,
+                    Failure::C3,
+                    "C3 fails: 0.1 >= 0.01".into(),
+                ),
+                Outcome::skipped(Check::Bound, "does not apply".into()),
+            ],
+            evidence: json!({ "x": 0.1 + 0.2 }),
+            run: Some(SweepRun {
+                circles: 3,
+                agents: 66,
+                max_deviation_per_circle: vec![0.1 + 0.2, 1e-300, f64::INFINITY],
+                disturbed_circles: vec![1],
+                bound_holds: false,
+                resolution: Some(0.1 + 0.7),
+                steps: 7,
+                rhs_evaluations: 42,
+            }),
+        };
+        let text = serde_json::to_string(&i.to_json()).unwrap();
+        assert!(
+            text.contains(r#""type":"C3""#) && text.contains(r#""type":"""#),
+            "{text}"
+        );
+        assert!(
+            text.contains(r#""check":"certificate","status":"failed""#),
+            "{text}"
+        );
+        let back = Instance::from_json(&serde_json::from_str(&text).unwrap()).unwrap();
+        assert_eq!(back, i);
+    }
+
+    /// Every check and failure name is the one its serde form writes.
+    #[test]
+    fn names_are_the_json_names() {
+        let checks = [
+            Check::Certificate,
+            Check::Uniform,
+            Check::Bound,
+            Check::Amplification,
+            Check::NonAmplification,
+        ];
+        for c in checks {
+            assert_eq!(serde_json::to_value(c).unwrap(), json!(c.name()));
+        }
+        let failures = [
+            Failure::C1,
+            Failure::C2,
+            Failure::C3,
+            Failure::Inconclusive,
+            Failure::Uniform,
+            Failure::Bound5,
+            Failure::NotCertified,
+            Failure::Simulation,
+            Failure::Amplification,
+        ];
+        for f in failures {
+            assert_eq!(serde_json::to_value(f).unwrap(), json!(f.name()));
+        }
+    }
+
+    #[test]
+    fn a_malformed_outcome_names_what_is_wrong() {
+        let bad = json!({ "check": "bound", "status": "maybe", "type": "", "message": "" });
+        let e = serde_json::from_value::<Outcome>(bad)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("unknown variant `maybe`") && e.contains("passed"),
+            "{e}"
+        );
+        let bad = json!({ "check": "bound", "status": "failed", "type": "C4", "message": "" });
+        let e = serde_json::from_value::<Outcome>(bad)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown variant `C4`"), "{e}");
+    }
+}
