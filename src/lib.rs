@@ -7,13 +7,13 @@
 #![forbid(unsafe_code)]
 #![cfg_attr(not(test), deny(clippy::float_cmp))]
 
-pub mod bound;
 pub mod certify;
 pub mod cli;
 pub mod design;
 pub mod expr;
 pub mod gate;
 pub mod interval;
+pub mod jacobian;
 mod json;
 pub mod measure;
 pub mod network;

@@ -14,7 +14,7 @@ use serde_json::{json, Value};
 
 /// One condition in the JSON contract: `{ holds, value, worst_agent }`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ConditionReport {
+pub struct ConditionValue {
     pub holds: bool,
     pub value: f64,
     pub worst_agent: Option<usize>,
@@ -23,7 +23,7 @@ pub struct ConditionReport {
 
 /// C2_i and C3_i of one agent class.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ClassReport {
+pub struct ClassValues {
     pub class: AgentClass,
     /// Agents of this class in the instance (0 for a class only larger instances have).
     pub agents: usize,
@@ -34,9 +34,9 @@ pub struct ClassReport {
 
 /// How the transform was found.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SearchReport {
+pub struct SearchSummary {
     pub objective: Objective,
-    pub half_width: f64,
+    pub transform_box: f64,
     pub grid_points: usize,
     pub local_starts: usize,
     pub boxes: usize,
@@ -63,7 +63,7 @@ pub enum SearchClaim {
     NotFound { exhausted: bool },
 }
 
-impl SearchReport {
+impl SearchSummary {
     /// What the search proved, with the rigorous evaluation of the chosen transform behind
     /// `gap`.
     pub fn claim(&self) -> SearchClaim {
@@ -146,12 +146,12 @@ pub struct Certificate {
     pub coupling_box: Option<f64>,
     pub slopes: (f64, f64),
     pub tau_max: f64,
-    pub c1: ConditionReport,
-    pub c2: ConditionReport,
-    pub c3: ConditionReport,
-    pub classes: Vec<ClassReport>,
+    pub c1: ConditionValue,
+    pub c2: ConditionValue,
+    pub c3: ConditionValue,
+    pub classes: Vec<ClassValues>,
     pub explicit: Option<ExplicitCheck>,
-    pub search: Option<SearchReport>,
+    pub search: Option<SearchSummary>,
     pub coupling: String,
     pub topology: String,
     /// Whether the layers reject the spec's polynomial disturbances (independent of C1-C3).
@@ -200,7 +200,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
     let p = inp.problem;
     let instance = inp.net.classes();
     let first_of = |c: &AgentClass| instance.get(c).map(|info| info.first_agent);
-    let c1 = ConditionReport {
+    let c1 = ConditionValue {
         holds: inp.c1.holds(),
         value: inp.c1.value(),
         worst_agent: None,
@@ -213,9 +213,9 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         .as_ref()
         .ok()
         .and_then(|ev| score_lower(ev, inp.opts.objective, p.tau_max));
-    let search = inp.search.as_ref().map(|o| SearchReport {
+    let search = inp.search.as_ref().map(|o| SearchSummary {
         objective: inp.opts.objective,
-        half_width: inp.opts.search.half_width,
+        transform_box: inp.opts.search.transform_box,
         grid_points: o.grid_points,
         local_starts: o.local_starts,
         boxes: o.boxes,
@@ -235,7 +235,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         let certified = matches!(verdict, Verdict::Certified);
         let c2 = ev.map(|e| {
             let cl = p.classes[e.c2_worst];
-            ConditionReport {
+            ConditionValue {
                 holds: sb > 0.0,
                 value: e.c2_max(),
                 worst_agent: first_of(&cl),
@@ -244,14 +244,14 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         });
         let c3 = ev.map(|e| {
             let cl = p.classes[e.c3_worst];
-            ConditionReport {
+            ConditionValue {
                 holds: su < sb,
                 value: e.c3_max(),
                 worst_agent: first_of(&cl),
                 worst_class: Some(cl),
             }
         });
-        let empty = ConditionReport {
+        let empty = ConditionValue {
             holds: false,
             value: nan,
             worst_agent: None,
@@ -262,7 +262,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                 p.classes
                     .iter()
                     .enumerate()
-                    .map(|(k, cl)| ClassReport {
+                    .map(|(k, cl)| ClassValues {
                         class: *cl,
                         agents: instance.get(cl).map_or(0, |i| i.count),
                         first_agent: first_of(cl),
@@ -318,7 +318,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         approx: inp.approx.as_ref(),
         c1: inp.c1,
         first_agent: &first_of,
-        half_width: inp.opts.search.half_width,
+        transform_box: inp.opts.search.transform_box,
         culprit: inp.culprit,
         c2_fixable: inp.c2_fixable,
         search_proved_none: inp.search.as_ref().map(|o| o.complete && o.upper.is_none()),
@@ -328,7 +328,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
     let mut cert = base(verdict, ev);
     // The condition's worst agent is the one the verdict names.
     if let Verdict::NotCertified { failing } = &cert.verdict {
-        let named = ConditionReport {
+        let named = ConditionValue {
             holds: false,
             value: if failing.condition == Condition::C3 {
                 cert.c3.value
@@ -363,7 +363,7 @@ fn class_json(c: &AgentClass) -> Value {
     json!({ "hears_leader": c.hears_leader, "in_degree": c.in_degree })
 }
 
-fn cond_json(c: &ConditionReport) -> Value {
+fn cond_json(c: &ConditionValue) -> Value {
     json!({
         "holds": c.holds,
         "value": num(c.value),
@@ -433,7 +433,7 @@ impl Certificate {
             "explicit": self.explicit.as_ref().map(|e| e.to_json()),
             "search": self.search.as_ref().map(|s| json!({
                 "objective": objective(s.objective),
-                "box": [-s.half_width, s.half_width],
+                "box": [-s.transform_box, s.transform_box],
                 "grid_points": s.grid_points,
                 "local_starts": s.local_starts,
                 "boxes": s.boxes,

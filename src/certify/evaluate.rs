@@ -17,8 +17,8 @@
 //! Both are exact sups over all states (up to the rounding of the chosen mode).
 
 use super::transform::{t_inverse, t_inverse_first_row, t_matrix, t_times};
-use crate::bound::{a_ii, delayed_column, instant_column, Gains, SlopeVertices};
 use crate::interval::{add_down, add_up, max_nan, mul_down, mul_up, Interval};
+use crate::jacobian::{a_ii, delayed_column, instant_column, Gains, SlopeVertices};
 use crate::measure::{self, IMat, MeasureError};
 use crate::network::AgentClass;
 use crate::spec::Norm;
@@ -182,11 +182,11 @@ pub fn evaluate_with(
     };
     let (s_lo, s_hi) = (p.slopes.lo(), p.slopes.hi());
     let smag = p.slopes.mag();
-    let instant_free = p.gains.instant.iter().all(|&b| b == 0.0);
+    let instant_zero = p.gains.instant.iter().all(|&b| b == 0.0);
     // mu_p(T A_ii(S) T^-1); without instant gains it does not depend on S.
     let mut cache: Vec<(bool, Interval, f64)> = Vec::new();
     let mut mu_of = |leader: bool, s_sum: Interval| -> Result<f64, MeasureError> {
-        let key = if instant_free { Interval::ZERO } else { s_sum };
+        let key = if instant_zero { Interval::ZERO } else { s_sum };
         if let Some(&(_, _, v)) = cache.iter().find(|(l, s, _)| *l == leader && *s == key) {
             return Ok(v);
         }
@@ -200,7 +200,7 @@ pub fn evaluate_with(
     for class in &p.classes {
         let d = class.in_degree;
         let df = Interval::point(d as f64);
-        let row = if SlopeVertices::of(p.dimension, d, instant_free) == SlopeVertices::Endpoints {
+        let row = if SlopeVertices::of(p.dimension, d, instant_zero) == SlopeVertices::Endpoints {
             let lo = mu_of(class.hears_leader, df * Interval::point(s_lo))?;
             let hi = mu_of(class.hears_leader, df * Interval::point(s_hi))?;
             let diagonal = max_nan(lo, hi);

@@ -53,8 +53,8 @@ const MAX_STEPS: usize = 12;
 pub enum Scope {
     /// At the spec's fixed transform.
     Fixed,
-    /// Over every transform in [-half_width, half_width]^q.
-    Searched { half_width: f64 },
+    /// Over every transform in [-transform_box, transform_box]^q.
+    Searched { transform_box: f64 },
 }
 
 /// What is known about the largest certifying scale s*.
@@ -123,8 +123,8 @@ impl Headroom {
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
-            (Scope::Searched { half_width }, _) => {
-                format!(" at some transform in [-{half_width}, {half_width}]^q")
+            (Scope::Searched { transform_box }, _) => {
+                format!(" at some transform in [-{transform_box}, {transform_box}]^q")
             }
         };
         let text = match (self.status, self.scale) {
@@ -241,7 +241,7 @@ pub fn headroom(
     let scope = match (&opts.transform, q) {
         (TransformChoice::Fixed(_), _) | (TransformChoice::Auto, 0) => Scope::Fixed,
         (TransformChoice::Auto, _) => Scope::Searched {
-            half_width: opts.search.half_width,
+            transform_box: opts.search.transform_box,
         },
     };
     let none = |status: Status, transform: Vec<f64>| Headroom {
@@ -288,7 +288,7 @@ pub fn headroom(
     }
     let mut settings: SearchSettings = opts.search.clone();
     settings.objective = Objective::Margin;
-    let b = settings.half_width;
+    let b = settings.transform_box;
     // fl(hi c) differs from hi c by u |hi c| per component: see the module documentation.
     let rounding = add_up(1.0, mul_up(f64::EPSILON / 2.0, kappa_box(b, q)));
     let mut best = lower_at(&p, start).map(|lo| (lo, start.to_vec()));

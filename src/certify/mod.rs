@@ -7,7 +7,7 @@
 //! max_i sum_j ||T_i B_bar_ij T_j^-1||_p, and the verdict is `Certified` only when
 //! sigma_bar > sigma_under >= 0 holds for these bounds and C1 holds exactly.
 
-mod centered;
+mod centred;
 mod certificate;
 mod evaluate;
 mod explicit;
@@ -18,9 +18,9 @@ mod search;
 mod transform;
 mod verdict;
 
-pub use centered::upper as centred_upper;
+pub use centred::upper as centred_upper;
 pub use certificate::{
-    Certificate, ClassReport, ConditionReport, PolynomialCheck, SearchClaim, SearchReport,
+    Certificate, ClassValues, ConditionValue, PolynomialCheck, SearchClaim, SearchSummary,
 };
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
@@ -29,8 +29,8 @@ pub use search::{score, score_lower, search, Score, SearchOutcome, SearchSetting
 pub use transform::{t_inverse, t_matrix};
 pub use verdict::{Condition, Failure, Verdict, C1};
 
-use crate::bound::{coupling_slopes, BoundError, Gains};
 use crate::interval::{div_up, Interval};
+use crate::jacobian::{coupling_slopes, Gains, JacobianError};
 use crate::network::{family_classes, AgentClass, Network};
 use crate::spec::{Norm, Objective, Spec, TransformChoice};
 
@@ -60,7 +60,7 @@ impl CertifyOptions {
 #[derive(Debug, thiserror::Error)]
 pub enum CertifyError {
     #[error(transparent)]
-    Slopes(#[from] BoundError),
+    Slopes(#[from] JacobianError),
     #[error("certificate.transform has {given} values but the protocol has {layers} layers; give {layers} alphas")]
     TransformLength { given: usize, layers: usize },
 }

@@ -63,7 +63,7 @@ impl Certificate {
                             .to_string()
                     }
                 };
-                format!("searched over [-{0}, {0}]^q, {gap}", sr.half_width)
+                format!("searched over [-{0}, {0}]^q, {gap}", sr.transform_box)
             }
             _ if self.layers == 0 => "q = 0: T_i = I".to_string(),
             _ => "fixed".to_string(),

@@ -11,7 +11,7 @@
 //!
 //! Every step is deterministic: the parallel grid keeps its order and ties break by index.
 
-use super::centered;
+use super::centred;
 use super::evaluate::{evaluate_with, positive, Evaluation, Mode, Problem};
 use super::rate::{lambda_approx, lambda_lower, lambda_upper};
 use crate::interval::{div_down, max_nan, Interval};
@@ -117,7 +117,7 @@ pub fn score_lower(ev: &Evaluation, objective: Objective, tau: f64) -> Option<f6
 #[derive(Clone, Debug)]
 pub struct SearchSettings {
     /// B: alphas lie in [-B, B]^q.
-    pub half_width: f64,
+    pub transform_box: f64,
     pub objective: Objective,
     /// Relative optimality tolerance proven by the branch and bound.
     pub rel_tol: f64,
@@ -135,7 +135,7 @@ pub struct SearchSettings {
 impl SearchSettings {
     pub fn new(objective: Objective) -> SearchSettings {
         SearchSettings {
-            half_width: crate::spec::DEFAULT_TRANSFORM_BOX,
+            transform_box: crate::spec::DEFAULT_TRANSFORM_BOX,
             objective,
             rel_tol: 1e-6,
             max_boxes: 20_000,
@@ -186,7 +186,7 @@ fn box_upper(p: &Problem, b: &[Interval], objective: Objective) -> Score {
     if !naive.feasible {
         return naive;
     }
-    match centered::upper(p, b, objective) {
+    match centred::upper(p, b, objective) {
         Some((margin, _)) if margin <= 0.0 => Score {
             feasible: false,
             value: margin,
@@ -229,7 +229,7 @@ fn nelder_mead(
 ) -> (Vec<f64>, Score) {
     let solver = NelderMead {
         step,
-        half_width: Some(s.half_width),
+        half_width: Some(s.transform_box),
         x_tolerance: XTolerance::Relative(1e-11),
         f_tolerance: None,
         contraction: Contraction::OutsideOrInside,
@@ -283,7 +283,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
             complete: true,
         };
     }
-    let b = s.half_width;
+    let b = s.transform_box;
     let grid = Grid {
         points_per_axis: grid_size(q),
         dimension: q,

@@ -100,7 +100,7 @@ pub(super) struct Evidence<'a> {
     /// The first agent of a class in the instance, if it occurs in it.
     pub first_agent: &'a dyn Fn(&AgentClass) -> Option<usize>,
     /// B of the search box [-B, B]^q.
-    pub half_width: f64,
+    pub transform_box: f64,
     /// A class that fails C2 for every transform of the search box on its own.
     pub culprit: Option<AgentClass>,
     /// C2 fails at the best transform, but some transform makes C2 alone hold: the delayed
@@ -150,7 +150,7 @@ pub(super) fn decide(e: &Evidence<'_>) -> Verdict {
         let why = if e.culprit.is_some() {
             format!(
                 "; no transform in [-{0}, {0}]^q makes it negative for this agent alone (proven)",
-                e.half_width
+                e.transform_box
             )
         } else {
             String::new()

@@ -341,6 +341,6 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
         println!("{}", spec.name);
         print!("{}", sim.render());
     }
-    let ok = cert.certified() && matches!(&sim.bound, Ok(b) if b.holds);
+    let ok = cert.certified() && matches!(&sim.eq5, Ok(b) if b.holds);
     Ok(if ok { EXIT_OK } else { EXIT_FAIL })
 }

@@ -83,7 +83,7 @@ pub(super) fn run(a: ReportArgs) -> Result<u8> {
         a.out.display(),
         files.len()
     );
-    let ok = cert.certified() && matches!(&analysis.sim.bound, Ok(b) if b.holds);
+    let ok = cert.certified() && matches!(&analysis.sim.eq5, Ok(b) if b.holds);
     Ok(if ok { EXIT_OK } else { EXIT_FAIL })
 }
 

@@ -49,12 +49,12 @@ pub enum DesignError {
     Input(String),
     #[error("{0}")]
     Certify(#[from] CertifyError),
-    #[error("no gains in [{lo}, {hi}] reach sigma_bar - sigma_under >= {min_margin} at any transform searched in [-{box_}, {box_}]^{q} ({evaluations} transforms: a grid and local searches from its best points); widen design.bounds or design.transform_box, lower design.min_margin, or free more gain vectors")]
+    #[error("no gains in [{lo}, {hi}] reach sigma_bar - sigma_under >= {min_margin} at any transform searched in [-{transform_box}, {transform_box}]^{q} ({evaluations} transforms: a grid and local searches from its best points); widen design.bounds or design.transform_box, lower design.min_margin, or free more gain vectors")]
     Infeasible {
         lo: f64,
         hi: f64,
         min_margin: f64,
-        box_: f64,
+        transform_box: f64,
         q: usize,
         evaluations: usize,
     },
@@ -229,7 +229,7 @@ pub fn design(
         lo: st.bounds.0,
         hi: st.bounds.1,
         min_margin: st.min_margin,
-        box_: h,
+        transform_box: h,
         q,
         evaluations,
     };

@@ -13,8 +13,8 @@
 //! affine in the gains, so mu_p and the norms are convex in them: the design at fixed T is
 //! a convex program.
 
-use crate::bound::{Gains, SlopeVertices};
 use crate::certify::Problem;
+use crate::jacobian::{Gains, SlopeVertices};
 use crate::spec::{GainKind, Norm};
 
 /// An affine function of the design variables: `constant + coef . x`.

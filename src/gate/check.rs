@@ -102,7 +102,7 @@ fn check_one(
     ];
     let (bound, run, evidence_bound) = match simulate(spec, net, cert, opts, None) {
         Ok(sim) => {
-            let ev = match &sim.bound {
+            let ev = match &sim.eq5 {
                 Ok(b) => json!({
                     "holds": b.holds, "verdict": b.verdict.as_str(), "tightness": b.tightness,
                     "t": b.worst.0, "deviation": b.worst.1, "bound": b.worst.2,
@@ -110,13 +110,13 @@ fn check_one(
                 }),
                 Err(why) => json!({ "applicable": false, "reason": why.to_string() }),
             };
-            let outcome = match &sim.bound {
-                Ok(b) if b.verdict == crate::sim::BoundVerdict::Holds => Outcome::passed(Check::Bound, format!(
+            let outcome = match &sim.eq5 {
+                Ok(b) if b.verdict == crate::sim::Eq5Verdict::Holds => Outcome::passed(Check::Bound, format!(
                         "max_i |x_i - x_i*|_{p} / bound (5) <= {} over [0, {} s] (largest at t = {} s), beyond the integration allowance",
                         numfmt::format(b.tightness, 4, Rounding::Up), sim.horizon, b.worst.0, p = cert.norm.as_str()
                     ),
                 ),
-                Ok(b) if b.verdict == crate::sim::BoundVerdict::BelowResolution => Outcome::passed(Check::Bound, format!(
+                Ok(b) if b.verdict == crate::sim::Eq5Verdict::BelowResolution => Outcome::passed(Check::Bound, format!(
                         "the bound (5) is nowhere exceeded by more than the integration allowance over [0, {} s]; at t = {} s the deviation {} and the bound {} differ by less than the allowance {}: below the integrator's resolution",
                         sim.horizon, b.worst.0,
                         numfmt::format(b.worst.1, 4, Rounding::Nearest),

@@ -23,16 +23,16 @@
 //! nalgebra and faer are used only inside this module.
 
 mod approx;
-mod bounds;
 mod eig;
 mod imat;
 pub mod reduced;
+mod rigorous;
 mod verify;
 
 pub use approx::{mu_approx, norm_approx};
-pub use bounds::{mu_lower, mu_upper, norm_lower, norm_upper, vec_norm_lower, vec_norm_upper};
 pub use imat::{IMat, Mat};
 pub use reduced::{ReducedBuilder, ReducedMatrix, RowBound};
+pub use rigorous::{mu_lower, mu_upper, norm_lower, norm_upper, vec_norm_lower, vec_norm_upper};
 
 /// An approximate unit eigenvector for the largest eigenvalue of the symmetric part
 /// (M + M^T)/2 of the square matrix `m`: a direction v in which v^T M v / v^T v is close to

@@ -216,7 +216,7 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
         "bound" => {
             let tight = a
                 .sim
-                .bound
+                .eq5
                 .as_ref()
                 .map(|b| simulated(b.tightness))
                 .unwrap_or_else(|_| "—".into());
@@ -228,12 +228,12 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                      integration allowance (grey, the integrator's resolution) and ended where \
                      it falls below. {}",
                     norm_sub(a.cert.norm),
-                    match &a.sim.bound {
-                        Ok(b) if b.verdict == crate::sim::BoundVerdict::Holds => format!(
+                    match &a.sim.eq5 {
+                        Ok(b) if b.verdict == crate::sim::Eq5Verdict::Holds => format!(
                             "The simulation stays below the bound beyond the integration \
                              allowance; the largest ratio of the two is {tight}."
                         ),
-                        Ok(b) if b.verdict == crate::sim::BoundVerdict::BelowResolution => format!(
+                        Ok(b) if b.verdict == crate::sim::Eq5Verdict::BelowResolution => format!(
                             "The simulation never exceeds the bound by more than the \
                              integration allowance; at t = {} s the two differ by less than \
                              the allowance {} (below the integrator's resolution).",
@@ -515,7 +515,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
             })
         })
         .collect();
-    let cond = |name: &str, r: &crate::certify::ConditionReport, what: &str| {
+    let cond = |name: &str, r: &crate::certify::ConditionValue, what: &str| {
         json!({
             "name": name,
             "holds": r.holds,
@@ -557,7 +557,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         };
         format!(
             "searched over [−{0}, {0}]{1} ({2} grid points, {3} boxes): {how}",
-            plain(s.half_width),
+            plain(s.transform_box),
             superscript(c.layers),
             s.grid_points,
             s.boxes
@@ -575,7 +575,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         })
     });
     let (who, p) = peak(a);
-    let bound = match &a.sim.bound {
+    let bound = match &a.sim.eq5 {
         Ok(b) => json!({ "applicable": true, "holds": b.holds, "verdict": b.verdict.as_str(),
                          "h_x": up(b.terms.h_x), "h_zeta": up(b.terms.h_zeta), "w": up(b.terms.residual),
                          "allowance": Quantity::SimulatedBound.text(b.allowance),

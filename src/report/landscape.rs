@@ -125,7 +125,7 @@ pub fn landscape(
         return Ok(None);
     }
     let (p, _) = certify::problem(spec, net, cert.norm)?;
-    let h = cert.search.as_ref().map_or(FIXED_BOX, |s| s.half_width);
+    let h = cert.search.as_ref().map_or(FIXED_BOX, |s| s.transform_box);
     let opt = cert.transform.clone();
     let (kind, axes) = if q == 2 {
         let coarse = linspace(-h, h, COARSE.0);

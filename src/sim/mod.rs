@@ -1,22 +1,20 @@
 //! Simulation of the delayed closed loop: the delay-differential integrator, the closed-loop
 //! models, and the check of the bound (5) along the trajectory.
 
-pub mod bound5;
 pub mod dde;
+pub mod eq5;
 pub mod model;
 mod output;
 mod run;
 mod sweep;
-mod system;
 
 pub use dde::{
-    integrate, longest_horizon, time_resolution, DdeSettings, Integrator, Observer, SimError,
-    Stats, StepView, DELAY_SPAN,
+    integrate, longest_horizon, time_resolution, DdeSettings, DdeSystem, Integrator, Observer,
+    SimError, Stats, StepView, DELAY_SPAN,
 };
 pub use model::{ClosedLoop, ModelError, ModelOptions};
-pub use run::{simulate, BoundCheck, BoundVerdict, RunError, SimOptions, Simulation, Trajectory};
+pub use run::{simulate, Eq5Check, Eq5Verdict, RunError, SimOptions, Simulation, Trajectory};
 pub use sweep::{
     conclude, instance, simulate_instances, sweep, Amplification, Sweep, SweepError, SweepRun,
     ABS_TOL, REL_TOL,
 };
-pub use system::DdeSystem;

@@ -1,7 +1,7 @@
 //! Simulation and sweep results as JSON, human text and CSV (returned as values; the CLI
 //! writes them).
 
-use super::run::{BoundVerdict, Simulation};
+use super::run::{Eq5Verdict, Simulation};
 use super::sweep::{Amplification, Sweep, SweepRun};
 use serde::Deserialize;
 use serde_json::{json, Value};
@@ -42,7 +42,7 @@ fn num(x: f64) -> Value {
 impl Simulation {
     /// The object of `simulate --json` (DESIGN.md contract plus evidence).
     pub fn to_json(&self) -> Value {
-        let bound = match &self.bound {
+        let bound = match &self.eq5 {
             Ok(b) => json!({
                 "applicable": true,
                 "holds": b.holds,
@@ -137,8 +137,8 @@ impl Simulation {
                 if inside { "stayed inside" } else { "LEFT" }
             );
         }
-        match &self.bound {
-            Ok(b) if b.verdict == BoundVerdict::Holds && b.tightness == 0.0 => {
+        match &self.eq5 {
+            Ok(b) if b.verdict == Eq5Verdict::Holds && b.tightness == 0.0 => {
                 let _ = writeln!(
                     s,
                     "BOUND (5) HOLDS: deviation + integration allowance <= bound at every \
@@ -146,7 +146,7 @@ impl Simulation {
                      integrator's resolution)"
                 );
             }
-            Ok(b) if b.verdict == BoundVerdict::Holds => {
+            Ok(b) if b.verdict == Eq5Verdict::Holds => {
                 let _ = writeln!(
                     s,
                     "BOUND (5) HOLDS: max deviation / bound <= {} (largest at t = {:.3} s), \
@@ -155,7 +155,7 @@ impl Simulation {
                     b.worst.0
                 );
             }
-            Ok(b) if b.verdict == BoundVerdict::BelowResolution => {
+            Ok(b) if b.verdict == Eq5Verdict::BelowResolution => {
                 let _ = writeln!(
                     s,
                     "BOUND (5) NOT VIOLATED, to the integrator's resolution: at t = {:.4} s the \

@@ -35,8 +35,8 @@
 //! Without C1-C3 there is no contraction to damp the errors, so no allowance: the deviations
 //! of an uncertified run are printed without a resolution.
 
-use super::bound5::{terms, BoundTerms, DisturbanceTerms, NotApplicable};
 use super::dde::{integrate, DdeSettings, Observer, SimError, StepView};
+use super::eq5::{terms, BoundTerms, DisturbanceTerms, NotApplicable};
 use super::model::{ClosedLoop, ModelError, ModelOptions};
 use crate::certify::Certificate;
 use crate::interval::{add_up, sub_down};
@@ -85,7 +85,7 @@ impl SimOptions {
 /// What the comparison of the simulated deviation with the bound (5) shows, given the
 /// integration allowance A(t) (module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BoundVerdict {
+pub enum Eq5Verdict {
     /// deviation + A <= bound at every time checked: the bound holds beyond integration error.
     Holds,
     /// Never violated beyond integration error, but somewhere |deviation - bound| is within
@@ -97,13 +97,13 @@ pub enum BoundVerdict {
     Violated,
 }
 
-impl BoundVerdict {
+impl Eq5Verdict {
     /// `holds`, `below-resolution` or `violated` (the JSON `bound.verdict`).
     pub fn as_str(self) -> &'static str {
         match self {
-            BoundVerdict::Holds => "holds",
-            BoundVerdict::BelowResolution => "below-resolution",
-            BoundVerdict::Violated => "violated",
+            Eq5Verdict::Holds => "holds",
+            Eq5Verdict::BelowResolution => "below-resolution",
+            Eq5Verdict::Violated => "violated",
         }
     }
 }
@@ -111,8 +111,8 @@ impl BoundVerdict {
 /// The check of the bound (5) along the simulation. It is evaluated at every step's samples
 /// and end and at the located peak of the agent largest in each step, each at its own time.
 #[derive(Clone, Debug, PartialEq)]
-pub struct BoundCheck {
-    pub verdict: BoundVerdict,
+pub struct Eq5Check {
+    pub verdict: Eq5Verdict,
     /// Not violated: the verdict is `Holds` or `BelowResolution` (the JSON `bound.holds`).
     pub holds: bool,
     /// max over the times checked of deviation(t) / bound(t), deviation = max_i |x_i - x_i*|_p,
@@ -159,7 +159,7 @@ pub struct Simulation {
     /// the true sup to within this. `None` without C1-C3.
     pub max_allowance: Option<f64>,
     /// The check of (5), or why it does not apply.
-    pub bound: Result<BoundCheck, NotApplicable>,
+    pub eq5: Result<Eq5Check, NotApplicable>,
     /// For a local certificate: whether every argument of psi stayed in the coupling box.
     pub stayed_in_box: Option<bool>,
     pub steps: usize,
@@ -229,23 +229,23 @@ impl Judge {
         }
     }
 
-    fn conclude(&self, terms: BoundTerms) -> BoundCheck {
+    fn conclude(&self, terms: BoundTerms) -> Eq5Check {
         let tightness = self.worst.map_or(0.0, |w| w.0);
         let (verdict, (t, dev, bound, allowance)) = if let Some(v) = self.violation {
-            (BoundVerdict::Violated, v)
+            (Eq5Verdict::Violated, v)
         } else if let Some(u) = self.unresolved {
-            (BoundVerdict::BelowResolution, (u.1, u.2, u.3, u.4))
+            (Eq5Verdict::BelowResolution, (u.1, u.2, u.3, u.4))
         } else if let Some(w) = self.worst {
-            (BoundVerdict::Holds, (w.1, w.2, w.3, w.4))
+            (Eq5Verdict::Holds, (w.1, w.2, w.3, w.4))
         } else {
             (
-                BoundVerdict::Holds,
+                Eq5Verdict::Holds,
                 self.first.unwrap_or((0.0, 0.0, terms.at(0.0), 0.0)),
             )
         };
-        BoundCheck {
+        Eq5Check {
             verdict,
-            holds: verdict != BoundVerdict::Violated,
+            holds: verdict != Eq5Verdict::Violated,
             tightness,
             worst: (t, dev, bound),
             allowance,
@@ -614,7 +614,7 @@ pub fn simulate(
         .map(|(_, v)| {
             crate::measure::vec_norm_upper(
                 &v.iter()
-                    .map(|&x| super::bound5::written(x))
+                    .map(|&x| super::eq5::written(x))
                     .collect::<Vec<_>>(),
                 cert.norm,
             )
@@ -726,7 +726,7 @@ pub fn simulate(
         final_deviation: rec.final_dev,
         final_allowance,
         max_allowance,
-        bound,
+        eq5: bound,
         stayed_in_box: spec.certificate.coupling_box.map(|_| !rec.left_box),
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,

@@ -69,7 +69,7 @@ impl SweepRun {
             agents: sim.agents,
             max_deviation_per_circle: per_circle,
             disturbed_circles: disturbed,
-            bound_holds: matches!(&sim.bound, Ok(b) if b.holds),
+            bound_holds: matches!(&sim.eq5, Ok(b) if b.holds),
             resolution: sim.max_allowance,
             steps: sim.steps,
             rhs_evaluations: sim.rhs_evaluations,

@@ -3,8 +3,8 @@
 //! ones the spec wrote (decimals enclosed, not rounded to the nearest double).
 
 use assert_cmd::Command;
-use scalecert::bound::GainVector;
 use scalecert::certify::{certify, problem, CertifyOptions};
+use scalecert::jacobian::GainVector;
 use scalecert::network::Network;
 use scalecert::spec::{self, Norm};
 

@@ -100,7 +100,12 @@ fn seed_delayed_scale_agrees_with_an_independent_maximisation_of_the_ratio() {
     let (certified, h) = measure(&spec);
     assert!(certified);
     assert_eq!(h.status, Status::Tight);
-    assert_eq!(h.scope, Scope::Searched { half_width: 10.0 });
+    assert_eq!(
+        h.scope,
+        Scope::Searched {
+            transform_box: 10.0
+        }
+    );
     let s = h.scale.expect("a scale");
     let upper = h.upper.expect("a proven upper end");
     // The library's bracket [s, upper] is proven to hold s* and to be 1e-6 wide; the

@@ -8,9 +8,9 @@
 
 use crate::common::reference::{Model, P};
 use proptest::prelude::*;
-use scalecert::bound::Gains;
 use scalecert::certify::{evaluate, Mode, Problem};
 use scalecert::interval::Interval;
+use scalecert::jacobian::Gains;
 use scalecert::network::AgentClass;
 use scalecert::spec::Norm;
 

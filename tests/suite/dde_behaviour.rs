@@ -5,8 +5,8 @@
 use std::ops::ControlFlow;
 use std::sync::atomic::AtomicBool;
 
+use scalecert::sim::dde::DdeSystem;
 use scalecert::sim::dde::{integrate, DdeSettings, SimError, StepView};
-use scalecert::sim::DdeSystem;
 
 use crate::dde_support::Scalar;
 
@@ -36,8 +36,8 @@ impl DdeSystem for Oscillators {
     fn delayed_components(&self) -> &[usize] {
         &self.delayed
     }
-    fn delay(&self, _t: f64) -> f64 {
-        self.tau
+    fn delays(&self, _t: f64, out: &mut [f64]) {
+        out[0] = self.tau;
     }
     fn max_delay(&self) -> f64 {
         self.tau
@@ -315,8 +315,8 @@ fn finite_time_blow_up_stops_with_an_error_near_the_singularity() {
         fn delayed_components(&self) -> &[usize] {
             &[]
         }
-        fn delay(&self, _t: f64) -> f64 {
-            0.0
+        fn delays(&self, _t: f64, out: &mut [f64]) {
+            out[0] = 0.0;
         }
         fn max_delay(&self) -> f64 {
             0.0

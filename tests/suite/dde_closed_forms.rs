@@ -4,8 +4,8 @@
 
 use std::ops::ControlFlow;
 
+use scalecert::sim::dde::DdeSystem;
 use scalecert::sim::dde::{integrate, DdeSettings, StepView};
-use scalecert::sim::DdeSystem;
 
 use crate::dde_support::Scalar;
 
@@ -212,9 +212,6 @@ impl DdeSystem for TwoDelays {
     }
     fn delayed_components(&self) -> &[usize] {
         &[0]
-    }
-    fn delay(&self, _t: f64) -> f64 {
-        unreachable!("a system with several delays is asked for `delays`")
     }
     fn delay_count(&self) -> usize {
         2

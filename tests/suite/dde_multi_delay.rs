@@ -3,8 +3,8 @@
 
 use std::ops::ControlFlow;
 
+use scalecert::sim::dde::DdeSystem;
 use scalecert::sim::dde::{integrate, DdeSettings, Integrator, StepView};
-use scalecert::sim::DdeSystem;
 
 use crate::dde_support::Scalar;
 
@@ -20,9 +20,6 @@ impl DdeSystem for Constant {
     }
     fn delayed_components(&self) -> &[usize] {
         &[0]
-    }
-    fn delay(&self, _t: f64) -> f64 {
-        unreachable!("a system with several delays is asked for `delays`")
     }
     fn delay_count(&self) -> usize {
         self.taus.len()
@@ -219,9 +216,6 @@ impl DdeSystem for TwoVarying {
     fn delayed_components(&self) -> &[usize] {
         &[0]
     }
-    fn delay(&self, t: f64) -> f64 {
-        tau_1(t)
-    }
     fn delay_count(&self) -> usize {
         2
     }
@@ -293,9 +287,6 @@ fn a_short_second_delay_triggers_the_iteration_inside_the_step() {
         fn delayed_components(&self) -> &[usize] {
             &[0]
         }
-        fn delay(&self, _t: f64) -> f64 {
-            1.0
-        }
         fn delay_count(&self) -> usize {
             2
         }
@@ -342,9 +333,6 @@ fn a_second_delay_out_of_range_and_no_delay_at_all_are_named_in_the_message() {
         }
         fn delayed_components(&self) -> &[usize] {
             &[0]
-        }
-        fn delay(&self, _t: f64) -> f64 {
-            0.5
         }
         fn delay_count(&self) -> usize {
             self.0.delay_count()

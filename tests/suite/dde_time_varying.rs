@@ -3,8 +3,8 @@
 
 use std::ops::ControlFlow;
 
+use scalecert::sim::dde::DdeSystem;
 use scalecert::sim::dde::{integrate, DdeSettings, Integrator, StepView};
-use scalecert::sim::DdeSystem;
 
 /// y_0 = cos t (not delayed), y_1 = sin t (delayed), tau(t) = 0.5 + 0.25 sin t:
 /// y_0' = -sin t + (z - sin(t - tau)),
@@ -23,8 +23,8 @@ impl DdeSystem for Manufactured {
     fn delayed_components(&self) -> &[usize] {
         &[1]
     }
-    fn delay(&self, t: f64) -> f64 {
-        tau(t)
+    fn delays(&self, t: f64, out: &mut [f64]) {
+        out[0] = tau(t);
     }
     fn max_delay(&self) -> f64 {
         0.75

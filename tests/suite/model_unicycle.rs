@@ -3,7 +3,7 @@
 //! from the unicycle's rhs equals v_l + e_i' of the hand-position rhs, and the layers agree.
 
 use crate::model_support::*;
-use scalecert::sim::DdeSystem;
+use scalecert::sim::dde::DdeSystem;
 use scalecert::spec::AgentModel;
 
 fn unicycle_spec(hand_offset: f64) -> String {

@@ -148,7 +148,7 @@ proptest! {
         let v: f64 = text.parse().expect("a decimal");
         prop_assume!(v.is_finite());
         let (decimal, _) = exact(&text);
-        let e = scalecert::sim::bound5::written(v);
+        let e = scalecert::sim::eq5::written(v);
         prop_assert!(rat(e.lo()) <= decimal && decimal <= rat(e.hi()), "{text}: {e:?}");
     }
 }

@@ -399,7 +399,7 @@ fn bound_figure_and_the_recorded_p_norm_deviation() {
     assert_eq!(tr.max_norm.len(), tr.times.len());
     // p = 2: max_norm is the row maximum of the |x_i - x_i*|_2 columns, computed the same
     // way on the same state, so equal to rounding.
-    let terms = &sim.bound.as_ref().unwrap().terms;
+    let terms = &sim.eq5.as_ref().unwrap().terms;
     for (r, &t) in tr.times.iter().enumerate() {
         let row = &tr.deviations[r * sim.agents..(r + 1) * sim.agents];
         let m = row.iter().fold(0.0_f64, |a, &b| a.max(b));

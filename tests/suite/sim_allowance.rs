@@ -4,7 +4,7 @@
 
 use scalecert::certify::Certificate;
 use scalecert::network::Network;
-use scalecert::sim::{simulate, BoundVerdict, SimOptions, Simulation};
+use scalecert::sim::{simulate, Eq5Verdict, SimOptions, Simulation};
 use scalecert::spec::Spec;
 
 use crate::common::examples::certified as load;
@@ -15,8 +15,8 @@ fn run(spec: &Spec, net: &Network, cert: &Certificate) -> Simulation {
 
 /// The verdict, and that a violation is resolved: deviation - allowance > bound there.
 fn assert_violated(sim: &Simulation, what: &str) {
-    let b = sim.bound.as_ref().expect("bound applies");
-    assert_eq!(b.verdict, BoundVerdict::Violated, "{what}: {b:?}");
+    let b = sim.eq5.as_ref().expect("bound applies");
+    assert_eq!(b.verdict, Eq5Verdict::Violated, "{what}: {b:?}");
     assert!(!b.holds, "{what}");
     let (_, dev, bound) = b.worst;
     assert!(dev - b.allowance > bound, "{what}: {b:?}");
@@ -31,8 +31,8 @@ fn assert_violated(sim: &Simulation, what: &str) {
 fn the_seed_keeps_its_bound_over_the_transient() {
     let (spec, net, cert) = load("examples/seed.toml", &["simulation.horizon=20"]);
     let sim = run(&spec, &net, &cert);
-    let b = sim.bound.as_ref().expect("bound applies");
-    assert_eq!(b.verdict, BoundVerdict::Holds, "{b:?}");
+    let b = sim.eq5.as_ref().expect("bound applies");
+    assert_eq!(b.verdict, Eq5Verdict::Holds, "{b:?}");
 }
 
 // Measured on the seed as bundled (at formation at t <= 0, the residual drives it): its
@@ -64,8 +64,8 @@ fn kappa_ten_times_too_small_is_a_violation_of_the_displaced_seed() {
         ],
     );
     let sim = run(&spec, &net, &cert);
-    let b = sim.bound.as_ref().expect("bound applies");
-    assert_eq!(b.verdict, BoundVerdict::Holds, "true constants: {b:?}");
+    let b = sim.eq5.as_ref().expect("bound applies");
+    assert_eq!(b.verdict, Eq5Verdict::Holds, "true constants: {b:?}");
     let mut wrong = cert.clone();
     wrong.kappa /= 10.0;
     assert_violated(&run(&spec, &net, &wrong), "kappa / 10, 10 m offset");
@@ -82,8 +82,8 @@ fn kappa_and_gamma_ten_times_too_small_are_a_violation_of_the_displaced_seed() {
     );
     let sim = run(&spec, &net, &cert);
     assert_eq!(
-        sim.bound.as_ref().expect("bound applies").verdict,
-        BoundVerdict::Holds
+        sim.eq5.as_ref().expect("bound applies").verdict,
+        Eq5Verdict::Holds
     );
     let mut wrong = cert.clone();
     wrong.kappa /= 10.0;
@@ -124,7 +124,7 @@ fn an_uncertified_run_has_no_allowance_to_hide_behind() {
         ],
     );
     let sim = run(&spec, &net, &cert);
-    assert!(sim.bound.is_err());
+    assert!(sim.eq5.is_err());
     assert_eq!(sim.final_allowance, None);
     assert_eq!(sim.max_allowance, None);
     assert!(sim.render().contains("no integration allowance"));

@@ -58,7 +58,7 @@ fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
         "final deviation {}",
         sim.final_deviation
     );
-    let bound = sim.bound.as_ref().expect("bound applies");
+    let bound = sim.eq5.as_ref().expect("bound applies");
     assert!(bound.holds, "bound violated: {:?}", bound.worst);
     assert!(bound.tightness > 0.0 && bound.tightness <= 1.0);
     // Fig. 3's shape: the maxima decrease away from the disturbed circle.
@@ -178,7 +178,7 @@ fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
     let (spec, net, cert) = load("examples/seed.toml", &["topology.circles=2", quad]);
     let sim = run(&spec, &net, &cert, 1e-8);
     assert!(
-        sim.bound.is_err(),
+        sim.eq5.is_err(),
         "(5) must not apply to a degree-2 disturbance with q = 2"
     );
     assert!(
@@ -194,7 +194,7 @@ fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
         "q = 3 rejects t^2: {}",
         sim.final_deviation
     );
-    assert!(sim.bound.as_ref().is_ok_and(|b| b.holds));
+    assert!(sim.eq5.as_ref().is_ok_and(|b| b.holds));
 }
 
 #[test]
@@ -240,7 +240,7 @@ fn an_initial_offset_decays_below_the_bound_with_its_history_term() {
         ],
     );
     let sim = run(&spec, &net, &cert, 1e-8);
-    let b = sim.bound.as_ref().expect("bound applies");
+    let b = sim.eq5.as_ref().expect("bound applies");
     assert!(
         b.terms.history >= 0.1 && b.terms.history <= 0.1 * (1.0 + 1e-15),
         "{}",

@@ -33,7 +33,7 @@ struct Data {
 /// recorded.
 pub fn bound_figure(sim: &Simulation, width: Width) -> Result<Figure, FigureError> {
     let check = sim
-        .bound
+        .eq5
         .as_ref()
         .map_err(|why| FigureError::Data(format!("no bound to draw: {why}")))?;
     let tr = sim

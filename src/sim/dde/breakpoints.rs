@@ -1,6 +1,6 @@
 //! Where derivative discontinuities sit: propagated from t0 along the delays.
 
-use crate::sim::DdeSystem;
+use super::DdeSystem;
 
 /// Levels of propagated discontinuities tracked: at level k the jump is in y^(k), and past
 /// the order 5 of the method it no longer affects the error.

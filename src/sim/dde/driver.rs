@@ -3,8 +3,8 @@
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use super::DdeSystem;
 use super::{DdeSettings, Integrator, SimError, Stats, StepView};
-use crate::sim::DdeSystem;
 
 /// Receives the initial state and every accepted step (e.g. to record a trajectory or track
 /// a maximum deviation). Any `FnMut(&StepView) -> ControlFlow<()>` is an observer.

@@ -115,7 +115,7 @@ pub struct Stats {
     pub steps: usize,
     /// Rejected step attempts.
     pub rejected_steps: usize,
-    /// Calls of [`DdeSystem::rhs`](crate::sim::DdeSystem::rhs).
+    /// Calls of [`DdeSystem::rhs`](super::DdeSystem::rhs).
     pub rhs_evaluations: usize,
     /// Largest number of accepted steps held in the history ring at once.
     pub history_peak_steps: usize,

@@ -5,8 +5,8 @@ use super::controller::{error_norm, initial_step, Controller};
 use super::history::History;
 use super::settings::{longest_horizon, time_resolution, DELAY_SPAN};
 use super::tableau::{dense_coefficients, A, C, E};
+use super::DdeSystem;
 use super::{DdeSettings, SimError, Stats, StepView};
-use crate::sim::DdeSystem;
 
 /// From which side a stage reads the delayed value when s = t - tau(t) falls on t0, where
 /// phi may jump (phi(t0-) != phi(t0) = y(t0)).

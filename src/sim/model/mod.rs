@@ -381,6 +381,16 @@ impl ClosedLoop {
     }
 }
 
+impl ClosedLoop {
+    /// tau(t), in [0, tau_max]: the closed loop has one delay.
+    pub fn delay(&self, t: f64) -> f64 {
+        match &self.delay {
+            DelayFn::Constant(v) => *v,
+            DelayFn::Varying { tau, max } => tau.eval(0.0, t).clamp(0.0, *max),
+        }
+    }
+}
+
 impl DdeSystem for ClosedLoop {
     fn dim(&self) -> usize {
         self.agents * self.block
@@ -390,11 +400,8 @@ impl DdeSystem for ClosedLoop {
         &self.delayed
     }
 
-    fn delay(&self, t: f64) -> f64 {
-        match &self.delay {
-            DelayFn::Constant(v) => *v,
-            DelayFn::Varying { tau, max } => tau.eval(0.0, t).clamp(0.0, *max),
-        }
+    fn delays(&self, t: f64, out: &mut [f64]) {
+        out[0] = self.delay(t);
     }
 
     fn max_delay(&self) -> f64 {

@@ -3,7 +3,7 @@
 //! M = [[cos, -l sin], [sin, l cos]], so that eta_i' = nu_i + d_i.
 
 use super::coupling::{Errors, Layout};
-use super::{ClosedLoop, DdeSystem};
+use super::ClosedLoop;
 
 impl ClosedLoop {
     /// The hand error eta_i - eta_i*(t) of agent i from its `[p_x, p_y, theta]`.

@@ -3,7 +3,7 @@
 
 #![allow(dead_code)]
 
-use scalecert::sim::DdeSystem;
+use scalecert::sim::dde::DdeSystem;
 
 pub struct Scalar {
     /// The delay tau(t) returned (constant).
@@ -44,8 +44,8 @@ impl DdeSystem for Scalar {
     fn delayed_components(&self) -> &[usize] {
         &[0]
     }
-    fn delay(&self, _t: f64) -> f64 {
-        self.tau
+    fn delays(&self, _t: f64, out: &mut [f64]) {
+        out[0] = self.tau;
     }
     fn max_delay(&self) -> f64 {
         self.max

@@ -24,8 +24,8 @@
 
 use super::evaluate::{evaluate_with, Mode, Problem};
 use super::rate::{lambda_lower, lambda_upper};
-use crate::bound::{a_ii, GainVector, SlopeVertices};
 use crate::interval::Interval;
+use crate::jacobian::{a_ii, GainVector, SlopeVertices};
 use crate::measure::{self, mu_approx, Mat};
 use crate::spec::{Norm, Objective, MAX_LAYERS};
 use std::ops::{Add, Mul, Neg, Sub};
@@ -362,7 +362,7 @@ fn pieces(p: &Problem, c: &[f64], objective: Objective) -> Option<Pieces> {
     let row = ev.c2[ev.c2_worst];
     let d = class.in_degree;
     let (s_lo, s_hi) = (p.slopes.lo(), p.slopes.hi());
-    let instant_free = p.gains.instant.iter().all(|&b| b == 0.0);
+    let instant_zero = p.gains.instant.iter().all(|&b| b == 0.0);
     let (t, ti, row1) = transforms(&point);
     let centre_p = |s: Interval| {
         let a = a_ii(&p.gains, class.hears_leader, s);
@@ -374,7 +374,7 @@ fn pieces(p: &Problem, c: &[f64], objective: Objective) -> Option<Pieces> {
     };
     let df = Interval::point(d as f64);
     let (s_star, off) =
-        if SlopeVertices::of(p.dimension, d, instant_free) == SlopeVertices::Endpoints {
+        if SlopeVertices::of(p.dimension, d, instant_zero) == SlopeVertices::Endpoints {
             let (lo, hi) = (df * Interval::point(s_lo), df * Interval::point(s_hi));
             let s = if mu_approx(&centre_p(lo), p.norm) >= mu_approx(&centre_p(hi), p.norm) {
                 lo

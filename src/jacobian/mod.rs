@@ -24,7 +24,7 @@ use crate::measure::IMat;
 
 /// Why the slopes of the coupling could not be bounded.
 #[derive(Debug, thiserror::Error)]
-pub enum BoundError {
+pub enum JacobianError {
     #[error(
         "the slope of the coupling psi = {psi} is unbounded on {domain} (enclosure {enclosure})"
     )]
@@ -52,14 +52,14 @@ pub fn coupling_domain(coupling_box: Option<f64>) -> Interval {
 /// A tight enclosure [s_lo, s_hi] of psi'(x) over the coupling domain: within 1e-12
 /// absolute or 1e-10 relative of the true inf and sup of the (generalised) derivative, by
 /// branch and bound on the derivative's expression ([`slope_range`]).
-pub fn coupling_slopes(psi: &Expr, coupling_box: Option<f64>) -> Result<Interval, BoundError> {
+pub fn coupling_slopes(psi: &Expr, coupling_box: Option<f64>) -> Result<Interval, JacobianError> {
     slope_range(psi, Var::X, coupling_domain(coupling_box), Interval::ZERO).map_err(|e| match e {
-        SlopeError::Unbounded(enclosure) => BoundError::Unbounded {
+        SlopeError::Unbounded(enclosure) => JacobianError::Unbounded {
             psi: psi.to_string(),
             domain: domain_text(coupling_box),
             enclosure: enclosure.to_string(),
         },
-        SlopeError::Undefined(reason) => BoundError::Undefined {
+        SlopeError::Undefined(reason) => JacobianError::Undefined {
             psi: psi.to_string(),
             domain: domain_text(coupling_box),
             reason,

@@ -10,16 +10,13 @@
 /// where y_D are the components of y listed by [`DdeSystem::delayed_components`]: the only
 /// ones the integrator keeps a history of (in the closed loop, the agents' positions).
 ///
-/// A system with one delay implements [`DdeSystem::delay`] only; one with several delays
-/// also overrides [`DdeSystem::delay_count`] and [`DdeSystem::delays`] (the integrator then
-/// calls `delays`, never `delay`).
+/// A system with several delays overrides [`DdeSystem::delay_count`] (1 by default); every
+/// system writes its delays with [`DdeSystem::delays`].
 pub trait DdeSystem {
     /// Dimension of y.
     fn dim(&self) -> usize;
     /// Indices, ascending and distinct, of the components whose delayed values f reads.
     fn delayed_components(&self) -> &[usize];
-    /// tau(t), in [0, max_delay()]: the delay of a one-delay system (tau_1 by default).
-    fn delay(&self, t: f64) -> f64;
     /// tau_max >= tau_k(t) for all t and k.
     fn max_delay(&self) -> f64;
     /// Whether every delay is constant: derivative discontinuities then sit exactly at
@@ -30,10 +27,8 @@ pub trait DdeSystem {
         1
     }
     /// tau_1(t), ..., tau_m(t) into `out` (length `delay_count()`), each in
-    /// [0, max_delay()]; by default the single delay [`DdeSystem::delay`].
-    fn delays(&self, t: f64, out: &mut [f64]) {
-        out[0] = self.delay(t);
-    }
+    /// [0, max_delay()].
+    fn delays(&self, t: f64, out: &mut [f64]);
     /// dy = f(t, y, z) with z the concatenation of `delay_count()` blocks of length
     /// `delayed_components().len()`, block k being y_D(t - tau_k(t)) (for one delay,
     /// z = y_D(t - tau(t))).
