@@ -12,8 +12,9 @@ use crate::network::{AgentClass, Network};
 use crate::spec::{Objective, Spec};
 use serde_json::{json, Value};
 
-/// One condition in the JSON contract: `{ holds, value, worst_agent }`.
-#[derive(Clone, Debug, PartialEq)]
+/// One condition in the JSON contract: `{ holds, value, worst_agent, worst_class }` (a value
+/// that is not finite is `null`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ConditionValue {
     pub holds: bool,
     pub value: f64,
@@ -21,9 +22,10 @@ pub struct ConditionValue {
     pub worst_class: Option<AgentClass>,
 }
 
-/// C2_i and C3_i of one agent class.
-#[derive(Clone, Debug, PartialEq)]
+/// C2_i and C3_i of one agent class (its JSON: the class's fields, then these).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ClassValues {
+    #[serde(flatten)]
     pub class: AgentClass,
     /// Agents of this class in the instance (0 for a class only larger instances have).
     pub agents: usize,
@@ -359,19 +361,6 @@ fn opt(x: Option<f64>) -> Value {
     x.map_or(Value::Null, num)
 }
 
-fn class_json(c: &AgentClass) -> Value {
-    json!({ "hears_leader": c.hears_leader, "in_degree": c.in_degree })
-}
-
-fn cond_json(c: &ConditionValue) -> Value {
-    json!({
-        "holds": c.holds,
-        "value": num(c.value),
-        "worst_agent": c.worst_agent,
-        "worst_class": c.worst_class.as_ref().map(class_json),
-    })
-}
-
 impl Certificate {
     /// The JSON object of `certify --json` (DESIGN.md contract plus evidence).
     pub fn to_json(&self) -> Value {
@@ -381,7 +370,7 @@ impl Certificate {
                 "kind": "not_certified",
                 "condition": failing.condition.name(),
                 "agent": failing.agent,
-                "class": failing.class.as_ref().map(class_json),
+                "class": failing.class,
                 "amount": num(failing.amount),
                 "message": failing.message,
             }),
@@ -418,18 +407,11 @@ impl Certificate {
             "rejects_polynomial": self.polynomial.rejects,
             "polynomial_degree": self.polynomial.degree,
             "conditions": {
-                "c1": cond_json(&self.c1),
-                "c2": cond_json(&self.c2),
-                "c3": cond_json(&self.c3),
+                "c1": self.c1,
+                "c2": self.c2,
+                "c3": self.c3,
             },
-            "classes": self.classes.iter().map(|c| json!({
-                "hears_leader": c.class.hears_leader,
-                "in_degree": c.class.in_degree,
-                "agents": c.agents,
-                "first_agent": c.first_agent,
-                "c2": num(c.c2),
-                "c3": num(c.c3),
-            })).collect::<Vec<_>>(),
+            "classes": self.classes,
             "explicit": self.explicit.as_ref().map(|e| e.to_json()),
             "search": self.search.as_ref().map(|s| json!({
                 "objective": objective(s.objective),

@@ -13,7 +13,7 @@
 //! sweep's conclusion). The report concludes from per-instance records, so shards of a check
 //! merge into exactly the unsharded report ([`super::shard`]).
 
-use super::outcome::{Check, Failure, Instance, Outcome, Status};
+use super::outcome::{Check, FailureType, Instance, Outcome, Status};
 use crate::certify::{
     explicit_check, problem, same_sum, Certificate, ExplicitCheck, Problem, Verdict,
 };
@@ -124,7 +124,7 @@ fn check_one(
                         numfmt::format(b.allowance, 2, Rounding::Up)
                     ),
                 ),
-                Ok(b) => Outcome::failed(Check::Bound, Failure::Bound5, format!(
+                Ok(b) => Outcome::failed(Check::Bound, FailureType::Bound5, format!(
                         "at t = {} s the deviation {} exceeds the bound (5) {} by more than the integration allowance {}",
                         b.worst.0,
                         numfmt::format(b.worst.1, 7, Rounding::Nearest),
@@ -134,9 +134,9 @@ fn check_one(
                 ),
                 // Without the uniform certificate nothing is proven for this instance's
                 // simulation: a failure, so an uncertified spec never passes a check.
-                Err(why) if !cert.certified() => Outcome::failed(Check::Bound, Failure::NotCertified, format!("the bound (5) does not apply: {why}"),
+                Err(why) if !cert.certified() => Outcome::failed(Check::Bound, FailureType::NotCertified, format!("the bound (5) does not apply: {why}"),
                 ),
-                Err(why) => Outcome::failed(Check::Bound, Failure::Bound5, format!("the bound (5) could not be checked: {why}"),
+                Err(why) => Outcome::failed(Check::Bound, FailureType::Bound5, format!("the bound (5) could not be checked: {why}"),
                 ),
             };
             let run = (k > 0).then(|| SweepRun::new(spec, net, &sim));
@@ -145,7 +145,7 @@ fn check_one(
         Err(e) => (
             Outcome::failed(
                 Check::Bound,
-                Failure::Simulation,
+                FailureType::Simulation,
                 format!("the simulation failed: {e}"),
             ),
             None,
@@ -161,7 +161,7 @@ fn check_one(
         ),
         None => Outcome::failed(
             Check::Amplification,
-            Failure::Simulation,
+            FailureType::Simulation,
             "no simulation to check (it failed)".into(),
         ),
     });
@@ -178,15 +178,15 @@ fn check_one(
 }
 
 fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: usize) -> Outcome {
-    let fail = |failure: Failure, m: String| Outcome::failed(Check::Certificate, failure, m);
+    let fail = |failure: FailureType, m: String| Outcome::failed(Check::Certificate, failure, m);
     if let Verdict::Inconclusive { reason } = &cert.verdict {
         if !cert.c1.holds {
-            return fail(Failure::Inconclusive, reason.clone());
+            return fail(FailureType::Inconclusive, reason.clone());
         }
     }
     if !cert.c1.holds {
         return fail(
-            Failure::C1,
+            FailureType::C1,
             format!(
                 "C1 fails: psi(0) != 0 (|psi(0)| >= {}), the formation is not an equilibrium",
                 numfmt::lower(cert.c1.value)
@@ -195,7 +195,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
     }
     let Some(e) = e else {
         return fail(
-            Failure::Inconclusive,
+            FailureType::Inconclusive,
             "a verified bound failed on the explicit graph; C2 and C3 are undecided".into(),
         );
     };
@@ -203,7 +203,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
     // NaN (an overflowed sum) fails rather than passes.
     if e.c2_max.is_nan() || e.c2_max >= 0.0 {
         fail(
-            Failure::C2,
+            FailureType::C2,
             format!(
                 "C2 fails at agent {}: mu_{p}(T_i A_ii T_i^-1) + sum_j ||T_i A_ij T_j^-1||_{p} <= {} is not negative",
                 e.c2_worst_agent, numfmt::upper(e.c2_max), p = cert.norm.as_str()
@@ -211,7 +211,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
         )
     } else if sigma_under.is_nan() || sigma_under >= sigma_bar || !e.certified {
         fail(
-            Failure::C3,
+            FailureType::C3,
             format!(
                 "C3 fails at agent {}: sum_j ||T_i B_ij T_j^-1||_{p} <= {} is not below sigma_bar >= {} (agent {})",
                 e.c3_worst_agent, numfmt::upper(sigma_under), numfmt::lower(sigma_bar), e.c2_worst_agent, p = cert.norm.as_str()
@@ -234,7 +234,7 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
     let Some(e) = e else {
         return Outcome::failed(
             Check::Uniform,
-            Failure::Inconclusive,
+            FailureType::Inconclusive,
             "no explicit check to compare with the uniform certificate".into(),
         );
     };
@@ -251,14 +251,14 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
         "the certificate of the spec's network"
     };
     if !e.consistent {
-        Outcome::failed(Check::Uniform, Failure::Uniform, format!(
+        Outcome::failed(Check::Uniform, FailureType::Uniform, format!(
                 "the per-agent maxima (C2 {c2}, C3 {c3}) disagree with the per-class evaluation of this instance"
             ),
         )
     } else if !within(e.c2_max, c2u) || !within(e.c3_max, c3u) {
         Outcome::failed(
             Check::Uniform,
-            Failure::Uniform,
+            FailureType::Uniform,
             format!("the per-agent maxima exceed {what}: C2 {c2} vs {u2}, C3 {c3} vs {u3}"),
         )
     } else if same_sum(e.c2_max, c2u) && same_sum(e.c3_max, c3u) {
@@ -280,7 +280,7 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
                 ),
             )
         } else {
-            Outcome::failed(Check::Uniform, Failure::Uniform, format!(
+            Outcome::failed(Check::Uniform, FailureType::Uniform, format!(
                     "the instance has the worst class of {what} but its maxima differ: C2 {c2} vs {u2}, C3 {c3} vs {u3}"
                 ),
             )
@@ -297,7 +297,7 @@ fn amplification_outcome(check: Check, s: &Sweep) -> Outcome {
         crate::sim::REL_TOL
     );
     match s.verdict {
-        Amplification::Amplified { near, far } => Outcome::failed(check, Failure::Amplification, format!(
+        Amplification::Amplified { near, far } => Outcome::failed(check, FailureType::Amplification, format!(
                 "circle {far} reaches {:.6e} (allowance {:.1e}), more than the nearer circle {near} ({:.6e}, allowance {:.1e}), beyond {tol}",
                 per[far - 1],
                 res[far - 1],
@@ -352,7 +352,7 @@ pub fn conclude_check(name: String, certificate: Value, instances: Vec<Instance>
         } else {
             Outcome::failed(
                 Check::NonAmplification,
-                Failure::Simulation,
+                FailureType::Simulation,
                 format!(
                     "the simulations of circles {} failed, so the family is not checked",
                     failed.join(", ")

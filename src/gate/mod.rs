@@ -8,5 +8,5 @@ mod render;
 mod shard;
 
 pub use check::{check_instances, conclude_check, instances, CheckError, CheckRun, MAX_CIRCLES};
-pub use outcome::{Check, Failure, Instance, Outcome, Status};
+pub use outcome::{Check, FailureType, Instance, Outcome, Status};
 pub use shard::{digest, merge, partial, Header, Merged, Shard, MAX_SHARDS};

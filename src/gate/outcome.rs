@@ -46,7 +46,7 @@ pub enum Status {
 
 /// What failed: JUnit's failure type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Failure {
+pub enum FailureType {
     C1,
     C2,
     C3,
@@ -69,19 +69,19 @@ pub enum Failure {
     Amplification,
 }
 
-impl Failure {
+impl FailureType {
     /// The JUnit failure type.
     pub fn name(self) -> &'static str {
         match self {
-            Failure::C1 => "C1",
-            Failure::C2 => "C2",
-            Failure::C3 => "C3",
-            Failure::Inconclusive => "inconclusive",
-            Failure::Uniform => "uniform",
-            Failure::Bound5 => "bound (5)",
-            Failure::NotCertified => "not certified",
-            Failure::Simulation => "simulation",
-            Failure::Amplification => "amplification",
+            FailureType::C1 => "C1",
+            FailureType::C2 => "C2",
+            FailureType::C3 => "C3",
+            FailureType::Inconclusive => "inconclusive",
+            FailureType::Uniform => "uniform",
+            FailureType::Bound5 => "bound (5)",
+            FailureType::NotCertified => "not certified",
+            FailureType::Simulation => "simulation",
+            FailureType::Amplification => "amplification",
         }
     }
 }
@@ -93,7 +93,7 @@ pub struct Outcome {
     pub status: Status,
     /// What failed, for a failure (`""` in the JSON otherwise).
     #[serde(rename = "type", with = "failure_or_empty")]
-    pub failure: Option<Failure>,
+    pub failure: Option<FailureType>,
     /// The numbers, in words.
     pub message: String,
 }
@@ -108,7 +108,7 @@ impl Outcome {
         }
     }
 
-    pub(super) fn failed(check: Check, failure: Failure, message: String) -> Outcome {
+    pub(super) fn failed(check: Check, failure: FailureType, message: String) -> Outcome {
         Outcome {
             check,
             status: Status::Failed,
@@ -127,23 +127,24 @@ impl Outcome {
     }
 }
 
-/// `Option<Failure>` as its name, or `""` for none.
+/// `Option<FailureType>` as its name, or `""` for none.
 mod failure_or_empty {
     use super::*;
 
-    pub fn serialize<S: Serializer>(v: &Option<Failure>, s: S) -> Result<S::Ok, S::Error> {
+    pub fn serialize<S: Serializer>(v: &Option<FailureType>, s: S) -> Result<S::Ok, S::Error> {
         match v {
             Some(f) => f.serialize(s),
             None => s.serialize_str(""),
         }
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Failure>, D::Error> {
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<FailureType>, D::Error> {
         let text = String::deserialize(d)?;
         if text.is_empty() {
             return Ok(None);
         }
-        Failure::deserialize(serde::de::value::StrDeserializer::<D::Error>::new(&text)).map(Some)
+        FailureType::deserialize(serde::de::value::StrDeserializer::<D::Error>::new(&text))
+            .map(Some)
     }
 }
 
@@ -196,7 +197,7 @@ mod tests {
             outcomes: vec![
                 Outcome::failed(
                     Check::Certificate,
-                    Failure::C3,
+                    FailureType::C3,
                     "C3 fails: 0.1 >= 0.01".into(),
                 ),
                 Outcome::skipped(Check::Bound, "does not apply".into()),
@@ -240,15 +241,15 @@ mod tests {
             assert_eq!(serde_json::to_value(c).unwrap(), json!(c.name()));
         }
         let failures = [
-            Failure::C1,
-            Failure::C2,
-            Failure::C3,
-            Failure::Inconclusive,
-            Failure::Uniform,
-            Failure::Bound5,
-            Failure::NotCertified,
-            Failure::Simulation,
-            Failure::Amplification,
+            FailureType::C1,
+            FailureType::C2,
+            FailureType::C3,
+            FailureType::Inconclusive,
+            FailureType::Uniform,
+            FailureType::Bound5,
+            FailureType::NotCertified,
+            FailureType::Simulation,
+            FailureType::Amplification,
         ];
         for f in failures {
             assert_eq!(serde_json::to_value(f).unwrap(), json!(f.name()));

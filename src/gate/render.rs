@@ -1,7 +1,7 @@
 //! `check`'s human text and its JUnit XML, from a [`CheckRun`].
 
 use super::check::CheckRun;
-use super::outcome::{Failure, Outcome, Status};
+use super::outcome::{FailureType, Outcome, Status};
 use crate::numfmt::{self, Rounding};
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -141,7 +141,7 @@ impl CheckRun {
                             x,
                             "<failure message=\"{}\" type=\"{}\">{}</failure>",
                             xml(&o.message),
-                            xml(o.failure.map_or("", Failure::name)),
+                            xml(o.failure.map_or("", FailureType::name)),
                             xml(&format!("{label}: {}: {}", o.check.name(), o.message))
                         );
                     }

@@ -23,7 +23,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 /// The local neighbourhood class of an agent: l_i and |N_i|. C2 and C3 values of agent i are
 /// functions of this pair only (see the module documentation).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
 pub struct AgentClass {
     /// l_i = 1: agent i hears the leader.
     pub hears_leader: bool,
