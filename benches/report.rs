@@ -27,12 +27,12 @@ fn benches(c: &mut Criterion) {
     let dir = out.path().join("seed");
     g.bench_function("seed, the report command (writes DIR)", |b| {
         b.iter(|| {
-            let args = ["scalecert", "report", "examples/seed.toml", "--out"]
-                .into_iter()
-                .map(std::ffi::OsString::from)
-                .chain([dir.clone().into_os_string()])
-                .collect();
-            scalecert::cli::run(args).expect("runs")
+            // The binary itself: the command line is not part of the library.
+            std::process::Command::new(env!("CARGO_BIN_EXE_scalecert"))
+                .args(["report", "examples/seed.toml", "--out"])
+                .arg(&dir)
+                .status()
+                .expect("runs")
         })
     });
     g.finish();

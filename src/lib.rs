@@ -9,7 +9,6 @@
 
 pub mod bound;
 pub mod certify;
-pub mod cli;
 pub mod design;
 pub mod expr;
 mod fields;

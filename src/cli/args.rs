@@ -1,8 +1,8 @@
 //! Raw command-line arguments (clap), converted once into typed settings.
 
-use crate::gate::Shard;
-use crate::spec::{Norm, TransformChoice};
 use clap::{Parser, Subcommand, ValueEnum};
+use scalecert::gate::Shard;
+use scalecert::spec::{Norm, TransformChoice};
 use std::path::PathBuf;
 
 /// Rigorous scalability certificates for delayed multiplex networks.
@@ -96,7 +96,7 @@ pub enum ObjectiveArg {
     Gain,
 }
 
-impl From<ObjectiveArg> for crate::spec::DesignObjective {
+impl From<ObjectiveArg> for scalecert::spec::DesignObjective {
     fn from(o: ObjectiveArg) -> Self {
         match o {
             ObjectiveArg::Coupling => Self::Coupling,

@@ -5,9 +5,9 @@ use super::{
     certify_spec, check_writable, input_error, load_spec_and_source, write_atomic, EXIT_FAIL,
     EXIT_OK,
 };
-use crate::gate::{self, Header, Merged, Shard};
-use crate::sim::{self, SimOptions};
 use anyhow::Result;
+use scalecert::gate::{self, Header, Merged, Shard};
+use scalecert::sim::{self, SimOptions};
 use serde_json::{json, Value};
 use std::io::IsTerminal;
 use std::path::Path;

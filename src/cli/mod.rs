@@ -7,12 +7,12 @@ mod gate;
 #[cfg(feature = "report")]
 mod report;
 
-use crate::certify::{certify, CertifyOptions};
-use crate::network;
-use crate::spec::{self, Override};
 use anyhow::Result;
 use args::{CertifyArgs, Cli, Command, SimulateArgs};
 use clap::Parser;
+use scalecert::certify::{certify, CertifyOptions};
+use scalecert::network;
+use scalecert::spec::{self, Override};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -138,21 +138,21 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
     }
     let mut cert = certify(&spec, &net, &opts).map_err(|e| input_error(format!("error: {e}")))?;
     cert.headroom = Some(
-        crate::certify::headroom::headroom(&spec, &net, &opts, &cert)
+        scalecert::certify::headroom::headroom(&spec, &net, &opts, &cert)
             .map_err(|e| input_error(format!("error: {e}")))?,
     );
     // The commands the hints print reproduce this run: --norm and --transform as overrides.
     let mut sets = a.set.clone();
     if let Some(n) = a.norm {
-        sets.push(match crate::spec::Norm::from(n) {
-            crate::spec::Norm::Inf => "certificate.norm=\"inf\"".to_string(),
+        sets.push(match scalecert::spec::Norm::from(n) {
+            scalecert::spec::Norm::Inf => "certificate.norm=\"inf\"".to_string(),
             other => format!("certificate.norm={}", other.as_str()),
         });
     }
     if a.transform.is_some() {
         sets.push(match &opts.transform {
-            crate::spec::TransformChoice::Auto => "certificate.transform=\"auto\"".to_string(),
-            crate::spec::TransformChoice::Fixed(v) => format!(
+            scalecert::spec::TransformChoice::Auto => "certificate.transform=\"auto\"".to_string(),
+            scalecert::spec::TransformChoice::Fixed(v) => format!(
                 "certificate.transform=[{}]",
                 v.iter()
                     .map(|x| format!("{x:?}"))
@@ -162,11 +162,11 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
         });
     }
     let spec_arg = a.spec.display().to_string();
-    let inv = crate::design::hints::Invocation {
+    let inv = scalecert::design::hints::Invocation {
         spec_arg: &spec_arg,
         sets: &sets,
     };
-    let hints = crate::design::hints::certify_hints(
+    let hints = scalecert::design::hints::certify_hints(
         &spec,
         &net,
         &opts,
@@ -191,21 +191,21 @@ fn run_design(a: args::DesignArgs) -> Result<u8> {
     let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
     let net =
         network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
-    let d = match crate::design::design(&spec, &net, a.objective.map(Into::into)) {
+    let d = match scalecert::design::design(&spec, &net, a.objective.map(Into::into)) {
         Ok(d) => d,
-        Err(crate::design::DesignError::Input(m)) => return Err(input_error(m)),
-        Err(crate::design::DesignError::Certify(e)) => {
+        Err(scalecert::design::DesignError::Input(m)) => return Err(input_error(m)),
+        Err(scalecert::design::DesignError::Certify(e)) => {
             return Err(input_error(format!("error: {e}")))
         }
         Err(
-            e @ (crate::design::DesignError::Infeasible { .. }
-            | crate::design::DesignError::Obstructed(_)),
+            e @ (scalecert::design::DesignError::Infeasible { .. }
+            | scalecert::design::DesignError::Obstructed(_)),
         ) => {
             if a.json {
                 let mut v = serde_json::json!({
                     "feasible": false, "message": e.to_string(),
                 });
-                if let crate::design::DesignError::Obstructed(o) = &e {
+                if let scalecert::design::DesignError::Obstructed(o) = &e {
                     v["obstruction"] = o.to_json();
                 }
                 println!("{}", serde_json::to_string_pretty(&v)?);
@@ -266,14 +266,18 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 fn load_certified(
     path: &Path,
     sets: &[String],
-) -> Result<(spec::Spec, network::Network, crate::certify::Certificate)> {
+) -> Result<(
+    spec::Spec,
+    network::Network,
+    scalecert::certify::Certificate,
+)> {
     let spec = load_spec(path, sets)?;
     let (net, cert) = certify_spec(&spec)?;
     Ok((spec, net, cert))
 }
 
 /// The spec's network and its certificate with the spec's own settings.
-fn certify_spec(spec: &spec::Spec) -> Result<(network::Network, crate::certify::Certificate)> {
+fn certify_spec(spec: &spec::Spec) -> Result<(network::Network, scalecert::certify::Certificate)> {
     let net =
         network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
     let cert = certify(spec, &net, &CertifyOptions::from_spec(spec))
@@ -326,11 +330,11 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
             })?;
         }
     }
-    let mut opts = crate::sim::SimOptions::from_spec(&spec);
+    let mut opts = scalecert::sim::SimOptions::from_spec(&spec);
     if a.out.is_some() {
         opts.record_every = Some(0.05);
     }
-    let sim = crate::sim::simulate(&spec, &net, &cert, &opts, None)
+    let sim = scalecert::sim::simulate(&spec, &net, &cert, &opts, None)
         .map_err(|e| anyhow::anyhow!("{e}"))?;
     if let (Some(dir), Some(csv)) = (&a.out, sim.trajectory_csv()) {
         write_atomic(&dir.join("deviations.csv"), csv.as_bytes())?;

@@ -4,8 +4,8 @@
 
 use super::args::ReportArgs;
 use super::{input_error, load_spec_and_source, parent_dir, sibling, EXIT_FAIL, EXIT_OK};
-use crate::report::{self, OutputFile, Provenance};
 use anyhow::Result;
+use scalecert::report::{self, OutputFile, Provenance};
 use std::io::IsTerminal;
 use std::path::Path;
 
