@@ -10,6 +10,7 @@
 pub mod bound;
 pub mod certify;
 pub mod design;
+pub mod error;
 pub mod expr;
 mod fields;
 pub mod gate;

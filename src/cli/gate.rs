@@ -2,7 +2,7 @@
 
 use super::args::{self, CheckArgs, MergeArgs, SweepArgs};
 use super::{
-    certify_spec, check_writable, input_error, load_spec_and_source, write_atomic, EXIT_FAIL,
+    certify_spec, check_writable, fail, input_error, load_spec_and_source, write_atomic, EXIT_FAIL,
     EXIT_OK,
 };
 use anyhow::Result;
@@ -38,7 +38,7 @@ impl Progress {
 }
 
 fn circles_arg(s: &str) -> Result<Vec<usize>> {
-    args::parse_range(s).map_err(|e| input_error(format!("error: --circles {e}")))
+    args::parse_range(s).map_err(|e| input_error(format!("--circles {e}")))
 }
 
 fn header(command: &str, shard: Shard, all: &[usize], source: &str, sets: &[String]) -> Header {
@@ -76,13 +76,7 @@ pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
     let opts = SimOptions::from_spec(&spec);
     let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
     let bar = Progress::new(a.json, ks.len(), "simulations");
-    let runs =
-        sim::simulate_instances(&spec, &cert, &ks, &opts, &|| bar.tick()).map_err(|e| match e {
-            sim::SweepError::NotCircles | sim::SweepError::Empty => {
-                input_error(format!("error: {e}"))
-            }
-            other => anyhow::anyhow!("{other}"),
-        })?;
+    let runs = sim::simulate_instances(&spec, &cert, &ks, &opts, &|| bar.tick()).map_err(fail)?;
     bar.finish();
     if let Some(shard) = a.shard {
         let bound_holds = runs.iter().all(|r| r.bound_holds);
@@ -129,13 +123,13 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
     }
     let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
     let circles = a.circles.as_deref().map(circles_arg).transpose()?;
-    let all = gate::instances(&spec, circles).map_err(|e| input_error(format!("error: {e}")))?;
+    let all = gate::instances(&spec, circles).map_err(fail)?;
     let (net, cert) = certify_spec(&spec)?;
     let opts = SimOptions::from_spec(&spec);
     let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
     let bar = Progress::new(a.json, ks.len(), "instances");
-    let instances = gate::check_instances(&spec, &net, &cert, &ks, &opts, &|| bar.tick())
-        .map_err(|e| input_error(format!("error: {e}")))?;
+    let instances =
+        gate::check_instances(&spec, &net, &cert, &ks, &opts, &|| bar.tick()).map_err(fail)?;
     bar.finish();
     let report = match a.shard {
         // A shard reports its own instances; the family is concluded by `merge`.
@@ -176,10 +170,10 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
 fn read_part(path: &Path) -> Result<(String, Value)> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path)
-        .map_err(|e| input_error(format!("error: cannot read part `{name}`: {e}")))?;
+        .map_err(|e| input_error(format!("cannot read part `{name}`: {e}")))?;
     let v: Value = serde_json::from_str(&text).map_err(|e| {
         input_error(format!(
-            "error: {name}:{}:{}: not a JSON partial result: {e}",
+            "{name}:{}:{}: not a JSON partial result: {e}",
             e.line(),
             e.column().max(1)
         ))
@@ -197,12 +191,12 @@ pub(super) fn run_merge(a: MergeArgs) -> Result<u8> {
         .iter()
         .map(|p| read_part(p))
         .collect::<Result<Vec<_>>>()?;
-    let merged = gate::merge(&parts).map_err(|e| input_error(format!("error: merge: {e}")))?;
+    let merged = gate::merge(&parts).map_err(|e| input_error(format!("merge: {e}")))?;
     match merged {
         Merged::Sweep(s) => {
             if a.junit.is_some() {
                 return Err(input_error(
-                    "error: merge: --junit needs `check` parts; these are `sweep` parts",
+                    "merge: --junit needs `check` parts; these are `sweep` parts",
                 ));
             }
             write_atomic(&a.out, json_text(&s.to_json())?.as_bytes())?;

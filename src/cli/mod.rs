@@ -11,6 +11,7 @@ use anyhow::Result;
 use args::{CertifyArgs, Cli, Command, SimulateArgs};
 use clap::Parser;
 use scalecert::certify::{certify, CertifyOptions};
+use scalecert::error::{Classify, Fault};
 use scalecert::network;
 use scalecert::spec::{self, Override};
 use std::path::Path;
@@ -25,19 +26,36 @@ pub const EXIT_INPUT: u8 = 2;
 /// Exit code: internal error.
 pub const EXIT_INTERNAL: u8 = 3;
 
-/// A bad-input error already rendered for the user.
+/// Bad input: printed on stderr, exit code [`EXIT_INPUT`].
 #[derive(Debug)]
-struct InputError(String);
+enum InputError {
+    /// What is wrong, in one sentence; printed after `error: `.
+    Message(String),
+    /// A spec's diagnostics, rendered with their own `error:` headers and source lines.
+    Diagnostics(String),
+}
 
 impl std::fmt::Display for InputError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            InputError::Message(m) => write!(f, "error: {m}"),
+            InputError::Diagnostics(d) => f.write_str(d),
+        }
     }
 }
 impl std::error::Error for InputError {}
 
+/// Bad input the command line itself finds (a file it cannot read or write, say).
 fn input_error(msg: impl Into<String>) -> anyhow::Error {
-    anyhow::Error::new(InputError(msg.into()))
+    anyhow::Error::new(InputError::Message(msg.into()))
+}
+
+/// A library error, classified by [`Classify`]: bad input, or an internal error.
+fn fail<E: Classify>(e: E) -> anyhow::Error {
+    match e.fault() {
+        Fault::Input => input_error(e.to_string()),
+        Fault::Internal => anyhow::anyhow!("{e}"),
+    }
 }
 
 /// Entry point used by `main`: never panics outward; a panic becomes exit code 3.
@@ -59,8 +77,8 @@ pub fn main() -> ExitCode {
     match std::panic::catch_unwind(|| run(args)) {
         Ok(Ok(code)) => ExitCode::from(code),
         Ok(Err(e)) => {
-            if let Some(InputError(msg)) = e.downcast_ref::<InputError>() {
-                eprintln!("{msg}");
+            if let Some(input) = e.downcast_ref::<InputError>() {
+                eprintln!("{input}");
                 ExitCode::from(EXIT_INPUT)
             } else {
                 eprintln!("scalecert: internal error: {e:#}");
@@ -105,42 +123,35 @@ fn load_spec(path: &Path, sets: &[String]) -> Result<spec::Spec> {
 /// [`load_spec`], also returning the text that was parsed (reports print it, `design
 /// --write` edits it), so the file is read once.
 fn load_spec_and_source(path: &Path, sets: &[String]) -> Result<(spec::Spec, String)> {
-    let source = std::fs::read_to_string(path).map_err(|e| {
-        input_error(format!(
-            "error: cannot read spec file `{}`: {e}",
-            path.display()
-        ))
-    })?;
+    let source = std::fs::read_to_string(path)
+        .map_err(|e| input_error(format!("cannot read spec file `{}`: {e}", path.display())))?;
     let mut overrides = Vec::with_capacity(sets.len());
     for s in sets {
         let o: Override = s
             .parse()
-            .map_err(|e| input_error(format!("error: --set {}: {e}", spec::shorten(s))))?;
+            .map_err(|e| input_error(format!("--set {}: {e}", spec::shorten(s))))?;
         overrides.push(o);
     }
     let origin = path.display().to_string();
     let spec = spec::parse(&source, &origin, &overrides)
-        .map_err(|d| input_error(d.render(&origin, &source)))?;
+        .map_err(|d| anyhow::Error::new(InputError::Diagnostics(d.render(&origin, &source))))?;
     Ok((spec, source))
 }
 
 fn run_certify(a: CertifyArgs) -> Result<u8> {
     let spec = load_spec(&a.spec, &a.set)?;
-    let net =
-        network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
+    let net = network::Network::build(&spec.topology).map_err(fail)?;
     let mut opts = CertifyOptions::from_spec(&spec);
     if let Some(n) = a.norm {
         opts.norm = n.into();
     }
     if let Some(t) = &a.transform {
-        opts.transform = args::parse_transform(t)
-            .map_err(|e| input_error(format!("error: --transform {t}: {e}")))?;
+        opts.transform =
+            args::parse_transform(t).map_err(|e| input_error(format!("--transform {t}: {e}")))?;
     }
-    let mut cert = certify(&spec, &net, &opts).map_err(|e| input_error(format!("error: {e}")))?;
-    cert.headroom = Some(
-        scalecert::certify::headroom::headroom(&spec, &net, &opts, &cert)
-            .map_err(|e| input_error(format!("error: {e}")))?,
-    );
+    let mut cert = certify(&spec, &net, &opts).map_err(fail)?;
+    cert.headroom =
+        Some(scalecert::certify::headroom::headroom(&spec, &net, &opts, &cert).map_err(fail)?);
     // The commands the hints print reproduce this run: --norm and --transform as overrides.
     let mut sets = a.set.clone();
     if let Some(n) = a.norm {
@@ -189,14 +200,9 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
 
 fn run_design(a: args::DesignArgs) -> Result<u8> {
     let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
-    let net =
-        network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
+    let net = network::Network::build(&spec.topology).map_err(fail)?;
     let d = match scalecert::design::design(&spec, &net, a.objective.map(Into::into)) {
         Ok(d) => d,
-        Err(scalecert::design::DesignError::Input(m)) => return Err(input_error(m)),
-        Err(scalecert::design::DesignError::Certify(e)) => {
-            return Err(input_error(format!("error: {e}")))
-        }
         Err(
             e @ (scalecert::design::DesignError::Infeasible { .. }
             | scalecert::design::DesignError::Obstructed(_)),
@@ -213,7 +219,7 @@ fn run_design(a: args::DesignArgs) -> Result<u8> {
             eprintln!("{spec_name}: INFEASIBLE: {e}", spec_name = spec.name);
             return Ok(EXIT_FAIL);
         }
-        Err(e) => return Err(anyhow::anyhow!("{e}")),
+        Err(e) => return Err(fail(e)),
     };
     if let Some(out) = &a.write {
         let text = d
@@ -254,11 +260,11 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     // Errors name the file the user asked for; the temporary name means nothing to them.
     std::fs::write(&tmp, bytes).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        input_error(format!("error: cannot write `{}`: {e}", path.display()))
+        input_error(format!("cannot write `{}`: {e}", path.display()))
     })?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        input_error(format!("error: cannot write `{}`: {e}", path.display()))
+        input_error(format!("cannot write `{}`: {e}", path.display()))
     })
 }
 
@@ -278,10 +284,8 @@ fn load_certified(
 
 /// The spec's network and its certificate with the spec's own settings.
 fn certify_spec(spec: &spec::Spec) -> Result<(network::Network, scalecert::certify::Certificate)> {
-    let net =
-        network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
-    let cert = certify(spec, &net, &CertifyOptions::from_spec(spec))
-        .map_err(|e| input_error(format!("error: {e}")))?;
+    let net = network::Network::build(&spec.topology).map_err(fail)?;
+    let cert = certify(spec, &net, &CertifyOptions::from_spec(spec)).map_err(fail)?;
     Ok((net, cert))
 }
 
@@ -291,14 +295,14 @@ fn check_writable(path: &Path, what: &str) -> Result<()> {
     let dir = parent_dir(path);
     if !dir.is_dir() {
         return Err(input_error(format!(
-            "error: {what} `{}`: the directory `{}` does not exist",
+            "{what} `{}`: the directory `{}` does not exist",
             path.display(),
             dir.display()
         )));
     }
     if path.is_dir() {
         return Err(input_error(format!(
-            "error: {what} `{}` is a directory; give a file name",
+            "{what} `{}` is a directory; give a file name",
             path.display()
         )));
     }
@@ -313,7 +317,7 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
     if let Some(h) = a.horizon {
         if !(h.is_finite() && h > 0.0) {
             return Err(input_error(format!(
-                "error: --horizon {h}: the horizon must be a positive number of seconds"
+                "--horizon {h}: the horizon must be a positive number of seconds"
             )));
         }
         sets.push(format!("simulation.horizon={h:?}"));
@@ -324,7 +328,7 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
         if !dir.is_dir() {
             std::fs::create_dir_all(dir).map_err(|e| {
                 input_error(format!(
-                    "error: cannot create output directory `{}`: {e}",
+                    "cannot create output directory `{}`: {e}",
                     dir.display()
                 ))
             })?;
@@ -334,8 +338,7 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
     if a.out.is_some() {
         opts.record_every = Some(0.05);
     }
-    let sim = scalecert::sim::simulate(&spec, &net, &cert, &opts, None)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let sim = scalecert::sim::simulate(&spec, &net, &cert, &opts, None).map_err(fail)?;
     if let (Some(dir), Some(csv)) = (&a.out, sim.trajectory_csv()) {
         write_atomic(&dir.join("deviations.csv"), csv.as_bytes())?;
     }

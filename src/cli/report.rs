@@ -3,7 +3,7 @@
 //! so DIR is either the old report or the complete new one, never half-written.
 
 use super::args::ReportArgs;
-use super::{input_error, load_spec_and_source, parent_dir, sibling, EXIT_FAIL, EXIT_OK};
+use super::{fail, input_error, load_spec_and_source, parent_dir, sibling, EXIT_FAIL, EXIT_OK};
 use anyhow::Result;
 use scalecert::report::{self, OutputFile, Provenance};
 use std::io::IsTerminal;
@@ -56,17 +56,14 @@ pub(super) fn run(a: ReportArgs) -> Result<u8> {
             b.set_message(report::STAGES[stage]);
         }
     };
-    let analysis = report::analyse(spec, &progress).map_err(|e| match e {
-        report::AnalysisError::Input(m) => input_error(format!("error: {m}")),
-        report::AnalysisError::Internal(m) => anyhow::anyhow!("{m}"),
-    })?;
+    let analysis = report::analyse(spec, &progress).map_err(fail)?;
     progress(report::STAGES.len() - 1);
     let prov = Provenance {
         spec_source: source,
         spec_path: a.spec.display().to_string(),
         command: command_line(&a),
     };
-    let files = report::render(&analysis, &prov).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let files = report::render(&analysis, &prov).map_err(fail)?;
     write_dir(&a.out, &files)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
@@ -93,7 +90,7 @@ const MARKERS: [&str; 2] = ["index.html", "certificate.json"];
 fn check_target(out: &Path) -> Result<()> {
     if out.exists() && !out.is_dir() {
         return Err(input_error(format!(
-            "error: --out `{}` is a file; give a directory (new, empty, or an earlier report)",
+            "--out `{}` is a file; give a directory (new, empty, or an earlier report)",
             out.display()
         )));
     }
@@ -104,7 +101,7 @@ fn check_target(out: &Path) -> Result<()> {
         let ours = MARKERS.iter().all(|m| out.join(m).is_file());
         if !empty && !ours {
             return Err(input_error(format!(
-                "error: --out `{}` is a non-empty directory that holds no scalecert report; \
+                "--out `{}` is a non-empty directory that holds no scalecert report; \
                  give a new or empty directory (an earlier report directory is replaced)",
                 out.display()
             )));
@@ -118,7 +115,7 @@ fn write_dir(out: &Path, files: &[OutputFile]) -> Result<()> {
     let staging = sibling(out, "tmp");
     // Errors name the report directory; the staging directory's own name means nothing to
     // the user.
-    let fail = |what: &str, p: &Path, e: std::io::Error| {
+    let cannot = |what: &str, p: &Path, e: std::io::Error| {
         let place = if p == staging {
             "a staging directory beside it".to_string()
         } else if let Ok(rel) = p.strip_prefix(&staging) {
@@ -127,33 +124,33 @@ fn write_dir(out: &Path, files: &[OutputFile]) -> Result<()> {
             format!("`{}`", p.display())
         };
         input_error(format!(
-            "error: cannot write the report to `{}`: cannot {what} {place}: {e}",
+            "cannot write the report to `{}`: cannot {what} {place}: {e}",
             out.display()
         ))
     };
     let parent = parent_dir(out);
-    std::fs::create_dir_all(parent).map_err(|e| fail("create directory", parent, e))?;
+    std::fs::create_dir_all(parent).map_err(|e| cannot("create directory", parent, e))?;
     let _ = std::fs::remove_dir_all(&staging);
     let result = (|| -> Result<()> {
-        std::fs::create_dir_all(&staging).map_err(|e| fail("create directory", &staging, e))?;
+        std::fs::create_dir_all(&staging).map_err(|e| cannot("create directory", &staging, e))?;
         for f in files {
             let p = staging.join(&f.path);
             if let Some(d) = p.parent() {
-                std::fs::create_dir_all(d).map_err(|e| fail("create directory", d, e))?;
+                std::fs::create_dir_all(d).map_err(|e| cannot("create directory", d, e))?;
             }
-            std::fs::write(&p, &f.bytes).map_err(|e| fail("write", &p, e))?;
+            std::fs::write(&p, &f.bytes).map_err(|e| cannot("write", &p, e))?;
         }
         if out.exists() {
             let old = sibling(out, "old");
             let _ = std::fs::remove_dir_all(&old);
-            std::fs::rename(out, &old).map_err(|e| fail("replace", out, e))?;
+            std::fs::rename(out, &old).map_err(|e| cannot("replace", out, e))?;
             if let Err(e) = std::fs::rename(&staging, out) {
                 let _ = std::fs::rename(&old, out);
-                return Err(fail("replace", out, e));
+                return Err(cannot("replace", out, e));
             }
             let _ = std::fs::remove_dir_all(&old);
         } else {
-            std::fs::rename(&staging, out).map_err(|e| fail("write", out, e))?;
+            std::fs::rename(&staging, out).map_err(|e| cannot("write", out, e))?;
         }
         Ok(())
     })();

@@ -235,7 +235,7 @@ pub fn design(
     let objective = objective.unwrap_or(st.objective);
     if objective == DesignObjective::Coupling && !st.free.contains(&GainKind::Delayed) {
         return Err(DesignError::Input(
-            "error: the coupling objective maximises the delayed gains, but design.free does not list \"delayed\"; add it or choose --objective margin|gain".into(),
+            "the coupling objective maximises the delayed gains, but design.free does not list \"delayed\"; add it or choose --objective margin|gain".into(),
         ));
     }
     let (prob, _) = problem(spec, net, spec.certificate.norm)?;
