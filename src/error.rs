@@ -36,31 +36,26 @@ pub trait Classify: std::error::Error {
     fn fault(&self) -> Fault;
 }
 
-impl Classify for Diagnostics {
-    fn fault(&self) -> Fault {
-        Fault::Input
-    }
+/// `impl Classify` for error types that are always the same fault.
+macro_rules! always {
+    ($fault:expr => $($t:ty),+) => {
+        $(impl Classify for $t {
+            fn fault(&self) -> Fault {
+                $fault
+            }
+        })+
+    };
 }
 
-impl Classify for OverrideSyntaxError {
-    fn fault(&self) -> Fault {
-        Fault::Input
-    }
-}
-
-/// Too many agents, or none: the topology asked for is the problem.
-impl Classify for NetworkError {
-    fn fault(&self) -> Fault {
-        Fault::Input
-    }
-}
-
-/// A coupling whose slopes cannot be bounded, a transform of the wrong length.
-impl Classify for CertifyError {
-    fn fault(&self) -> Fault {
-        Fault::Input
-    }
-}
+// A spec's diagnostics and an override's syntax; too many agents or none; a coupling whose
+// slopes cannot be bounded or a transform of the wrong length; a check on what is not a
+// family of circles, or on too many circles.
+always!(Fault::Input => Diagnostics, OverrideSyntaxError, NetworkError, CertifyError, CheckError);
+// The spec was validated before a simulation starts: a model or integrator failure is ours.
+always!(Fault::Internal => RunError);
+// Figures, templates and typesetting work on computed results only.
+#[cfg(feature = "report")]
+always!(Fault::Internal => crate::report::RenderError);
 
 /// The design settings contradict each other, or no design exists (the command line reports
 /// [`DesignError::Infeasible`] and [`DesignError::Obstructed`] as a verdict, exit code 1);
@@ -77,14 +72,6 @@ impl Classify for DesignError {
     }
 }
 
-/// The spec was validated before the simulation started: a model or integrator failure is
-/// ours.
-impl Classify for RunError {
-    fn fault(&self) -> Fault {
-        Fault::Internal
-    }
-}
-
 impl Classify for SweepError {
     fn fault(&self) -> Fault {
         match self {
@@ -95,13 +82,6 @@ impl Classify for SweepError {
     }
 }
 
-/// Not a family of circles, too many circles, an instance that cannot be built.
-impl Classify for CheckError {
-    fn fault(&self) -> Fault {
-        Fault::Input
-    }
-}
-
 #[cfg(feature = "report")]
 impl Classify for crate::report::AnalysisError {
     fn fault(&self) -> Fault {
@@ -109,13 +89,5 @@ impl Classify for crate::report::AnalysisError {
             crate::report::AnalysisError::Input(_) => Fault::Input,
             crate::report::AnalysisError::Internal(_) => Fault::Internal,
         }
-    }
-}
-
-/// Figures, templates and typesetting work on computed results only.
-#[cfg(feature = "report")]
-impl Classify for crate::report::RenderError {
-    fn fault(&self) -> Fault {
-        Fault::Internal
     }
 }
