@@ -1,9 +1,13 @@
-//! Raw command-line arguments (clap), converted once into typed settings.
+//! The command-line arguments, parsed once by clap into domain types: a range of circles, a
+//! transform, spec overrides, a positive horizon. A bad value is refused while parsing, with
+//! the `error: --FLAG VALUE: why` line of any other bad input.
 
+use clap::builder::{StringValueParser, TypedValueParser};
 use clap::{Parser, Subcommand, ValueEnum};
-use scalecert::gate::Shard;
-use scalecert::spec::{Norm, TransformChoice};
+use scalecert::gate::{Shard, MAX_CIRCLES};
+use scalecert::spec::{Norm, Override, TransformChoice};
 use std::path::PathBuf;
+use std::str::FromStr;
 
 /// Rigorous scalability certificates for delayed multiplex networks.
 #[derive(Debug, Parser)]
@@ -33,13 +37,55 @@ pub enum Command {
     Merge(MergeArgs),
 }
 
+/// The spec a command reads and its overrides (every command but `merge`).
 #[derive(Debug, clap::Args)]
-pub struct CheckArgs {
+pub struct SpecArgs {
     /// The formation spec (TOML).
     pub spec: PathBuf,
+    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = text::<Set>())]
+    pub set: Vec<Set>,
+}
+
+impl SpecArgs {
+    /// The overrides, in order.
+    pub fn overrides(&self) -> Vec<Override> {
+        self.set.iter().map(|s| s.parsed.clone()).collect()
+    }
+
+    /// The overrides as the user wrote them.
+    pub fn written(&self) -> Vec<String> {
+        self.set.iter().map(|s| s.written.clone()).collect()
+    }
+}
+
+/// One `--set KEY=VALUE`: the override, and its text as written, which the commands that
+/// hints and reports print and the digest that ties shards to one run repeat verbatim.
+#[derive(Clone, Debug)]
+pub struct Set {
+    pub written: String,
+    pub parsed: Override,
+}
+
+impl FromStr for Set {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Set, String> {
+        let parsed = s
+            .parse()
+            .map_err(|e| format!("{}: {e}", scalecert::spec::shorten(s)))?;
+        Ok(Set {
+            written: s.to_string(),
+            parsed,
+        })
+    }
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
     /// The numbers of circles to check: `1..=K`, `A..=B` or `K` (default 1..=topology.circles).
-    #[arg(long)]
-    pub circles: Option<String>,
+    #[arg(long, value_parser = text::<Circles>())]
+    pub circles: Option<Circles>,
     /// Write JUnit XML here: one testsuite per instance, one testcase per check.
     #[arg(long, value_name = "FILE")]
     pub junit: Option<PathBuf>,
@@ -50,9 +96,8 @@ pub struct CheckArgs {
     /// for `scalecert merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<Shard>,
-    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub input: SpecArgs,
 }
 
 #[derive(Debug, clap::Args)]
@@ -69,9 +114,10 @@ pub struct MergeArgs {
 }
 
 #[derive(Debug, clap::Args)]
+#[command(mut_arg("spec", |a| a.help(
+    "The formation spec (TOML); its optional [design] table configures the design"
+)))]
 pub struct DesignArgs {
-    /// The formation spec (TOML); its optional [design] table configures the design.
-    pub spec: PathBuf,
     /// What to optimise (overrides design.objective).
     #[arg(long, value_enum)]
     pub objective: Option<ObjectiveArg>,
@@ -81,9 +127,8 @@ pub struct DesignArgs {
     /// Write the spec with the designed gains and transform (it certifies as is).
     #[arg(long, value_name = "OUT.toml")]
     pub write: Option<PathBuf>,
-    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub input: SpecArgs,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -108,25 +153,20 @@ impl From<ObjectiveArg> for scalecert::spec::DesignObjective {
 
 #[derive(Debug, clap::Args)]
 pub struct ReportArgs {
-    /// The formation spec (TOML).
-    pub spec: PathBuf,
     /// The report directory (created; an earlier report there is replaced atomically).
     #[arg(long)]
     pub out: PathBuf,
-    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub input: SpecArgs,
 }
 
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
-    /// The formation spec (TOML).
-    pub spec: PathBuf,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
     /// Simulated time in seconds (overrides simulation.horizon).
-    #[arg(long)]
+    #[arg(long, value_parser = horizon())]
     pub horizon: Option<f64>,
     /// Number of circles (overrides topology.circles).
     #[arg(long)]
@@ -134,18 +174,16 @@ pub struct SimulateArgs {
     /// Write `deviations.csv` (|x_i - x_i*|_2 per agent every 0.05 s) into this directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub input: SpecArgs,
 }
 
 #[derive(Debug, clap::Args)]
+#[command(mut_arg("spec", |a| a.help("The formation spec (TOML), topology.kind = \"circles\"")))]
 pub struct SweepArgs {
-    /// The formation spec (TOML), topology.kind = "circles".
-    pub spec: PathBuf,
     /// The numbers of circles: `1..=K`, `A..=B` or `K`.
-    #[arg(long)]
-    pub circles: String,
+    #[arg(long, value_parser = text::<Circles>())]
+    pub circles: Circles,
     /// Print exactly one JSON object on stdout (no progress bar).
     #[arg(long)]
     pub json: bool,
@@ -153,38 +191,12 @@ pub struct SweepArgs {
     /// `scalecert merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<Shard>,
-    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
-}
-
-/// `A..=B`, `A..B` or a single `K`.
-pub fn parse_range(s: &str) -> Result<Vec<usize>, String> {
-    let bad = || format!("`{s}` is not a range of circles; expected e.g. `1..=10`");
-    let num = |t: &str| t.trim().parse::<usize>().map_err(|_| bad());
-    let (a, b) = if let Some((a, b)) = s.split_once("..=") {
-        (num(a)?, num(b)?)
-    } else if let Some((a, b)) = s.split_once("..") {
-        (num(a)?, num(b)?.checked_sub(1).ok_or_else(bad)?)
-    } else {
-        let k = num(s)?;
-        (k, k)
-    };
-    if a == 0 || a > b {
-        return Err(format!(
-            "`{s}`: the range must be non-empty and start at 1 or more"
-        ));
-    }
-    if b > 1000 {
-        return Err(format!("`{s}`: at most 1000 circles"));
-    }
-    Ok((a..=b).collect())
+    #[command(flatten)]
+    pub input: SpecArgs,
 }
 
 #[derive(Debug, clap::Args)]
 pub struct CertifyArgs {
-    /// The formation spec (TOML).
-    pub spec: PathBuf,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -192,11 +204,10 @@ pub struct CertifyArgs {
     #[arg(long, value_enum)]
     pub norm: Option<NormArg>,
     /// `auto` or the alphas `A1,A2,...` (overrides certificate.transform).
-    #[arg(long, allow_hyphen_values = true)]
-    pub transform: Option<String>,
-    /// Override one spec field: `--set protocol.delay=0.5` (dotted path, TOML value).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[arg(long, allow_hyphen_values = true, value_parser = transform())]
+    pub transform: Option<TransformChoice>,
+    #[command(flatten)]
+    pub input: SpecArgs,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -219,8 +230,49 @@ impl From<NormArg> for Norm {
     }
 }
 
-/// `auto` or comma-separated finite numbers.
-pub fn parse_transform(s: &str) -> Result<TransformChoice, String> {
+/// The numbers of circles `first..=last` a sweep or a check runs, at most [`MAX_CIRCLES`]:
+/// written `A..=B`, `A..B` or a single `K`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Circles {
+    first: usize,
+    last: usize,
+}
+
+impl Circles {
+    /// Every number of circles in the range, in order.
+    pub fn all(self) -> Vec<usize> {
+        (self.first..=self.last).collect()
+    }
+}
+
+impl FromStr for Circles {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Circles, String> {
+        let bad = || format!("`{s}` is not a range of circles; expected e.g. `1..=10`");
+        let num = |t: &str| t.trim().parse::<usize>().map_err(|_| bad());
+        let (first, last) = if let Some((a, b)) = s.split_once("..=") {
+            (num(a)?, num(b)?)
+        } else if let Some((a, b)) = s.split_once("..") {
+            (num(a)?, num(b)?.checked_sub(1).ok_or_else(bad)?)
+        } else {
+            let k = num(s)?;
+            (k, k)
+        };
+        if first == 0 || first > last {
+            return Err(format!(
+                "`{s}`: the range must be non-empty and start at 1 or more"
+            ));
+        }
+        if last > MAX_CIRCLES {
+            return Err(format!("`{s}`: at most {MAX_CIRCLES} circles"));
+        }
+        Ok(Circles { first, last })
+    }
+}
+
+/// `auto` or comma-separated finite numbers; a refusal repeats the value.
+fn parse_transform(s: String) -> Result<TransformChoice, String> {
     if s.trim() == "auto" {
         return Ok(TransformChoice::Auto);
     }
@@ -228,17 +280,88 @@ pub fn parse_transform(s: &str) -> Result<TransformChoice, String> {
     for part in s.split(',') {
         let x: f64 = part.trim().parse().map_err(|_| {
             format!(
-                "`{}` is not a number; expected `auto` or alphas like `-0.6,-1.5`",
+                "{s}: `{}` is not a number; expected `auto` or alphas like `-0.6,-1.5`",
                 part.trim()
             )
         })?;
         if !x.is_finite() {
             return Err(format!(
-                "`{}` is not finite; alphas must be finite numbers",
+                "{s}: `{}` is not finite; alphas must be finite numbers",
                 part.trim()
             ));
         }
         v.push(x);
     }
     Ok(TransformChoice::Fixed(v))
+}
+
+/// A positive, finite number of seconds.
+fn positive_seconds(h: f64) -> Result<f64, String> {
+    if h.is_finite() && h > 0.0 {
+        Ok(h)
+    } else {
+        Err(format!(
+            "{h}: the horizon must be a positive number of seconds"
+        ))
+    }
+}
+
+/// A clap value parser: `read` turns the text into a value (refusing it with clap's own
+/// message), `check` the value into the domain type; `check`'s refusal `why` is printed as
+/// `error: --FLAG why`, the line any other bad input gets.
+#[derive(Clone)]
+pub struct Checked<P: TypedValueParser, T> {
+    read: P,
+    check: fn(P::Value) -> Result<T, String>,
+}
+
+impl<P, T> TypedValueParser for Checked<P, T>
+where
+    P: TypedValueParser,
+    T: Clone + Send + Sync + 'static,
+{
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        let read = self.read.parse_ref(cmd, arg, value)?;
+        (self.check)(read).map_err(|why| {
+            let flag = arg
+                .and_then(clap::Arg::get_long)
+                .map_or_else(String::new, |long| format!("--{long} "));
+            let kind = clap::error::ErrorKind::ValueValidation;
+            clap::Error::raw(kind, format!("{flag}{why}\n")).with_cmd(cmd)
+        })
+    }
+}
+
+/// A value of a type that reads itself from text ([`FromStr`]).
+fn text<T>() -> Checked<StringValueParser, T>
+where
+    T: FromStr<Err = String> + Clone + Send + Sync + 'static,
+{
+    Checked {
+        read: StringValueParser::new(),
+        check: |s| s.parse(),
+    }
+}
+
+/// `--transform`: `auto` or the alphas.
+fn transform() -> Checked<StringValueParser, TransformChoice> {
+    Checked {
+        read: StringValueParser::new(),
+        check: parse_transform,
+    }
+}
+
+/// `--horizon`: a number (clap's refusal of what is not one is kept), positive and finite.
+fn horizon() -> Checked<fn(&str) -> Result<f64, std::num::ParseFloatError>, f64> {
+    Checked {
+        read: f64::from_str,
+        check: positive_seconds,
+    }
 }

@@ -37,10 +37,6 @@ impl Progress {
     }
 }
 
-fn circles_arg(s: &str) -> Result<Vec<usize>> {
-    args::parse_range(s).map_err(|e| input_error(format!("--circles {e}")))
-}
-
 fn header(command: &str, shard: Shard, all: &[usize], source: &str, sets: &[String]) -> Header {
     Header {
         command: command.into(),
@@ -70,8 +66,8 @@ fn sweep_code(s: &sim::Sweep) -> u8 {
 }
 
 pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
-    let all = circles_arg(&a.circles)?;
-    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
+    let all = a.circles.all();
+    let (spec, source) = load_spec_and_source(&a.input.spec, &a.input.overrides())?;
     let (_net, cert) = certify_spec(&spec)?;
     let opts = SimOptions::from_spec(&spec);
     let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
@@ -84,7 +80,7 @@ pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
             let body =
                 json!({ "runs": runs.iter().map(sim::SweepRun::to_json).collect::<Vec<_>>() });
             print_json(&gate::partial(
-                &header("sweep", shard, &all, &source, &a.set),
+                &header("sweep", shard, &all, &source, &a.input.written()),
                 body,
             ))?;
         } else {
@@ -121,9 +117,8 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
     if let Some(j) = &a.junit {
         check_writable(j, "--junit")?;
     }
-    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
-    let circles = a.circles.as_deref().map(circles_arg).transpose()?;
-    let all = gate::instances(&spec, circles).map_err(fail)?;
+    let (spec, source) = load_spec_and_source(&a.input.spec, &a.input.overrides())?;
+    let all = gate::instances(&spec, a.circles.map(args::Circles::all)).map_err(fail)?;
     let (net, cert) = certify_spec(&spec)?;
     let opts = SimOptions::from_spec(&spec);
     let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
@@ -152,7 +147,7 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
                 "instances": report.instances.iter().map(gate::Instance::to_json).collect::<Vec<_>>(),
             });
             print_json(&gate::partial(
-                &header("check", shard, &all, &source, &a.set),
+                &header("check", shard, &all, &source, &a.input.written()),
                 body,
             ))?;
         }

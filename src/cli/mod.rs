@@ -116,44 +116,36 @@ pub fn run(args: Vec<std::ffi::OsString>) -> Result<u8> {
 }
 
 /// Read and parse a spec file with overrides; errors are rendered with file, line, column.
-fn load_spec(path: &Path, sets: &[String]) -> Result<spec::Spec> {
-    load_spec_and_source(path, sets).map(|(spec, _)| spec)
+fn load_spec(path: &Path, overrides: &[Override]) -> Result<spec::Spec> {
+    load_spec_and_source(path, overrides).map(|(spec, _)| spec)
 }
 
 /// [`load_spec`], also returning the text that was parsed (reports print it, `design
 /// --write` edits it), so the file is read once.
-fn load_spec_and_source(path: &Path, sets: &[String]) -> Result<(spec::Spec, String)> {
+fn load_spec_and_source(path: &Path, overrides: &[Override]) -> Result<(spec::Spec, String)> {
     let source = std::fs::read_to_string(path)
         .map_err(|e| input_error(format!("cannot read spec file `{}`: {e}", path.display())))?;
-    let mut overrides = Vec::with_capacity(sets.len());
-    for s in sets {
-        let o: Override = s
-            .parse()
-            .map_err(|e| input_error(format!("--set {}: {e}", spec::shorten(s))))?;
-        overrides.push(o);
-    }
     let origin = path.display().to_string();
-    let spec = spec::parse(&source, &origin, &overrides)
+    let spec = spec::parse(&source, &origin, overrides)
         .map_err(|d| anyhow::Error::new(InputError::Diagnostics(d.render(&origin, &source))))?;
     Ok((spec, source))
 }
 
 fn run_certify(a: CertifyArgs) -> Result<u8> {
-    let spec = load_spec(&a.spec, &a.set)?;
+    let spec = load_spec(&a.input.spec, &a.input.overrides())?;
     let net = network::Network::build(&spec.topology).map_err(fail)?;
     let mut opts = CertifyOptions::from_spec(&spec);
     if let Some(n) = a.norm {
         opts.norm = n.into();
     }
     if let Some(t) = &a.transform {
-        opts.transform =
-            args::parse_transform(t).map_err(|e| input_error(format!("--transform {t}: {e}")))?;
+        opts.transform = t.clone();
     }
     let mut cert = certify(&spec, &net, &opts).map_err(fail)?;
     cert.headroom =
         Some(scalecert::certify::headroom::headroom(&spec, &net, &opts, &cert).map_err(fail)?);
     // The commands the hints print reproduce this run: --norm and --transform as overrides.
-    let mut sets = a.set.clone();
+    let mut sets = a.input.written();
     if let Some(n) = a.norm {
         sets.push(match scalecert::spec::Norm::from(n) {
             scalecert::spec::Norm::Inf => "certificate.norm=\"inf\"".to_string(),
@@ -172,7 +164,7 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
             ),
         });
     }
-    let spec_arg = a.spec.display().to_string();
+    let spec_arg = a.input.spec.display().to_string();
     let inv = scalecert::design::hints::Invocation {
         spec_arg: &spec_arg,
         sets: &sets,
@@ -199,7 +191,7 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
 }
 
 fn run_design(a: args::DesignArgs) -> Result<u8> {
-    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
+    let (spec, source) = load_spec_and_source(&a.input.spec, &a.input.overrides())?;
     let net = network::Network::build(&spec.topology).map_err(fail)?;
     let d = match scalecert::design::design(&spec, &net, a.objective.map(Into::into)) {
         Ok(d) => d,
@@ -223,7 +215,7 @@ fn run_design(a: args::DesignArgs) -> Result<u8> {
     };
     if let Some(out) = &a.write {
         let text = d
-            .spec_toml(&source, &a.spec.display().to_string())
+            .spec_toml(&source, &a.input.spec.display().to_string())
             .map_err(|e| anyhow::anyhow!("writing the designed spec: {e}"))?;
         write_atomic(out, text.as_bytes())?;
     }
@@ -271,13 +263,13 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// Spec + network + certificate (the spec's own settings) for simulate, sweep and check.
 fn load_certified(
     path: &Path,
-    sets: &[String],
+    overrides: &[Override],
 ) -> Result<(
     spec::Spec,
     network::Network,
     scalecert::certify::Certificate,
 )> {
-    let spec = load_spec(path, sets)?;
+    let spec = load_spec(path, overrides)?;
     let (net, cert) = certify_spec(&spec)?;
     Ok((spec, net, cert))
 }
@@ -310,19 +302,19 @@ fn check_writable(path: &Path, what: &str) -> Result<()> {
 }
 
 fn run_simulate(a: SimulateArgs) -> Result<u8> {
-    let mut sets = a.set.clone();
-    if let Some(k) = a.circles {
-        sets.push(format!("topology.circles={k}"));
-    }
-    if let Some(h) = a.horizon {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(input_error(format!(
-                "--horizon {h}: the horizon must be a positive number of seconds"
-            )));
-        }
-        sets.push(format!("simulation.horizon={h:?}"));
-    }
-    let (spec, net, cert) = load_certified(&a.spec, &sets)?;
+    // --circles and --horizon are overrides after the user's own, so the spec validates
+    // them (and its diagnostics point at them) like any other.
+    let mut overrides = a.input.overrides();
+    let typed = |key: &str, value: String| Override {
+        key: key.into(),
+        value,
+    };
+    overrides.extend(a.circles.map(|k| typed("topology.circles", k.to_string())));
+    overrides.extend(
+        a.horizon
+            .map(|h| typed("simulation.horizon", format!("{h:?}"))),
+    );
+    let (spec, net, cert) = load_certified(&a.input.spec, &overrides)?;
     // Created only once the spec is known to be good, so bad input leaves nothing behind.
     if let Some(dir) = &a.out {
         if !dir.is_dir() {

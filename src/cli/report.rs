@@ -26,20 +26,20 @@ fn command_line(a: &ReportArgs) -> String {
     let mut parts = vec![
         "scalecert".to_string(),
         "report".to_string(),
-        shell_quote(&a.spec.display().to_string()),
+        shell_quote(&a.input.spec.display().to_string()),
         "--out".to_string(),
         shell_quote(&a.out.display().to_string()),
     ];
-    for s in &a.set {
+    for s in &a.input.set {
         parts.push("--set".into());
-        parts.push(shell_quote(s));
+        parts.push(shell_quote(&s.written));
     }
     parts.join(" ")
 }
 
 pub(super) fn run(a: ReportArgs) -> Result<u8> {
     check_target(&a.out)?;
-    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
+    let (spec, source) = load_spec_and_source(&a.input.spec, &a.input.overrides())?;
     let bar = if std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(report::STAGES.len() as u64);
         b.set_style(
@@ -60,7 +60,7 @@ pub(super) fn run(a: ReportArgs) -> Result<u8> {
     progress(report::STAGES.len() - 1);
     let prov = Provenance {
         spec_source: source,
-        spec_path: a.spec.display().to_string(),
+        spec_path: a.input.spec.display().to_string(),
         command: command_line(&a),
     };
     let files = report::render(&analysis, &prov).map_err(fail)?;

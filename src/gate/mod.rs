@@ -7,5 +7,6 @@ mod shard;
 
 pub use check::{
     check_instances, conclude_check, instances, CheckError, CheckReport, Instance, Outcome, Status,
+    MAX_CIRCLES,
 };
 pub use shard::{digest, merge, partial, Header, Merged, Shard, MAX_SHARDS};
