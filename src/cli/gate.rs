@@ -2,8 +2,8 @@
 
 use super::args::{self, CheckArgs, MergeArgs, SweepArgs};
 use super::{
-    certify_spec, check_writable, fail, input_error, load_spec_and_source, write_atomic, EXIT_FAIL,
-    EXIT_OK,
+    certify_spec, check_writable, fail, input_error, load_spec_and_source, stdout, write_atomic,
+    EXIT_FAIL, EXIT_OK,
 };
 use anyhow::Result;
 use scalecert::gate::{self, Header, Merged, Shard};
@@ -47,16 +47,6 @@ fn header(command: &str, shard: Shard, all: &[usize], source: &str, sets: &[Stri
     }
 }
 
-fn print_json(v: &Value) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(v)?);
-    Ok(())
-}
-
-/// The text `--json` prints, as `merge --out` writes it.
-fn json_text(v: &Value) -> Result<String> {
-    Ok(format!("{}\n", serde_json::to_string_pretty(v)?))
-}
-
 fn sweep_code(s: &sim::Sweep) -> u8 {
     if s.amplified || !s.bound_holds {
         EXIT_FAIL
@@ -79,14 +69,14 @@ pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
         if a.json {
             let body =
                 json!({ "runs": runs.iter().map(sim::SweepRun::to_json).collect::<Vec<_>>() });
-            print_json(&gate::partial(
+            stdout::json(&gate::partial(
                 &header("sweep", shard, &all, &source, &a.input.written()),
                 body,
             ))?;
         } else {
-            println!("{}", spec.name);
-            println!(
-                "  shard {}/{}: {} of {} simulations (circles {})",
+            let mut text = format!(
+                "{}\n  shard {}/{}: {} of {} simulations (circles {})\n",
+                spec.name,
                 shard.index,
                 shard.count,
                 runs.len(),
@@ -96,19 +86,19 @@ pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
                     .collect::<Vec<_>>()
                     .join(",")
             );
-            println!("  amplification is decided by `scalecert merge` on the --json parts");
+            text += "  amplification is decided by `scalecert merge` on the --json parts\n";
             if !bound_holds {
-                println!("BOUND (5) did not hold (or does not apply) in at least one simulation");
+                text += "BOUND (5) did not hold (or does not apply) in at least one simulation\n";
             }
+            stdout::write(&text)?;
         }
         return Ok(if bound_holds { EXIT_OK } else { EXIT_FAIL });
     }
     let result = sim::conclude(runs);
     if a.json {
-        print_json(&result.to_json())?;
+        stdout::json(&result.to_json())?;
     } else {
-        println!("{}", spec.name);
-        print!("{}", result.render());
+        stdout::write(&format!("{}\n{}", spec.name, result.render()))?;
     }
     Ok(sweep_code(&result))
 }
@@ -146,18 +136,21 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
                 "certificate": report.certificate,
                 "instances": report.instances.iter().map(gate::Instance::to_json).collect::<Vec<_>>(),
             });
-            print_json(&gate::partial(
+            stdout::json(&gate::partial(
                 &header("check", shard, &all, &source, &a.input.written()),
                 body,
             ))?;
         }
         (Some(shard), false) => {
-            println!("shard {}/{}", shard.index, shard.count);
-            print!("{}", report.render());
-            println!("  the family's non-amplification is decided by `scalecert merge` on the --json parts");
+            stdout::write(&format!(
+                "shard {}/{}\n{}  the family's non-amplification is decided by `scalecert merge` on the --json parts\n",
+                shard.index,
+                shard.count,
+                report.render()
+            ))?;
         }
-        (None, true) => print_json(&report.to_json())?,
-        (None, false) => print!("{}", report.render()),
+        (None, true) => stdout::json(&report.to_json())?,
+        (None, false) => stdout::write(&report.render())?,
     }
     Ok(if report.passed() { EXIT_OK } else { EXIT_FAIL })
 }
@@ -194,12 +187,12 @@ pub(super) fn run_merge(a: MergeArgs) -> Result<u8> {
                     "merge: --junit needs `check` parts; these are `sweep` parts",
                 ));
             }
-            write_atomic(&a.out, json_text(&s.to_json())?.as_bytes())?;
-            print!("{}", s.render());
+            write_atomic(&a.out, stdout::json_text(&s.to_json())?.as_bytes())?;
+            stdout::write(&s.render())?;
             Ok(sweep_code(&s))
         }
         Merged::Check(r) => {
-            write_atomic(&a.out, json_text(&r.to_json())?.as_bytes())?;
+            write_atomic(&a.out, stdout::json_text(&r.to_json())?.as_bytes())?;
             if let Some(j) = &a.junit {
                 // Both files or neither.
                 if let Err(e) = write_atomic(j, r.junit().as_bytes()) {
@@ -207,7 +200,7 @@ pub(super) fn run_merge(a: MergeArgs) -> Result<u8> {
                     return Err(e);
                 }
             }
-            print!("{}", r.render());
+            stdout::write(&r.render())?;
             Ok(if r.passed() { EXIT_OK } else { EXIT_FAIL })
         }
     }

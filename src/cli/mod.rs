@@ -6,6 +6,7 @@ mod args;
 mod gate;
 #[cfg(feature = "report")]
 mod report;
+mod stdout;
 
 use anyhow::Result;
 use args::{CertifyArgs, Cli, Command, SimulateArgs};
@@ -76,6 +77,7 @@ pub fn main() -> ExitCode {
     let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
     match std::panic::catch_unwind(|| run(args)) {
         Ok(Ok(code)) => ExitCode::from(code),
+        Ok(Err(e)) if e.is::<stdout::Closed>() => ExitCode::from(EXIT_OK),
         Ok(Err(e)) => {
             if let Some(input) = e.downcast_ref::<InputError>() {
                 eprintln!("{input}");
@@ -180,12 +182,13 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
     if a.json {
         let mut v = cert.to_json();
         v["hints"] = serde_json::json!(hints);
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        stdout::json(&v)?;
     } else {
-        print!("{}", cert.render(&opts.transform));
+        let mut text = cert.render(&opts.transform);
         for h in &hints {
-            println!("  what would help: {h}");
+            text += &format!("  what would help: {h}\n");
         }
+        stdout::write(&text)?;
     }
     Ok(if cert.certified() { EXIT_OK } else { EXIT_FAIL })
 }
@@ -206,7 +209,7 @@ fn run_design(a: args::DesignArgs) -> Result<u8> {
                 if let scalecert::design::DesignError::Obstructed(o) = &e {
                     v["obstruction"] = o.to_json();
                 }
-                println!("{}", serde_json::to_string_pretty(&v)?);
+                stdout::json(&v)?;
             }
             eprintln!("{spec_name}: INFEASIBLE: {e}", spec_name = spec.name);
             return Ok(EXIT_FAIL);
@@ -222,9 +225,9 @@ fn run_design(a: args::DesignArgs) -> Result<u8> {
     if a.json {
         let mut v = d.to_json();
         v["feasible"] = serde_json::Value::Bool(true);
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        stdout::json(&v)?;
     } else {
-        print!("{}", d.render());
+        stdout::write(&d.render())?;
     }
     Ok(EXIT_OK)
 }
@@ -335,10 +338,9 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
         write_atomic(&dir.join("deviations.csv"), csv.as_bytes())?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&sim.to_json())?);
+        stdout::json(&sim.to_json())?;
     } else {
-        println!("{}", spec.name);
-        print!("{}", sim.render());
+        stdout::write(&format!("{}\n{}", spec.name, sim.render()))?;
     }
     let ok = cert.certified() && matches!(&sim.bound, Ok(b) if b.holds);
     Ok(if ok { EXIT_OK } else { EXIT_FAIL })

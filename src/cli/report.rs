@@ -3,7 +3,9 @@
 //! so DIR is either the old report or the complete new one, never half-written.
 
 use super::args::ReportArgs;
-use super::{fail, input_error, load_spec_and_source, parent_dir, sibling, EXIT_FAIL, EXIT_OK};
+use super::{
+    fail, input_error, load_spec_and_source, parent_dir, sibling, stdout, EXIT_FAIL, EXIT_OK,
+};
 use anyhow::Result;
 use scalecert::report::{self, OutputFile, Provenance};
 use std::io::IsTerminal;
@@ -69,9 +71,9 @@ pub(super) fn run(a: ReportArgs) -> Result<u8> {
         b.finish_and_clear();
     }
     let cert = &analysis.cert;
-    println!("{}", analysis.spec.name);
-    println!(
-        "  {}: report in {} ({} files)",
+    stdout::write(&format!(
+        "{}\n  {}: report in {} ({} files)\n",
+        analysis.spec.name,
         if cert.certified() {
             "certified"
         } else {
@@ -79,7 +81,7 @@ pub(super) fn run(a: ReportArgs) -> Result<u8> {
         },
         a.out.display(),
         files.len()
-    );
+    ))?;
     let ok = cert.certified() && matches!(&analysis.sim.bound, Ok(b) if b.holds);
     Ok(if ok { EXIT_OK } else { EXIT_FAIL })
 }

@@ -14,6 +14,7 @@ mod certify_reference;
 mod certify_soundness;
 mod cli_bad_input;
 mod cli_certify;
+mod cli_closed_stdout;
 mod cli_gate;
 mod cli_robustness;
 mod cli_safe_rounding;
