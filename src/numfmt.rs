@@ -3,7 +3,7 @@
 //! lambda_hat, delayed_scale) is printed rounded down, an upper bound (sigma_under, kappa, gamma,
 //! the C2 and C3 values) rounded up, so a reader who copies the printed digits never gets a
 //! stronger claim than the certificate proves. The human text of `certify`, `design`, `check`
-//! and the report all print through [`format`]; JSON keeps the full double (shortest
+//! and the report all print through [`format()`]; JSON keeps the full double (shortest
 //! round-trip, which parses back to the same double).
 //!
 //! The direction is decided on the *exact* decimal expansion of the double (finite: a double is

@@ -5,7 +5,7 @@ use super::{BinOp, Expr, Func, Literal, Node, Var};
 use std::cmp::Ordering;
 
 /// The deepest nesting accepted: parentheses, function arguments, exponents and the depth of
-/// the resulting tree. A flat sum of more than [`BALANCE_AFTER`] terms is built balanced, so
+/// the resulting tree. A flat sum of more than `BALANCE_AFTER` terms is built balanced, so
 /// its depth grows with the logarithm of its length; a chain `1*1*...*1` of n factors is n
 /// levels deep.
 pub const MAX_DEPTH: usize = 200;

@@ -450,7 +450,7 @@ pub fn prove_defined(
 
 impl BoxFunction for Expr {
     /// The box is (x, t). Plain interval evaluation, intersected with the order-keeping
-    /// evaluation of [`super::tail`] on a variable that stays away from 0 (|v| >= 1).
+    /// evaluation of `super::tail` on a variable that stays away from 0 (|v| >= 1).
     fn enclose(&self, b: &[Interval]) -> Result<Encl, EvalError> {
         let (x, t) = (b[0], b[1]);
         let plain = self.eval_interval(x, t);
@@ -571,7 +571,7 @@ impl Expr {
         tight_range(&Centered { e: self, grads }, &[x, t], tol)
     }
 
-    /// Proves the expression defined for every x in `x`, t in `t` ([`prove_defined`]).
+    /// Proves the expression defined for every x in `x`, t in `t` (`prove_defined`).
     pub fn prove_defined(&self, x: Interval, t: Interval, budget: usize) -> Result<(), RangeError> {
         prove_defined(self, &[x, t], budget)
     }

@@ -33,7 +33,7 @@ pub(super) fn inner_robot(k: usize, j: usize) -> usize {
 
 /// Robots of circles 1..=K with two equally near robots on the circle inside: robot r = k/2
 /// of each quadrant of an even circle k (at angle r/k of the quadrant, midway between inner
-/// robots r - 1 and r). [`inner_robot`] gives them inner robot r - 1, the one at the smaller
+/// robots r - 1 and r). `inner_robot` gives them inner robot r - 1, the one at the smaller
 /// angle.
 pub fn circles_ties(circles: usize) -> usize {
     4 * (circles / 2)

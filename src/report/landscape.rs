@@ -38,7 +38,7 @@ pub struct Slice {
 /// What the landscape holds.
 #[derive(Clone, Debug, PartialEq)]
 pub enum LandscapeKind {
-    /// q = 2: `margin[r * alpha1.len() + c]` at (alpha_1 = alpha1[c], alpha_2 = alpha2[r]);
+    /// q = 2: `margin[r * alpha1.len() + c]` at (alpha_1 = `alpha1[c]`, alpha_2 = `alpha2[r]`);
     /// NaN where the evaluation failed.
     Map {
         alpha1: Vec<f64>,

@@ -120,7 +120,7 @@ fn clip(line: &str, column: usize) -> (String, usize) {
     (shown, column)
 }
 
-/// `text` cut to a window of [`SHOWN`] characters from its start (`…` where cut), for
+/// `text` cut to a window of `SHOWN` characters from its start (`…` where cut), for
 /// messages that repeat what the user typed.
 pub fn shorten(text: &str) -> String {
     clip(text, 1).0
