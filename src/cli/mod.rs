@@ -1,6 +1,8 @@
 //! The command line: parse arguments, read files, call the library, print, map outcomes to
 //! exit codes (0 certified / holds, 1 does not hold, 2 bad input or usage, 3 internal error).
-//! This is the only module that touches the file system and the terminal.
+//! A standard output closed by its reader (`scalecert certify SPEC | head -1`) ends a command
+//! with exit code 0 and no message. This is the only module that touches the file system and
+//! the terminal; it belongs to the binary, not to the library.
 
 mod args;
 mod gate;
