@@ -6,6 +6,32 @@
 //! `spec -> network -> {bound, measure} -> certify`.
 #![forbid(unsafe_code)]
 #![cfg_attr(not(test), deny(clippy::float_cmp))]
+//!
+//! # Using the library
+//!
+//! A spec (TOML; `examples/seed.toml` is the paper's formation) is parsed once into a
+//! [`spec::Spec`], with every error in it reported at once ([`spec::parse`]); its topology is
+//! built into a [`network::Network`] ([`network::Network::build`]); [`certify::certify`]
+//! returns a [`certify::Certificate`] whose [`certify::Verdict`] is an outcome, not an error,
+//! with the constants of the bound (5) as evidence. [`sim::simulate`] checks the bound along a
+//! simulated trajectory and [`design::design`] finds gains that certify. Errors are for bad
+//! input, and say so ([`error::Classify`]).
+//!
+//! ```
+//! use scalecert::certify::{certify, CertifyOptions};
+//! use scalecert::network::Network;
+//!
+//! let spec = scalecert::spec::parse(include_str!("../examples/seed.toml"), "seed.toml", &[])?;
+//! let net = Network::build(&spec.topology)?;
+//! let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec))?;
+//! assert!(cert.certified());
+//! assert!(cert.sigma_bar > cert.sigma_under);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! `examples/certify.rs` is the same as a program that prints the verdict and the constants:
+//! `cargo run --example certify -- examples/seed.toml`. The `scalecert` command line is a thin
+//! binary over these functions; it is not part of the library.
 
 pub mod bound;
 pub mod certify;

@@ -117,6 +117,26 @@ fn condition_c1(spec: &Spec) -> (bool, f64, bool) {
 }
 
 /// Certify `spec` on the network `net`.
+///
+/// # Errors
+/// Only for input that cannot be certified at all ([`CertifyError`]); a spec that fails
+/// C1-C3 is a [`Verdict`], with the failing condition and agent.
+///
+/// # Examples
+/// ```
+/// use scalecert::certify::{certify, CertifyOptions, Verdict};
+///
+/// let spec = scalecert::spec::parse(include_str!("../../examples/seed.toml"), "seed.toml", &[])?;
+/// let net = scalecert::network::Network::build(&spec.topology)?;
+/// let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec))?;
+/// assert_eq!(cert.verdict, Verdict::Certified);
+/// // C2 and C3, sigma_bar > sigma_under >= 0, for every number of circles; the bound (5)
+/// // then has a decay rate lambda_hat > 0 and a finite gain gamma.
+/// assert!(cert.sigma_bar > cert.sigma_under && cert.sigma_under >= 0.0);
+/// assert!(cert.uniform_in_n);
+/// assert!(cert.lambda_hat.is_some_and(|l| l > 0.0) && cert.gamma.is_some_and(f64::is_finite));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn certify(
     spec: &Spec,
     net: &Network,

@@ -226,6 +226,17 @@ fn apply(spec: &Spec, layout: &Layout, x: &[f64], alpha: &[f64]) -> Spec {
 
 /// Design gains and transform for `spec` on `net` with `objective` (the spec's `[design]`
 /// settings otherwise).
+///
+/// # Examples
+/// ```
+/// let spec = scalecert::spec::parse(include_str!("../../examples/seed.toml"), "seed.toml", &[])?;
+/// let net = scalecert::network::Network::build(&spec.topology)?;
+/// let d = scalecert::design::design(&spec, &net, None)?;
+/// // The designed gains certify, and the designed spec says so on its own.
+/// assert!(d.certificate.certified());
+/// assert_eq!(d.spec.certificate.transform, scalecert::spec::TransformChoice::Fixed(d.transform.clone()));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn design(
     spec: &Spec,
     net: &Network,

@@ -138,6 +138,15 @@ impl Network {
     /// # Errors
     /// [`NetworkError::TooManyAgents`] above [`MAX_AGENTS`]; the other variants only for
     /// input that `spec` validation would have rejected.
+    ///
+    /// # Examples
+    /// ```
+    /// let spec = scalecert::spec::parse(include_str!("../../examples/seed.toml"), "seed.toml", &[])?;
+    /// let net = scalecert::network::Network::build(&spec.topology)?;
+    /// // The seed's 10 circles hold 2K(K+1) = 220 agents.
+    /// assert_eq!(net.agents(), 220);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn build(t: &Topology) -> Result<Network, NetworkError> {
         if !(t.spacing.is_finite() && t.spacing > 0.0) {
             return Err(NetworkError::BadSpacing { spacing: t.spacing });

@@ -598,6 +598,22 @@ impl Observer for Recorder<'_> {
 
 /// Simulate the closed loop of `spec` on `net`; `cert` (same spec) supplies the constants of
 /// the bound (5).
+///
+/// # Examples
+/// ```
+/// use scalecert::certify::{certify, CertifyOptions};
+/// use scalecert::sim::{simulate, SimOptions};
+///
+/// let seed = include_str!("../../examples/seed.toml");
+/// let spec = scalecert::spec::parse(seed, "seed.toml", &["simulation.horizon=5".parse()?])?;
+/// let net = scalecert::network::Network::build(&spec.topology)?;
+/// let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec))?;
+/// let sim = simulate(&spec, &net, &cert, &SimOptions::from_spec(&spec), None)?;
+/// assert_eq!(sim.max_deviation.len(), 220);
+/// // The certified bound (5) holds along the simulated trajectory.
+/// assert!(sim.bound.as_ref().is_ok_and(|b| b.holds));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn simulate(
     spec: &Spec,
     net: &Network,

@@ -65,6 +65,22 @@ const TOP_FIELDS: &[&str] = &[
 /// Every problem found, in source order: malformed TOML (then nothing else is checked),
 /// bad overrides (then the document is not validated), otherwise all unknown fields, wrong
 /// types and invalid values.
+///
+/// # Examples
+/// ```
+/// use scalecert::spec::{self, Override, TopologyKind};
+///
+/// let seed = include_str!("../../examples/seed.toml");
+/// let spec = spec::parse(seed, "seed.toml", &[])?;
+/// assert_eq!(spec.dimension, 2);
+/// assert_eq!(spec.topology.kind, TopologyKind::Circles { circles: 10 });
+///
+/// // An override is validated like the file, and a diagnostic points at it.
+/// let delay: Override = "protocol.delay=-0.3".parse()?;
+/// let bad = spec::parse(seed, "seed.toml", &[delay]).unwrap_err();
+/// assert!(bad.to_string().starts_with("error: --set protocol.delay=-0.3: protocol.delay must be >= 0"));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn parse(source: &str, origin: &str, overrides: &[Override]) -> Result<Spec, Diagnostics> {
     let mut ctx = Ctx::new(origin, source, overrides);
     let doc = match toml::de::DeTable::parse(source) {
