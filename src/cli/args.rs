@@ -358,8 +358,11 @@ fn transform() -> Checked<StringValueParser, TransformChoice> {
     }
 }
 
-/// `--horizon`: a number (clap's refusal of what is not one is kept), positive and finite.
-fn horizon() -> Checked<fn(&str) -> Result<f64, std::num::ParseFloatError>, f64> {
+/// A number read as clap reads one, with clap's refusal of what is not one.
+type Number = fn(&str) -> Result<f64, std::num::ParseFloatError>;
+
+/// `--horizon`: a number, positive and finite.
+fn horizon() -> Checked<Number, f64> {
     Checked {
         read: f64::from_str,
         check: positive_seconds,
