@@ -2,12 +2,12 @@
 
 use super::args::{self, CheckArgs, MergeArgs, SweepArgs};
 use super::{
-    certify_spec, check_writable, input_error, load_spec_and_source, write_atomic, EXIT_FAIL,
-    EXIT_OK,
+    certify_spec, check_writable, fail, input_error, load_spec_and_source, stdout, write_atomic,
+    EXIT_FAIL, EXIT_OK,
 };
-use crate::gate::{self, Header, Merged, Shard};
-use crate::sim::{self, SimOptions};
 use anyhow::Result;
+use scalecert::gate::{self, Header, Merged, Shard};
+use scalecert::sim::{self, SimOptions};
 use serde_json::{json, Value};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -37,10 +37,6 @@ impl Progress {
     }
 }
 
-fn circles_arg(s: &str) -> Result<Vec<usize>> {
-    args::parse_range(s).map_err(|e| input_error(format!("error: --circles {e}")))
-}
-
 fn header(command: &str, shard: Shard, all: &[usize], source: &str, sets: &[String]) -> Header {
     Header {
         command: command.into(),
@@ -49,16 +45,6 @@ fn header(command: &str, shard: Shard, all: &[usize], source: &str, sets: &[Stri
         spec: gate::digest(source, sets),
         version: env!("CARGO_PKG_VERSION").into(),
     }
-}
-
-fn print_json(v: &Value) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(v)?);
-    Ok(())
-}
-
-/// The text `--json` prints, as `merge --out` writes it.
-fn json_text(v: &Value) -> Result<String> {
-    Ok(format!("{}\n", serde_json::to_string_pretty(v)?))
 }
 
 fn sweep_code(s: &sim::Sweep) -> u8 {
@@ -70,33 +56,27 @@ fn sweep_code(s: &sim::Sweep) -> u8 {
 }
 
 pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
-    let all = circles_arg(&a.circles)?;
-    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
+    let all = a.circles.all();
+    let (spec, source) = load_spec_and_source(&a.input.spec, &a.input.overrides())?;
     let (_net, cert) = certify_spec(&spec)?;
     let opts = SimOptions::from_spec(&spec);
     let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
     let bar = Progress::new(a.json, ks.len(), "simulations");
-    let runs =
-        sim::simulate_instances(&spec, &cert, &ks, &opts, &|| bar.tick()).map_err(|e| match e {
-            sim::SweepError::NotCircles | sim::SweepError::Empty => {
-                input_error(format!("error: {e}"))
-            }
-            other => anyhow::anyhow!("{other}"),
-        })?;
+    let runs = sim::simulate_instances(&spec, &cert, &ks, &opts, &|| bar.tick()).map_err(fail)?;
     bar.finish();
     if let Some(shard) = a.shard {
         let bound_holds = runs.iter().all(|r| r.bound_holds);
         if a.json {
             let body =
                 json!({ "runs": runs.iter().map(sim::SweepRun::to_json).collect::<Vec<_>>() });
-            print_json(&gate::partial(
-                &header("sweep", shard, &all, &source, &a.set),
+            stdout::json(&gate::partial(
+                &header("sweep", shard, &all, &source, &a.input.written()),
                 body,
             ))?;
         } else {
-            println!("{}", spec.name);
-            println!(
-                "  shard {}/{}: {} of {} simulations (circles {})",
+            let mut text = format!(
+                "{}\n  shard {}/{}: {} of {} simulations (circles {})\n",
+                spec.name,
                 shard.index,
                 shard.count,
                 runs.len(),
@@ -106,19 +86,19 @@ pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
                     .collect::<Vec<_>>()
                     .join(",")
             );
-            println!("  amplification is decided by `scalecert merge` on the --json parts");
+            text += "  amplification is decided by `scalecert merge` on the --json parts\n";
             if !bound_holds {
-                println!("BOUND (5) did not hold (or does not apply) in at least one simulation");
+                text += "BOUND (5) did not hold (or does not apply) in at least one simulation\n";
             }
+            stdout::write(&text)?;
         }
         return Ok(if bound_holds { EXIT_OK } else { EXIT_FAIL });
     }
     let result = sim::conclude(runs);
     if a.json {
-        print_json(&result.to_json())?;
+        stdout::json(&result.to_json())?;
     } else {
-        println!("{}", spec.name);
-        print!("{}", result.render());
+        stdout::write(&format!("{}\n{}", spec.name, result.render()))?;
     }
     Ok(sweep_code(&result))
 }
@@ -127,15 +107,14 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
     if let Some(j) = &a.junit {
         check_writable(j, "--junit")?;
     }
-    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
-    let circles = a.circles.as_deref().map(circles_arg).transpose()?;
-    let all = gate::instances(&spec, circles).map_err(|e| input_error(format!("error: {e}")))?;
+    let (spec, source) = load_spec_and_source(&a.input.spec, &a.input.overrides())?;
+    let all = gate::instances(&spec, a.circles.map(args::Circles::all)).map_err(fail)?;
     let (net, cert) = certify_spec(&spec)?;
     let opts = SimOptions::from_spec(&spec);
     let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
     let bar = Progress::new(a.json, ks.len(), "instances");
-    let instances = gate::check_instances(&spec, &net, &cert, &ks, &opts, &|| bar.tick())
-        .map_err(|e| input_error(format!("error: {e}")))?;
+    let instances =
+        gate::check_instances(&spec, &net, &cert, &ks, &opts, &|| bar.tick()).map_err(fail)?;
     bar.finish();
     let report = match a.shard {
         // A shard reports its own instances; the family is concluded by `merge`.
@@ -157,18 +136,21 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
                 "certificate": report.certificate,
                 "instances": report.instances.iter().map(gate::Instance::to_json).collect::<Vec<_>>(),
             });
-            print_json(&gate::partial(
-                &header("check", shard, &all, &source, &a.set),
+            stdout::json(&gate::partial(
+                &header("check", shard, &all, &source, &a.input.written()),
                 body,
             ))?;
         }
         (Some(shard), false) => {
-            println!("shard {}/{}", shard.index, shard.count);
-            print!("{}", report.render());
-            println!("  the family's non-amplification is decided by `scalecert merge` on the --json parts");
+            stdout::write(&format!(
+                "shard {}/{}\n{}  the family's non-amplification is decided by `scalecert merge` on the --json parts\n",
+                shard.index,
+                shard.count,
+                report.render()
+            ))?;
         }
-        (None, true) => print_json(&report.to_json())?,
-        (None, false) => print!("{}", report.render()),
+        (None, true) => stdout::json(&report.to_json())?,
+        (None, false) => stdout::write(&report.render())?,
     }
     Ok(if report.passed() { EXIT_OK } else { EXIT_FAIL })
 }
@@ -176,10 +158,10 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
 fn read_part(path: &Path) -> Result<(String, Value)> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path)
-        .map_err(|e| input_error(format!("error: cannot read part `{name}`: {e}")))?;
+        .map_err(|e| input_error(format!("cannot read part `{name}`: {e}")))?;
     let v: Value = serde_json::from_str(&text).map_err(|e| {
         input_error(format!(
-            "error: {name}:{}:{}: not a JSON partial result: {e}",
+            "{name}:{}:{}: not a JSON partial result: {e}",
             e.line(),
             e.column().max(1)
         ))
@@ -197,20 +179,20 @@ pub(super) fn run_merge(a: MergeArgs) -> Result<u8> {
         .iter()
         .map(|p| read_part(p))
         .collect::<Result<Vec<_>>>()?;
-    let merged = gate::merge(&parts).map_err(|e| input_error(format!("error: merge: {e}")))?;
+    let merged = gate::merge(&parts).map_err(|e| input_error(format!("merge: {e}")))?;
     match merged {
         Merged::Sweep(s) => {
             if a.junit.is_some() {
                 return Err(input_error(
-                    "error: merge: --junit needs `check` parts; these are `sweep` parts",
+                    "merge: --junit needs `check` parts; these are `sweep` parts",
                 ));
             }
-            write_atomic(&a.out, json_text(&s.to_json())?.as_bytes())?;
-            print!("{}", s.render());
+            write_atomic(&a.out, stdout::json_text(&s.to_json())?.as_bytes())?;
+            stdout::write(&s.render())?;
             Ok(sweep_code(&s))
         }
         Merged::Check(r) => {
-            write_atomic(&a.out, json_text(&r.to_json())?.as_bytes())?;
+            write_atomic(&a.out, stdout::json_text(&r.to_json())?.as_bytes())?;
             if let Some(j) = &a.junit {
                 // Both files or neither.
                 if let Err(e) = write_atomic(j, r.junit().as_bytes()) {
@@ -218,7 +200,7 @@ pub(super) fn run_merge(a: MergeArgs) -> Result<u8> {
                     return Err(e);
                 }
             }
-            print!("{}", r.render());
+            stdout::write(&r.render())?;
             Ok(if r.passed() { EXIT_OK } else { EXIT_FAIL })
         }
     }

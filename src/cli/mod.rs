@@ -1,18 +1,22 @@
 //! The command line: parse arguments, read files, call the library, print, map outcomes to
 //! exit codes (0 certified / holds, 1 does not hold, 2 bad input or usage, 3 internal error).
-//! This is the only module that touches the file system and the terminal.
+//! A standard output closed by its reader (`scalecert certify SPEC | head -1`) ends a command
+//! with exit code 0 and no message. This is the only module that touches the file system and
+//! the terminal; it belongs to the binary, not to the library.
 
 mod args;
 mod gate;
 #[cfg(feature = "report")]
 mod report;
+mod stdout;
 
-use crate::certify::{certify, CertifyOptions};
-use crate::network;
-use crate::spec::{self, Override};
 use anyhow::Result;
 use args::{CertifyArgs, Cli, Command, SimulateArgs};
 use clap::Parser;
+use scalecert::certify::{certify, CertifyOptions};
+use scalecert::error::{Classify, Fault};
+use scalecert::network;
+use scalecert::spec::{self, Override};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -25,19 +29,36 @@ pub const EXIT_INPUT: u8 = 2;
 /// Exit code: internal error.
 pub const EXIT_INTERNAL: u8 = 3;
 
-/// A bad-input error already rendered for the user.
+/// Bad input: printed on stderr, exit code [`EXIT_INPUT`].
 #[derive(Debug)]
-struct InputError(String);
+enum InputError {
+    /// What is wrong, in one sentence; printed after `error: `.
+    Message(String),
+    /// A spec's diagnostics, rendered with their own `error:` headers and source lines.
+    Diagnostics(String),
+}
 
 impl std::fmt::Display for InputError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            InputError::Message(m) => write!(f, "error: {m}"),
+            InputError::Diagnostics(d) => f.write_str(d),
+        }
     }
 }
 impl std::error::Error for InputError {}
 
+/// Bad input the command line itself finds (a file it cannot read or write, say).
 fn input_error(msg: impl Into<String>) -> anyhow::Error {
-    anyhow::Error::new(InputError(msg.into()))
+    anyhow::Error::new(InputError::Message(msg.into()))
+}
+
+/// A library error, classified by [`Classify`]: bad input, or an internal error.
+fn fail<E: Classify>(e: E) -> anyhow::Error {
+    match e.fault() {
+        Fault::Input => input_error(e.to_string()),
+        Fault::Internal => anyhow::anyhow!("{e}"),
+    }
 }
 
 /// Entry point used by `main`: never panics outward; a panic becomes exit code 3.
@@ -58,9 +79,10 @@ pub fn main() -> ExitCode {
     let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
     match std::panic::catch_unwind(|| run(args)) {
         Ok(Ok(code)) => ExitCode::from(code),
+        Ok(Err(e)) if e.is::<stdout::Closed>() => ExitCode::from(EXIT_OK),
         Ok(Err(e)) => {
-            if let Some(InputError(msg)) = e.downcast_ref::<InputError>() {
-                eprintln!("{msg}");
+            if let Some(input) = e.downcast_ref::<InputError>() {
+                eprintln!("{input}");
                 ExitCode::from(EXIT_INPUT)
             } else {
                 eprintln!("scalecert: internal error: {e:#}");
@@ -98,61 +120,46 @@ pub fn run(args: Vec<std::ffi::OsString>) -> Result<u8> {
 }
 
 /// Read and parse a spec file with overrides; errors are rendered with file, line, column.
-fn load_spec(path: &Path, sets: &[String]) -> Result<spec::Spec> {
-    load_spec_and_source(path, sets).map(|(spec, _)| spec)
+fn load_spec(path: &Path, overrides: &[Override]) -> Result<spec::Spec> {
+    load_spec_and_source(path, overrides).map(|(spec, _)| spec)
 }
 
 /// [`load_spec`], also returning the text that was parsed (reports print it, `design
 /// --write` edits it), so the file is read once.
-fn load_spec_and_source(path: &Path, sets: &[String]) -> Result<(spec::Spec, String)> {
-    let source = std::fs::read_to_string(path).map_err(|e| {
-        input_error(format!(
-            "error: cannot read spec file `{}`: {e}",
-            path.display()
-        ))
-    })?;
-    let mut overrides = Vec::with_capacity(sets.len());
-    for s in sets {
-        let o: Override = s
-            .parse()
-            .map_err(|e| input_error(format!("error: --set {}: {e}", spec::shorten(s))))?;
-        overrides.push(o);
-    }
+fn load_spec_and_source(path: &Path, overrides: &[Override]) -> Result<(spec::Spec, String)> {
+    let source = std::fs::read_to_string(path)
+        .map_err(|e| input_error(format!("cannot read spec file `{}`: {e}", path.display())))?;
     let origin = path.display().to_string();
-    let spec = spec::parse(&source, &origin, &overrides)
-        .map_err(|d| input_error(d.render(&origin, &source)))?;
+    let spec = spec::parse(&source, &origin, overrides)
+        .map_err(|d| anyhow::Error::new(InputError::Diagnostics(d.render(&origin, &source))))?;
     Ok((spec, source))
 }
 
 fn run_certify(a: CertifyArgs) -> Result<u8> {
-    let spec = load_spec(&a.spec, &a.set)?;
-    let net =
-        network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
+    let spec = load_spec(&a.input.spec, &a.input.overrides())?;
+    let net = network::Network::build(&spec.topology).map_err(fail)?;
     let mut opts = CertifyOptions::from_spec(&spec);
     if let Some(n) = a.norm {
         opts.norm = n.into();
     }
     if let Some(t) = &a.transform {
-        opts.transform = args::parse_transform(t)
-            .map_err(|e| input_error(format!("error: --transform {t}: {e}")))?;
+        opts.transform = t.clone();
     }
-    let mut cert = certify(&spec, &net, &opts).map_err(|e| input_error(format!("error: {e}")))?;
-    cert.headroom = Some(
-        crate::certify::headroom::headroom(&spec, &net, &opts, &cert)
-            .map_err(|e| input_error(format!("error: {e}")))?,
-    );
+    let mut cert = certify(&spec, &net, &opts).map_err(fail)?;
+    cert.headroom =
+        Some(scalecert::certify::headroom::headroom(&spec, &net, &opts, &cert).map_err(fail)?);
     // The commands the hints print reproduce this run: --norm and --transform as overrides.
-    let mut sets = a.set.clone();
+    let mut sets = a.input.written();
     if let Some(n) = a.norm {
-        sets.push(match crate::spec::Norm::from(n) {
-            crate::spec::Norm::Inf => "certificate.norm=\"inf\"".to_string(),
+        sets.push(match scalecert::spec::Norm::from(n) {
+            scalecert::spec::Norm::Inf => "certificate.norm=\"inf\"".to_string(),
             other => format!("certificate.norm={}", other.as_str()),
         });
     }
     if a.transform.is_some() {
         sets.push(match &opts.transform {
-            crate::spec::TransformChoice::Auto => "certificate.transform=\"auto\"".to_string(),
-            crate::spec::TransformChoice::Fixed(v) => format!(
+            scalecert::spec::TransformChoice::Auto => "certificate.transform=\"auto\"".to_string(),
+            scalecert::spec::TransformChoice::Fixed(v) => format!(
                 "certificate.transform=[{}]",
                 v.iter()
                     .map(|x| format!("{x:?}"))
@@ -161,12 +168,12 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
             ),
         });
     }
-    let spec_arg = a.spec.display().to_string();
-    let inv = crate::design::hints::Invocation {
+    let spec_arg = a.input.spec.display().to_string();
+    let inv = scalecert::design::hints::Invocation {
         spec_arg: &spec_arg,
         sets: &sets,
     };
-    let hints = crate::design::hints::certify_hints(
+    let hints = scalecert::design::hints::certify_hints(
         &spec,
         &net,
         &opts,
@@ -177,56 +184,52 @@ fn run_certify(a: CertifyArgs) -> Result<u8> {
     if a.json {
         let mut v = cert.to_json();
         v["hints"] = serde_json::json!(hints);
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        stdout::json(&v)?;
     } else {
-        print!("{}", cert.render(&opts.transform));
+        let mut text = cert.render(&opts.transform);
         for h in &hints {
-            println!("  what would help: {h}");
+            text += &format!("  what would help: {h}\n");
         }
+        stdout::write(&text)?;
     }
     Ok(if cert.certified() { EXIT_OK } else { EXIT_FAIL })
 }
 
 fn run_design(a: args::DesignArgs) -> Result<u8> {
-    let (spec, source) = load_spec_and_source(&a.spec, &a.set)?;
-    let net =
-        network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
-    let d = match crate::design::design(&spec, &net, a.objective.map(Into::into)) {
+    let (spec, source) = load_spec_and_source(&a.input.spec, &a.input.overrides())?;
+    let net = network::Network::build(&spec.topology).map_err(fail)?;
+    let d = match scalecert::design::design(&spec, &net, a.objective.map(Into::into)) {
         Ok(d) => d,
-        Err(crate::design::DesignError::Input(m)) => return Err(input_error(m)),
-        Err(crate::design::DesignError::Certify(e)) => {
-            return Err(input_error(format!("error: {e}")))
-        }
         Err(
-            e @ (crate::design::DesignError::Infeasible { .. }
-            | crate::design::DesignError::Obstructed(_)),
+            e @ (scalecert::design::DesignError::Infeasible { .. }
+            | scalecert::design::DesignError::Obstructed(_)),
         ) => {
             if a.json {
                 let mut v = serde_json::json!({
                     "feasible": false, "message": e.to_string(),
                 });
-                if let crate::design::DesignError::Obstructed(o) = &e {
+                if let scalecert::design::DesignError::Obstructed(o) = &e {
                     v["obstruction"] = o.to_json();
                 }
-                println!("{}", serde_json::to_string_pretty(&v)?);
+                stdout::json(&v)?;
             }
             eprintln!("{spec_name}: INFEASIBLE: {e}", spec_name = spec.name);
             return Ok(EXIT_FAIL);
         }
-        Err(e) => return Err(anyhow::anyhow!("{e}")),
+        Err(e) => return Err(fail(e)),
     };
     if let Some(out) = &a.write {
         let text = d
-            .spec_toml(&source, &a.spec.display().to_string())
+            .spec_toml(&source, &a.input.spec.display().to_string())
             .map_err(|e| anyhow::anyhow!("writing the designed spec: {e}"))?;
         write_atomic(out, text.as_bytes())?;
     }
     if a.json {
         let mut v = d.to_json();
         v["feasible"] = serde_json::Value::Bool(true);
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        stdout::json(&v)?;
     } else {
-        print!("{}", d.render());
+        stdout::write(&d.render())?;
     }
     Ok(EXIT_OK)
 }
@@ -254,30 +257,32 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     // Errors name the file the user asked for; the temporary name means nothing to them.
     std::fs::write(&tmp, bytes).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        input_error(format!("error: cannot write `{}`: {e}", path.display()))
+        input_error(format!("cannot write `{}`: {e}", path.display()))
     })?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        input_error(format!("error: cannot write `{}`: {e}", path.display()))
+        input_error(format!("cannot write `{}`: {e}", path.display()))
     })
 }
 
 /// Spec + network + certificate (the spec's own settings) for simulate, sweep and check.
 fn load_certified(
     path: &Path,
-    sets: &[String],
-) -> Result<(spec::Spec, network::Network, crate::certify::Certificate)> {
-    let spec = load_spec(path, sets)?;
+    overrides: &[Override],
+) -> Result<(
+    spec::Spec,
+    network::Network,
+    scalecert::certify::Certificate,
+)> {
+    let spec = load_spec(path, overrides)?;
     let (net, cert) = certify_spec(&spec)?;
     Ok((spec, net, cert))
 }
 
 /// The spec's network and its certificate with the spec's own settings.
-fn certify_spec(spec: &spec::Spec) -> Result<(network::Network, crate::certify::Certificate)> {
-    let net =
-        network::Network::build(&spec.topology).map_err(|e| input_error(format!("error: {e}")))?;
-    let cert = certify(spec, &net, &CertifyOptions::from_spec(spec))
-        .map_err(|e| input_error(format!("error: {e}")))?;
+fn certify_spec(spec: &spec::Spec) -> Result<(network::Network, scalecert::certify::Certificate)> {
+    let net = network::Network::build(&spec.topology).map_err(fail)?;
+    let cert = certify(spec, &net, &CertifyOptions::from_spec(spec)).map_err(fail)?;
     Ok((net, cert))
 }
 
@@ -287,14 +292,14 @@ fn check_writable(path: &Path, what: &str) -> Result<()> {
     let dir = parent_dir(path);
     if !dir.is_dir() {
         return Err(input_error(format!(
-            "error: {what} `{}`: the directory `{}` does not exist",
+            "{what} `{}`: the directory `{}` does not exist",
             path.display(),
             dir.display()
         )));
     }
     if path.is_dir() {
         return Err(input_error(format!(
-            "error: {what} `{}` is a directory; give a file name",
+            "{what} `{}` is a directory; give a file name",
             path.display()
         )));
     }
@@ -302,44 +307,42 @@ fn check_writable(path: &Path, what: &str) -> Result<()> {
 }
 
 fn run_simulate(a: SimulateArgs) -> Result<u8> {
-    let mut sets = a.set.clone();
-    if let Some(k) = a.circles {
-        sets.push(format!("topology.circles={k}"));
-    }
-    if let Some(h) = a.horizon {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(input_error(format!(
-                "error: --horizon {h}: the horizon must be a positive number of seconds"
-            )));
-        }
-        sets.push(format!("simulation.horizon={h:?}"));
-    }
-    let (spec, net, cert) = load_certified(&a.spec, &sets)?;
+    // --circles and --horizon are overrides after the user's own, so the spec validates
+    // them (and its diagnostics point at them) like any other.
+    let mut overrides = a.input.overrides();
+    let typed = |key: &str, value: String| Override {
+        key: key.into(),
+        value,
+    };
+    overrides.extend(a.circles.map(|k| typed("topology.circles", k.to_string())));
+    overrides.extend(
+        a.horizon
+            .map(|h| typed("simulation.horizon", format!("{h:?}"))),
+    );
+    let (spec, net, cert) = load_certified(&a.input.spec, &overrides)?;
     // Created only once the spec is known to be good, so bad input leaves nothing behind.
     if let Some(dir) = &a.out {
         if !dir.is_dir() {
             std::fs::create_dir_all(dir).map_err(|e| {
                 input_error(format!(
-                    "error: cannot create output directory `{}`: {e}",
+                    "cannot create output directory `{}`: {e}",
                     dir.display()
                 ))
             })?;
         }
     }
-    let mut opts = crate::sim::SimOptions::from_spec(&spec);
+    let mut opts = scalecert::sim::SimOptions::from_spec(&spec);
     if a.out.is_some() {
         opts.record_every = Some(0.05);
     }
-    let sim = crate::sim::simulate(&spec, &net, &cert, &opts, None)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let sim = scalecert::sim::simulate(&spec, &net, &cert, &opts, None).map_err(fail)?;
     if let (Some(dir), Some(csv)) = (&a.out, sim.trajectory_csv()) {
         write_atomic(&dir.join("deviations.csv"), csv.as_bytes())?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&sim.to_json())?);
+        stdout::json(&sim.to_json())?;
     } else {
-        println!("{}", spec.name);
-        print!("{}", sim.render());
+        stdout::write(&format!("{}\n{}", spec.name, sim.render()))?;
     }
     let ok = cert.certified() && matches!(&sim.eq5, Ok(b) if b.holds);
     Ok(if ok { EXIT_OK } else { EXIT_FAIL })

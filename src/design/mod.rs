@@ -144,6 +144,17 @@ fn apply(spec: &Spec, layout: &Layout, x: &[f64], alpha: &[f64]) -> Spec {
 
 /// Design gains and transform for `spec` on `net` with `objective` (the spec's `[design]`
 /// settings otherwise).
+///
+/// # Examples
+/// ```
+/// let spec = scalecert::spec::parse(include_str!("../../examples/seed.toml"), "seed.toml", &[])?;
+/// let net = scalecert::network::Network::build(&spec.topology)?;
+/// let d = scalecert::design::design(&spec, &net, None)?;
+/// // The designed gains certify, and the designed spec says so on its own.
+/// assert!(d.certificate.certified());
+/// assert_eq!(d.spec.certificate.transform, scalecert::spec::TransformChoice::Fixed(d.transform.clone()));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn design(
     spec: &Spec,
     net: &Network,
@@ -153,7 +164,7 @@ pub fn design(
     let objective = objective.unwrap_or(st.objective);
     if objective == DesignObjective::Coupling && !st.free.contains(&GainKind::Delayed) {
         return Err(DesignError::Input(
-            "error: the coupling objective maximises the delayed gains, but design.free does not list \"delayed\"; add it or choose --objective margin|gain".into(),
+            "the coupling objective maximises the delayed gains, but design.free does not list \"delayed\"; add it or choose --objective margin|gain".into(),
         ));
     }
     let (prob, _) = problem(spec, net, spec.certificate.norm)?;
