@@ -2,15 +2,11 @@
 //! disturbances, what the transform search proved, and that the numbers certified are the
 //! ones the spec wrote (decimals enclosed, not rounded to the nearest double).
 
-use assert_cmd::Command;
+use crate::util::scalecert;
 use scalecert::bound::GainVector;
 use scalecert::certify::{certify, problem, CertifyOptions};
 use scalecert::network::Network;
 use scalecert::spec::{self, Norm};
-
-fn scalecert() -> Command {
-    Command::cargo_bin("scalecert").expect("binary built")
-}
 
 /// The seed example with `edit` applied to its text.
 fn seed_with(edit: impl Fn(String) -> String) -> tempfile::NamedTempFile {

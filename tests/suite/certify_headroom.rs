@@ -10,7 +10,7 @@ use scalecert::certify::{certify, CertifyOptions};
 use scalecert::network::Network;
 use scalecert::spec::{self, TransformChoice};
 
-use crate::common::examples::{example as load, scalecert};
+use crate::util::{load, scalecert};
 
 /// The certificate of `spec` and the headroom `certify` reports with it.
 fn measure(spec: &spec::Spec) -> (bool, Headroom) {

@@ -5,7 +5,7 @@
 //! At 0.1% below s* the set of certifying transforms is a small island (its margin is about
 //! 1e-3 sigma_under); the search must find it. At 0.1% above, it must prove that none exists.
 
-use crate::common::reference::{seed_scale_limit, SEED_DELAYED as C};
+use crate::util::reference::{seed_scale_limit, SEED_DELAYED as C};
 use scalecert::certify::{certify, CertifyOptions, Verdict};
 use scalecert::network::Network;
 use scalecert::spec::{self, Override};

@@ -1,4 +1,4 @@
-//! The certificate against an independent computation (tests/common/reference.rs): full
+//! The certificate against an independent computation (tests/suite/util/reference.rs): full
 //! Kronecker blocks, LU inverse, dense eigen/SVD, vertex enumeration, and a brute-force grid
 //! search over the transform parameters. Tolerances: the library's numbers are rigorous
 //! bounds of the exact values, off by a few ulps of the block entries (~1e-15 relative);
@@ -9,22 +9,13 @@
 //! reference's search cannot follow), that its transform is a local maximum of the
 //! reference objective under random perturbations.
 
-use crate::common::reference::{grid_max, lambda_hat, Model, P};
-use scalecert::certify::{certify, Certificate, CertifyOptions};
-use scalecert::spec::{self, Norm, Objective, Override};
-
-fn load(path: &str, sets: &[&str]) -> (spec::Spec, scalecert::network::Network) {
-    let src = std::fs::read_to_string(path).expect("example exists");
-    let ov: Vec<Override> = sets.iter().map(|s| s.parse().expect("override")).collect();
-    let spec = spec::parse(&src, path, &ov).expect("example parses");
-    let net = scalecert::network::Network::build(&spec.topology).expect("network builds");
-    (spec, net)
-}
+use crate::util::certified;
+use crate::util::reference::{grid_max, lambda_hat, Model, P};
+use scalecert::certify::Certificate;
+use scalecert::spec::{self, Norm, Objective};
 
 fn run(path: &str, sets: &[&str]) -> (spec::Spec, Certificate) {
-    let (spec, net) = load(path, sets);
-    let opts = CertifyOptions::from_spec(&spec);
-    let cert = certify(&spec, &net, &opts).expect("certify runs");
+    let (spec, _, cert) = certified(path, sets);
     (spec, cert)
 }
 

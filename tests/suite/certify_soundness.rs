@@ -6,7 +6,8 @@
 //! eigen/SVD on matrices of norm <= ~1e3), so "safe side" is checked with a slack of
 //! 1e-12 * scale and tightness with 1e-9 * scale.
 
-use crate::common::reference::{Model, P};
+use crate::util::proptest_config;
+use crate::util::reference::{Model, P};
 use proptest::prelude::*;
 use scalecert::bound::Gains;
 use scalecert::certify::{evaluate, Mode, Problem};
@@ -96,7 +97,7 @@ fn setup(c: &Case) -> (Model, Problem) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config(96))]
 
     #[test]
     fn per_class_upper_bounds_are_safe_and_tight(c in case()) {
@@ -143,7 +144,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config(96))]
 
     /// The centred-form bounds prune the transform search, so they must hold at every point
     /// of the box: margin and objective (margin, -gamma, lambda_hat) at sampled points never
@@ -171,7 +172,7 @@ proptest! {
                     let o = match objective {
                         Objective::Margin => m,
                         Objective::Gain => -kappa / m,
-                        Objective::Rate => crate::common::reference::lambda_hat(sb, su, problem.tau_max),
+                        Objective::Rate => crate::util::reference::lambda_hat(sb, su, problem.tau_max),
                     };
                     prop_assert!(o <= o_up + 1e-9 * (1.0 + o.abs()), "{objective:?} {o} above centred bound {o_up} at {pt:?}");
                 }

@@ -1,11 +1,7 @@
 //! The real binary on the examples and on bad input: exit codes and messages.
 
-use assert_cmd::Command;
+use crate::util::scalecert;
 use predicates::prelude::*;
-
-fn scalecert() -> Command {
-    Command::cargo_bin("scalecert").expect("binary built")
-}
 
 #[test]
 fn seed_certifies_with_norm_two_and_prints_one_json_object() {

@@ -1,8 +1,8 @@
 //! The CI gate through the real binary: `check` with JUnit, shards of `sweep` and `check`
 //! merged into exactly the unsharded output, and every way a merge is refused.
 
-use crate::common::reference::{seed_scale_limit, SEED_DELAYED as C};
-use assert_cmd::Command;
+use crate::util::reference::{seed_scale_limit, SEED_DELAYED as C};
+use crate::util::scalecert;
 use std::path::Path;
 
 const SEED: &str = "examples/seed.toml";
@@ -13,12 +13,9 @@ struct Run {
     stderr: String,
 }
 
-fn scalecert(args: &[&str]) -> Run {
-    let out = Command::cargo_bin("scalecert")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
+/// The binary on `args`, its exit code and output; a panic or internal error fails the test.
+fn gate(args: &[&str]) -> Run {
+    let out = scalecert().args(args).output().unwrap();
     let run = Run {
         code: out.status.code().expect("exited"),
         stdout: String::from_utf8(out.stdout).unwrap(),
@@ -102,7 +99,7 @@ fn junit(text: &str) -> Vec<(String, Vec<(String, String)>)> {
 fn check_of_the_seed_over_ten_circles_passes_with_valid_junit() {
     let dir = tempfile::tempdir().unwrap();
     let xml = dir.path().join("out.xml");
-    let r = scalecert(&["check", SEED, "--circles", "1..=10", "--junit", path(&xml)]);
+    let r = gate(&["check", SEED, "--circles", "1..=10", "--junit", path(&xml)]);
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     assert!(
         r.stdout
@@ -126,14 +123,14 @@ fn check_of_the_seed_over_ten_circles_passes_with_valid_junit() {
 
 #[test]
 fn check_json_agrees_with_certify_and_sweep() {
-    let r = scalecert(&["check", SEED, "--circles", "1..=10", "--json"]);
+    let r = gate(&["check", SEED, "--circles", "1..=10", "--json"]);
     assert_eq!(r.code, 0);
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     // The uniform certificate is `certify --json` of the spec, and the explicit check of the
     // spec's own instance (10 circles) is the one `certify` runs.
     // `certify` adds what the gate does not compute: the headroom and the hints.
     let mut cert: serde_json::Value =
-        serde_json::from_str(&scalecert(&["certify", SEED, "--json"]).stdout).unwrap();
+        serde_json::from_str(&gate(&["certify", SEED, "--json"]).stdout).unwrap();
     for key in ["delayed_scale", "delayed_scale_tight", "hints"] {
         assert!(cert.as_object_mut().unwrap().remove(key).is_some(), "{key}");
     }
@@ -163,7 +160,7 @@ fn check_json_agrees_with_certify_and_sweep() {
     }
     // The family check is the sweep's conclusion over the same simulations.
     let sweep: serde_json::Value =
-        serde_json::from_str(&scalecert(&["sweep", SEED, "--circles", "1..=10", "--json"]).stdout)
+        serde_json::from_str(&gate(&["sweep", SEED, "--circles", "1..=10", "--json"]).stdout)
             .unwrap();
     assert_eq!(v["family"]["per_circle_max"], sweep["per_circle_max"]);
     for (i, run) in inst.iter().zip(sweep["runs"].as_array().unwrap()) {
@@ -191,7 +188,7 @@ fn delayed_gains_past_the_limit_fail_the_check_naming_c3() {
         let mut args = vec!["check", SEED, "--circles", circles, "--set", &gains];
         args.extend(["--set", "certificate.objective=\"margin\""]);
         args.extend_from_slice(extra);
-        scalecert(&args)
+        gate(&args)
     };
     let below = scaled_check(0.99, "1..=4", &[]);
     assert_eq!(below.code, 0, "1% inside the limit: {}", below.stdout);
@@ -244,7 +241,7 @@ fn sharded(cmd: &str, extra: &[&str], n: usize, dir: &Path) -> (String, Option<S
         let shard = format!("{i}/{n}");
         let mut args = vec![cmd, SEED, "--shard", &shard, "--json"];
         args.extend_from_slice(extra);
-        let r = scalecert(&args);
+        let r = gate(&args);
         assert!(r.code == 0 || r.code == 1, "{}", r.stderr);
         let p = dir.join(format!("{cmd}-{n}-{i}.json"));
         std::fs::write(&p, r.stdout).unwrap();
@@ -258,7 +255,7 @@ fn sharded(cmd: &str, extra: &[&str], n: usize, dir: &Path) -> (String, Option<S
     if cmd == "check" {
         args.extend(["--junit", path(&xml)]);
     }
-    let r = scalecert(&args);
+    let r = gate(&args);
     assert!(r.code == 0 || r.code == 1, "{}", r.stderr);
     (
         std::fs::read_to_string(&out).unwrap(),
@@ -284,7 +281,7 @@ fn merged_shards_equal_the_unsharded_result_byte_for_byte() {
         if *cmd == "check" {
             args.extend(["--junit", path(&xml)]);
         }
-        let whole = scalecert(&args);
+        let whole = gate(&args);
         // 1 shard, uneven shards, and more shards than instances (some parts are empty).
         for n in [1, 4, 9] {
             let (merged, merged_xml, code) = sharded(cmd, extra, n, dir.path());
@@ -311,7 +308,7 @@ fn refused(parts: &[&Path], extra: &[&str], expect: &str) {
     args.extend(parts.iter().map(|p| path(p)));
     args.extend(["--out", path(&out)]);
     args.extend_from_slice(extra);
-    let r = scalecert(&args);
+    let r = gate(&args);
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(
         r.stderr.contains(expect),
@@ -338,7 +335,7 @@ fn merge_refuses_parts_that_are_not_one_whole_run() {
             shard.replace('/', "of"),
             extra.len()
         ));
-        std::fs::write(&p, scalecert(&args).stdout).unwrap();
+        std::fs::write(&p, gate(&args).stdout).unwrap();
         p
     };
     let s1 = part("sweep", "1/2", &[]);
@@ -364,7 +361,7 @@ fn merge_refuses_parts_that_are_not_one_whole_run() {
     let whole = dir.path().join("whole.json");
     std::fs::write(
         &whole,
-        scalecert(&["sweep", SEED, "--circles", "1..=2", "--json"]).stdout,
+        gate(&["sweep", SEED, "--circles", "1..=2", "--json"]).stdout,
     )
     .unwrap();
     refused(&[&whole], &[], "not a partial result (no `partial` header)");
@@ -407,7 +404,7 @@ fn merge_refuses_parts_that_are_not_one_whole_run() {
 fn check_input_errors_exit_2_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     // --circles on a topology that is not a family of circles.
-    let r = scalecert(&["check", "examples/ring.toml", "--circles", "1..=3"]);
+    let r = gate(&["check", "examples/ring.toml", "--circles", "1..=3"]);
     assert_eq!(r.code, 2);
     assert!(
         r.stderr
@@ -417,12 +414,12 @@ fn check_input_errors_exit_2_and_write_nothing() {
     );
     // --junit into a directory that does not exist: refused before any work.
     let xml = dir.path().join("missing").join("out.xml");
-    let r = scalecert(&["check", SEED, "--circles", "1", "--junit", path(&xml)]);
+    let r = gate(&["check", SEED, "--circles", "1", "--junit", path(&xml)]);
     assert_eq!(r.code, 2);
     assert!(r.stderr.contains("does not exist"), "{}", r.stderr);
     assert!(r.stdout.is_empty());
     // A bad shard.
-    let r = scalecert(&["check", SEED, "--shard", "5/4"]);
+    let r = gate(&["check", SEED, "--shard", "5/4"]);
     assert_eq!(r.code, 2);
     assert!(
         r.stderr.contains("expected I/N with 1 <= I <= N"),
@@ -436,7 +433,7 @@ fn check_input_errors_exit_2_and_write_nothing() {
 fn check_of_a_single_network_skips_amplification() {
     // A ring is one instance: the certificate, uniformity and bound (5) are checked,
     // amplification across circles does not apply.
-    let r = scalecert(&["check", "examples/ring.toml", "--json"]);
+    let r = gate(&["check", "examples/ring.toml", "--json"]);
     assert_eq!(r.code, 0, "{}", r.stdout);
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["instances"].as_array().unwrap().len(), 1);

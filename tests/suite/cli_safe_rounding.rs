@@ -4,16 +4,12 @@
 //! at least it. The double is read from `certify --json` (serde_json's float_roundtrip: the JSON
 //! number parses to exactly the double); both sides are compared as exact rationals.
 
-use assert_cmd::Command;
+use crate::util::scalecert;
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::One;
 use serde_json::Value;
 use std::cmp::Ordering;
-
-fn scalecert() -> Command {
-    Command::cargo_bin("scalecert").expect("binary built")
-}
 
 /// The exact value of a printed decimal (`-1.25e-7`, `0.4428618159`); `None` for `-`, `inf`.
 fn decimal(text: &str) -> Option<BigRational> {

@@ -1,11 +1,7 @@
 //! `simulate` and `sweep` through the real binary.
 
-use assert_cmd::Command;
+use crate::util::scalecert;
 use predicates::prelude::*;
-
-fn scalecert() -> Command {
-    Command::cargo_bin("scalecert").expect("binary built")
-}
 
 #[test]
 fn simulate_json_has_the_contract_fields_and_writes_the_csv() {

@@ -8,7 +8,7 @@ use std::sync::atomic::AtomicBool;
 use scalecert::sim::dde::{integrate, DdeSettings, SimError, StepView};
 use scalecert::sim::DdeSystem;
 
-use crate::dde_support::Scalar;
+use crate::util::dde::Scalar;
 
 /// n copies of y_i' = -(pi/2) y_i(t - tau) with histories
 /// sin(pi t / 2 + i): for tau = 1 the exact solution is sin(pi t / 2 + i), periodic, so the

@@ -7,7 +7,7 @@ use std::ops::ControlFlow;
 use scalecert::sim::dde::{integrate, DdeSettings, StepView};
 use scalecert::sim::DdeSystem;
 
-use crate::dde_support::Scalar;
+use crate::util::dde::Scalar;
 
 // ---------------------------------------------------------------------------------------------
 // Exact rationals and the method of steps.

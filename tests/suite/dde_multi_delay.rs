@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use scalecert::sim::dde::{integrate, DdeSettings, Integrator, StepView};
 use scalecert::sim::DdeSystem;
 
-use crate::dde_support::Scalar;
+use crate::util::dde::Scalar;
 
 /// u' = -sum_k a_k u(t - tau_k) with constant delays, u = 0 before 0 and u(0) = 1.
 struct Constant {

@@ -9,7 +9,7 @@ use scalecert::design::design;
 use scalecert::network::Network;
 use scalecert::spec::{DesignObjective, TransformChoice};
 
-use crate::common::examples::{example as load, repo};
+use crate::util::{load, repo};
 
 /// The authors' problem at one transform (alpha_1, alpha_2), solved independently of the
 /// library: with b = 0 and every robot hearing the leader it separates.

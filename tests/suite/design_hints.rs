@@ -6,7 +6,7 @@ use scalecert::design::obstruction::{find, Cause};
 use scalecert::network::Network;
 use scalecert::spec::{self, GainKind};
 
-use crate::common::examples::{example as load, repo, run};
+use crate::util::{cli::run, load, repo};
 
 const PLATOON: &str = "examples/path-one-layer.toml";
 

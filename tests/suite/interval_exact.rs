@@ -8,25 +8,16 @@
 //! is a double is returned as itself). The implementation has no deliberate widening, so no
 //! allowance is made anywhere.
 
+use crate::util::proptest_config;
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Zero};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use scalecert::interval::{
     add_down, add_up, div_down, div_up, mul_down, mul_up, sqrt_down, sqrt_up, sub_down, sub_up,
     Interval,
 };
 use std::cmp::Ordering;
-
-fn config() -> Config {
-    Config {
-        cases: 3000,
-        rng_seed: RngSeed::Fixed(0x00e8_ac71),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 fn rat(x: f64) -> BigRational {
     BigRational::from_float(x).expect("finite double")
@@ -101,7 +92,7 @@ fn check_pair(op: &str, a: f64, b: f64, down: f64, up: f64, exact: &BigRational)
 }
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(proptest_config(3000))]
 
     #[test]
     fn add_and_sub_are_tight_directed_bounds(a in double(), b in double()) {

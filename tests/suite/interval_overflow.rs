@@ -8,18 +8,9 @@
 //! holds the exact value, so containment is necessary for a rigorous enclosure. A point value
 //! that overflowed (+-inf) requires the enclosure to reach that infinity.
 
+use crate::util::proptest_config;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use scalecert::interval::Interval;
-
-fn config() -> Config {
-    Config {
-        cases: 2000,
-        rng_seed: RngSeed::Fixed(0x0f10_0d5e),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 fn endpoint() -> impl Strategy<Value = f64> {
     let magnitude = prop_oneof![
@@ -71,7 +62,7 @@ macro_rules! check {
 }
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(proptest_config(2000))]
 
     #[test]
     fn arithmetic_is_valid_and_encloses(x in interval(), y in interval(), fr in 0.0..1.0f64, gr in 0.0..1.0f64) {

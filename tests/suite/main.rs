@@ -1,10 +1,7 @@
 //! The integration tests, one binary: each file is a module. Every test binary links the
 //! whole crate with its Typst stack, so 45 of them spent most of a clean CI build linking.
 
-mod common;
-mod dde_support;
-mod measure_support;
-mod model_support;
+mod util;
 
 mod certify_claims;
 mod certify_explicit;

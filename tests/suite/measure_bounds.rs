@@ -1,23 +1,14 @@
-//! Rigorous bounds against independent double-double references (tests/measure_support):
+//! Rigorous bounds against independent double-double references (tests/suite/util/measure.rs):
 //! point matrices (sound and tight) and sampled members of interval matrices (enclosed).
 
-use crate::measure_support::{diff, ge, ref_mu2, ref_mu_row, ref_norm2, ref_norm_row, Dd};
+use crate::util::measure::{diff, ge, ref_mu2, ref_mu_row, ref_norm2, ref_norm_row, Dd};
+use crate::util::proptest_config;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use scalecert::interval::Interval;
 use scalecert::measure::{mu_lower, mu_upper, norm_lower, norm_upper, IMat};
 use scalecert::spec::Norm;
 
 const NORMS: [Norm; 3] = [Norm::One, Norm::Two, Norm::Inf];
-
-fn config(cases: u32) -> Config {
-    Config {
-        cases,
-        rng_seed: RngSeed::Fixed(0x5ca1ec),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 /// An entry m * 10^e, e in [-6, 6], zero one time in eight.
 fn entry() -> impl Strategy<Value = f64> {
@@ -77,7 +68,7 @@ fn tolerance(p: Norm, scale: f64) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(config(400))]
+    #![proptest_config(proptest_config(400))]
 
     /// mu_upper is >= the exact mu_p and exceeds it by at most the argued tolerance;
     /// mu_lower is <= it and as tight.
@@ -175,7 +166,7 @@ fn members(im: &IMat, picks: &[Vec<f64>]) -> Vec<Vec<f64>> {
 }
 
 proptest! {
-    #![proptest_config(config(200))]
+    #![proptest_config(proptest_config(200))]
 
     /// mu_lower([M]) <= mu_p(M) <= mu_upper([M]) for sampled members M.
     #[test]

@@ -1,7 +1,7 @@
 //! Bounds and approximations against closed forms derived by hand (derivations in comments),
 //! edge cases (1 x 1, zero, huge, tiny) and error messages.
 
-use crate::measure_support::{ref_mu2, ref_norm2};
+use crate::util::measure::{ref_mu2, ref_norm2};
 use scalecert::interval::Interval;
 use scalecert::measure::{
     mu_approx, mu_lower, mu_upper, norm_approx, norm_lower, norm_upper, vec_norm_lower,

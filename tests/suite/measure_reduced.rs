@@ -1,22 +1,13 @@
 //! The reduced matrices of Lemma 1 against a direct dense computation, and the approximate
 //! measures against the double-double references.
 
-use crate::measure_support::{ref_mu2, ref_mu_row, ref_norm2, ref_norm_row};
+use crate::util::measure::{ref_mu2, ref_mu_row, ref_norm2, ref_norm_row};
+use crate::util::proptest_config;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use scalecert::measure::{
     mu_approx, norm_approx, Mat, MeasureError, ReducedBuilder, ReducedMatrix,
 };
 use scalecert::spec::Norm;
-
-fn config(cases: u32) -> Config {
-    Config {
-        cases,
-        rng_seed: RngSeed::Fixed(0x1e33a1),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 /// A random graph on n nodes: per row a diagonal value and off-diagonal (j, b) pairs, j != i,
 /// possibly repeated.
@@ -61,7 +52,7 @@ fn build(n: usize, rows: &[Row]) -> ReducedMatrix {
 }
 
 proptest! {
-    #![proptest_config(config(300))]
+    #![proptest_config(proptest_config(300))]
 
     /// mu_inf(A_hat) and ||A_hat||_inf against the dense closed forms: the sparse sums add
     /// at most 6 terms with upward rounding, so they are within 1e-14 (relative to the row's
@@ -201,7 +192,7 @@ fn float_matrix(square: bool, max: usize) -> impl Strategy<Value = (usize, usize
 }
 
 proptest! {
-    #![proptest_config(config(300))]
+    #![proptest_config(proptest_config(300))]
 
     /// mu_approx agrees with the double-double reference to 1e-12 ||M||_F (Jacobi in f64 is
     /// backward stable with error about n eps ||S||_F); sizes up to 10 exercise the

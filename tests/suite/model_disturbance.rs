@@ -1,7 +1,7 @@
 //! Disturbances d_i(t) = w_i(t) + sum_m dbar_{i,m} t^m: values against closed forms, the
 //! options that switch parts off, how they enter the rhs; delays; spec/network mismatches.
 
-use crate::model_support::*;
+use crate::util::model::*;
 use scalecert::network::Network;
 use scalecert::sim::{ClosedLoop, DdeSystem, ModelError, ModelOptions};
 use scalecert::spec::{AgentModel, TopologyKind};

@@ -1,8 +1,8 @@
 //! The hand-position model's right-hand side: against a hand-computed derivative, against
-//! the absolute-coordinate reference (tests/model_support) for q = 0, 1, 3 and every psi
+//! the absolute-coordinate reference (tests/suite/util/model.rs) for q = 0, 1, 3 and every psi
 //! form, the layer chain, and the desired formation as an equilibrium (C1).
 
-use crate::model_support::*;
+use crate::util::model::*;
 use scalecert::network::Network;
 use scalecert::sim::{ClosedLoop, DdeSystem, ModelOptions};
 

@@ -2,7 +2,7 @@
 //! agent; every bad entry is reported with its exact message, field, line and column
 //! (1-based, counted by hand from the source line shown in each case).
 
-use crate::common::spec_cases::*;
+use crate::util::spec_cases::*;
 use scalecert::spec::{parse, Override};
 
 /// `base()` (12 agents: 2 circles, dimension 2; 9 lines) with a `[simulation]` table on

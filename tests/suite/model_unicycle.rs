@@ -2,7 +2,7 @@
 //! states the hand velocity eta_i' = p_i' + l theta_i' (-sin theta_i, cos theta_i) computed
 //! from the unicycle's rhs equals v_l + e_i' of the hand-position rhs, and the layers agree.
 
-use crate::model_support::*;
+use crate::util::model::*;
 use scalecert::sim::DdeSystem;
 use scalecert::spec::AgentModel;
 

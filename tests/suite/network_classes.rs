@@ -1,8 +1,8 @@
 //! Local neighbourhood classes: per instance, and the family sets that make a certificate
 //! uniform in N.
 
+use crate::util::proptest_config;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use scalecert::network::{family_classes, AgentClass, Network};
 use scalecert::spec::{LeaderLinks, Topology, TopologyKind};
 use std::collections::BTreeSet;
@@ -138,16 +138,8 @@ fn leader(agents: usize) -> impl Strategy<Value = LeaderLinks> {
     ]
 }
 
-fn config() -> Config {
-    Config {
-        cases: 256,
-        rng_seed: RngSeed::Fixed(0x0c1a_55e5),
-        ..Config::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(proptest_config(256))]
 
     /// The instance's classes (counted on the built graph) lie in the family set (computed in
     /// closed form), and the counts add up to N.

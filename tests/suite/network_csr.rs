@@ -1,7 +1,7 @@
 //! CSR invariants on random edge lists, against a naive adjacency built independently.
 
+use crate::util::proptest_config;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use scalecert::network::Csr;
 use std::collections::BTreeMap;
 
@@ -11,16 +11,8 @@ fn graph() -> impl Strategy<Value = (usize, Vec<(usize, usize)>)> {
     (1usize..60).prop_flat_map(|n| (Just(n), prop::collection::vec((0..n, 0..n), 0..300)))
 }
 
-fn config() -> Config {
-    Config {
-        cases: 256,
-        rng_seed: RngSeed::Fixed(0x5ca1_ec47),
-        ..Config::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(proptest_config(256))]
 
     #[test]
     fn from_edges_matches_naive_adjacency((n, edges) in graph()) {

@@ -2,6 +2,7 @@
 //! extreme or ill-typed ones, lines dropped or repeated) go through parse, network build and
 //! certify; each stage may refuse the input, none may panic.
 
+use crate::util::proptest_config;
 use proptest::prelude::*;
 use scalecert::certify::{certify, CertifyOptions};
 use scalecert::network::Network;
@@ -87,7 +88,7 @@ fn apply(src: &str, edits: &[Edit]) -> String {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 200, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config(200))]
 
     #[test]
     fn edited_specs_never_panic(edits in prop::collection::vec(edit(), 1..4)) {

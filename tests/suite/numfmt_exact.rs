@@ -2,21 +2,12 @@
 //! is >= the double, of a lower bound <=, compared as exact rationals (the printed string is
 //! parsed digit by digit, never through f64), and within one unit of the last printed digit.
 
+use crate::util::proptest_config;
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use scalecert::numfmt::{format, Rounding};
-
-fn config() -> Config {
-    Config {
-        cases: 4000,
-        rng_seed: RngSeed::Fixed(0x0dec_1a1e),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 fn rat(x: f64) -> BigRational {
     BigRational::from_float(x).expect("finite double")
@@ -67,7 +58,7 @@ fn double() -> impl Strategy<Value = f64> {
 }
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(proptest_config(4000))]
 
     #[test]
     fn printed_bounds_are_on_the_safe_side_and_one_digit_tight(x in double(), digits in 1usize..=20) {
@@ -133,7 +124,7 @@ fn huge_values_print_in_scientific_notation() {
 }
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(proptest_config(4000))]
 
     /// The bound (5)'s enclosure of a spec number holds the decimal as written, compared as
     /// exact rationals: mantissas of up to 17 digits and exponents across the whole range,

@@ -2,18 +2,10 @@
 //! byte for byte; the HTML works in a real browser; the PDF has its pages, its text and its
 //! fonts; bad output directories are refused; user strings are escaped.
 
-use assert_cmd::Command;
+use crate::util::{repo, require_tool, scalecert};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn scalecert() -> Command {
-    Command::cargo_bin("scalecert").expect("binary builds")
-}
 
 /// Every file under `dir`, by relative path.
 fn files_under(dir: &Path) -> BTreeMap<String, Vec<u8>> {
@@ -62,43 +54,27 @@ fn generated() -> &'static Path {
         .unwrap_or(root.as_path())
 }
 
-/// Tell the person running `cargo test` that a check was skipped. Written to the stderr
-/// handle directly, which the test harness does not capture (it captures `eprintln!`), so
-/// the line shows even when the test passes.
-fn skipped(what: &str) {
-    use std::io::Write;
-    let _ = writeln!(std::io::stderr(), "SKIPPED {what}");
-}
-
-/// A test needs `tool`, which is not on PATH: a failure where CI sets SCALECERT_REQUIRE_TOOLS
-/// (it installs every tool these tests use), else the skip is announced.
-fn missing_tool(tool: &str, what: &str) {
-    assert!(
-        std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_none(),
-        "SCALECERT_REQUIRE_TOOLS is set but {tool} is missing"
-    );
-    skipped(&format!(
-        "{what}: no {tool} on PATH (CI installs it and requires this test)"
-    ));
-}
-
 /// The text of a PDF by poppler's `pdftotext` (`-bbox` among `args` for word boxes): lopdf
-/// cannot read the ToUnicode maps Typst writes. `None`, announced, where pdftotext is
-/// missing; CI installs poppler-utils and sets SCALECERT_REQUIRE_TOOLS, which makes that a
-/// failure.
+/// cannot read the ToUnicode maps Typst writes. `None` only where pdftotext is missing
+/// ([`require_tool`]: a failure under SCALECERT_REQUIRE_TOOLS, else an announced skip); a
+/// pdftotext that runs and fails on the PDF fails the test (it used to count as missing).
 fn pdf_text(pdf: &Path, args: &[&str]) -> Option<String> {
-    match std::process::Command::new("pdftotext")
+    if !require_tool("pdftotext", "-v", "PDF text check") {
+        return None;
+    }
+    let out = std::process::Command::new("pdftotext")
         .args(args)
         .arg(pdf)
         .arg("-")
         .output()
-    {
-        Ok(out) if out.status.success() => Some(String::from_utf8_lossy(&out.stdout).into()),
-        _ => {
-            missing_tool("pdftotext", "PDF text check");
-            None
-        }
-    }
+        .expect("pdftotext runs");
+    assert!(
+        out.status.success(),
+        "pdftotext failed on {}: {}",
+        pdf.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some(String::from_utf8_lossy(&out.stdout).into())
 }
 
 fn seed_report() -> PathBuf {
@@ -337,18 +313,18 @@ fn page_blanks(bbox: &str) -> Vec<f64> {
 
 #[test]
 fn browser_renders_the_html_report() {
-    let chromium = ["chromium", "chromium-browser", "google-chrome"]
-        .iter()
+    let chromium = ["chromium-browser", "google-chrome"]
+        .into_iter()
         .find(|c| {
             std::process::Command::new(c)
                 .arg("--version")
                 .output()
                 .is_ok_and(|o| o.status.success())
-        });
-    let Some(chromium) = chromium else {
-        missing_tool("chromium", "browser test");
+        })
+        .unwrap_or("chromium");
+    if !require_tool(chromium, "--version", "browser test") {
         return;
-    };
+    }
     // A copy of the report: the harness page written next to it must not show up in the
     // shared report directory, which other tests compare file by file.
     let copy = tempfile::tempdir().expect("temp dir");
@@ -692,14 +668,7 @@ fn the_report_names_the_spec_by_its_sha256() {
 /// the product itself never needs TeX.
 #[test]
 fn pdflatex_includes_the_figures_and_the_table_without_warnings() {
-    let has = |tool: &str| {
-        std::process::Command::new(tool)
-            .arg("-v")
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    if !has("pdflatex") {
-        missing_tool("pdflatex", "LaTeX test");
+    if !require_tool("pdflatex", "-v", "LaTeX test") {
         return;
     }
     let work = tempfile::tempdir().expect("temp dir");
@@ -755,7 +724,7 @@ fn pdflatex_includes_the_figures_and_the_table_without_warnings() {
         let lines: Vec<&str> = log.lines().filter(|l| l.contains(bad)).collect();
         assert!(lines.is_empty(), "{bad} in the log: {lines:?}");
     }
-    if has("pdffonts") {
+    if require_tool("pdffonts", "-v", "LaTeX test's font check") {
         let fonts = std::process::Command::new("pdffonts")
             .arg(work.path().join("paper.pdf"))
             .output()

@@ -2,6 +2,8 @@
 //! 300 dpi of the requested width, and ink where the data are. Set SCALECERT_FIGURE_DIR to
 //! keep the PNGs for looking at them.
 
+use crate::util::load;
+use crate::util::proptest_config;
 use proptest::prelude::*;
 use scalecert::certify::{certify, evaluate, lambda_lower, CertifyOptions, Mode};
 use scalecert::interval::Interval;
@@ -11,12 +13,10 @@ use scalecert::report::{
     landscape_figure, per_circle_figure, Figure, FigureError, LandscapeKind, Width,
 };
 use scalecert::sim::{simulate, sweep, SimOptions};
-use scalecert::spec::{self, Override};
+use scalecert::spec;
 
-fn load(sets: &[&str]) -> spec::Spec {
-    let src = std::fs::read_to_string("examples/seed.toml").unwrap();
-    let ov: Vec<Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
-    spec::parse(&src, "seed.toml", &ov).unwrap()
+fn seed(sets: &[&str]) -> spec::Spec {
+    load("examples/seed.toml", sets)
 }
 
 fn check(fig: &Figure, width_px: u32, name: &str) {
@@ -303,7 +303,7 @@ fn check_ink(fig: &Figure, width_px: u32, name: &str, max_ink: f64) {
 
 #[test]
 fn per_circle_and_deviation_figures_render_deterministically() {
-    let spec = load(&["topology.circles=3", "simulation.horizon=40"]);
+    let spec = seed(&["topology.circles=3", "simulation.horizon=40"]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let mut opts = SimOptions::from_spec(&spec);
@@ -350,7 +350,7 @@ fn check_both(make: &dyn Fn(Width) -> Figure, name: &str, max_ink: f64) {
 
 #[test]
 fn formation_figure_draws_the_seed_formation_and_other_families() {
-    let spec = load(&["topology.circles=3"]);
+    let spec = seed(&["topology.circles=3"]);
     let net = Network::build(&spec.topology).unwrap();
     let v = &spec.simulation.leader_velocity;
     check_both(
@@ -376,7 +376,7 @@ fn formation_figure_draws_the_seed_formation_and_other_families() {
 
 #[test]
 fn formation_figure_refuses_other_dimensions_with_a_message() {
-    let spec = load(&["topology.circles=2"]);
+    let spec = seed(&["topology.circles=2"]);
     let net = Network::build(&spec.topology).unwrap();
     match formation_figure(&net, &[0.04, 0.0, 0.0], 80.0, &[], Width::Column) {
         Err(FigureError::Data(m)) => assert_eq!(
@@ -389,7 +389,7 @@ fn formation_figure_refuses_other_dimensions_with_a_message() {
 
 #[test]
 fn bound_figure_and_the_recorded_p_norm_deviation() {
-    let spec = load(&["topology.circles=3", "simulation.horizon=40"]);
+    let spec = seed(&["topology.circles=3", "simulation.horizon=40"]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let mut opts = SimOptions::from_spec(&spec);
@@ -423,7 +423,7 @@ fn bound_figure_and_the_recorded_p_norm_deviation() {
 #[test]
 fn bound_figure_max_norm_is_the_inf_norm_for_p_inf() {
     // Independent of the 2-norm columns: |v|_inf <= |v|_2 <= sqrt(2) |v|_inf for n = 2.
-    let spec = load(&[
+    let spec = seed(&[
         "topology.circles=2",
         "simulation.horizon=10",
         "certificate.norm=\"inf\"",
@@ -444,7 +444,7 @@ fn bound_figure_max_norm_is_the_inf_norm_for_p_inf() {
 
 #[test]
 fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
-    let spec = load(&[]);
+    let spec = seed(&[]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     assert!(cert.certified());
@@ -507,7 +507,7 @@ fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
 
 #[test]
 fn landscape_slices_for_one_layer_and_none_for_plain_delays() {
-    let one = load(&[
+    let one = seed(&[
         "protocol.layers=1",
         "protocol.leader_gains=[1.4342, 1.536]",
         "protocol.delayed_gains=[0.321, 0.436]",
@@ -525,7 +525,7 @@ fn landscape_slices_for_one_layer_and_none_for_plain_delays() {
     assert!(sl[0].alpha.windows(2).all(|w| w[0] < w[1]));
     check_both(&|w| landscape_figure(&l, w).unwrap(), "landscape-q1", 0.5);
 
-    let zero = load(&[
+    let zero = seed(&[
         "protocol.layers=0",
         "protocol.leader_gains=[1.4342]",
         "protocol.delayed_gains=[0.321]",
@@ -538,7 +538,7 @@ fn landscape_slices_for_one_layer_and_none_for_plain_delays() {
 
 #[test]
 fn delay_tradeoff_of_the_seed() {
-    let spec = load(&[]);
+    let spec = seed(&[]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let d = delay_tradeoff(&cert).unwrap();
@@ -568,7 +568,7 @@ fn delay_tradeoff_of_the_seed() {
 
 #[test]
 fn delay_tradeoff_needs_a_certificate() {
-    let spec = load(&["protocol.delayed_gains=[3.0, 3.0, 3.0]"]);
+    let spec = seed(&["protocol.delayed_gains=[3.0, 3.0, 3.0]"]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     assert!(!cert.certified());
@@ -580,7 +580,7 @@ fn delay_tradeoff_needs_a_certificate() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config(64))]
     /// Remark 5: lambda_hat decreases as the delay grows, for any sigma_bar > sigma_under.
     #[test]
     fn lambda_hat_decreases_with_the_delay(
@@ -649,7 +649,7 @@ fn the_seed_report_figures_are_fit_for_print() {
 #[test]
 fn serif_figures_are_set_in_libertinus() {
     use scalecert::report::figures::{with_font, FigureFont};
-    let spec = load(&["topology.circles=3"]);
+    let spec = seed(&["topology.circles=3"]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let d = delay_tradeoff(&cert).unwrap();

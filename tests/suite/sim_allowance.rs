@@ -7,7 +7,7 @@ use scalecert::network::Network;
 use scalecert::sim::{simulate, BoundVerdict, SimOptions, Simulation};
 use scalecert::spec::Spec;
 
-use crate::common::examples::certified as load;
+use crate::util::certified;
 
 fn run(spec: &Spec, net: &Network, cert: &Certificate) -> Simulation {
     simulate(spec, net, cert, &SimOptions::from_spec(spec), None).expect("simulation runs")
@@ -29,7 +29,7 @@ fn assert_violated(sim: &Simulation, what: &str) {
 
 #[test]
 fn the_seed_keeps_its_bound_over_the_transient() {
-    let (spec, net, cert) = load("examples/seed.toml", &["simulation.horizon=20"]);
+    let (spec, net, cert) = certified("examples/seed.toml", &["simulation.horizon=20"]);
     let sim = run(&spec, &net, &cert);
     let b = sim.bound.as_ref().expect("bound applies");
     assert_eq!(b.verdict, BoundVerdict::Holds, "{b:?}");
@@ -43,7 +43,7 @@ fn the_seed_keeps_its_bound_over_the_transient() {
 // 0.055 m.
 #[test]
 fn kappa_and_gamma_a_hundred_times_too_small_are_a_violation_of_the_seed() {
-    let (spec, net, mut cert) = load("examples/seed.toml", &["simulation.horizon=20"]);
+    let (spec, net, mut cert) = certified("examples/seed.toml", &["simulation.horizon=20"]);
     cert.gamma = cert.gamma.map(|g| g / 100.0);
     cert.kappa /= 100.0;
     assert_violated(&run(&spec, &net, &cert), "kappa, gamma / 100");
@@ -56,7 +56,7 @@ fn kappa_and_gamma_a_hundred_times_too_small_are_a_violation_of_the_seed() {
 // displacement suffices (bound 1.15 m, tightness 1.74).
 #[test]
 fn kappa_ten_times_too_small_is_a_violation_of_the_displaced_seed() {
-    let (spec, net, cert) = load(
+    let (spec, net, cert) = certified(
         "examples/seed.toml",
         &[
             "simulation.horizon=20",
@@ -73,7 +73,7 @@ fn kappa_ten_times_too_small_is_a_violation_of_the_displaced_seed() {
 
 #[test]
 fn kappa_and_gamma_ten_times_too_small_are_a_violation_of_the_displaced_seed() {
-    let (spec, net, cert) = load(
+    let (spec, net, cert) = certified(
         "examples/seed.toml",
         &[
             "simulation.horizon=20",
@@ -97,9 +97,9 @@ fn a_formation_driven_past_its_limit_violates_the_certified_bound() {
     // delayed gains times 40, which C3 rejects and which the delayed loop destabilises
     // (tests/sim_seed.rs). Evaluated with the seed's constants anyway, the bound must be found
     // violated: the deviation grows past 1 m while the bound stays near gamma W.
-    let (_, _, seed_cert) = load("examples/seed.toml", &["topology.circles=3"]);
+    let (_, _, seed_cert) = certified("examples/seed.toml", &["topology.circles=3"]);
     assert!(seed_cert.certified());
-    let (spec, net, own) = load(
+    let (spec, net, own) = certified(
         "examples/seed.toml",
         &[
             "topology.circles=3",
@@ -115,7 +115,7 @@ fn a_formation_driven_past_its_limit_violates_the_certified_bound() {
 fn an_uncertified_run_has_no_allowance_to_hide_behind() {
     // Without C1-C3 nothing damps the integration error: no resolution is claimed, and (5)
     // does not apply.
-    let (spec, net, cert) = load(
+    let (spec, net, cert) = certified(
         "examples/seed.toml",
         &[
             "topology.circles=1",

@@ -7,7 +7,7 @@ use scalecert::network::Network;
 use scalecert::sim::{simulate, sweep, SimOptions, Simulation};
 use scalecert::spec::Spec;
 
-use crate::common::examples::certified as load;
+use crate::util::certified;
 
 fn run(spec: &Spec, net: &Network, cert: &Certificate, rtol: f64) -> Simulation {
     let mut opts = SimOptions::from_spec(spec);
@@ -22,7 +22,7 @@ fn run(spec: &Spec, net: &Network, cert: &Certificate, rtol: f64) -> Simulation 
 fn seed_and_reference() -> &'static (Simulation, Simulation) {
     static RUNS: std::sync::OnceLock<(Simulation, Simulation)> = std::sync::OnceLock::new();
     RUNS.get_or_init(|| {
-        let (spec, net, cert) = load("examples/seed.toml", &[]);
+        let (spec, net, cert) = certified("examples/seed.toml", &[]);
         assert!(cert.certified());
         (
             run(&spec, &net, &cert, 1e-8),
@@ -140,7 +140,7 @@ fn every_printed_deviation_of_the_seed_is_right_to_one_percent_or_marked_below_r
 
 #[test]
 fn seed_sweep_over_ten_circles_is_not_amplified() {
-    let (spec, _, cert) = load("examples/seed.toml", &[]);
+    let (spec, _, cert) = certified("examples/seed.toml", &[]);
     let ks: Vec<usize> = (1..=10).collect();
     let s = sweep(&spec, &cert, &ks, &SimOptions::from_spec(&spec), &|| {}).expect("sweep runs");
     assert_eq!(s.per_circle_max.len(), 10);
@@ -150,9 +150,9 @@ fn seed_sweep_over_ten_circles_is_not_amplified() {
 
 #[test]
 fn unicycle_and_hand_position_models_agree() {
-    let (spec, net, cert) = load("examples/seed.toml", &["topology.circles=3"]);
+    let (spec, net, cert) = certified("examples/seed.toml", &["topology.circles=3"]);
     let hand = run(&spec, &net, &cert, 1e-10);
-    let (uspec, unet, ucert) = load(
+    let (uspec, unet, ucert) = certified(
         "examples/seed.toml",
         &[
             "topology.circles=3",
@@ -175,7 +175,7 @@ fn unicycle_and_hand_position_models_agree() {
 fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
     // The seed's protocol with dbar_2 = (0.001, 0.002): q = 2 leaves a growing deviation.
     let quad = "disturbance.0.polynomial=[[0.07, 0.06], [0.02, -0.04], [0.001, 0.002]]";
-    let (spec, net, cert) = load("examples/seed.toml", &["topology.circles=2", quad]);
+    let (spec, net, cert) = certified("examples/seed.toml", &["topology.circles=2", quad]);
     let sim = run(&spec, &net, &cert, 1e-8);
     assert!(
         sim.bound.is_err(),
@@ -187,7 +187,7 @@ fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
         sim.final_deviation
     );
     // Three layers (examples/three-layers.toml carries the same quadratic term).
-    let (spec, net, cert) = load("examples/three-layers.toml", &["topology.circles=2"]);
+    let (spec, net, cert) = certified("examples/three-layers.toml", &["topology.circles=2"]);
     let sim = run(&spec, &net, &cert, 1e-8);
     assert!(
         sim.final_deviation < 1e-5,
@@ -201,7 +201,7 @@ fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
 fn delayed_gains_far_past_c3_destabilise_the_formation() {
     // Delayed gains x 40: C3 fails badly; the delayed loop becomes unstable and the deviation
     // does not decay (the saturating tanh coupling keeps it stable up to about x 20).
-    let (spec, net, cert) = load(
+    let (spec, net, cert) = certified(
         "examples/seed.toml",
         &[
             "topology.circles=3",
@@ -231,7 +231,7 @@ fn delayed_gains_far_past_c3_destabilise_the_formation() {
 fn an_initial_offset_decays_below_the_bound_with_its_history_term() {
     // No disturbance (examples/grid.toml has none); agent 5 starts 0.1 m off its place. The
     // bound (5) is then kappa e^{-lambda_hat t} * 0.1: its history term must be |offset|_2.
-    let (spec, net, cert) = load(
+    let (spec, net, cert) = certified(
         "examples/grid.toml",
         &[
             "topology.rows=4",

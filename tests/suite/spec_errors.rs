@@ -1,7 +1,7 @@
 //! Bad specs: each case checks the exact message, the field, the line and the column
 //! (1-based, counted by hand from the source shown).
 
-use crate::common::spec_cases::*;
+use crate::util::spec_cases::*;
 use scalecert::spec::parse;
 
 #[test]

@@ -1,7 +1,7 @@
 //! `--set KEY=VALUE` overrides that go wrong: each error names the override and points at
 //! its column within `KEY=VALUE`.
 
-use crate::common::spec_cases::*;
+use crate::util::spec_cases::*;
 use scalecert::spec::{parse, Origin, Override};
 
 #[test]

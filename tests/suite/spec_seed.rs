@@ -1,6 +1,7 @@
 //! Valid specs parse to the values written in them, defaults fill the rest, and overrides
 //! replace single fields.
 
+use crate::util::proptest_config;
 use proptest::prelude::*;
 use scalecert::interval::Interval;
 use scalecert::spec::{
@@ -189,7 +190,7 @@ fn later_overrides_win() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(7), ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config(64))]
 
     /// Law: a delay override d is accepted exactly when d >= 0, and then tau_max = d; a
     /// rejected one points at the override's value (column 16 of `protocol.delay=d`).

@@ -1,7 +1,7 @@
 //! Bad `[topology]` tables: graph families below their minimum size, fields of another kind,
 //! bad edges and leader links, the agent limit. Exact messages and hand-counted positions.
 
-use crate::common::spec_cases::*;
+use crate::util::spec_cases::*;
 use scalecert::spec::parse;
 
 #[test]

@@ -1,7 +1,5 @@
 //! Helpers shared by the spec tests: a minimal valid spec and checks of diagnostics.
 
-#![allow(dead_code)]
-
 use scalecert::spec::{parse, Diagnostic, Override};
 
 /// A valid spec; cases edit one line of it. Line numbers:

@@ -1,8 +1,6 @@
 //! A scalar delay equation y' = f(t, y(t), y(t - tau)) with one constant delay and a history
 //! function: the shape most integrator tests need, written once.
 
-#![allow(dead_code)]
-
 use scalecert::sim::DdeSystem;
 
 pub struct Scalar {

@@ -1,7 +1,6 @@
 //! Independent references for the measure tests: double-double arithmetic (about 106 bits) and
 //! a cyclic Jacobi eigenvalue algorithm run in it. Nothing here calls scalecert's code, so the
 //! library is checked against a second algorithm at about 1e-30 relative accuracy.
-#![allow(dead_code)]
 
 use std::cmp::Ordering;
 use std::ops::{Add, Div, Mul, Neg, Sub};

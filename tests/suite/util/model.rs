@@ -4,8 +4,6 @@
 //! x_l(t) = v_l t, psi and w_i by tree evaluation `Expr::eval`, t^m by `powi`), so that it
 //! shares neither the error-coordinate shortcut nor the specialised psi of the library.
 
-#![allow(dead_code)]
-
 use scalecert::network::Network;
 use scalecert::sim::{ClosedLoop, ModelOptions};
 use scalecert::spec::{parse, Spec};

@@ -6,8 +6,6 @@
 //! sups are attained at vertices. Values are f64 (eigen/SVD backward error ~ eps ||A||, so
 //! agreement to 1e-9 relative is the expected accuracy for these well-scaled blocks).
 
-#![allow(dead_code)]
-
 use nalgebra::DMatrix;
 
 pub struct Model {

@@ -1,3 +1,0 @@
-pub mod examples;
-pub mod reference;
-pub mod spec_cases;
