@@ -1,15 +1,14 @@
 //! Bad input through the real binary: exit code 2, a message naming the field with its line
 //! and column, nothing on stdout, no panic.
 
-use assert_cmd::Command;
+use crate::util::scalecert;
 
 /// Run `certify` on `src` (written to a temp file `bad.toml`); return stderr.
 fn bad(src: &str, extra: &[&str]) -> String {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bad.toml");
     std::fs::write(&path, src).unwrap();
-    let out = Command::cargo_bin("scalecert")
-        .unwrap()
+    let out = scalecert()
         .arg("certify")
         .arg(&path)
         .args(extra)

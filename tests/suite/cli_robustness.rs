@@ -2,19 +2,14 @@
 //! nesting a million deep, a billion agents, and output that cannot be written. Each gets a
 //! clear message, exit code 2, no panic, nothing on stdout and nothing written.
 
-use assert_cmd::Command;
+use crate::util::scalecert;
 use std::path::{Path, PathBuf};
 
 const SEED: &str = "examples/seed.toml";
 
 /// Run scalecert in `cwd`; assert exit 2, empty stdout, no panic; return stderr.
 fn refused_in(cwd: &Path, args: &[&str]) -> String {
-    let out = Command::cargo_bin("scalecert")
-        .unwrap()
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .unwrap();
+    let out = scalecert().current_dir(cwd).args(args).output().unwrap();
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
     assert!(out.stdout.is_empty(), "{args:?}: stdout on bad input");
@@ -230,8 +225,7 @@ fn output_that_cannot_be_written_is_an_input_error_and_leaves_nothing() {
     let p2 = dir.path().join("p2.json");
     for (i, p) in [&p1, &p2].iter().enumerate() {
         let shard = format!("{}/2", i + 1);
-        let out = Command::cargo_bin("scalecert")
-            .unwrap()
+        let out = scalecert()
             .args([
                 "sweep",
                 SEED,
@@ -246,8 +240,7 @@ fn output_that_cannot_be_written_is_an_input_error_and_leaves_nothing() {
         std::fs::write(p, out.stdout).unwrap();
     }
     let c1 = dir.path().join("c1.json");
-    let out = Command::cargo_bin("scalecert")
-        .unwrap()
+    let out = scalecert()
         .args(["check", SEED, "--circles", "1", "--shard", "1/1", "--json"])
         .output()
         .unwrap();
@@ -380,8 +373,7 @@ fn a_coupling_undefined_on_part_of_r_is_refused_before_any_simulation() {
         )
         .replace("# coupling_box = 5.0", "coupling_box = 0.5");
     let (dir, _) = scratch(&text);
-    let out = Command::cargo_bin("scalecert")
-        .unwrap()
+    let out = scalecert()
         .current_dir(dir.path())
         .args(["certify", "spec.toml"])
         .output()

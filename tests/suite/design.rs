@@ -2,14 +2,13 @@
 //! seed's own gains on the margin and gain objectives, for q = 1 and q = 3, and when the
 //! request is infeasible.
 
-use assert_cmd::Command;
 use nalgebra::{Matrix3, Vector3};
 use scalecert::certify::{certify, CertifyOptions};
 use scalecert::design::design;
 use scalecert::network::Network;
 use scalecert::spec::{DesignObjective, TransformChoice};
 
-use crate::util::{load, repo};
+use crate::util::{load, repo, scalecert};
 
 /// The authors' problem at one transform (alpha_1, alpha_2), solved independently of the
 /// library: with b = 0 and every robot hearing the leader it separates.
@@ -179,8 +178,7 @@ fn infeasible_bounds_say_so_and_exit_1() {
         .replace("free = [\"leader\", \"delayed\"]", "free = [\"delayed\"]");
     let spec = tmp.path().join("infeasible.toml");
     std::fs::write(&spec, src).expect("write");
-    Command::cargo_bin("scalecert")
-        .expect("binary")
+    scalecert()
         .args(["design", &spec.display().to_string()])
         .assert()
         .code(1)
@@ -191,8 +189,7 @@ fn infeasible_bounds_say_so_and_exit_1() {
 fn written_spec_certifies_as_is() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let out = tmp.path().join("designed.toml");
-    let json = Command::cargo_bin("scalecert")
-        .expect("binary")
+    let json = scalecert()
         .args([
             "design",
             &repo()
@@ -215,8 +212,7 @@ fn written_spec_certifies_as_is() {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert_eq!(v["certificate"]["certified"], true);
-    Command::cargo_bin("scalecert")
-        .expect("binary")
+    scalecert()
         .args(["certify", &out.display().to_string(), "--json"])
         .assert()
         .code(0);

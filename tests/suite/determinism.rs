@@ -2,7 +2,7 @@
 //! report's HTML, PDF, SVG, PNG, LaTeX and JSON) is identical across runs and across thread
 //! counts (RAYON_NUM_THREADS=1 and 2), the parallel sweeps, searches and figures included.
 
-use assert_cmd::Command;
+use crate::util::scalecert;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -100,8 +100,7 @@ fn outputs(threads: &str) -> BTreeMap<String, Vec<u8>> {
     std::fs::copy("examples/seed.toml", dir.path().join("seed.toml")).unwrap();
     let mut all = BTreeMap::new();
     for (i, (args, save)) in COMMANDS.iter().enumerate() {
-        let out = Command::cargo_bin("scalecert")
-            .unwrap()
+        let out = scalecert()
             .current_dir(dir.path())
             .env("RAYON_NUM_THREADS", threads)
             .args(*args)

@@ -160,7 +160,18 @@ impl Model {
 
     /// (sigma_bar, sigma_under, kappa) over the given classes (leader flag, in-degree).
     pub fn constants(&self, alpha: &[f64], classes: &[(bool, usize)]) -> (f64, f64, f64) {
-        let fast = self.instant.iter().all(|&b| b == 0.0);
+        self.constants_with(alpha, classes, false)
+    }
+
+    /// [`Model::constants`], by vertex enumeration when `enumerate` (always when an instant
+    /// gain is nonzero: the shortcut [`Model::class_fast`] assumes none is).
+    pub fn constants_with(
+        &self,
+        alpha: &[f64],
+        classes: &[(bool, usize)],
+        enumerate: bool,
+    ) -> (f64, f64, f64) {
+        let fast = !enumerate && self.instant.iter().all(|&b| b == 0.0);
         let (mut c2, mut c3) = (f64::NEG_INFINITY, 0.0_f64);
         for &(l, d) in classes {
             let (a, b) = if fast {
