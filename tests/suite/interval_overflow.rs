@@ -8,7 +8,7 @@
 //! holds the exact value, so containment is necessary for a rigorous enclosure. A point value
 //! that overflowed (+-inf) requires the enclosure to reach that infinity.
 
-use crate::util::proptest_config;
+use crate::util::{check_cases, proptest_config};
 use proptest::prelude::*;
 use scalecert::interval::Interval;
 
@@ -86,60 +86,6 @@ proptest! {
     }
 
     #[test]
-    fn integer_powers_are_valid_and_enclose(x in interval(), k in -70i32..=300, fr in 0.0..1.0f64) {
-        let kf = f64::from(k);
-        let r = x.pow(Interval::point(kf));
-        if k < 0 && x.contains(0.0) {
-            prop_assert!(r.is_none());
-        } else {
-            let r = r.expect("an integer power of an interval without 0, or k >= 0");
-            for a in points(x, fr) {
-                check!("pow", r, core_math::pow(a, kf), x, k);
-            }
-        }
-        if (-64..=64).contains(&k) {
-            if let Some(r) = x.powi(k) {
-                for a in points(x, fr) {
-                    check!("powi", r, core_math::pow(a, kf), x, k);
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn real_powers_are_valid_and_enclose(x in interval(), y in -400.0..400.0f64, fr in 0.0..1.0f64) {
-        if let Some(r) = x.pow(Interval::point(y)) {
-            for a in points(x, fr) {
-                if a >= 0.0 {
-                    check!("pow", r, core_math::pow(a, y), x, y);
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn elementary_functions_are_valid_and_enclose(x in interval(), fr in 0.0..1.0f64) {
-        for a in points(x, fr) {
-            check!("exp", x.exp(), core_math::exp(a), x);
-            check!("sinh", x.sinh(), core_math::sinh(a), x);
-            check!("cosh", x.cosh(), core_math::cosh(a), x);
-            check!("tanh", x.tanh(), core_math::tanh(a), x);
-            check!("atan", x.atan(), core_math::atan(a), x);
-            check!("sin", x.sin(), core_math::sin(a), x);
-            check!("cos", x.cos(), core_math::cos(a), x);
-            if let Some(r) = x.ln() {
-                check!("ln", r, core_math::log(a), x);
-            }
-            if let Some(r) = x.sqrt() {
-                check!("sqrt", r, if a >= 0.0 { a.sqrt() } else { f64::NAN }, x);
-            }
-            if let Some(r) = x.tan() {
-                check!("tan", r, core_math::tan(a), x);
-            }
-        }
-    }
-
-    #[test]
     fn scaling_by_powers_of_two_is_valid_and_encloses(x in interval(), k in -3000i32..3000, fr in 0.0..1.0f64) {
         let r = x.scale_pow2(k);
         for a in points(x, fr) {
@@ -187,4 +133,137 @@ fn infinite_points_are_half_lines() {
     // Scaling by 2^-1100 keeps a positive value positive (2^-1100 as a double is 0).
     let tiny = Interval::ONE.scale_pow2(-1100);
     assert!(tiny.lo() >= 0.0 && tiny.hi() > 0.0);
+}
+
+/// Integer powers, real powers and the functions defined on part of the line (ln, sqrt, tan):
+/// an interval outside the domain (or holding a pole) must be refused (`None`), and is
+/// counted; each law is checked on at least a quarter of the cases.
+#[test]
+fn integer_powers_are_valid_and_enclose() {
+    let strategy = (interval(), -70i32..=300, 0.0..1.0f64);
+    check_cases(
+        "integer_powers_are_valid_and_enclose",
+        2000,
+        &[("pow", 500), ("powi", 200)],
+        strategy,
+        |tally, (x, k, fr)| {
+            let kf = f64::from(k);
+            let r = x.pow(Interval::point(kf));
+            if k < 0 && x.contains(0.0) {
+                prop_assert!(r.is_none());
+                tally.outside("pow");
+            } else {
+                let r = r.expect("an integer power of an interval without 0, or k >= 0");
+                for a in points(x, fr) {
+                    check!("pow", r, core_math::pow(a, kf), x, k);
+                }
+                tally.checked("pow");
+            }
+            if (-64..=64).contains(&k) {
+                match x.powi(k) {
+                    Some(r) => {
+                        for a in points(x, fr) {
+                            check!("powi", r, core_math::pow(a, kf), x, k);
+                        }
+                        tally.checked("powi");
+                    }
+                    None => {
+                        // Refused only for a negative power of an interval holding 0.
+                        prop_assert!(k < 0 && x.contains(0.0), "powi({x:?}, {k}) refused");
+                        tally.outside("powi");
+                    }
+                }
+            }
+            Ok(())
+        },
+    );
+}
+
+#[test]
+fn real_powers_are_valid_and_enclose() {
+    let strategy = (interval(), -400.0..400.0f64, 0.0..1.0f64);
+    check_cases(
+        "real_powers_are_valid_and_enclose",
+        2000,
+        &[("pow", 500)],
+        strategy,
+        |tally, (x, y, fr)| {
+            let Some(r) = x.pow(Interval::point(y)) else {
+                tally.outside("pow");
+                return Ok(());
+            };
+            let mut any = false;
+            for a in points(x, fr) {
+                if a >= 0.0 {
+                    check!("pow", r, core_math::pow(a, y), x, y);
+                    any = true;
+                }
+            }
+            tally.record("pow", any);
+            Ok(())
+        },
+    );
+}
+
+#[test]
+fn elementary_functions_are_valid_and_enclose() {
+    let strategy = (interval(), 0.0..1.0f64);
+    check_cases(
+        "elementary_functions_are_valid_and_enclose",
+        2000,
+        // ln needs both endpoints positive (a quarter of the random sign pairs, less those
+        // with a zero endpoint), sqrt the upper one non-negative (about half).
+        &[
+            ("exp...cos", 2000),
+            ("ln", 300),
+            ("sqrt", 700),
+            ("tan", 100),
+        ],
+        strategy,
+        |tally, (x, fr)| {
+            let ln = x.ln();
+            let sqrt = x.sqrt();
+            let tan = x.tan();
+            for a in points(x, fr) {
+                check!("exp", x.exp(), core_math::exp(a), x);
+                check!("sinh", x.sinh(), core_math::sinh(a), x);
+                check!("cosh", x.cosh(), core_math::cosh(a), x);
+                check!("tanh", x.tanh(), core_math::tanh(a), x);
+                check!("atan", x.atan(), core_math::atan(a), x);
+                check!("sin", x.sin(), core_math::sin(a), x);
+                check!("cos", x.cos(), core_math::cos(a), x);
+                if let Some(r) = ln {
+                    check!("ln", r, core_math::log(a), x);
+                }
+                if let Some(r) = sqrt {
+                    check!("sqrt", r, if a >= 0.0 { a.sqrt() } else { f64::NAN }, x);
+                }
+                if let Some(r) = tan {
+                    check!("tan", r, core_math::tan(a), x);
+                }
+            }
+            tally.checked("exp...cos");
+            // A refusal must be justified: ln needs x > 0, sqrt x >= 0 (a partly negative
+            // interval is cut to its non-negative part), tan an interval without a pole.
+            match ln {
+                Some(_) => tally.checked("ln"),
+                None => {
+                    prop_assert!(x.lo() <= 0.0, "ln({x:?}) refused");
+                    tally.outside("ln");
+                }
+            }
+            match sqrt {
+                Some(_) => tally.checked("sqrt"),
+                None => {
+                    prop_assert!(x.hi() < 0.0, "sqrt({x:?}) refused");
+                    tally.outside("sqrt");
+                }
+            }
+            match tan {
+                Some(_) => tally.checked("tan"),
+                None => tally.outside("tan"),
+            }
+            Ok(())
+        },
+    );
 }

@@ -1,7 +1,7 @@
 //! Local neighbourhood classes: per instance, and the family sets that make a certificate
 //! uniform in N.
 
-use crate::util::proptest_config;
+use crate::util::{check_cases, proptest_config};
 use proptest::prelude::*;
 use scalecert::network::{family_classes, AgentClass, Network};
 use scalecert::spec::{LeaderLinks, Topology, TopologyKind};
@@ -141,30 +141,6 @@ fn leader(agents: usize) -> impl Strategy<Value = LeaderLinks> {
 proptest! {
     #![proptest_config(proptest_config(256))]
 
-    /// The instance's classes (counted on the built graph) lie in the family set (computed in
-    /// closed form), and the counts add up to N.
-    #[test]
-    fn instance_classes_within_family(
-        t in family_kind().prop_flat_map(|k| {
-            let n = agents_of(&k);
-            (Just(k), leader(n))
-        }).prop_map(|(kind, leader)| topo(kind, leader))
-    ) {
-        let n = Network::build(&t).expect("family instance");
-        let classes = n.classes();
-        let fam = family_classes(&t).expect("family");
-        for (c, info) in &classes {
-            prop_assert!(fam.contains(c), "{:?} not in {:?}", c, fam);
-            prop_assert_eq!(n.class_of(info.first_agent), *c);
-            prop_assert!((0..info.first_agent).all(|i| n.class_of(i) != *c));
-        }
-        prop_assert_eq!(classes.values().map(|v| v.count).sum::<usize>(), n.agents());
-        // Every leader class of the family comes from a listed agent (or from All).
-        if let LeaderLinks::None = t.leader {
-            prop_assert!(fam.iter().all(|c| !c.hears_leader));
-        }
-    }
-
     /// A larger instance of the same family (same leader rule All/None) has no class outside
     /// the smaller instance's family set: the set really is size-independent.
     #[test]
@@ -185,4 +161,42 @@ proptest! {
             prop_assert!(fam.contains(c), "{:?} not in {:?}", c, fam);
         }
     }
+}
+
+/// The instance's classes (counted on the built graph) lie in the family set (computed in
+/// closed form), and the counts add up to N; with no leader links (a third of the cases,
+/// counted) no class of the family hears the leader.
+#[test]
+fn instance_classes_within_family() {
+    let strategy = family_kind()
+        .prop_flat_map(|k| {
+            let n = agents_of(&k);
+            (Just(k), leader(n))
+        })
+        .prop_map(|(kind, leader)| topo(kind, leader));
+    check_cases(
+        "instance_classes_within_family",
+        256,
+        &[("classes", 256), ("no leader class", 40)],
+        strategy,
+        |tally, t| {
+            let n = Network::build(&t).expect("family instance");
+            let classes = n.classes();
+            let fam = family_classes(&t).expect("family");
+            for (c, info) in &classes {
+                prop_assert!(fam.contains(c), "{:?} not in {:?}", c, fam);
+                prop_assert_eq!(n.class_of(info.first_agent), *c);
+                prop_assert!((0..info.first_agent).all(|i| n.class_of(i) != *c));
+            }
+            prop_assert_eq!(classes.values().map(|v| v.count).sum::<usize>(), n.agents());
+            tally.checked("classes");
+            if let LeaderLinks::None = t.leader {
+                prop_assert!(fam.iter().all(|c| !c.hears_leader));
+                tally.checked("no leader class");
+            } else {
+                tally.outside("no leader class");
+            }
+            Ok(())
+        },
+    );
 }

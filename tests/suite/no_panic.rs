@@ -2,7 +2,7 @@
 //! extreme or ill-typed ones, lines dropped or repeated) go through parse, network build and
 //! certify; each stage may refuse the input, none may panic.
 
-use crate::util::proptest_config;
+use crate::util::check_cases;
 use proptest::prelude::*;
 use scalecert::certify::{certify, CertifyOptions};
 use scalecert::network::Network;
@@ -87,20 +87,36 @@ fn apply(src: &str, edits: &[Edit]) -> String {
     lines.join("\n")
 }
 
-proptest! {
-    #![proptest_config(proptest_config(200))]
-
-    #[test]
-    fn edited_specs_never_panic(edits in prop::collection::vec(edit(), 1..4)) {
-        let base = std::fs::read_to_string("examples/seed.toml").unwrap()
-            .replace("circles = 10", "circles = 2");
-        let src = apply(&base, &edits);
-        if let Ok(spec) = spec::parse(&src, "fuzz.toml", &[]) {
-            if let Ok(net) = Network::build(&spec.topology) {
-                let mut opts = CertifyOptions::from_spec(&spec);
-                opts.search.max_boxes = 500;
-                let _ = certify(&spec, &net, &opts);
-            }
-        }
-    }
+/// Random edits of the seed never panic the parser, the network builder or the certifier.
+/// An edit that makes the spec invalid stops at the parser (that it returns an error and does
+/// not panic is the check); at least a quarter of the edited specs must still parse, build and
+/// reach the certifier, or the certifier would never see a corrupted spec.
+#[test]
+fn edited_specs_never_panic() {
+    let base = std::fs::read_to_string("examples/seed.toml")
+        .unwrap()
+        .replace("circles = 10", "circles = 2");
+    check_cases(
+        "edited_specs_never_panic",
+        200,
+        &[("parse", 200), ("certify", 50)],
+        prop::collection::vec(edit(), 1..4),
+        |tally, edits| {
+            let src = apply(&base, &edits);
+            tally.checked("parse");
+            let Ok(spec) = spec::parse(&src, "fuzz.toml", &[]) else {
+                tally.outside("certify");
+                return Ok(());
+            };
+            let Ok(net) = Network::build(&spec.topology) else {
+                tally.outside("certify");
+                return Ok(());
+            };
+            let mut opts = CertifyOptions::from_spec(&spec);
+            opts.search.max_boxes = 500;
+            let _ = certify(&spec, &net, &opts);
+            tally.checked("certify");
+            Ok(())
+        },
+    );
 }

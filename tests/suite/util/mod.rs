@@ -17,7 +17,8 @@ pub use cli::scalecert;
 pub use examples::{certified, load};
 
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
-use std::cell::Cell;
+use std::cell::RefCell;
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 pub fn repo() -> PathBuf {
@@ -41,52 +42,70 @@ pub fn proptest_config(cases: u32) -> Config {
     }
 }
 
-/// What a property test did with one generated case.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum Case {
-    /// The law was checked on it.
-    Checked,
-    /// The case lies outside the law's domain (a spec that does not parse, an operation
-    /// whose result is undefined); counted, not checked.
-    Outside,
+/// The counts of one property test: for each law it states, how many generated cases it was
+/// checked on and how many fell outside its domain (a spec that does not parse, a function
+/// undefined on the interval).
+#[derive(Default)]
+pub struct Tally {
+    counts: RefCell<BTreeMap<&'static str, (u32, u32)>>,
 }
 
-/// Runs `test` on `cases` inputs drawn from `strategy` with [`proptest_config`], counts the
-/// cases checked and those outside the law's domain, prints both, and fails unless at least
-/// `min_checked` were checked: a law that only ever meets cases it skips passes vacuously.
-/// Returns (checked, outside).
+impl Tally {
+    /// `law` was checked on this case.
+    pub fn checked(&self, law: &'static str) {
+        self.counts.borrow_mut().entry(law).or_default().0 += 1;
+    }
+
+    /// This case lies outside `law`'s domain: counted, not checked.
+    pub fn outside(&self, law: &'static str) {
+        self.counts.borrow_mut().entry(law).or_default().1 += 1;
+    }
+
+    /// [`Tally::checked`] when `checked`, else [`Tally::outside`].
+    pub fn record(&self, law: &'static str, checked: bool) {
+        if checked {
+            self.checked(law);
+        } else {
+            self.outside(law);
+        }
+    }
+
+    /// (checked, outside) for `law`.
+    pub fn get(&self, law: &str) -> (u32, u32) {
+        self.counts.borrow().get(law).copied().unwrap_or_default()
+    }
+}
+
+/// Runs `test` on `cases` inputs drawn from `strategy` with [`proptest_config`]; `test`
+/// records in the [`Tally`] which of `laws` it checked on each case. Prints every law's
+/// counts and fails unless each was checked on at least `min_checked` cases: a law behind an
+/// `if let` that only ever meets cases it skips would otherwise pass vacuously.
 #[track_caller]
 pub fn check_cases<S: proptest::strategy::Strategy>(
     name: &str,
     cases: u32,
-    min_checked: u32,
+    laws: &[(&'static str, u32)],
     strategy: S,
-    test: impl Fn(S::Value) -> Result<Case, TestCaseError>,
-) -> (u32, u32) {
-    let checked = Cell::new(0u32);
-    let outside = Cell::new(0u32);
+    test: impl Fn(&Tally, S::Value) -> Result<(), TestCaseError>,
+) -> Tally {
+    let tally = Tally::default();
     let mut runner = TestRunner::new(proptest_config(cases));
-    let result = runner.run(&strategy, |v| {
-        match test(v)? {
-            Case::Checked => checked.set(checked.get() + 1),
-            Case::Outside => outside.set(outside.get() + 1),
-        }
-        Ok(())
-    });
-    if let Err(e) = result {
+    if let Err(e) = runner.run(&strategy, |v| test(&tally, v)) {
         panic!("{name}: {e}");
     }
-    let (c, o) = (checked.get(), outside.get());
-    report_count(
-        name,
-        c,
-        &format!("cases checked, {o} outside the law's domain"),
-    );
-    assert!(
-        c >= min_checked,
-        "{name}: only {c} of {cases} cases checked (at least {min_checked} wanted), {o} outside"
-    );
-    (c, o)
+    for &(law, min_checked) in laws {
+        let (c, o) = tally.get(law);
+        report_count(
+            name,
+            c,
+            &format!("of {cases} cases checked `{law}` ({o} outside its domain)"),
+        );
+        assert!(
+            c >= min_checked,
+            "{name}: `{law}` checked on {c} of {cases} cases, at least {min_checked} wanted ({o} outside its domain)"
+        );
+    }
+    tally
 }
 
 /// Prints `name: count what` to the stderr handle directly (the harness captures
