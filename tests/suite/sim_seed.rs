@@ -9,6 +9,9 @@ use scalecert::spec::Spec;
 
 use crate::util::certified;
 
+/// The seed's rtol, at which the tested runs integrate (the references at 1e-12).
+const RTOL: f64 = 1e-8;
+
 fn run(spec: &Spec, net: &Network, cert: &Certificate, rtol: f64) -> Simulation {
     let mut opts = SimOptions::from_spec(spec);
     opts.rtol = rtol;
@@ -25,30 +28,92 @@ fn seed_and_reference() -> &'static (Simulation, Simulation) {
         let (spec, net, cert) = certified("examples/seed.toml", &[]);
         assert!(cert.certified());
         (
-            run(&spec, &net, &cert, 1e-8),
+            run(&spec, &net, &cert, RTOL),
             run(&spec, &net, &cert, 1e-12),
         )
     })
 }
 
-#[test]
-fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
-    let (sim, reference) = seed_and_reference();
-    let (a, b) = (
-        sim.max_deviation_per_circle.as_ref().unwrap(),
-        reference.max_deviation_per_circle.as_ref().unwrap(),
-    );
-    assert_eq!(a.len(), 10);
-    for c in 0..4 {
-        let rel = (a[c] - b[c]).abs() / b[c];
+/// Compares the per-circle maxima of `sim` with those of the tighter `reference` (rtol 1e-12,
+/// whose error is about 1e-4 of the tested run's). Every circle: within the two runs'
+/// allowances, each an upper bound of its run's error. A circle whose maximum is above
+/// 1000 atol (atol = rtol 1e-3): also to 1e-5 relative. There the step control's
+/// rtol |y| + atol is the relative part to 0.1%, so the error is rtol times the contraction's
+/// gain kappa ~ 5 (times the few dozen steps whose errors are not yet damped): ~1e-6 at
+/// most, 1e-8 measured. Below 1000 atol the absolute tolerance governs and nothing relative
+/// is promised. Returns how many circles were checked (to 1e-5 and within the allowances,
+/// within the allowances only).
+fn per_circle_maxima_agree(sim: &Simulation, reference: &Simulation) -> (usize, usize) {
+    let a = sim.max_deviation_per_circle.as_ref().expect("circles");
+    let b = reference
+        .max_deviation_per_circle
+        .as_ref()
+        .expect("circles");
+    assert_eq!(a.len(), b.len());
+    let allowance = sim.max_allowance.expect("certified: an allowance");
+    let ref_allowance = reference.max_allowance.expect("certified: an allowance");
+    let atol = 1e-3 * RTOL;
+    let (mut resolved, mut within) = (0, 0);
+    for c in 0..a.len() {
         assert!(
-            rel < 1e-5,
-            "circle {}: {} vs reference {} (rel {rel:e})",
+            (a[c] - b[c]).abs() <= allowance + ref_allowance,
+            "circle {}: {} vs reference {}, allowances {allowance:e} + {ref_allowance:e}",
             c + 1,
             a[c],
             b[c]
         );
+        if b[c] > 1e3 * atol {
+            let rel = (a[c] - b[c]).abs() / b[c];
+            assert!(
+                rel < 1e-5,
+                "circle {}: {} vs reference {} (rel {rel:e})",
+                c + 1,
+                a[c],
+                b[c]
+            );
+            resolved += 1;
+        } else {
+            within += 1;
+        }
     }
+    (resolved, within)
+}
+
+/// Formations of 1, 2, 3, 5 and 7 circles (not only the seed's 10) against the same model at a
+/// 10^4 times tighter tolerance, over a 30 s horizon (the disturbance's peak and most of its
+/// decay): every circle's maximum agrees, as argued in [`per_circle_maxima_agree`].
+#[test]
+fn formations_of_other_sizes_match_a_tighter_reference() {
+    let mut total = 0;
+    for circles in [1, 2, 3, 5, 7] {
+        let k = format!("topology.circles={circles}");
+        let (spec, net, cert) = certified("examples/seed.toml", &[&k, "simulation.horizon=30"]);
+        assert!(cert.certified(), "{circles} circles");
+        let sim = run(&spec, &net, &cert, RTOL);
+        let reference = run(&spec, &net, &cert, 1e-12);
+        let (resolved, within) = per_circle_maxima_agree(&sim, &reference);
+        assert_eq!(resolved + within, circles, "every circle compared");
+        assert!(
+            resolved >= 1,
+            "{circles} circles: the disturbed circle is resolved"
+        );
+        total += circles;
+    }
+    assert_eq!(total, 18, "circles compared over the five formations");
+}
+
+#[test]
+fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
+    let (sim, reference) = seed_and_reference();
+    let a = sim.max_deviation_per_circle.as_ref().unwrap();
+    assert_eq!(a.len(), 10);
+    // Circles 1-5 (maxima 0.056 m down to 1.2e-7 m) are above 1000 atol = 1e-8 m.
+    let checked = per_circle_maxima_agree(sim, reference);
+    assert_eq!(
+        checked,
+        (5, 5),
+        "circles checked (to 1e-5, within the allowances)"
+    );
     // The disturbed robot's peak is near 0.06 m (the seed's Fig. 4, read off the published
     // plot to about 10%), the ramp is rejected.
     let peak = sim.max_deviation.iter().fold(0.0_f64, |m, &x| m.max(x));
