@@ -116,13 +116,41 @@ fn general(q: usize, n: usize, topology: &str, coupling: &str) -> String {
     )
 }
 
-/// The model's rhs at random error states equals the reference's x_i' - v_l (and r').
-fn agrees_with_reference(src: &str, seed: u64) {
-    let s = spec(src);
+/// The couplings of these tests in closed form, written in Rust: the reference never evaluates
+/// the spec's expression (the library's `Expr::eval` or its specialised psi).
+fn psi_of(text: &str) -> fn(f64) -> f64 {
+    match text {
+        "tanh(0.1*x)" => |x| (0.1 * x).tanh(),
+        "x" => |x| x,
+        "x + 0.1*sin(x)" => |x| x + 0.1 * x.sin(),
+        "tanh(0.3*x)" => |x| (0.3 * x).tanh(),
+        "atan(x)" => |x| x.atan(),
+        "tanh(x*2)" => |x| (x * 2.0).tanh(),
+        "max(-1, min(1, x))" => |x| x.clamp(-1.0, 1.0),
+        other => panic!("no closed form written for the coupling {other}"),
+    }
+}
+
+/// [`general`]'s residual of agent 1, component c: (c + 1) sin t.
+fn general_residual(i: usize, c: usize, t: f64) -> f64 {
+    assert_eq!(i, 1, "only agent 1 is disturbed");
+    (c as f64 + 1.0) * t.sin()
+}
+
+/// The model's rhs at random error states equals the reference's x_i' - v_l (and r'), the
+/// reference evaluating `coupling` by [`psi_of`].
+fn agrees_with_reference(q: usize, n: usize, topology: &str, coupling: &str, seed: u64) {
+    let src = general(q, n, topology, coupling);
+    let forms = ClosedForms {
+        psi: &psi_of(coupling),
+        residual: &general_residual,
+    };
+    let s = spec(&src);
     let (net, model) = build(&s);
     let (n, q, agents) = (model.dimension(), model.layers(), model.agents());
     assert_eq!(model.dim(), agents * n * (q + 1));
     let mut rng = Rng::new(seed);
+    let mut compared = 0;
     for _ in 0..5 {
         let t = rng.uniform(0.0, 20.0);
         let tau = model.delay(t);
@@ -156,7 +184,7 @@ fn agrees_with_reference(src: &str, seed: u64) {
                     .collect()
             })
             .collect();
-        let (dx, dr) = reference(&s, &net, t, &x, &xd, &r);
+        let (dx, dr) = reference(&s, &net, &forms, t, &x, &xd, &r);
         for i in 0..agents {
             for c in 0..n {
                 // Rounding of the absolute coordinates (|x| <= ~15) enters every psi
@@ -176,37 +204,48 @@ fn agrees_with_reference(src: &str, seed: u64) {
                         "r_{i},{k}'[{c}] = {got}, want {want}"
                     );
                 }
+                compared += q + 1;
             }
         }
     }
+    // Every entry of the right-hand side at each of the five states.
+    assert_eq!(compared, 5 * model.dim(), "entries compared");
 }
 
 #[test]
 fn no_layers_matches_the_reference() {
     let top = "kind = \"circles\"\ncircles = 2\nspacing = 0.4";
-    agrees_with_reference(&general(0, 2, top, "tanh(0.1*x)"), 1);
+    agrees_with_reference(0, 2, top, "tanh(0.1*x)", 1);
 }
 
 #[test]
 fn one_layer_matches_the_reference() {
     let top = "kind = \"ring\"\nagents = 7\nleader = [0, 3]";
-    agrees_with_reference(&general(1, 2, top, "x"), 2);
+    agrees_with_reference(1, 2, top, "x", 2);
 }
 
 #[test]
 fn three_layers_match_the_reference() {
     let top = "kind = \"grid\"\nrows = 3\ncols = 4\nspacing = 0.5\nleader = [5]";
-    agrees_with_reference(&general(3, 2, top, "x + 0.1*sin(x)"), 3);
+    agrees_with_reference(3, 2, top, "x + 0.1*sin(x)", 3);
 }
 
 #[test]
 fn dimensions_other_than_two_match_the_reference() {
     // n = 1 uses the first coordinate of the positions, n = 3 pads with 0.
     let top = "kind = \"circles\"\ncircles = 2\nspacing = 0.4";
-    agrees_with_reference(&general(2, 1, top, "tanh(0.3*x)"), 4);
-    agrees_with_reference(&general(2, 3, top, "atan(x)"), 5);
+    agrees_with_reference(2, 1, top, "tanh(0.3*x)", 4);
+    agrees_with_reference(2, 3, top, "atan(x)", 5);
     let edges = "kind = \"edges\"\nagents = 4\nedges = [[0, 1], [1, 2], [2, 0], [3, 0], [3, 2]]";
-    agrees_with_reference(&general(1, 3, edges, "tanh(x*2)"), 6);
+    agrees_with_reference(1, 3, edges, "tanh(x*2)", 6);
+}
+
+/// A saturation (the README's `max(-1, min(1, x))`): the random states put the coupling
+/// arguments on both sides of +-1, so both the linear part and the clamp are compared.
+#[test]
+fn a_saturating_coupling_matches_the_reference() {
+    let top = "kind = \"ring\"\nagents = 6\nleader = [0]";
+    agrees_with_reference(2, 2, top, "max(-1, min(1, x))", 7);
 }
 
 #[test]

@@ -1,8 +1,10 @@
 //! Helpers shared by the model tests: specs from TOML text, a seeded generator, and an
 //! independent reference of the closed loop written in absolute coordinates from DESIGN.md's
 //! formulas (explicit offsets delta_li = -p_i*, delta_ji = p_j* - p_i*, the leader at
-//! x_l(t) = v_l t, psi and w_i by tree evaluation `Expr::eval`, t^m by `powi`), so that it
-//! shares neither the error-coordinate shortcut nor the specialised psi of the library.
+//! x_l(t) = v_l t, t^m by `powi`), with psi and the residuals w_i passed in as closures the
+//! test writes in closed form (tanh, the identity, a saturation, ...), so that it shares
+//! neither the error-coordinate shortcut nor any evaluation of the spec's expressions
+//! (`Expr::eval`, the specialised psi) with the library.
 
 use scalecert::network::Network;
 use scalecert::sim::{ClosedLoop, ModelOptions};
@@ -55,11 +57,19 @@ pub fn offset(net: &Network, i: usize, n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The closed forms the reference evaluates: psi(v), and w_i(t) component c as
+/// `residual(i, c, t)`.
+pub struct ClosedForms<'a> {
+    pub psi: &'a dyn Fn(f64) -> f64,
+    pub residual: &'a dyn Fn(usize, usize, f64) -> f64,
+}
+
 /// The reference right-hand side in absolute coordinates. `x[i]` = x_i(t), `xd[i]` =
 /// x_i(t - tau), `r[i][k - 1]` = r_{i,k}. Returns (x_i', r_{i,k}').
 pub fn reference(
     spec: &Spec,
     net: &Network,
+    forms: &ClosedForms<'_>,
     t: f64,
     x: &[Vec<f64>],
     xd: &[Vec<f64>],
@@ -69,7 +79,7 @@ pub fn reference(
     let p = &spec.protocol;
     let q = p.layers;
     let vl = &spec.simulation.leader_velocity;
-    let psi = |v: f64| p.coupling.eval(v, 0.0);
+    let psi = forms.psi;
     let mut dx = Vec::new();
     let mut dr = Vec::new();
     for i in 0..net.agents() {
@@ -98,7 +108,7 @@ pub fn reference(
                     + p.delayed_gains[k] * sum_tau;
             }
         }
-        let d = disturbance(spec, i, t);
+        let d = disturbance(spec, forms, i, t);
         let xi: Vec<f64> = (0..n)
             .map(|c| vl[c] + h[0][c] + if q > 0 { r[i][0][c] } else { 0.0 } + d[c])
             .collect();
@@ -115,8 +125,8 @@ pub fn reference(
     (dx, dr)
 }
 
-/// d_i(t) from the spec, by tree evaluation and powi.
-pub fn disturbance(spec: &Spec, i: usize, t: f64) -> Vec<f64> {
+/// d_i(t): the spec's polynomial coefficients by powi, the residual from `forms`.
+pub fn disturbance(spec: &Spec, forms: &ClosedForms<'_>, i: usize, t: f64) -> Vec<f64> {
     let n = spec.dimension;
     let mut d = vec![0.0; n];
     for dist in spec.disturbances.iter().filter(|d| d.agent == i) {
@@ -124,8 +134,8 @@ pub fn disturbance(spec: &Spec, i: usize, t: f64) -> Vec<f64> {
             for (m, dbar) in dist.polynomial.iter().enumerate() {
                 *dc += dbar[c] * t.powi(m as i32);
             }
-            if let Some(w) = dist.residual.get(c) {
-                *dc += w.eval(0.0, t);
+            if c < dist.residual.len() {
+                *dc += (forms.residual)(i, c, t);
             }
         }
     }
