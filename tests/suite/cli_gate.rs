@@ -444,3 +444,222 @@ fn check_of_a_single_network_skips_amplification() {
         (Some(4), Some(0))
     );
 }
+
+/// The failure types `check --junit` promises (README: `failure type` is `C1`, `C2`, `C3`,
+/// `bound (5)`, `not certified`, `amplification`), each from a real failing run of the seed
+/// over 1..=2 circles and 20 s: psi(0) = 0.1 breaks C1 (and, pushing every agent the same
+/// way, makes the outer circle deviate more: amplification); zero leader gains leave every
+/// A_bar_ii nilpotent, so mu_2 >= 0 and C2 fails; a quadratic disturbance is beyond what two
+/// layers reject, so the bound (5) cannot be checked although C1-C3 hold. Every failed
+/// testcase's `type=` attribute and message are checked, and the exit code.
+#[test]
+fn junit_failure_types_come_from_real_failing_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let quadratic =
+        "disturbance=[{agent = 0, polynomial = [[0.07, 0.06], [0.02, -0.04], [0.001, 0.002]]}]";
+    let cases: [(&str, &[(&str, &str, &str)]); 3] = [
+        (
+            "protocol.coupling=\"x + 0.1\"",
+            &[
+                ("certificate", "C1", "C1 fails: psi(0) != 0"),
+                ("bound", "not certified", "the bound (5) does not apply"),
+                ("amplification", "amplification", "circle 2 reaches"),
+            ],
+        ),
+        (
+            "protocol.leader_gains=[0.0, 0.0, 0.0]",
+            &[
+                ("certificate", "C2", "C2 fails at agent 0"),
+                ("bound", "not certified", "the bound (5) does not apply"),
+            ],
+        ),
+        (
+            quadratic,
+            &[(
+                "bound",
+                "bound (5)",
+                "the bound (5) could not be checked: the disturbance on agent 0 is polynomial of degree 2, but 2 layers reject degrees < 2 only",
+            )],
+        ),
+    ];
+    let mut seen = Vec::new();
+    for (k, (set, want)) in cases.iter().enumerate() {
+        let xml = dir.path().join(format!("{k}.xml"));
+        let r = gate(&[
+            "check",
+            SEED,
+            "--circles",
+            "1..=2",
+            "--set",
+            set,
+            "--set",
+            "simulation.horizon=20",
+            "--junit",
+            path(&xml),
+        ]);
+        assert_eq!(r.code, 1, "{set}: {}", r.stdout);
+        assert!(r.stdout.contains("CHECK FAILED"), "{set}: {}", r.stdout);
+        let text = std::fs::read_to_string(&xml).unwrap();
+        // Structure and counts by `junit`; the messages by a second look at the XML.
+        let suites = junit(&text);
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        for &(check, kind, message) in *want {
+            let failures: Vec<roxmltree::Node> = doc
+                .descendants()
+                .filter(|n| n.has_tag_name("testcase") && n.attribute("name") == Some(check))
+                .filter_map(|c| c.children().find(|n| n.has_tag_name("failure")))
+                .filter(|f| f.attribute("type") == Some(kind))
+                .collect();
+            assert!(
+                !failures.is_empty(),
+                "{set}: no `{check}` failure of type `{kind}`: {suites:?}"
+            );
+            for f in &failures {
+                let m = f.attribute("message").unwrap_or("");
+                assert!(m.contains(message), "{set}: `{kind}` says `{m}`");
+            }
+            seen.push(kind);
+        }
+    }
+    seen.sort_unstable();
+    seen.dedup();
+    assert_eq!(
+        seen,
+        ["C1", "C2", "amplification", "bound (5)", "not certified"],
+        "every promised type produced"
+    );
+}
+
+/// Amplification is found by `sweep` and by `check` on a run that amplifies: with
+/// psi(0) = 0.1 the outer circle of two peaks higher than the inner one. The per-circle maxima
+/// are first confirmed by the library's simulation at rtol 1e-12 (10^4 tighter; uncertified,
+/// so no allowance: the two agree to 1e-5, far inside the 30% gap), then the README's rule
+/// M_far - a_far > (M_near + a_near)(1 + 1e-3) + 1e-9 is evaluated here on those values.
+#[test]
+fn amplification_is_detected_by_sweep_and_check() {
+    let c1 = "protocol.coupling=\"x + 0.1\"";
+    let sets = [c1, "topology.circles=2", "simulation.horizon=20"];
+    let (spec, net, cert) = crate::util::certified(SEED, &sets);
+    let mut opts = scalecert::sim::SimOptions::from_spec(&spec);
+    opts.rtol = 1e-12;
+    opts.atol = 1e-15;
+    let reference = scalecert::sim::simulate(&spec, &net, &cert, &opts, None).unwrap();
+    let m = reference.max_deviation_per_circle.unwrap();
+    assert!(
+        m[1] > m[0] * (1.0 + 1e-3) + 1e-9,
+        "the reference does not amplify: {m:?}"
+    );
+    let common = [
+        SEED,
+        "--circles",
+        "1..=2",
+        "--set",
+        c1,
+        "--set",
+        "simulation.horizon=20",
+        "--json",
+    ];
+    let sweep = gate(&[&["sweep"][..], &common].concat());
+    assert_eq!(sweep.code, 1, "amplification found: exit 1");
+    let v: serde_json::Value = serde_json::from_str(&sweep.stdout).unwrap();
+    let numbers = |key: &str| -> Vec<f64> {
+        let a = v[key].as_array().unwrap_or_else(|| panic!("{key}: {v}"));
+        a.iter().map(|x| x.as_f64().unwrap()).collect()
+    };
+    let (got, a) = (numbers("per_circle_max"), numbers("per_circle_resolution"));
+    for c in 0..2 {
+        assert!(
+            (got[c] - m[c]).abs() <= 1e-5 * m[c],
+            "circle {}: {got:?} vs {m:?}",
+            c + 1
+        );
+    }
+    assert!(got[1] - a[1] > (got[0] + a[0]) * (1.0 + 1e-3) + 1e-9);
+    assert_eq!(v["amplified"], true);
+    assert_eq!(v["amplification_verdict"], "amplified");
+    assert_eq!(v["amplification"]["nearer_circle"], 1);
+    assert_eq!(v["amplification"]["farther_circle"], 2);
+    let check = gate(&[&["check"][..], &common].concat());
+    assert_eq!(check.code, 1);
+    let v: serde_json::Value = serde_json::from_str(&check.stdout).unwrap();
+    let two = &v["instances"][1]["checks"][3];
+    assert_eq!(two["check"], "amplification");
+    assert_eq!(two["type"], "amplification");
+    // "circle 2 reaches M2 (allowance A2), more than the nearer circle 1 (M1, allowance A1),
+    // ...": the two maxima printed are the reference's to the 1e-5 argued above.
+    let message = two["message"].as_str().unwrap();
+    let rest = message
+        .strip_prefix("circle 2 reaches ")
+        .unwrap_or_else(|| panic!("{message}"));
+    let (m2, rest) = rest.split_once(" (allowance ").unwrap();
+    let (_, rest) = rest
+        .split_once("), more than the nearer circle 1 (")
+        .unwrap_or_else(|| panic!("{message}"));
+    let (m1, _) = rest.split_once(", allowance ").unwrap();
+    for (printed, want) in [(m2, m[1]), (m1, m[0])] {
+        let x: f64 = printed.parse().unwrap();
+        assert!(
+            (x - want).abs() <= 1e-5 * want,
+            "{printed} vs {want}: {message}"
+        );
+    }
+    assert_eq!(
+        v["family"]["checks"][0]["status"], "failed",
+        "{}",
+        v["family"]
+    );
+}
+
+/// `merge` refuses a part of another range of circles and one written by another version
+/// of scalecert (README: "another spec, overrides, range, shard count or version").
+#[test]
+fn merge_refuses_parts_of_another_range_or_version() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = |name: &str, circles: &str, shard: &str| {
+        let r = gate(&[
+            "sweep",
+            SEED,
+            "--circles",
+            circles,
+            "--shard",
+            shard,
+            "--json",
+        ]);
+        let p = dir.path().join(name);
+        std::fs::write(&p, r.stdout).unwrap();
+        p
+    };
+    let first = part("a.json", "1..=3", "1/2");
+    let wider = part("b.json", "1..=4", "2/2");
+    refused(
+        &[&first, &wider],
+        &[],
+        &format!(
+            "{} covers a different range of circles (compared with {})",
+            path(&wider),
+            path(&first)
+        ),
+    );
+    // The same shard 2/2 of 1..=3, as if an older scalecert had written it.
+    let second = part("c.json", "1..=3", "2/2");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&second).unwrap()).unwrap();
+    assert_eq!(v["partial"]["scalecert"], env!("CARGO_PKG_VERSION"));
+    v["partial"]["scalecert"] = serde_json::json!("0.0.1");
+    let old = dir.path().join("old.json");
+    std::fs::write(&old, v.to_string()).unwrap();
+    refused(
+        &[&first, &old],
+        &[],
+        &format!(
+            "{} was written by scalecert 0.0.1, not {} (compared with {})",
+            path(&old),
+            env!("CARGO_PKG_VERSION"),
+            path(&first)
+        ),
+    );
+    // Unedited, the two parts merge: the refusals were for the range and the version.
+    let out = dir.path().join("merged.json");
+    let r = gate(&["merge", path(&first), path(&second), "--out", path(&out)]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+}

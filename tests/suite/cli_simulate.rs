@@ -290,3 +290,64 @@ fn the_seed_without_its_residual_over_300_s_is_not_violated() {
     ]);
     assert_eq!(v["bound"]["residual_sup"], 0.0);
 }
+
+/// `simulate --out DIR` writes deviations.csv through a temporary file and a rename, so a run
+/// that fails leaves no partial file. Two failures after the spec was accepted and the
+/// simulation ran: the CSV's name is taken by a directory (the rename fails after the
+/// temporary file was written in full), and DIR is a file (nothing can be created in it).
+/// Each exits 2 naming the file, and leaves the directory as it was: no temporary file, no
+/// CSV, the obstacle untouched.
+#[test]
+fn a_failed_simulate_leaves_no_partial_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let blocker = dir.path().join("deviations.csv");
+    std::fs::create_dir(&blocker).unwrap();
+    std::fs::write(blocker.join("keep.txt"), "keep").unwrap();
+    let args = [
+        "simulate",
+        "examples/seed.toml",
+        "--circles",
+        "1",
+        "--horizon",
+        "5",
+    ];
+    scalecert()
+        .args(args)
+        .arg("--out")
+        .arg(dir.path())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(format!(
+            "error: cannot write `{}`",
+            blocker.display()
+        )));
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        ["deviations.csv"],
+        "a temporary file was left behind"
+    );
+    assert!(blocker.is_dir());
+    assert_eq!(
+        std::fs::read_to_string(blocker.join("keep.txt")).unwrap(),
+        "keep"
+    );
+
+    let file = dir.path().join("plain");
+    std::fs::write(&file, "not a directory").unwrap();
+    scalecert()
+        .args(args)
+        .arg("--out")
+        .arg(&file)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(format!(
+            "error: cannot create output directory `{}`",
+            file.display()
+        )));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a directory");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+}

@@ -9,6 +9,16 @@ use scalecert::spec::Spec;
 
 use crate::util::certified;
 
+/// The overrides `circles` and `horizon` with the seed's delayed gains times 40, which C3
+/// rejects and the delayed loop does not survive.
+fn past_the_limit<'a>(circles: &'a str, horizon: &'a str) -> [&'a str; 3] {
+    [
+        circles,
+        "protocol.delayed_gains=[12.84, 17.44, 8.52]",
+        horizon,
+    ]
+}
+
 fn run(spec: &Spec, net: &Network, cert: &Certificate) -> Simulation {
     simulate(spec, net, cert, &SimOptions::from_spec(spec), None).expect("simulation runs")
 }
@@ -101,11 +111,7 @@ fn a_formation_driven_past_its_limit_violates_the_certified_bound() {
     assert!(seed_cert.certified());
     let (spec, net, own) = certified(
         "examples/seed.toml",
-        &[
-            "topology.circles=3",
-            "protocol.delayed_gains=[12.84, 17.44, 8.52]",
-            "simulation.horizon=40",
-        ],
+        &past_the_limit("topology.circles=3", "simulation.horizon=40"),
     );
     assert!(!own.certified());
     assert_violated(&run(&spec, &net, &seed_cert), "delayed gains x 40");
@@ -117,15 +123,42 @@ fn an_uncertified_run_has_no_allowance_to_hide_behind() {
     // does not apply.
     let (spec, net, cert) = certified(
         "examples/seed.toml",
-        &[
-            "topology.circles=1",
-            "protocol.delayed_gains=[12.84, 17.44, 8.52]",
-            "simulation.horizon=5",
-        ],
+        &past_the_limit("topology.circles=1", "simulation.horizon=5"),
     );
     let sim = run(&spec, &net, &cert);
     assert!(sim.bound.is_err());
     assert_eq!(sim.final_allowance, None);
     assert_eq!(sim.max_allowance, None);
     assert!(sim.render().contains("no integration allowance"));
+}
+
+/// A violated bound as `simulate --json` reports it (README: `bound.holds` means "not
+/// violated", `bound.verdict` is `violated`, `bound.allowance` is A at `bound.worst`), and the
+/// text's wording, on the formation driven past its limit with the seed's constants. (No
+/// real spec makes the CLI itself report a violation: its certificate is rigorous, so the
+/// violation needs constants that do not belong to the simulated system, as in every test
+/// here.)
+#[test]
+fn a_violation_is_reported_in_json_and_text() {
+    let (_, _, seed_cert) = certified("examples/seed.toml", &["topology.circles=1"]);
+    let (spec, net, _) = certified(
+        "examples/seed.toml",
+        &past_the_limit("topology.circles=1", "simulation.horizon=40"),
+    );
+    let sim = run(&spec, &net, &seed_cert);
+    assert_violated(&sim, "delayed gains x 40, one circle");
+    let b = sim.bound.as_ref().unwrap();
+    let json = sim.to_json();
+    let jb = &json["bound"];
+    assert_eq!(jb["holds"], false, "{jb}");
+    assert_eq!(jb["verdict"], "violated", "{jb}");
+    assert_eq!(jb["allowance"].as_f64(), Some(b.allowance), "{jb}");
+    let w = &jb["worst"];
+    let worst: Vec<f64> = ["t", "deviation", "bound"]
+        .iter()
+        .map(|k| w[k].as_f64().unwrap_or(f64::NAN))
+        .collect();
+    assert_eq!(worst, [b.worst.0, b.worst.1, b.worst.2], "{jb}");
+    // The worst point is a resolved violation: deviation - allowance > bound.
+    assert!(worst[1] - b.allowance > worst[2], "{jb}");
 }
