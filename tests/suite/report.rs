@@ -77,8 +77,92 @@ fn pdf_text(pdf: &Path, args: &[&str]) -> Option<String> {
     Some(String::from_utf8_lossy(&out.stdout).into())
 }
 
+/// The six figures every report draws (each at two widths and in three formats).
+const FIGURES: [&str; 6] = [
+    "formation",
+    "per-circle",
+    "deviations",
+    "bound",
+    "landscape",
+    "delay",
+];
+
 fn seed_report() -> PathBuf {
     generated().join("reports/seed")
+}
+
+/// `x` rounded at five decimals to its safe side (`down` for a lower bound), as the report
+/// must print the library's rigorous bound of the exact value `x`. `x` comes from the
+/// independent reference, which agrees with the library's bounds to 1e-12 relative
+/// (certify_reference.rs; lambda_hat and gamma to 4e-12 by the propagation argued there), so
+/// both round alike unless a multiple of 1e-5 lies within 1e-11 |x| of `x`: that is asserted,
+/// so the expected digits are decided by the reference alone.
+fn safe5(x: f64, down: bool) -> String {
+    let scaled = x * 1e5;
+    let frac = scaled - scaled.floor();
+    let tol = 1e-11 * scaled.abs() + 1e-9;
+    assert!(
+        frac > tol && 1.0 - frac > tol,
+        "{x} lies too close to a five-decimal boundary for the reference to decide its digits"
+    );
+    let k = if down { scaled.floor() } else { scaled.ceil() };
+    format!("{:.5}", k / 1e5)
+}
+
+/// |a| at six significant digits (the transform's printed precision), rounded to nearest.
+fn sig6(a: f64) -> String {
+    let decimals = 5 - a.abs().log10().floor() as i32;
+    format!("{:.*}", decimals.max(0) as usize, a.abs())
+}
+
+/// What the seed report must print for its certificate, derived without the library: the
+/// reference (util/reference.rs: full Kronecker blocks, dense eigenvalues and SVD, vertex
+/// enumeration) at the transform of the report's certificate.json, lambda_hat by bisection,
+/// margin and gamma from their formulas, each rounded to its safe side at five decimals
+/// ([`safe5`]); and the transform itself at six significant digits. The transform is the
+/// search's choice, not a quantity with a closed form (its optimality is checked against the
+/// brute force in certify_reference.rs); only its printing is checked here. In the order
+/// sigma_bar, sigma_under, margin, lambda_hat, kappa, gamma, alpha_1, alpha_2.
+fn seed_printed_constants() -> &'static [String] {
+    static PRINTED: OnceLock<Vec<String>> = OnceLock::new();
+    PRINTED.get_or_init(|| {
+        use crate::util::reference::{lambda_hat, Model, P, SEED_DELAYED};
+        let cert: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(seed_report().join("certificate.json")).expect("certificate.json"),
+        )
+        .expect("JSON");
+        let alpha: Vec<f64> = cert["transform"]
+            .as_array()
+            .expect("a transform")
+            .iter()
+            .map(|a| a.as_f64().expect("a number"))
+            .collect();
+        let spec = crate::util::load("examples/seed.toml", &[]);
+        let m = Model {
+            leader: spec.protocol.leader_gains.clone(),
+            instant: vec![0.0; 3],
+            delayed: SEED_DELAYED.to_vec(),
+            n: 2,
+            s_lo: 0.0,
+            s_hi: 0.1, // tanh(0.1 x)' = 0.1 sech^2(0.1 x): sup 0.1, inf 0
+            p: P::Two,
+        };
+        assert_eq!(spec.protocol.delayed_gains, SEED_DELAYED);
+        assert!(spec.protocol.instant_gains.iter().all(|&b| b == 0.0));
+        // The circles family: in-degree 2 (circle 1) and 3, every agent hearing the leader.
+        let (sb, su, kappa) = m.constants(&alpha, &[(true, 2), (true, 3)]);
+        let lam = lambda_hat(sb, su, spec.protocol.delay.max());
+        let mut out = vec![
+            safe5(sb, true),
+            safe5(su, false),
+            safe5(sb - su, true),
+            safe5(lam, true),
+            safe5(kappa, false),
+            safe5(kappa / (sb - su), false),
+        ];
+        out.extend(alpha.iter().map(|&a| sig6(a)));
+        out
+    })
 }
 
 #[test]
@@ -118,14 +202,7 @@ fn report_directory_has_every_promised_file() {
     ] {
         assert!(files.contains_key(f), "missing {f}");
     }
-    for id in [
-        "formation",
-        "per-circle",
-        "deviations",
-        "bound",
-        "landscape",
-        "delay",
-    ] {
+    for id in FIGURES {
         for suffix in ["", "-wide"] {
             for ext in ["svg", "png", "pdf"] {
                 let name = format!("figures/{id}{suffix}.{ext}");
@@ -144,9 +221,12 @@ fn report_directory_has_every_promised_file() {
         tex.contains("\\toprule") && tex.contains("\\bottomrule"),
         "{tex}"
     );
-    // sigma_bar = 0.44286181..., a lower bound: printed rounded down at five decimals.
+    // sigma_bar, a lower bound: the reference's value rounded down at five decimals.
+    let sigma_bar = &seed_printed_constants()[0];
     assert!(
-        tex.contains("$\\bar\\sigma$ & lower bound, s$^{-1}$ & $0.44286$"),
+        tex.contains(&format!(
+            "$\\bar\\sigma$ & lower bound, s$^{{-1}}$ & ${sigma_bar}$"
+        )),
         "{tex}"
     );
 }
@@ -162,32 +242,44 @@ fn html_is_self_contained_and_leads_with_the_verdict() {
     assert!(html.contains("Certified for every number of agents"));
     assert_eq!(
         html.matches("<svg").count(),
-        12,
+        2 * FIGURES.len(),
         "six inline figures at both widths"
     );
     // Prose: no code-style exponent, numbers bound to their units and relations.
+    horizon_deviation_is_an_upper_bound(&html);
+    let sigma_bar = &seed_printed_constants()[0];
     assert!(
-        html.contains("3.8×10<sup>−9</sup>&nbsp;m at the horizon"),
-        "the deviation at the horizon"
-    );
-    assert!(
-        html.contains("σ̄\u{a0}=\u{a0}0.44286\u{a0}&gt;\u{a0}σ̲"),
+        html.contains(&format!("σ̄\u{a0}=\u{a0}{sigma_bar}\u{a0}&gt;\u{a0}σ̲")),
         "the headline"
     );
-    assert!(html.contains("over the 80\u{a0}s horizon"), "a caption");
+    let spec = crate::util::load("examples/seed.toml", &[]);
+    assert!(
+        html.contains(&format!(
+            "over the {}\u{a0}s horizon",
+            spec.simulation.horizon
+        )),
+        "a caption"
+    );
+    residual_bound_is_safe_and_close(&html);
+    let (ties, links) = inner_links_and_ties();
     // What a reader needs (issue items 8 and 12): numbered tables with captions, the terms
     // of (5) defined with the run's values, the class attaining each condition marked (not
     // every row), the tie-break rule, the unused [design] table marked.
     for needle in [
         "<b>Table 1.</b> Certificate constants of Proposition 1.",
         "<b>Table 3.</b>",
+        // H_x = 0 exactly: the seed has no [simulation] offsets, so its history is the
+        // desired formation itself (asserted below); 0 printed at five decimals.
         "the largest initial error (at most 0.00000&nbsp;m in the simulated run)",
-        "the largest residual disturbance (at most 0.05127&nbsp;m/s)",
-        "20 of the 216 links to an inner circle), it hears the one at the smaller angle",
+        &format!("{ties} of the {links} links to an inner circle), it hears the one at the smaller angle"),
         "its <code>[design]</code> table is read by <code>scalecert design</code> only",
     ] {
         assert!(html.contains(needle), "missing: {needle}");
     }
+    assert!(
+        spec.simulation.offsets.is_empty(),
+        "H_x = 0 needs no offsets"
+    );
     assert_eq!(
         html.matches("num worst\"").count(),
         2,
@@ -244,10 +336,11 @@ fn pdf_has_pages_text_and_embedded_fonts() {
         );
         // The certificate's numbers, rounded to their safe side (sigma_bar, the margin
         // and lambda_hat down; sigma_under, kappa and gamma up).
-        for number in [
-            "0.44286", "0.22106", "0.22180", "0.20623", "4.83116", "21.78115",
-        ] {
-            assert!(flat.contains(number), "certificate number {number} missing");
+        for number in &seed_printed_constants()[..6] {
+            assert!(
+                flat.contains(number.as_str()),
+                "certificate number {number} missing"
+            );
         }
     }
     if let Some(bbox) = pdf_text(&pdf, &["-bbox"]) {
@@ -334,6 +427,9 @@ fn browser_renders_the_html_report() {
         std::fs::write(to, bytes).expect("copy the report");
     }
     let dir = copy.path().to_path_buf();
+    // Nothing is ever written into the generated report (which another test compares file by
+    // file) or into the committed reports/seed.
+    assert!(!dir.starts_with(repo()) && !dir.starts_with(generated()));
     let run = |url: &str, extra: &[&str]| {
         let profile = tempfile::tempdir().expect("profile dir");
         let out = std::process::Command::new(chromium)
@@ -604,20 +700,28 @@ fn every_rendering_prints_a_constant_alike() {
     }
     // (leading digits, the one printed value): sigma_bar, sigma_under, the margin,
     // lambda_hat, kappa, gamma (five decimals on their safe side) and the transform.
-    let constants = [
-        ("0.4428", "0.44286"),
-        ("0.2210", "0.22106"),
-        ("0.2218", "0.22180"),
-        ("0.2062", "0.20623"),
-        ("4.831", "4.83116"),
-        ("21.78", "21.78115"),
-        ("0.6087", "0.608753"),
-        ("1.525", "1.52586"),
-    ];
+    // The leading digits are the first four significant ones of the printed value.
+    let constants: Vec<(String, &str)> = seed_printed_constants()
+        .iter()
+        .map(|full| {
+            let mut significant = 0;
+            let lead: String = full
+                .chars()
+                .take_while(|c| {
+                    if c.is_ascii_digit() && (significant > 0 || *c != '0') {
+                        significant += 1;
+                    }
+                    significant <= 4
+                })
+                .collect();
+            (lead, full.as_str())
+        })
+        .collect();
+    assert_eq!(constants.len(), 8);
     let mut seen = [0usize; 8];
     for (name, text) in &texts {
         for (k, (lead, full)) in constants.iter().enumerate() {
-            for (at, _) in text.match_indices(lead) {
+            for (at, _) in text.match_indices(lead.as_str()) {
                 let before = text[..at].chars().next_back();
                 if before.is_some_and(|c| c.is_ascii_digit() || c == '.') {
                     continue;
@@ -679,14 +783,7 @@ fn pdflatex_includes_the_figures_and_the_table_without_warnings() {
     )
     .expect("copy the table");
     let mut body = String::new();
-    for id in [
-        "formation",
-        "per-circle",
-        "deviations",
-        "bound",
-        "landscape",
-        "delay",
-    ] {
+    for id in FIGURES {
         for (file, env) in [
             (id.to_string(), "figure"),
             (format!("{id}-wide"), "figure*"),
@@ -738,4 +835,95 @@ fn pdflatex_includes_the_figures_and_the_table_without_warnings() {
             assert_eq!(cols[cols.len() - 5], "yes", "not embedded: {row}");
         }
     }
+}
+
+/// "below V&nbsp;m at the horizon": V is the run's final deviation plus its allowance,
+/// rounded up at two significant digits (README: allowances "below v" at 2 rounded up), read
+/// from the report's simulation.json, and it covers the true final deviation, taken from the
+/// same model at a 10^4 times tighter tolerance (util::examples::seed_simulations).
+fn horizon_deviation_is_an_upper_bound(html: &str) {
+    let before = html
+        .split("&nbsp;m at the horizon")
+        .next()
+        .filter(|b| b.len() < html.len())
+        .expect("the deviation at the horizon");
+    let printed = before.rsplit("below ").next().expect("below V");
+    // "3.8×10<sup>−9</sup>": mantissa and exponent (the minus is U+2212).
+    let (mantissa, exponent) = printed.split_once("×10<sup>").expect("V×10^E");
+    let exponent = exponent.trim_end_matches("</sup>").replace('−', "-");
+    let v: f64 = format!("{mantissa}e{exponent}").parse().expect("a number");
+    assert_eq!(mantissa.len(), 3, "two significant digits: {printed}");
+    let sim: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(seed_report().join("simulation.json")).expect("simulation.json"),
+    )
+    .expect("JSON");
+    let d = sim["final_deviation"].as_f64().unwrap();
+    let a = sim["final_deviation_resolution"].as_f64().unwrap();
+    assert_eq!(sim["final_deviation_resolved"], false, "printed as a bound");
+    // Rounded up at two digits: at least d + a and less than one unit of the second digit
+    // above it (a relative 10% at most).
+    assert!(v >= d + a && v <= (d + a) * 1.1, "{v:e} vs {d:e} + {a:e}");
+    let (_, reference) = crate::util::examples::seed_simulations();
+    assert!(
+        v >= reference.final_deviation,
+        "below {v:e} does not cover the true {:e}",
+        reference.final_deviation
+    );
+}
+
+/// "the largest residual disturbance (at most W&nbsp;m/s)": the seed's only residual is
+/// w_0(t) = (0.05, 0.06) sin(t) e^{-0.3 t}, whose 2-norm peaks where tan t = 1/0.3, at
+/// |(0.05, 0.06)| sin(t*) e^{-0.3 t*} = 0.0509654... The printed W must be at least that
+/// (rigour), and the enclosure is taken on 4096 pieces of [0, 80 s] of width h = 80/4096,
+/// where the interval product overshoots each component's sup by at most
+/// h sup(|sin'| e + |sin| |e'|) <= 1.3 h of its amplitude: W <= exact + 1.3 h |(0.05, 0.06)|
+/// plus the upward rounding to five decimals.
+fn residual_bound_is_safe_and_close(html: &str) {
+    let printed = html
+        .split("the largest residual disturbance (at most ")
+        .nth(1)
+        .and_then(|r| r.split("&nbsp;m/s)").next())
+        .expect("W printed");
+    let w: f64 = printed.parse().expect("a number");
+    let amplitude = (0.05f64 * 0.05 + 0.06 * 0.06).sqrt();
+    let t_star = (1.0f64 / 0.3).atan();
+    let exact = amplitude * t_star.sin() * (-0.3 * t_star).exp();
+    let h = 80.0 / 4096.0;
+    assert!(w >= exact, "W {w} below the exact sup {exact}");
+    assert!(
+        w <= exact + 1.3 * h * amplitude + 1e-5,
+        "W {w} looser than the enclosure's argued overshoot over {exact}"
+    );
+}
+
+/// The seed's circles by the report's own description (circle k: 4k robots at radius 0.4 k,
+/// robot j at angle 90 deg + 90 deg j / k), in plain geometry: (ties, links), where every
+/// robot of circles 2..=10 links to its nearest robot of the circle inside, and a tie is two
+/// of them equally near (to 1e-9 m, far above the rounding of these distances, ~1e-15 m, and
+/// far below the gap to the next distance, which is at least ~1e-3 m here).
+fn inner_links_and_ties() -> (usize, usize) {
+    let robot = |k: usize, j: usize| {
+        let angle = (90.0 + 90.0 * j as f64 / k as f64).to_radians();
+        (0.4 * k as f64 * angle.cos(), 0.4 * k as f64 * angle.sin())
+    };
+    let (mut ties, mut links) = (0, 0);
+    for k in 2..=10 {
+        for j in 0..4 * k {
+            let (x, y) = robot(k, j);
+            let mut d: Vec<f64> = (0..4 * (k - 1))
+                .map(|i| {
+                    let (u, v) = robot(k - 1, i);
+                    (x - u).hypot(y - v)
+                })
+                .collect();
+            d.sort_by(f64::total_cmp);
+            links += 1;
+            if d[1] - d[0] <= 1e-9 {
+                ties += 1;
+            } else {
+                assert!(d[1] - d[0] > 1e-6, "circle {k} robot {j}: a near tie");
+            }
+        }
+    }
+    (ties, links)
 }

@@ -2,37 +2,10 @@
 //! high-accuracy reference, the bound (5), ramp rejection, the sweep across N, the unicycle
 //! against the hand-position model, and the theory's predictions about layers and C3.
 
-use scalecert::certify::Certificate;
-use scalecert::network::Network;
-use scalecert::sim::{simulate, sweep, SimOptions, Simulation};
-use scalecert::spec::Spec;
+use scalecert::sim::{sweep, SimOptions, Simulation};
 
 use crate::util::certified;
-
-/// The seed's rtol, at which the tested runs integrate (the references at 1e-12).
-const RTOL: f64 = 1e-8;
-
-fn run(spec: &Spec, net: &Network, cert: &Certificate, rtol: f64) -> Simulation {
-    let mut opts = SimOptions::from_spec(spec);
-    opts.rtol = rtol;
-    opts.atol = rtol * 1e-3;
-    simulate(spec, net, cert, &opts, None).expect("simulation runs")
-}
-
-/// The seed at its rtol 1e-8 and the reference: the same model at a tolerance 10^4 times
-/// tighter. DOPRI5's error scales like rtol^(5/5): at rtol 1e-12 the reference error is ~1e-4
-/// of the tested run's. Computed once for the tests that compare the two.
-fn seed_and_reference() -> &'static (Simulation, Simulation) {
-    static RUNS: std::sync::OnceLock<(Simulation, Simulation)> = std::sync::OnceLock::new();
-    RUNS.get_or_init(|| {
-        let (spec, net, cert) = certified("examples/seed.toml", &[]);
-        assert!(cert.certified());
-        (
-            run(&spec, &net, &cert, RTOL),
-            run(&spec, &net, &cert, 1e-12),
-        )
-    })
-}
+use crate::util::examples::{seed_simulations, simulate_at, SEED_RTOL};
 
 /// Compares the per-circle maxima of `sim` with those of the tighter `reference` (rtol 1e-12,
 /// whose error is about 1e-4 of the tested run's). Every circle: within the two runs'
@@ -52,7 +25,7 @@ fn per_circle_maxima_agree(sim: &Simulation, reference: &Simulation) -> (usize, 
     assert_eq!(a.len(), b.len());
     let allowance = sim.max_allowance.expect("certified: an allowance");
     let ref_allowance = reference.max_allowance.expect("certified: an allowance");
-    let atol = 1e-3 * RTOL;
+    let atol = 1e-3 * SEED_RTOL;
     let (mut resolved, mut within) = (0, 0);
     for c in 0..a.len() {
         assert!(
@@ -89,8 +62,8 @@ fn formations_of_other_sizes_match_a_tighter_reference() {
         let k = format!("topology.circles={circles}");
         let (spec, net, cert) = certified("examples/seed.toml", &[&k, "simulation.horizon=30"]);
         assert!(cert.certified(), "{circles} circles");
-        let sim = run(&spec, &net, &cert, RTOL);
-        let reference = run(&spec, &net, &cert, 1e-12);
+        let sim = simulate_at(&spec, &net, &cert, SEED_RTOL);
+        let reference = simulate_at(&spec, &net, &cert, 1e-12);
         let (resolved, within) = per_circle_maxima_agree(&sim, &reference);
         assert_eq!(resolved + within, circles, "every circle compared");
         assert!(
@@ -104,7 +77,7 @@ fn formations_of_other_sizes_match_a_tighter_reference() {
 
 #[test]
 fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
-    let (sim, reference) = seed_and_reference();
+    let (sim, reference) = seed_simulations();
     let a = sim.max_deviation_per_circle.as_ref().unwrap();
     assert_eq!(a.len(), 10);
     // Circles 1-5 (maxima 0.056 m down to 1.2e-7 m) are above 1000 atol = 1e-8 m.
@@ -141,7 +114,7 @@ fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
 fn every_printed_deviation_of_the_seed_is_right_to_one_percent_or_marked_below_resolution() {
     // Today's main prints final_deviation 1.52e-10 m for a true 6.61e-12 m: the tail is below
     // what the tolerances resolve, and nothing said so.
-    let (sim, reference) = seed_and_reference();
+    let (sim, reference) = seed_simulations();
     let a_final = sim.final_allowance.expect("certified: an allowance");
     let a_max = sim.max_allowance.expect("certified: an allowance");
     let ref_final = reference.final_allowance.unwrap();
@@ -216,7 +189,7 @@ fn seed_sweep_over_ten_circles_is_not_amplified() {
 #[test]
 fn unicycle_and_hand_position_models_agree() {
     let (spec, net, cert) = certified("examples/seed.toml", &["topology.circles=3"]);
-    let hand = run(&spec, &net, &cert, 1e-10);
+    let hand = simulate_at(&spec, &net, &cert, 1e-10);
     let (uspec, unet, ucert) = certified(
         "examples/seed.toml",
         &[
@@ -225,7 +198,7 @@ fn unicycle_and_hand_position_models_agree() {
             "agent.hand_offset=0.1",
         ],
     );
-    let uni = run(&uspec, &unet, &ucert, 1e-10);
+    let uni = simulate_at(&uspec, &unet, &ucert, 1e-10);
     for (i, (a, b)) in hand
         .max_deviation
         .iter()
@@ -241,7 +214,7 @@ fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
     // The seed's protocol with dbar_2 = (0.001, 0.002): q = 2 leaves a growing deviation.
     let quad = "disturbance.0.polynomial=[[0.07, 0.06], [0.02, -0.04], [0.001, 0.002]]";
     let (spec, net, cert) = certified("examples/seed.toml", &["topology.circles=2", quad]);
-    let sim = run(&spec, &net, &cert, 1e-8);
+    let sim = simulate_at(&spec, &net, &cert, 1e-8);
     assert!(
         sim.bound.is_err(),
         "(5) must not apply to a degree-2 disturbance with q = 2"
@@ -253,7 +226,7 @@ fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
     );
     // Three layers (examples/three-layers.toml carries the same quadratic term).
     let (spec, net, cert) = certified("examples/three-layers.toml", &["topology.circles=2"]);
-    let sim = run(&spec, &net, &cert, 1e-8);
+    let sim = simulate_at(&spec, &net, &cert, 1e-8);
     assert!(
         sim.final_deviation < 1e-5,
         "q = 3 rejects t^2: {}",
@@ -275,7 +248,7 @@ fn delayed_gains_far_past_c3_destabilise_the_formation() {
         ],
     );
     assert!(!cert.certified());
-    let sim = run(&spec, &net, &cert, 1e-8);
+    let sim = simulate_at(&spec, &net, &cert, 1e-8);
     let peak = sim.max_deviation.iter().fold(0.0_f64, |m, &x| m.max(x));
     assert!(
         sim.final_deviation > 0.5 * peak,
@@ -304,7 +277,7 @@ fn an_initial_offset_decays_below_the_bound_with_its_history_term() {
             "simulation.offsets=[{ agent = 5, value = [0.1, 0.0] }]",
         ],
     );
-    let sim = run(&spec, &net, &cert, 1e-8);
+    let sim = simulate_at(&spec, &net, &cert, 1e-8);
     let b = sim.bound.as_ref().expect("bound applies");
     assert!(
         b.terms.history >= 0.1 && b.terms.history <= 0.1 * (1.0 + 1e-15),
