@@ -199,18 +199,43 @@ fn a_spec_failing_c2_everywhere_has_no_certifying_scale() {
     assert_eq!(h.scale, None);
 }
 
+/// The number after `prefix` in `text`, checked against the headroom s_ref of the
+/// independent reference (util::reference::seed_scale_limit, a brute-force maximisation of
+/// sigma_bar / sigma_under, accurate to ~1e-11): the printed value is a lower bound proven
+/// within 1e-6 relative, printed at 7 significant digits rounded down, so it lies in
+/// [s_ref (1 - 1e-6) (1 - 1e-6), s_ref (1 + 1e-10)].
+fn printed_scale_matches(text: &str, prefix: &str, s_ref: f64) {
+    let printed: f64 = text
+        .split(prefix)
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .unwrap_or_else(|| panic!("no `{prefix}` in:\n{text}"))
+        .parse()
+        .expect("a number");
+    assert!(
+        printed <= s_ref * (1.0 + 1e-10) && printed >= s_ref * (1.0 - 2e-6),
+        "{prefix}{printed} vs the reference {s_ref}"
+    );
+}
+
 #[test]
 fn certify_prints_the_seed_headroom_and_its_json_key() {
-    scalecert()
+    let out = scalecert()
         .args(["certify", "examples/seed.toml"])
         .assert()
         .code(0)
         .stdout(predicate::str::contains(
-            "delayed coupling headroom: the delayed gains can be scaled by up to 2.01",
-        ))
-        .stdout(predicate::str::contains(
             "(rigorous lower bound, proven within 1e-6 relative) and still certify at some transform in [-10, 10]^q",
-        ));
+        ))
+        .get_output()
+        .stdout
+        .clone();
+    let s_ref = crate::util::reference::seed_scale_limit();
+    printed_scale_matches(
+        &String::from_utf8(out).expect("utf-8"),
+        "delayed coupling headroom: the delayed gains can be scaled by up to ",
+        s_ref,
+    );
     let out = scalecert()
         .args(["certify", "examples/seed.toml", "--json"])
         .assert()
@@ -220,7 +245,10 @@ fn certify_prints_the_seed_headroom_and_its_json_key() {
         .clone();
     let v: serde_json::Value = serde_json::from_slice(&out).expect("one JSON object");
     let s = v["delayed_scale"].as_f64().expect("delayed_scale");
-    assert!((2.0..2.02).contains(&s), "{s}");
+    assert!(
+        s <= s_ref * (1.0 + 1e-10) && s >= s_ref * (1.0 - 1e-6),
+        "{s} vs {s_ref}"
+    );
     assert_eq!(v["delayed_scale_tight"], true);
 }
 
@@ -240,13 +268,18 @@ fn tripled_delayed_gains_print_the_headroom_and_the_commands_that_help() {
         .clone();
     let text = String::from_utf8(out).expect("utf-8");
     assert!(text.contains("NOT CERTIFIED: C3"), "{text}");
-    assert!(
-        text.contains("delayed coupling headroom: the delayed gains can be scaled by up to 0.670"),
-        "{text}"
+    // The delayed gains are the seed's tripled exactly (0.963 = 3 x 0.321, ...), and they
+    // enter C3 linearly: the headroom is the seed's divided by 3.
+    let s_ref = crate::util::reference::seed_scale_limit() / 3.0;
+    printed_scale_matches(
+        &text,
+        "delayed coupling headroom: the delayed gains can be scaled by up to ",
+        s_ref,
     );
-    assert!(
-        text.contains("what would help: the delayed gains are too large for C3: scaled by 0.670"),
-        "{text}"
+    printed_scale_matches(
+        &text,
+        "what would help: the delayed gains are too large for C3: scaled by ",
+        s_ref,
     );
     assert!(text.contains("certifies (checked)"), "{text}");
     // The suggested certify command replaces the user's delayed gains, not adds to them.

@@ -293,7 +293,13 @@ pub const SEED_DELAYED: [f64; 3] = [0.321, 0.436, 0.213];
 /// by s while sigma_bar does not, so the formation certifies iff s < s* =
 /// max_alpha sigma_bar(alpha) / sigma_under_1(alpha), found here by brute force over the
 /// circle classes (in-degree 2 and 3, both hearing the leader).
+/// Computed once per test binary (several modules compare with it).
 pub fn seed_scale_limit() -> f64 {
+    static LIMIT: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *LIMIT.get_or_init(seed_scale_limit_by_brute_force)
+}
+
+fn seed_scale_limit_by_brute_force() -> f64 {
     let m = Model {
         leader: vec![1.4342, 1.536, 0.4937],
         instant: vec![0.0; 3],
