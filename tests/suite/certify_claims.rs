@@ -236,6 +236,7 @@ fn the_rate_optimality_gap_covers_every_transform_of_a_fine_grid() {
     let t = v["transform"].as_array().expect("transform");
     let (a1, a2) = (t[0].as_f64().unwrap(), t[1].as_f64().unwrap());
     let mut best = 0.0_f64;
+    let mut sampled = 0;
     for i in -20..=20 {
         for j in -20..=20 {
             let alpha = [a1 + 0.01 * i as f64, a2 + 0.01 * j as f64];
@@ -249,10 +250,18 @@ fn the_rate_optimality_gap_covers_every_transform_of_a_fine_grid() {
                     scalecert::certify::lambda_approx(ev.sigma_bar(), ev.sigma_under(), p.tau_max)
                 {
                     best = best.max(l);
+                    sampled += 1;
                 }
             }
         }
     }
+    // A rate exists at most transforms within 0.2 of the optimum: most of the 41 x 41
+    // grid compared (a grid where almost nothing certifies would say little).
+    assert!(
+        sampled >= 41 * 41 / 2,
+        "{sampled} of {} transforms had a rate",
+        41 * 41
+    );
     assert!(best > 0.0);
     assert!(
         lambda + gap >= best * (1.0 - 1e-12),

@@ -86,12 +86,14 @@ fn coupling_reaches_the_authors_grid_of_sdps_and_certifies() {
     );
     // The authors' grid (step 0.1) near the optimum, and a coarse pass over all of [-3, 3]^2.
     let mut grid_best = f64::NEG_INFINITY;
+    let (mut fine_feasible, mut coarse_compared) = (0, 0);
     let fine: Vec<f64> = (0..6).map(|k| -0.9 + 0.1 * f64::from(k)).collect();
     let fine2: Vec<f64> = (0..6).map(|k| -1.8 + 0.1 * f64::from(k)).collect();
     for &a1 in &fine {
         for &a2 in &fine2 {
             if let Some(v) = authors_value(a1, a2) {
                 grid_best = grid_best.max(v);
+                fine_feasible += 1;
             }
         }
     }
@@ -103,9 +105,24 @@ fn coupling_reaches_the_authors_grid_of_sdps_and_certifies() {
                     v <= grid_best * (1.0 + 1e-9),
                     "the coarse pass found a better region at ({a1}, {a2}): {v} > {grid_best}"
                 );
+                coarse_compared += 1;
             }
         }
     }
+    // Transforms where the authors' problem is infeasible give no value; the comparison
+    // rests on those that do.
+    // Near the optimum every grid transform is feasible; on the coarse pass over [-3, 3]^2
+    // about a dozen are (measured 12 of 169).
+    assert_eq!(fine_feasible, 36, "the fine grid around the optimum");
+    assert!(
+        coarse_compared >= 10,
+        "{coarse_compared} coarse transforms compared"
+    );
+    crate::util::report_count(
+        "coupling_reaches_the_authors_grid_of_sdps_and_certifies",
+        format!("{fine_feasible} of 36 fine, {coarse_compared} of 169 coarse"),
+        "feasible grid transforms compared",
+    );
     assert!(grid_best.is_finite());
     assert!(
         d.value >= grid_best * (1.0 - 1e-4),

@@ -142,11 +142,13 @@ fn inner_neighbour_is_nearest_on_inner_circle() {
     let n = circles(10);
     let circle = n.circle_indices().expect("circle indices");
     let pos = n.positions();
+    let mut checked = 0;
     for i in 0..n.agents() {
         let k = circle[i];
         if k < 2 {
             continue;
         }
+        checked += 1;
         let nb = n.graph().neighbours(i);
         let chosen = *nb
             .iter()
@@ -162,6 +164,8 @@ fn inner_neighbour_is_nearest_on_inner_circle() {
             "agent {i} hears {chosen} at {d}, nearest at {best}"
         );
     }
+    // Every robot of circles 2..=10: 4 (2 + ... + 10) = 216.
+    assert_eq!(checked, 216);
 }
 
 /// The tie-break the report states: a robot with two equally near robots on the inner circle
