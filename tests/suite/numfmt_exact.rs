@@ -86,23 +86,42 @@ proptest! {
         }
     }
 
-    /// The report's certificate bounds (five fixed decimals): a lower bound prints a decimal
-    /// <= the double, an upper bound one >= it, with exactly five decimals in fixed notation
-    /// and within one unit of the last printed digit.
-    #[cfg(feature = "report")]
-    #[test]
-    fn the_report_bounds_round_to_their_safe_side(x in double()) {
-        use scalecert::report::numbers::{Quantity, DECIMALS};
-        let (lo, hi) = (Quantity::Lower.ascii(x), Quantity::Upper.ascii(x));
-        let ((l, _), (h, _)) = (exact(&lo), exact(&hi));
-        prop_assert!(l <= rat(x) && rat(x) <= h, "{x:e}: {lo} .. {hi}");
-        if !lo.contains('e') && !hi.contains('e') {
-            for t in [&lo, &hi] {
-                prop_assert_eq!(t.split_once('.').map_or(0, |(_, f)| f.len()), DECIMALS, "{}", t);
+}
+
+/// The report's certificate bounds (five fixed decimals): a lower bound prints a decimal
+/// <= the double, an upper bound one >= it; in fixed notation (the values a report meets,
+/// counted: about a tenth of the cases, from the short decimals of [`double`]) with exactly five
+/// decimals and within one unit of the last printed digit.
+#[cfg(feature = "report")]
+#[test]
+fn the_report_bounds_round_to_their_safe_side() {
+    use scalecert::report::numbers::{Quantity, DECIMALS};
+    crate::util::check_cases(
+        "the_report_bounds_round_to_their_safe_side",
+        4000,
+        &[("safe side", 4000), ("five fixed decimals", 300)],
+        double(),
+        |tally, x| {
+            let (lo, hi) = (Quantity::Lower.ascii(x), Quantity::Upper.ascii(x));
+            let ((l, _), (h, _)) = (exact(&lo), exact(&hi));
+            prop_assert!(l <= rat(x) && rat(x) <= h, "{x:e}: {lo} .. {hi}");
+            tally.checked("safe side");
+            let fixed = !lo.contains('e') && !hi.contains('e');
+            if fixed {
+                for t in [&lo, &hi] {
+                    prop_assert_eq!(
+                        t.split_once('.').map_or(0, |(_, f)| f.len()),
+                        DECIMALS,
+                        "{}",
+                        t
+                    );
+                }
+                prop_assert!(&h - &l <= pow10(-(DECIMALS as i32)), "{x:e}: {lo} .. {hi}");
             }
-            prop_assert!(&h - &l <= pow10(-(DECIMALS as i32)), "{x:e}: {lo} .. {hi}");
-        }
-    }
+            tally.record("five fixed decimals", fixed);
+            Ok(())
+        },
+    );
 }
 
 /// The case: an upper bound of the double 0.1 printed with 7 digits.
