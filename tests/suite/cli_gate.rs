@@ -452,12 +452,15 @@ fn check_of_a_single_network_skips_amplification() {
 /// A_bar_ii nilpotent, so mu_2 >= 0 and C2 fails; a quadratic disturbance is beyond what two
 /// layers reject, so the bound (5) cannot be checked although C1-C3 hold. Every failed
 /// testcase's `type=` attribute and message are checked, and the exit code.
+/// A failed testcase expected in a JUnit file: (testcase name, failure type, message part).
+type Expected<'a> = (&'a str, &'a str, &'a str);
+
 #[test]
 fn junit_failure_types_come_from_real_failing_runs() {
     let dir = tempfile::tempdir().unwrap();
     let quadratic =
         "disturbance=[{agent = 0, polynomial = [[0.07, 0.06], [0.02, -0.04], [0.001, 0.002]]}]";
-    let cases: [(&str, &[(&str, &str, &str)]); 3] = [
+    let cases: [(&str, &[Expected]); 3] = [
         (
             "protocol.coupling=\"x + 0.1\"",
             &[
