@@ -143,3 +143,24 @@ pub fn require_tool(tool: &str, probe: &str, what: &str) -> bool {
     ));
     false
 }
+
+/// `require_tool` on a tool that is there (cargo, which runs these tests) and on one that is
+/// not: true; then false with the skip announced, or, where SCALECERT_REQUIRE_TOOLS is set (as
+/// in CI), a failure naming the tool.
+#[test]
+fn require_tool_passes_skips_or_fails_as_documented() {
+    assert!(require_tool(
+        "cargo",
+        "--version",
+        "require_tool's own test"
+    ));
+    let missing = "scalecert-no-such-tool";
+    if std::env::var_os("SCALECERT_REQUIRE_TOOLS").is_some() {
+        let failed = std::panic::catch_unwind(|| require_tool(missing, "-v", "test"))
+            .expect_err("a missing tool fails under SCALECERT_REQUIRE_TOOLS");
+        let message = failed.downcast_ref::<String>().cloned().unwrap_or_default();
+        assert!(message.contains(missing), "{message}");
+    } else {
+        assert!(!require_tool(missing, "-v", "require_tool's own test"));
+    }
+}
