@@ -238,6 +238,23 @@ fn path_with_one_layer_matches_brute_force() {
     );
 }
 
+/// The one-layer path certifies in the 1- and inf-norms too (the seed does not): there the
+/// whole certificate, gamma and lambda_hat included, and the optimality of the transform are
+/// compared with the reference in those norms.
+#[test]
+fn path_with_one_layer_in_norms_one_and_inf_matches_brute_force() {
+    for norm in ["1", "\"inf\""] {
+        let n = format!("certificate.norm={norm}");
+        check(
+            "examples/path-one-layer.toml",
+            &[&n],
+            &[(true, 1), (true, 2)],
+            2001,
+            4,
+        );
+    }
+}
+
 #[test]
 fn path_with_seed_protocol_matches_brute_force() {
     check(
