@@ -492,10 +492,12 @@ fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
     assert!((l.optimum_margin - approx(&cert.transform)).abs() <= 1e-14);
     // The rigorous margin is a lower bound of the true one; the float estimate differs from
     // the true margin by rounding only (eigenvalues of 6 x 6 matrices, ~1e-15 relative), the
-    // rigorous one by its verified-eigenvalue slack (~1e-12 here): agree to 1e-9.
+    // rigorous one by its verified-eigenvalue slack (under 1e-12 relative here, as
+    // certify_reference.rs checks against the independent reference): agree to 1e-11, ten
+    // times that (it was 1e-9).
     assert!(cert.margin <= l.optimum_margin + 1e-12);
     assert!(
-        l.optimum_margin - cert.margin < 1e-9,
+        l.optimum_margin - cert.margin < 1e-11,
         "{} vs {}",
         l.optimum_margin,
         cert.margin
@@ -547,19 +549,26 @@ fn delay_tradeoff_of_the_seed() {
     assert!((d.lambda_zero - (sb - su)).abs() <= 1e-15 * sb);
     assert!(d.largest_certified_delay.is_none());
     assert!((d.taus[0] - 1e-3).abs() < 1e-15);
-    assert!((d.taus.last().unwrap() - 100.0 * cert.tau_max).abs() < 1e-9);
+    // The grid's last delay is 100 tau_max up to the rounding of its construction (a few
+    // ulps of 33 s, ~1e-14).
+    assert!((d.taus.last().unwrap() - 100.0 * cert.tau_max).abs() < 1e-12);
     assert!(d.lambda_hat.windows(2).all(|w| w[1] <= w[0]), "decreasing");
     // Each value is a lower bound of the root of g(l) = l - sb + su e^{l tau}: g < 0 there,
-    // and g > 0 a relative 1e-9 above (g increasing: the root is bracketed tightly).
+    // and g > 0 a relative 1e-11 above: lambda_lower steps down from the float root by eps,
+    // 2 eps, 4 eps, ... of it until the interval g is negative, and that interval is a few
+    // ulps of g's terms wide with g' >= 1, so it stops within ~1e-14 relative of the root
+    // (1e-11 leaves a factor of a thousand; it was 1e-9).
     let g = |l: f64, tau: f64| l - sb + su * (l * tau).exp();
     for (&tau, &l) in d.taus.iter().zip(&d.lambda_hat) {
         assert!(g(l, tau) <= 0.0, "tau = {tau}");
-        assert!(g(l * (1.0 + 1e-9) + 1e-300, tau) > 0.0, "tau = {tau}");
+        assert!(g(l * (1.0 + 1e-11) + 1e-300, tau) > 0.0, "tau = {tau}");
     }
     // tau_half from the closed form: lambda_hat there is half of lambda_hat(0).
     let th = d.tau_half.unwrap();
     let half = lambda_lower(sb, su, th).unwrap();
-    assert!((half - 0.5 * (sb - su)).abs() < 1e-9 * sb, "{half}");
+    // tau_half is a closed form evaluated in floating point: lambda_hat there is half of
+    // sb - su to the bracketing's 1e-11 (above) and that rounding.
+    assert!((half - 0.5 * (sb - su)).abs() < 1e-11 * sb, "{half}");
     assert!(d
         .caption()
         .starts_with("The certificate holds for every delay"));
