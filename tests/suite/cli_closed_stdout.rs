@@ -7,7 +7,9 @@ use std::process::{Command, Output, Stdio};
 /// Run the real binary with `args`, closing the reading end of its stdout pipe before it
 /// has written anything (every command here computes for a while first).
 fn with_stdout_closed(args: &[&str]) -> Output {
+    // A std Command (assert_cmd's cannot spawn with a pipe left open), from the repository.
     let mut child = Command::new(env!("CARGO_BIN_EXE_scalecert"))
+        .current_dir(crate::util::repo())
         .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

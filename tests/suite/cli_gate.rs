@@ -1,8 +1,8 @@
 //! The CI gate through the real binary: `check` with JUnit, shards of `sweep` and `check`
 //! merged into exactly the unsharded output, and every way a merge is refused.
 
-use crate::common::reference::{seed_scale_limit, SEED_DELAYED as C};
-use assert_cmd::Command;
+use crate::util::reference::{seed_scale_limit, SEED_DELAYED as C};
+use crate::util::scalecert;
 use std::path::Path;
 
 const SEED: &str = "examples/seed.toml";
@@ -13,12 +13,9 @@ struct Run {
     stderr: String,
 }
 
-fn scalecert(args: &[&str]) -> Run {
-    let out = Command::cargo_bin("scalecert")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap();
+/// The binary on `args`, its exit code and output; a panic or internal error fails the test.
+fn gate(args: &[&str]) -> Run {
+    let out = scalecert().args(args).output().unwrap();
     let run = Run {
         code: out.status.code().expect("exited"),
         stdout: String::from_utf8(out.stdout).unwrap(),
@@ -102,7 +99,7 @@ fn junit(text: &str) -> Vec<(String, Vec<(String, String)>)> {
 fn check_of_the_seed_over_ten_circles_passes_with_valid_junit() {
     let dir = tempfile::tempdir().unwrap();
     let xml = dir.path().join("out.xml");
-    let r = scalecert(&["check", SEED, "--circles", "1..=10", "--junit", path(&xml)]);
+    let r = gate(&["check", SEED, "--circles", "1..=10", "--junit", path(&xml)]);
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     assert!(
         r.stdout
@@ -126,14 +123,14 @@ fn check_of_the_seed_over_ten_circles_passes_with_valid_junit() {
 
 #[test]
 fn check_json_agrees_with_certify_and_sweep() {
-    let r = scalecert(&["check", SEED, "--circles", "1..=10", "--json"]);
+    let r = gate(&["check", SEED, "--circles", "1..=10", "--json"]);
     assert_eq!(r.code, 0);
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     // The uniform certificate is `certify --json` of the spec, and the explicit check of the
     // spec's own instance (10 circles) is the one `certify` runs.
     // `certify` adds what the gate does not compute: the headroom and the hints.
     let mut cert: serde_json::Value =
-        serde_json::from_str(&scalecert(&["certify", SEED, "--json"]).stdout).unwrap();
+        serde_json::from_str(&gate(&["certify", SEED, "--json"]).stdout).unwrap();
     for key in ["delayed_scale", "delayed_scale_tight", "hints"] {
         assert!(cert.as_object_mut().unwrap().remove(key).is_some(), "{key}");
     }
@@ -163,7 +160,7 @@ fn check_json_agrees_with_certify_and_sweep() {
     }
     // The family check is the sweep's conclusion over the same simulations.
     let sweep: serde_json::Value =
-        serde_json::from_str(&scalecert(&["sweep", SEED, "--circles", "1..=10", "--json"]).stdout)
+        serde_json::from_str(&gate(&["sweep", SEED, "--circles", "1..=10", "--json"]).stdout)
             .unwrap();
     assert_eq!(v["family"]["per_circle_max"], sweep["per_circle_max"]);
     for (i, run) in inst.iter().zip(sweep["runs"].as_array().unwrap()) {
@@ -191,7 +188,7 @@ fn delayed_gains_past_the_limit_fail_the_check_naming_c3() {
         let mut args = vec!["check", SEED, "--circles", circles, "--set", &gains];
         args.extend(["--set", "certificate.objective=\"margin\""]);
         args.extend_from_slice(extra);
-        scalecert(&args)
+        gate(&args)
     };
     let below = scaled_check(0.99, "1..=4", &[]);
     assert_eq!(below.code, 0, "1% inside the limit: {}", below.stdout);
@@ -244,7 +241,7 @@ fn sharded(cmd: &str, extra: &[&str], n: usize, dir: &Path) -> (String, Option<S
         let shard = format!("{i}/{n}");
         let mut args = vec![cmd, SEED, "--shard", &shard, "--json"];
         args.extend_from_slice(extra);
-        let r = scalecert(&args);
+        let r = gate(&args);
         assert!(r.code == 0 || r.code == 1, "{}", r.stderr);
         let p = dir.join(format!("{cmd}-{n}-{i}.json"));
         std::fs::write(&p, r.stdout).unwrap();
@@ -258,7 +255,7 @@ fn sharded(cmd: &str, extra: &[&str], n: usize, dir: &Path) -> (String, Option<S
     if cmd == "check" {
         args.extend(["--junit", path(&xml)]);
     }
-    let r = scalecert(&args);
+    let r = gate(&args);
     assert!(r.code == 0 || r.code == 1, "{}", r.stderr);
     (
         std::fs::read_to_string(&out).unwrap(),
@@ -284,7 +281,7 @@ fn merged_shards_equal_the_unsharded_result_byte_for_byte() {
         if *cmd == "check" {
             args.extend(["--junit", path(&xml)]);
         }
-        let whole = scalecert(&args);
+        let whole = gate(&args);
         // 1 shard, uneven shards, and more shards than instances (some parts are empty).
         for n in [1, 4, 9] {
             let (merged, merged_xml, code) = sharded(cmd, extra, n, dir.path());
@@ -311,7 +308,7 @@ fn refused(parts: &[&Path], extra: &[&str], expect: &str) {
     args.extend(parts.iter().map(|p| path(p)));
     args.extend(["--out", path(&out)]);
     args.extend_from_slice(extra);
-    let r = scalecert(&args);
+    let r = gate(&args);
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(
         r.stderr.contains(expect),
@@ -338,7 +335,7 @@ fn merge_refuses_parts_that_are_not_one_whole_run() {
             shard.replace('/', "of"),
             extra.len()
         ));
-        std::fs::write(&p, scalecert(&args).stdout).unwrap();
+        std::fs::write(&p, gate(&args).stdout).unwrap();
         p
     };
     let s1 = part("sweep", "1/2", &[]);
@@ -364,7 +361,7 @@ fn merge_refuses_parts_that_are_not_one_whole_run() {
     let whole = dir.path().join("whole.json");
     std::fs::write(
         &whole,
-        scalecert(&["sweep", SEED, "--circles", "1..=2", "--json"]).stdout,
+        gate(&["sweep", SEED, "--circles", "1..=2", "--json"]).stdout,
     )
     .unwrap();
     refused(&[&whole], &[], "not a partial result (no `partial` header)");
@@ -407,7 +404,7 @@ fn merge_refuses_parts_that_are_not_one_whole_run() {
 fn check_input_errors_exit_2_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     // --circles on a topology that is not a family of circles.
-    let r = scalecert(&["check", "examples/ring.toml", "--circles", "1..=3"]);
+    let r = gate(&["check", "examples/ring.toml", "--circles", "1..=3"]);
     assert_eq!(r.code, 2);
     assert!(
         r.stderr
@@ -417,12 +414,12 @@ fn check_input_errors_exit_2_and_write_nothing() {
     );
     // --junit into a directory that does not exist: refused before any work.
     let xml = dir.path().join("missing").join("out.xml");
-    let r = scalecert(&["check", SEED, "--circles", "1", "--junit", path(&xml)]);
+    let r = gate(&["check", SEED, "--circles", "1", "--junit", path(&xml)]);
     assert_eq!(r.code, 2);
     assert!(r.stderr.contains("does not exist"), "{}", r.stderr);
     assert!(r.stdout.is_empty());
     // A bad shard.
-    let r = scalecert(&["check", SEED, "--shard", "5/4"]);
+    let r = gate(&["check", SEED, "--shard", "5/4"]);
     assert_eq!(r.code, 2);
     assert!(
         r.stderr.contains("expected I/N with 1 <= I <= N"),
@@ -436,7 +433,7 @@ fn check_input_errors_exit_2_and_write_nothing() {
 fn check_of_a_single_network_skips_amplification() {
     // A ring is one instance: the certificate, uniformity and bound (5) are checked,
     // amplification across circles does not apply.
-    let r = scalecert(&["check", "examples/ring.toml", "--json"]);
+    let r = gate(&["check", "examples/ring.toml", "--json"]);
     assert_eq!(r.code, 0, "{}", r.stdout);
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["instances"].as_array().unwrap().len(), 1);
@@ -446,4 +443,226 @@ fn check_of_a_single_network_skips_amplification() {
         (v["tests"].as_u64(), v["failures"].as_u64()),
         (Some(4), Some(0))
     );
+}
+
+/// The failure types `check --junit` promises (README: `failure type` is `C1`, `C2`, `C3`,
+/// `bound (5)`, `not certified`, `amplification`), each from a real failing run of the seed
+/// over 1..=2 circles and 20 s: psi(0) = 0.1 breaks C1 (and, pushing every agent the same
+/// way, makes the outer circle deviate more: amplification); zero leader gains leave every
+/// A_bar_ii nilpotent, so mu_2 >= 0 and C2 fails; a quadratic disturbance is beyond what two
+/// layers reject, so the bound (5) cannot be checked although C1-C3 hold. Every failed
+/// testcase's `type=` attribute and message are checked, and the exit code.
+/// A failed testcase expected in a JUnit file: (testcase name, failure type, message part).
+type Expected<'a> = (&'a str, &'a str, &'a str);
+
+#[test]
+fn junit_failure_types_come_from_real_failing_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let quadratic =
+        "disturbance=[{agent = 0, polynomial = [[0.07, 0.06], [0.02, -0.04], [0.001, 0.002]]}]";
+    let cases: [(&str, &[Expected]); 3] = [
+        (
+            "protocol.coupling=\"x + 0.1\"",
+            &[
+                ("certificate", "C1", "C1 fails: psi(0) != 0"),
+                ("bound", "not certified", "the bound (5) does not apply"),
+                ("amplification", "amplification", "circle 2 reaches"),
+            ],
+        ),
+        (
+            "protocol.leader_gains=[0.0, 0.0, 0.0]",
+            &[
+                ("certificate", "C2", "C2 fails at agent 0"),
+                ("bound", "not certified", "the bound (5) does not apply"),
+            ],
+        ),
+        (
+            quadratic,
+            &[(
+                "bound",
+                "bound (5)",
+                "the bound (5) could not be checked: the disturbance on agent 0 is polynomial of degree 2, but 2 layers reject degrees < 2 only",
+            )],
+        ),
+    ];
+    let mut seen = Vec::new();
+    for (k, (set, want)) in cases.iter().enumerate() {
+        let xml = dir.path().join(format!("{k}.xml"));
+        let r = gate(&[
+            "check",
+            SEED,
+            "--circles",
+            "1..=2",
+            "--set",
+            set,
+            "--set",
+            "simulation.horizon=20",
+            "--junit",
+            path(&xml),
+        ]);
+        assert_eq!(r.code, 1, "{set}: {}", r.stdout);
+        assert!(r.stdout.contains("CHECK FAILED"), "{set}: {}", r.stdout);
+        let text = std::fs::read_to_string(&xml).unwrap();
+        // Structure and counts by `junit`; the messages by a second look at the XML.
+        let suites = junit(&text);
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        for &(check, kind, message) in *want {
+            let failures: Vec<roxmltree::Node> = doc
+                .descendants()
+                .filter(|n| n.has_tag_name("testcase") && n.attribute("name") == Some(check))
+                .filter_map(|c| c.children().find(|n| n.has_tag_name("failure")))
+                .filter(|f| f.attribute("type") == Some(kind))
+                .collect();
+            assert!(
+                !failures.is_empty(),
+                "{set}: no `{check}` failure of type `{kind}`: {suites:?}"
+            );
+            for f in &failures {
+                let m = f.attribute("message").unwrap_or("");
+                assert!(m.contains(message), "{set}: `{kind}` says `{m}`");
+            }
+            seen.push(kind);
+        }
+    }
+    seen.sort_unstable();
+    seen.dedup();
+    assert_eq!(
+        seen,
+        ["C1", "C2", "amplification", "bound (5)", "not certified"],
+        "every promised type produced"
+    );
+}
+
+/// Amplification is found by `sweep` and by `check` on a run that amplifies: with
+/// psi(0) = 0.1 the outer circle of two peaks higher than the inner one. The per-circle maxima
+/// are first confirmed by the library's simulation at rtol 1e-12 (10^4 tighter; uncertified,
+/// so no allowance: the two agree to 1e-5, far inside the 30% gap), then the README's rule
+/// M_far - a_far > (M_near + a_near)(1 + 1e-3) + 1e-9 is evaluated here on those values.
+#[test]
+fn amplification_is_detected_by_sweep_and_check() {
+    let c1 = "protocol.coupling=\"x + 0.1\"";
+    let sets = [c1, "topology.circles=2", "simulation.horizon=20"];
+    let (spec, net, cert) = crate::util::certified(SEED, &sets);
+    let mut opts = scalecert::sim::SimOptions::from_spec(&spec);
+    opts.rtol = 1e-12;
+    opts.atol = 1e-15;
+    let reference = scalecert::sim::simulate(&spec, &net, &cert, &opts, None).unwrap();
+    let m = reference.max_deviation_per_circle.unwrap();
+    assert!(
+        m[1] > m[0] * (1.0 + 1e-3) + 1e-9,
+        "the reference does not amplify: {m:?}"
+    );
+    let common = [
+        SEED,
+        "--circles",
+        "1..=2",
+        "--set",
+        c1,
+        "--set",
+        "simulation.horizon=20",
+        "--json",
+    ];
+    let sweep = gate(&[&["sweep"][..], &common].concat());
+    assert_eq!(sweep.code, 1, "amplification found: exit 1");
+    let v: serde_json::Value = serde_json::from_str(&sweep.stdout).unwrap();
+    let numbers = |key: &str| -> Vec<f64> {
+        let a = v[key].as_array().unwrap_or_else(|| panic!("{key}: {v}"));
+        a.iter().map(|x| x.as_f64().unwrap()).collect()
+    };
+    let (got, a) = (numbers("per_circle_max"), numbers("per_circle_resolution"));
+    for c in 0..2 {
+        assert!(
+            (got[c] - m[c]).abs() <= 1e-5 * m[c],
+            "circle {}: {got:?} vs {m:?}",
+            c + 1
+        );
+    }
+    assert!(got[1] - a[1] > (got[0] + a[0]) * (1.0 + 1e-3) + 1e-9);
+    assert_eq!(v["amplified"], true);
+    assert_eq!(v["amplification_verdict"], "amplified");
+    assert_eq!(v["amplification"]["nearer_circle"], 1);
+    assert_eq!(v["amplification"]["farther_circle"], 2);
+    let check = gate(&[&["check"][..], &common].concat());
+    assert_eq!(check.code, 1);
+    let v: serde_json::Value = serde_json::from_str(&check.stdout).unwrap();
+    let two = &v["instances"][1]["checks"][3];
+    assert_eq!(two["check"], "amplification");
+    assert_eq!(two["type"], "amplification");
+    // "circle 2 reaches M2 (allowance A2), more than the nearer circle 1 (M1, allowance A1),
+    // ...": the two maxima printed are the reference's to the 1e-5 argued above.
+    let message = two["message"].as_str().unwrap();
+    let rest = message
+        .strip_prefix("circle 2 reaches ")
+        .unwrap_or_else(|| panic!("{message}"));
+    let (m2, rest) = rest.split_once(" (allowance ").unwrap();
+    let (_, rest) = rest
+        .split_once("), more than the nearer circle 1 (")
+        .unwrap_or_else(|| panic!("{message}"));
+    let (m1, _) = rest.split_once(", allowance ").unwrap();
+    for (printed, want) in [(m2, m[1]), (m1, m[0])] {
+        let x: f64 = printed.parse().unwrap();
+        assert!(
+            (x - want).abs() <= 1e-5 * want,
+            "{printed} vs {want}: {message}"
+        );
+    }
+    assert_eq!(
+        v["family"]["checks"][0]["status"], "failed",
+        "{}",
+        v["family"]
+    );
+}
+
+/// `merge` refuses a part of another range of circles and one written by another version
+/// of scalecert (README: "another spec, overrides, range, shard count or version").
+#[test]
+fn merge_refuses_parts_of_another_range_or_version() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = |name: &str, circles: &str, shard: &str| {
+        let r = gate(&[
+            "sweep",
+            SEED,
+            "--circles",
+            circles,
+            "--shard",
+            shard,
+            "--json",
+        ]);
+        let p = dir.path().join(name);
+        std::fs::write(&p, r.stdout).unwrap();
+        p
+    };
+    let first = part("a.json", "1..=3", "1/2");
+    let wider = part("b.json", "1..=4", "2/2");
+    refused(
+        &[&first, &wider],
+        &[],
+        &format!(
+            "{} covers a different range of circles (compared with {})",
+            path(&wider),
+            path(&first)
+        ),
+    );
+    // The same shard 2/2 of 1..=3, as if an older scalecert had written it.
+    let second = part("c.json", "1..=3", "2/2");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&second).unwrap()).unwrap();
+    assert_eq!(v["partial"]["scalecert"], env!("CARGO_PKG_VERSION"));
+    v["partial"]["scalecert"] = serde_json::json!("0.0.1");
+    let old = dir.path().join("old.json");
+    std::fs::write(&old, v.to_string()).unwrap();
+    refused(
+        &[&first, &old],
+        &[],
+        &format!(
+            "{} was written by scalecert 0.0.1, not {} (compared with {})",
+            path(&old),
+            env!("CARGO_PKG_VERSION"),
+            path(&first)
+        ),
+    );
+    // Unedited, the two parts merge: the refusals were for the range and the version.
+    let out = dir.path().join("merged.json");
+    let r = gate(&["merge", path(&first), path(&second), "--out", path(&out)]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
 }

@@ -2,13 +2,11 @@
 //! any file is read, with the one line `error: --FLAG VALUE: why` that any bad input gets
 //! (exit code 2, nothing on stdout).
 
-use std::process::{Command, Output};
+use crate::util::cli::scalecert;
+use std::process::Output;
 
-fn scalecert(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_scalecert"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
+fn run(args: &[&str]) -> Output {
+    scalecert().args(args).output().expect("the binary runs")
 }
 
 #[test]
@@ -42,7 +40,7 @@ fn a_bad_flag_value_is_refused_before_the_spec_file_is_read() {
         ),
     ];
     for (args, why) in cases {
-        let out = scalecert(args);
+        let out = run(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(out.stdout.is_empty(), "{args:?}");
         assert_eq!(
@@ -56,7 +54,7 @@ fn a_bad_flag_value_is_refused_before_the_spec_file_is_read() {
 /// the file's own value.
 #[test]
 fn simulate_circles_is_validated_by_the_spec() {
-    let out = scalecert(&["simulate", "examples/seed.toml", "--circles", "0"]);
+    let out = run(&["simulate", "examples/seed.toml", "--circles", "0"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(out.stdout.is_empty());
     let err = String::from_utf8_lossy(&out.stderr);

@@ -2,14 +2,13 @@
 //! seed's own gains on the margin and gain objectives, for q = 1 and q = 3, and when the
 //! request is infeasible.
 
-use assert_cmd::Command;
 use nalgebra::{Matrix3, Vector3};
 use scalecert::certify::{certify, CertifyOptions};
 use scalecert::design::design;
 use scalecert::network::Network;
 use scalecert::spec::{DesignObjective, TransformChoice};
 
-use crate::common::examples::{example as load, repo};
+use crate::util::{load, repo, scalecert};
 
 /// The authors' problem at one transform (alpha_1, alpha_2), solved independently of the
 /// library: with b = 0 and every robot hearing the leader it separates.
@@ -87,12 +86,14 @@ fn coupling_reaches_the_authors_grid_of_sdps_and_certifies() {
     );
     // The authors' grid (step 0.1) near the optimum, and a coarse pass over all of [-3, 3]^2.
     let mut grid_best = f64::NEG_INFINITY;
+    let (mut fine_feasible, mut coarse_compared) = (0, 0);
     let fine: Vec<f64> = (0..6).map(|k| -0.9 + 0.1 * f64::from(k)).collect();
     let fine2: Vec<f64> = (0..6).map(|k| -1.8 + 0.1 * f64::from(k)).collect();
     for &a1 in &fine {
         for &a2 in &fine2 {
             if let Some(v) = authors_value(a1, a2) {
                 grid_best = grid_best.max(v);
+                fine_feasible += 1;
             }
         }
     }
@@ -104,9 +105,24 @@ fn coupling_reaches_the_authors_grid_of_sdps_and_certifies() {
                     v <= grid_best * (1.0 + 1e-9),
                     "the coarse pass found a better region at ({a1}, {a2}): {v} > {grid_best}"
                 );
+                coarse_compared += 1;
             }
         }
     }
+    // Transforms where the authors' problem is infeasible give no value; the comparison
+    // rests on those that do.
+    // Near the optimum every grid transform is feasible; on the coarse pass over [-3, 3]^2
+    // about a dozen are (measured 12 of 169).
+    assert_eq!(fine_feasible, 36, "the fine grid around the optimum");
+    assert!(
+        coarse_compared >= 10,
+        "{coarse_compared} coarse transforms compared"
+    );
+    crate::util::report_count(
+        "coupling_reaches_the_authors_grid_of_sdps_and_certifies",
+        format!("{fine_feasible} of 36 fine, {coarse_compared} of 169 coarse"),
+        "feasible grid transforms compared",
+    );
     assert!(grid_best.is_finite());
     assert!(
         d.value >= grid_best * (1.0 - 1e-4),
@@ -179,8 +195,7 @@ fn infeasible_bounds_say_so_and_exit_1() {
         .replace("free = [\"leader\", \"delayed\"]", "free = [\"delayed\"]");
     let spec = tmp.path().join("infeasible.toml");
     std::fs::write(&spec, src).expect("write");
-    Command::cargo_bin("scalecert")
-        .expect("binary")
+    scalecert()
         .args(["design", &spec.display().to_string()])
         .assert()
         .code(1)
@@ -191,8 +206,7 @@ fn infeasible_bounds_say_so_and_exit_1() {
 fn written_spec_certifies_as_is() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let out = tmp.path().join("designed.toml");
-    let json = Command::cargo_bin("scalecert")
-        .expect("binary")
+    let json = scalecert()
         .args([
             "design",
             &repo()
@@ -215,8 +229,7 @@ fn written_spec_certifies_as_is() {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert_eq!(v["certificate"]["certified"], true);
-    Command::cargo_bin("scalecert")
-        .expect("binary")
+    scalecert()
         .args(["certify", &out.display().to_string(), "--json"])
         .assert()
         .code(0);

@@ -2,6 +2,8 @@
 //! 300 dpi of the requested width, and ink where the data are. Set SCALECERT_FIGURE_DIR to
 //! keep the PNGs for looking at them.
 
+use crate::util::load;
+use crate::util::proptest_config;
 use proptest::prelude::*;
 use scalecert::certify::{certify, evaluate, lambda_lower, CertifyOptions, Mode};
 use scalecert::interval::Interval;
@@ -11,12 +13,10 @@ use scalecert::report::{
     landscape_figure, per_circle_figure, Figure, FigureError, LandscapeKind, Width,
 };
 use scalecert::sim::{simulate, sweep, SimOptions};
-use scalecert::spec::{self, Override};
+use scalecert::spec;
 
-fn load(sets: &[&str]) -> spec::Spec {
-    let src = std::fs::read_to_string("examples/seed.toml").unwrap();
-    let ov: Vec<Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
-    spec::parse(&src, "seed.toml", &ov).unwrap()
+fn seed(sets: &[&str]) -> spec::Spec {
+    load("examples/seed.toml", sets)
 }
 
 fn check(fig: &Figure, width_px: u32, name: &str) {
@@ -303,7 +303,7 @@ fn check_ink(fig: &Figure, width_px: u32, name: &str, max_ink: f64) {
 
 #[test]
 fn per_circle_and_deviation_figures_render_deterministically() {
-    let spec = load(&["topology.circles=3", "simulation.horizon=40"]);
+    let spec = seed(&["topology.circles=3", "simulation.horizon=40"]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let mut opts = SimOptions::from_spec(&spec);
@@ -350,7 +350,7 @@ fn check_both(make: &dyn Fn(Width) -> Figure, name: &str, max_ink: f64) {
 
 #[test]
 fn formation_figure_draws_the_seed_formation_and_other_families() {
-    let spec = load(&["topology.circles=3"]);
+    let spec = seed(&["topology.circles=3"]);
     let net = Network::build(&spec.topology).unwrap();
     let v = &spec.simulation.leader_velocity;
     check_both(
@@ -376,7 +376,7 @@ fn formation_figure_draws_the_seed_formation_and_other_families() {
 
 #[test]
 fn formation_figure_refuses_other_dimensions_with_a_message() {
-    let spec = load(&["topology.circles=2"]);
+    let spec = seed(&["topology.circles=2"]);
     let net = Network::build(&spec.topology).unwrap();
     match formation_figure(&net, &[0.04, 0.0, 0.0], 80.0, &[], Width::Column) {
         Err(FigureError::Data(m)) => assert_eq!(
@@ -389,7 +389,7 @@ fn formation_figure_refuses_other_dimensions_with_a_message() {
 
 #[test]
 fn bound_figure_and_the_recorded_p_norm_deviation() {
-    let spec = load(&["topology.circles=3", "simulation.horizon=40"]);
+    let spec = seed(&["topology.circles=3", "simulation.horizon=40"]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let mut opts = SimOptions::from_spec(&spec);
@@ -423,7 +423,7 @@ fn bound_figure_and_the_recorded_p_norm_deviation() {
 #[test]
 fn bound_figure_max_norm_is_the_inf_norm_for_p_inf() {
     // Independent of the 2-norm columns: |v|_inf <= |v|_2 <= sqrt(2) |v|_inf for n = 2.
-    let spec = load(&[
+    let spec = seed(&[
         "topology.circles=2",
         "simulation.horizon=10",
         "certificate.norm=\"inf\"",
@@ -444,7 +444,7 @@ fn bound_figure_max_norm_is_the_inf_norm_for_p_inf() {
 
 #[test]
 fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
-    let spec = load(&[]);
+    let spec = seed(&[]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     assert!(cert.certified());
@@ -492,10 +492,12 @@ fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
     assert!((l.optimum_margin - approx(&cert.transform)).abs() <= 1e-14);
     // The rigorous margin is a lower bound of the true one; the float estimate differs from
     // the true margin by rounding only (eigenvalues of 6 x 6 matrices, ~1e-15 relative), the
-    // rigorous one by its verified-eigenvalue slack (~1e-12 here): agree to 1e-9.
+    // rigorous one by its verified-eigenvalue slack (under 1e-12 relative here, as
+    // certify_reference.rs checks against the independent reference): agree to 1e-11, ten
+    // times that (it was 1e-9).
     assert!(cert.margin <= l.optimum_margin + 1e-12);
     assert!(
-        l.optimum_margin - cert.margin < 1e-9,
+        l.optimum_margin - cert.margin < 1e-11,
         "{} vs {}",
         l.optimum_margin,
         cert.margin
@@ -507,7 +509,7 @@ fn landscape_of_the_seed_shows_the_certified_island_around_the_optimum() {
 
 #[test]
 fn landscape_slices_for_one_layer_and_none_for_plain_delays() {
-    let one = load(&[
+    let one = seed(&[
         "protocol.layers=1",
         "protocol.leader_gains=[1.4342, 1.536]",
         "protocol.delayed_gains=[0.321, 0.436]",
@@ -525,7 +527,7 @@ fn landscape_slices_for_one_layer_and_none_for_plain_delays() {
     assert!(sl[0].alpha.windows(2).all(|w| w[0] < w[1]));
     check_both(&|w| landscape_figure(&l, w).unwrap(), "landscape-q1", 0.5);
 
-    let zero = load(&[
+    let zero = seed(&[
         "protocol.layers=0",
         "protocol.leader_gains=[1.4342]",
         "protocol.delayed_gains=[0.321]",
@@ -538,7 +540,7 @@ fn landscape_slices_for_one_layer_and_none_for_plain_delays() {
 
 #[test]
 fn delay_tradeoff_of_the_seed() {
-    let spec = load(&[]);
+    let spec = seed(&[]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let d = delay_tradeoff(&cert).unwrap();
@@ -547,19 +549,26 @@ fn delay_tradeoff_of_the_seed() {
     assert!((d.lambda_zero - (sb - su)).abs() <= 1e-15 * sb);
     assert!(d.largest_certified_delay.is_none());
     assert!((d.taus[0] - 1e-3).abs() < 1e-15);
-    assert!((d.taus.last().unwrap() - 100.0 * cert.tau_max).abs() < 1e-9);
+    // The grid's last delay is 100 tau_max up to the rounding of its construction (a few
+    // ulps of 33 s, ~1e-14).
+    assert!((d.taus.last().unwrap() - 100.0 * cert.tau_max).abs() < 1e-12);
     assert!(d.lambda_hat.windows(2).all(|w| w[1] <= w[0]), "decreasing");
     // Each value is a lower bound of the root of g(l) = l - sb + su e^{l tau}: g < 0 there,
-    // and g > 0 a relative 1e-9 above (g increasing: the root is bracketed tightly).
+    // and g > 0 a relative 1e-11 above: lambda_lower steps down from the float root by eps,
+    // 2 eps, 4 eps, ... of it until the interval g is negative, and that interval is a few
+    // ulps of g's terms wide with g' >= 1, so it stops within ~1e-14 relative of the root
+    // (1e-11 leaves a factor of a thousand; it was 1e-9).
     let g = |l: f64, tau: f64| l - sb + su * (l * tau).exp();
     for (&tau, &l) in d.taus.iter().zip(&d.lambda_hat) {
         assert!(g(l, tau) <= 0.0, "tau = {tau}");
-        assert!(g(l * (1.0 + 1e-9) + 1e-300, tau) > 0.0, "tau = {tau}");
+        assert!(g(l * (1.0 + 1e-11) + 1e-300, tau) > 0.0, "tau = {tau}");
     }
     // tau_half from the closed form: lambda_hat there is half of lambda_hat(0).
     let th = d.tau_half.unwrap();
     let half = lambda_lower(sb, su, th).unwrap();
-    assert!((half - 0.5 * (sb - su)).abs() < 1e-9 * sb, "{half}");
+    // tau_half is a closed form evaluated in floating point: lambda_hat there is half of
+    // sb - su to the bracketing's 1e-11 (above) and that rounding.
+    assert!((half - 0.5 * (sb - su)).abs() < 1e-11 * sb, "{half}");
     assert!(d
         .caption()
         .starts_with("The certificate holds for every delay"));
@@ -568,7 +577,7 @@ fn delay_tradeoff_of_the_seed() {
 
 #[test]
 fn delay_tradeoff_needs_a_certificate() {
-    let spec = load(&["protocol.delayed_gains=[3.0, 3.0, 3.0]"]);
+    let spec = seed(&["protocol.delayed_gains=[3.0, 3.0, 3.0]"]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     assert!(!cert.certified());
@@ -580,7 +589,7 @@ fn delay_tradeoff_needs_a_certificate() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config(64))]
     /// Remark 5: lambda_hat decreases as the delay grows, for any sigma_bar > sigma_under.
     #[test]
     fn lambda_hat_decreases_with_the_delay(
@@ -649,7 +658,7 @@ fn the_seed_report_figures_are_fit_for_print() {
 #[test]
 fn serif_figures_are_set_in_libertinus() {
     use scalecert::report::figures::{with_font, FigureFont};
-    let spec = load(&["topology.circles=3"]);
+    let spec = seed(&["topology.circles=3"]);
     let net = Network::build(&spec.topology).unwrap();
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let d = delay_tradeoff(&cert).unwrap();

@@ -2,53 +2,91 @@
 //! high-accuracy reference, the bound (5), ramp rejection, the sweep across N, the unicycle
 //! against the hand-position model, and the theory's predictions about layers and C3.
 
-use scalecert::certify::Certificate;
-use scalecert::network::Network;
-use scalecert::sim::{simulate, sweep, SimOptions, Simulation};
-use scalecert::spec::Spec;
+use scalecert::sim::{sweep, SimOptions, Simulation};
 
-use crate::common::examples::certified as load;
+use crate::util::certified;
+use crate::util::examples::{seed_simulations, simulate_at, SEED_RTOL};
 
-fn run(spec: &Spec, net: &Network, cert: &Certificate, rtol: f64) -> Simulation {
-    let mut opts = SimOptions::from_spec(spec);
-    opts.rtol = rtol;
-    opts.atol = rtol * 1e-3;
-    simulate(spec, net, cert, &opts, None).expect("simulation runs")
-}
-
-/// The seed at its rtol 1e-8 and the reference: the same model at a tolerance 10^4 times
-/// tighter. DOPRI5's error scales like rtol^(5/5): at rtol 1e-12 the reference error is ~1e-4
-/// of the tested run's. Computed once for the tests that compare the two.
-fn seed_and_reference() -> &'static (Simulation, Simulation) {
-    static RUNS: std::sync::OnceLock<(Simulation, Simulation)> = std::sync::OnceLock::new();
-    RUNS.get_or_init(|| {
-        let (spec, net, cert) = load("examples/seed.toml", &[]);
-        assert!(cert.certified());
-        (
-            run(&spec, &net, &cert, 1e-8),
-            run(&spec, &net, &cert, 1e-12),
-        )
-    })
-}
-
-#[test]
-fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
-    let (sim, reference) = seed_and_reference();
-    let (a, b) = (
-        sim.max_deviation_per_circle.as_ref().unwrap(),
-        reference.max_deviation_per_circle.as_ref().unwrap(),
-    );
-    assert_eq!(a.len(), 10);
-    for c in 0..4 {
-        let rel = (a[c] - b[c]).abs() / b[c];
+/// Compares the per-circle maxima of `sim` with those of the tighter `reference` (rtol 1e-12,
+/// whose error is about 1e-4 of the tested run's). Every circle: within the two runs'
+/// allowances, each an upper bound of its run's error. A circle whose maximum is above
+/// 1000 atol (atol = rtol 1e-3): also to 1e-5 relative. There the step control's
+/// rtol |y| + atol is the relative part to 0.1%, so the error is rtol times the contraction's
+/// gain kappa ~ 5 (times the few dozen steps whose errors are not yet damped): ~1e-6 at
+/// most, 1e-8 measured. Below 1000 atol the absolute tolerance governs and nothing relative
+/// is promised. Returns how many circles were checked (to 1e-5 and within the allowances,
+/// within the allowances only).
+fn per_circle_maxima_agree(sim: &Simulation, reference: &Simulation) -> (usize, usize) {
+    let a = sim.max_deviation_per_circle.as_ref().expect("circles");
+    let b = reference
+        .max_deviation_per_circle
+        .as_ref()
+        .expect("circles");
+    assert_eq!(a.len(), b.len());
+    let allowance = sim.max_allowance.expect("certified: an allowance");
+    let ref_allowance = reference.max_allowance.expect("certified: an allowance");
+    let atol = 1e-3 * SEED_RTOL;
+    let (mut resolved, mut within) = (0, 0);
+    for c in 0..a.len() {
         assert!(
-            rel < 1e-5,
-            "circle {}: {} vs reference {} (rel {rel:e})",
+            (a[c] - b[c]).abs() <= allowance + ref_allowance,
+            "circle {}: {} vs reference {}, allowances {allowance:e} + {ref_allowance:e}",
             c + 1,
             a[c],
             b[c]
         );
+        if b[c] > 1e3 * atol {
+            let rel = (a[c] - b[c]).abs() / b[c];
+            assert!(
+                rel < 1e-5,
+                "circle {}: {} vs reference {} (rel {rel:e})",
+                c + 1,
+                a[c],
+                b[c]
+            );
+            resolved += 1;
+        } else {
+            within += 1;
+        }
     }
+    (resolved, within)
+}
+
+/// Formations of 1, 2, 3, 5 and 7 circles (not only the seed's 10) against the same model at a
+/// 10^4 times tighter tolerance, over a 30 s horizon (the disturbance's peak and most of its
+/// decay): every circle's maximum agrees, as argued in [`per_circle_maxima_agree`].
+#[test]
+fn formations_of_other_sizes_match_a_tighter_reference() {
+    let mut total = 0;
+    for circles in [1, 2, 3, 5, 7] {
+        let k = format!("topology.circles={circles}");
+        let (spec, net, cert) = certified("examples/seed.toml", &[&k, "simulation.horizon=30"]);
+        assert!(cert.certified(), "{circles} circles");
+        let sim = simulate_at(&spec, &net, &cert, SEED_RTOL);
+        let reference = simulate_at(&spec, &net, &cert, 1e-12);
+        let (resolved, within) = per_circle_maxima_agree(&sim, &reference);
+        assert_eq!(resolved + within, circles, "every circle compared");
+        assert!(
+            resolved >= 1,
+            "{circles} circles: the disturbed circle is resolved"
+        );
+        total += circles;
+    }
+    assert_eq!(total, 18, "circles compared over the five formations");
+}
+
+#[test]
+fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
+    let (sim, reference) = seed_simulations();
+    let a = sim.max_deviation_per_circle.as_ref().unwrap();
+    assert_eq!(a.len(), 10);
+    // Circles 1-5 (maxima 0.056 m down to 1.2e-7 m) are above 1000 atol = 1e-8 m.
+    let checked = per_circle_maxima_agree(sim, reference);
+    assert_eq!(
+        checked,
+        (5, 5),
+        "circles checked (to 1e-5, within the allowances)"
+    );
     // The disturbed robot's peak is near 0.06 m (the seed's Fig. 4, read off the published
     // plot to about 10%), the ramp is rejected.
     let peak = sim.max_deviation.iter().fold(0.0_f64, |m, &x| m.max(x));
@@ -76,7 +114,7 @@ fn seed_run_matches_a_tighter_reference_and_keeps_the_bound() {
 fn every_printed_deviation_of_the_seed_is_right_to_one_percent_or_marked_below_resolution() {
     // Today's main prints final_deviation 1.52e-10 m for a true 6.61e-12 m: the tail is below
     // what the tolerances resolve, and nothing said so.
-    let (sim, reference) = seed_and_reference();
+    let (sim, reference) = seed_simulations();
     let a_final = sim.final_allowance.expect("certified: an allowance");
     let a_max = sim.max_allowance.expect("certified: an allowance");
     let ref_final = reference.final_allowance.unwrap();
@@ -140,7 +178,7 @@ fn every_printed_deviation_of_the_seed_is_right_to_one_percent_or_marked_below_r
 
 #[test]
 fn seed_sweep_over_ten_circles_is_not_amplified() {
-    let (spec, _, cert) = load("examples/seed.toml", &[]);
+    let (spec, _, cert) = certified("examples/seed.toml", &[]);
     let ks: Vec<usize> = (1..=10).collect();
     let s = sweep(&spec, &cert, &ks, &SimOptions::from_spec(&spec), &|| {}).expect("sweep runs");
     assert_eq!(s.per_circle_max.len(), 10);
@@ -150,9 +188,9 @@ fn seed_sweep_over_ten_circles_is_not_amplified() {
 
 #[test]
 fn unicycle_and_hand_position_models_agree() {
-    let (spec, net, cert) = load("examples/seed.toml", &["topology.circles=3"]);
-    let hand = run(&spec, &net, &cert, 1e-10);
-    let (uspec, unet, ucert) = load(
+    let (spec, net, cert) = certified("examples/seed.toml", &["topology.circles=3"]);
+    let hand = simulate_at(&spec, &net, &cert, 1e-10);
+    let (uspec, unet, ucert) = certified(
         "examples/seed.toml",
         &[
             "topology.circles=3",
@@ -160,7 +198,7 @@ fn unicycle_and_hand_position_models_agree() {
             "agent.hand_offset=0.1",
         ],
     );
-    let uni = run(&uspec, &unet, &ucert, 1e-10);
+    let uni = simulate_at(&uspec, &unet, &ucert, 1e-10);
     for (i, (a, b)) in hand
         .max_deviation
         .iter()
@@ -175,8 +213,8 @@ fn unicycle_and_hand_position_models_agree() {
 fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
     // The seed's protocol with dbar_2 = (0.001, 0.002): q = 2 leaves a growing deviation.
     let quad = "disturbance.0.polynomial=[[0.07, 0.06], [0.02, -0.04], [0.001, 0.002]]";
-    let (spec, net, cert) = load("examples/seed.toml", &["topology.circles=2", quad]);
-    let sim = run(&spec, &net, &cert, 1e-8);
+    let (spec, net, cert) = certified("examples/seed.toml", &["topology.circles=2", quad]);
+    let sim = simulate_at(&spec, &net, &cert, 1e-8);
     assert!(
         sim.eq5.is_err(),
         "(5) must not apply to a degree-2 disturbance with q = 2"
@@ -187,8 +225,8 @@ fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
         sim.final_deviation
     );
     // Three layers (examples/three-layers.toml carries the same quadratic term).
-    let (spec, net, cert) = load("examples/three-layers.toml", &["topology.circles=2"]);
-    let sim = run(&spec, &net, &cert, 1e-8);
+    let (spec, net, cert) = certified("examples/three-layers.toml", &["topology.circles=2"]);
+    let sim = simulate_at(&spec, &net, &cert, 1e-8);
     assert!(
         sim.final_deviation < 1e-5,
         "q = 3 rejects t^2: {}",
@@ -201,7 +239,7 @@ fn two_layers_do_not_reject_a_quadratic_disturbance_three_do() {
 fn delayed_gains_far_past_c3_destabilise_the_formation() {
     // Delayed gains x 40: C3 fails badly; the delayed loop becomes unstable and the deviation
     // does not decay (the saturating tanh coupling keeps it stable up to about x 20).
-    let (spec, net, cert) = load(
+    let (spec, net, cert) = certified(
         "examples/seed.toml",
         &[
             "topology.circles=3",
@@ -210,7 +248,7 @@ fn delayed_gains_far_past_c3_destabilise_the_formation() {
         ],
     );
     assert!(!cert.certified());
-    let sim = run(&spec, &net, &cert, 1e-8);
+    let sim = simulate_at(&spec, &net, &cert, 1e-8);
     let peak = sim.max_deviation.iter().fold(0.0_f64, |m, &x| m.max(x));
     assert!(
         sim.final_deviation > 0.5 * peak,
@@ -231,7 +269,7 @@ fn delayed_gains_far_past_c3_destabilise_the_formation() {
 fn an_initial_offset_decays_below_the_bound_with_its_history_term() {
     // No disturbance (examples/grid.toml has none); agent 5 starts 0.1 m off its place. The
     // bound (5) is then kappa e^{-lambda_hat t} * 0.1: its history term must be |offset|_2.
-    let (spec, net, cert) = load(
+    let (spec, net, cert) = certified(
         "examples/grid.toml",
         &[
             "topology.rows=4",
@@ -239,7 +277,7 @@ fn an_initial_offset_decays_below_the_bound_with_its_history_term() {
             "simulation.offsets=[{ agent = 5, value = [0.1, 0.0] }]",
         ],
     );
-    let sim = run(&spec, &net, &cert, 1e-8);
+    let sim = simulate_at(&spec, &net, &cert, 1e-8);
     let b = sim.eq5.as_ref().expect("bound applies");
     assert!(
         b.terms.history >= 0.1 && b.terms.history <= 0.1 * (1.0 + 1e-15),

@@ -6,8 +6,6 @@
 //! sups are attained at vertices. Values are f64 (eigen/SVD backward error ~ eps ||A||, so
 //! agreement to 1e-9 relative is the expected accuracy for these well-scaled blocks).
 
-#![allow(dead_code)]
-
 use nalgebra::DMatrix;
 
 pub struct Model {
@@ -162,7 +160,18 @@ impl Model {
 
     /// (sigma_bar, sigma_under, kappa) over the given classes (leader flag, in-degree).
     pub fn constants(&self, alpha: &[f64], classes: &[(bool, usize)]) -> (f64, f64, f64) {
-        let fast = self.instant.iter().all(|&b| b == 0.0);
+        self.constants_with(alpha, classes, false)
+    }
+
+    /// [`Model::constants`], by vertex enumeration when `enumerate` (always when an instant
+    /// gain is nonzero: the shortcut [`Model::class_fast`] assumes none is).
+    pub fn constants_with(
+        &self,
+        alpha: &[f64],
+        classes: &[(bool, usize)],
+        enumerate: bool,
+    ) -> (f64, f64, f64) {
+        let fast = !enumerate && self.instant.iter().all(|&b| b == 0.0);
         let (mut c2, mut c3) = (f64::NEG_INFINITY, 0.0_f64);
         for &(l, d) in classes {
             let (a, b) = if fast {
@@ -284,7 +293,13 @@ pub const SEED_DELAYED: [f64; 3] = [0.321, 0.436, 0.213];
 /// by s while sigma_bar does not, so the formation certifies iff s < s* =
 /// max_alpha sigma_bar(alpha) / sigma_under_1(alpha), found here by brute force over the
 /// circle classes (in-degree 2 and 3, both hearing the leader).
+/// Computed once per test binary (several modules compare with it).
 pub fn seed_scale_limit() -> f64 {
+    static LIMIT: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *LIMIT.get_or_init(seed_scale_limit_by_brute_force)
+}
+
+fn seed_scale_limit_by_brute_force() -> f64 {
     let m = Model {
         leader: vec![1.4342, 1.536, 0.4937],
         instant: vec![0.0; 3],
