@@ -1,6 +1,6 @@
 //! Delay-differential integrator: Dormand-Prince 5(4) with dense output, a bounded history
 //! ring and discontinuity tracking, for systems with m >= 1, possibly time-varying, delays
-//! ([`DdeSystem`](crate::sim::dde::DdeSystem)):
+//! ([`DdeSystem`]):
 //!
 //! ```text
 //! y'(t) = f(t, y(t), y_D(t - tau_1(t)), ..., y_D(t - tau_m(t)))   t >= t0,   y = phi, t <= t0.
@@ -21,7 +21,7 @@
 //! - **History.** Only the components y_D listed by `delayed_components` are kept, as the
 //!   dense-output coefficients of each accepted step, in a ring covering [t - tau_max, t];
 //!   older steps are dropped and their buffers reused, so memory does not grow with the
-//!   horizon. For s <= t0 the value is phi(s) from [`DdeSystem::history`](crate::sim::dde::DdeSystem::history).
+//!   horizon. For s <= t0 the value is phi(s) from [`DdeSystem::history`].
 //!   A delayed value is found by binary search on the steps' start times.
 //! - **Delayed argument inside the current step.** When some s = t - tau_k(t) lies beyond the last
 //!   accepted point (a step longer than the delay, or tau(t) near 0), the first attempt
