@@ -292,12 +292,8 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
     let step = grid.spacing();
     let total = grid.len();
     let coords = |i: usize| grid.point(i);
-    let scores: Vec<Score> = (0..total)
-        .into_par_iter()
-        .map(|i| point_score(p, &coords(i), s.objective))
-        .collect();
-    let mut order: Vec<usize> = (0..total).collect();
-    order.sort_by(|&i, &j| scores[j].cmp(&scores[i]).then(i.cmp(&j)));
+    let scores = grid.evaluate(|a| point_score(p, a, s.objective));
+    let order = optimise::best_first(&scores);
     // Start Nelder-Mead from the best grid points that are not neighbours of a better start.
     let mut starts: Vec<Vec<f64>> = Vec::new();
     for &i in &order {

@@ -194,13 +194,9 @@ pub fn design(
         half_width: h,
     };
     let total = grid.len();
-    let points: Vec<Vec<f64>> = (0..total).map(|i| grid.point(i)).collect();
-    let scores: Vec<f64> = points
-        .par_iter()
-        .map(|a| search.at(a, &mut Vec::new(), solve::SEARCH_TOL).0)
-        .collect();
-    let mut order: Vec<usize> = (0..total).filter(|&i| scores[i].is_finite()).collect();
-    order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]).then(a.cmp(&b)));
+    let scores = grid.evaluate(|a| search.at(a, &mut Vec::new(), solve::SEARCH_TOL).0);
+    let mut order = optimise::best_first(&scores);
+    order.retain(|&i| scores[i].is_finite());
     let mut evaluations = total;
     let best_alpha = if q == 0 {
         Some(Vec::new())
@@ -209,9 +205,9 @@ pub fn design(
         // The transform the certifier finds for the spec's own gains is a good start too:
         // certifying islands can be smaller than the grid's spacing (q = 3).
         let own = certify(spec, net, &CertifyOptions::from_spec(spec))?;
-        let mut starts: Vec<&Vec<f64>> = order.iter().take(2).map(|&i| &points[i]).collect();
+        let mut starts: Vec<Vec<f64>> = order.iter().take(2).map(|&i| grid.point(i)).collect();
         if own.transform.len() == q && own.transform.iter().all(|a| a.abs() <= h) {
-            starts.push(&own.transform);
+            starts.push(own.transform.clone());
         }
         let runs: Vec<(Vec<f64>, f64, usize)> = starts
             .par_iter()

@@ -1,5 +1,8 @@
 //! A regular grid over the box [-h, h]^q.
 
+use super::Value;
+use rayon::prelude::*;
+
 /// `points_per_axis` equally spaced points on each of `dimension` axes of [-h, h], h =
 /// `half_width`; point i has coordinate k = (i / g^j) mod g on axis j (the first axis varies
 /// fastest), so enumeration order, and with it every tie-break by index, is fixed.
@@ -45,4 +48,20 @@ impl Grid {
             })
             .collect()
     }
+
+    /// `f` at every point, in enumeration order (evaluated in parallel; the order, and so
+    /// the result, does not depend on the number of threads).
+    pub fn evaluate<V: Value + Send>(&self, f: impl Fn(&[f64]) -> V + Sync) -> Vec<V> {
+        (0..self.len())
+            .into_par_iter()
+            .map(|i| f(&self.point(i)))
+            .collect()
+    }
+}
+
+/// The indices of `values`, best first; ties keep index order.
+pub fn best_first<V: Value>(values: &[V]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    order.sort_by(|&i, &j| values[j].compare(&values[i]).then(i.cmp(&j)));
+    order
 }

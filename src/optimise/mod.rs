@@ -9,7 +9,7 @@
 mod grid;
 mod nelder_mead;
 
-pub use grid::Grid;
+pub use grid::{best_first, Grid};
 pub use nelder_mead::{Contraction, NelderMead, Simplex, XTolerance};
 
 use std::cmp::Ordering;

@@ -110,3 +110,18 @@ fn grid_enumerates_first_axis_fastest() {
     };
     assert_eq!((empty.len(), empty.point(0)), (1, vec![]));
 }
+
+/// The grid's values come in enumeration order whatever the threads, and the ranking is best
+/// first with ties in index order (the tie-break every search relies on).
+#[test]
+fn grid_values_rank_best_first_with_ties_by_index() {
+    let g = Grid {
+        points_per_axis: 3,
+        dimension: 2,
+        half_width: 1.0,
+    };
+    // -(x^2): 0 on the middle column (indices 1, 4, 7), -1 elsewhere.
+    let v = g.evaluate(|a| -(a[0] * a[0]));
+    assert_eq!(v, vec![-1.0, 0.0, -1.0, -1.0, 0.0, -1.0, -1.0, 0.0, -1.0]);
+    assert_eq!(best_first(&v), vec![1, 4, 7, 0, 2, 3, 5, 6, 8]);
+}

@@ -21,8 +21,6 @@ use rayon::prelude::*;
 const COARSE: (usize, usize) = (81, 201);
 /// Fine samples per axis over the window (map, slices).
 const FINE: (usize, usize) = (161, 321);
-/// Half-width of the box when the transform was fixed (no search box to show).
-const FIXED_BOX: f64 = 10.0;
 
 /// One slice: margin against alpha_k with the other alphas at the optimum.
 #[derive(Clone, Debug, PartialEq)]
@@ -125,7 +123,10 @@ pub fn landscape(
         return Ok(None);
     }
     let (p, _) = certify::problem(spec, net, cert.norm)?;
-    let h = cert.search.as_ref().map_or(FIXED_BOX, |s| s.transform_box);
+    let h = cert
+        .search
+        .as_ref()
+        .map_or(crate::spec::DEFAULT_TRANSFORM_BOX, |s| s.transform_box); // fixed: the default box
     let opt = cert.transform.clone();
     let (kind, axes) = if q == 2 {
         let coarse = linspace(-h, h, COARSE.0);

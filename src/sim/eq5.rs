@@ -24,7 +24,7 @@ use crate::spec::Norm;
 
 /// The constants of (5) for one simulation.
 #[derive(Clone, Debug, PartialEq)]
-pub struct BoundTerms {
+pub struct Eq5Terms {
     pub kappa: f64,
     pub lambda_hat: f64,
     pub gamma: f64,
@@ -40,7 +40,7 @@ pub struct BoundTerms {
     pub residual: f64,
 }
 
-impl BoundTerms {
+impl Eq5Terms {
     /// The bound at time t (t0 = 0), rounded up.
     pub fn at(&self, t: f64) -> f64 {
         let decay = (Interval::point(-self.lambda_hat) * Interval::point(t))
@@ -128,7 +128,7 @@ pub fn terms(
     horizon: f64,
     offsets: f64,
     disturbances: &[DisturbanceTerms<'_>],
-) -> Result<BoundTerms, NotApplicable> {
+) -> Result<Eq5Terms, NotApplicable> {
     let (Some(lambda_hat), Some(gamma)) = (cert.lambda_hat, cert.gamma) else {
         return Err(NotApplicable::NotCertified);
     };
@@ -179,7 +179,7 @@ pub fn terms(
             }
         }
     }
-    Ok(BoundTerms {
+    Ok(Eq5Terms {
         kappa: cert.kappa,
         lambda_hat,
         gamma,

@@ -36,7 +36,7 @@
 //! of an uncertified run are printed without a resolution.
 
 use super::dde::{integrate, DdeSettings, Observer, SimError, StepView};
-use super::eq5::{terms, BoundTerms, DisturbanceTerms, NotApplicable};
+use super::eq5::{terms, DisturbanceTerms, Eq5Terms, NotApplicable};
 use super::model::{ClosedLoop, ModelError, ModelOptions};
 use crate::certify::Certificate;
 use crate::interval::{add_up, sub_down};
@@ -124,7 +124,7 @@ pub struct Eq5Check {
     pub worst: (f64, f64, f64),
     /// The integration allowance A at `worst`.
     pub allowance: f64,
-    pub terms: BoundTerms,
+    pub terms: Eq5Terms,
 }
 
 /// Deviation norms on a uniform time grid.
@@ -229,7 +229,7 @@ impl Judge {
         }
     }
 
-    fn conclude(&self, terms: BoundTerms) -> Eq5Check {
+    fn conclude(&self, terms: Eq5Terms) -> Eq5Check {
         let tightness = self.worst.map_or(0.0, |w| w.0);
         let (verdict, (t, dev, bound, allowance)) = if let Some(v) = self.violation {
             (Eq5Verdict::Violated, v)
@@ -266,7 +266,7 @@ struct Recorder<'a> {
     p: Norm,
     max_dev: Vec<f64>,
     final_dev: f64,
-    bound: Option<&'a BoundTerms>,
+    bound: Option<&'a Eq5Terms>,
     judge: Judge,
     /// (kappa, lambda_hat) of a certificate whose C1-C3 hold: the allowance's contraction.
     contraction: Option<(f64, f64)>,
@@ -461,7 +461,7 @@ impl Recorder<'_> {
     /// peak is located on the continuous extension and judged at its own time, with its
     /// p-norm deviation there (a lower bound of the max over agents, so a violation found
     /// there is one).
-    fn check_step(&mut self, view: &StepView<'_>, b: &BoundTerms) {
+    fn check_step(&mut self, view: &StepView<'_>, b: &Eq5Terms) {
         let (t0, t1) = (view.t_prev(), view.t());
         let h = t1 - t0;
         let Some((top, j)) = self
