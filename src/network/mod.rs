@@ -7,10 +7,12 @@
 
 mod classes;
 mod csr;
+mod distance;
 mod families;
 
 pub use classes::{family_classes, AgentClass, ClassInfo};
 pub use csr::{Csr, DegreeStats};
+pub use distance::{distances_from, max_per_distance};
 pub use families::circles_ties;
 
 use crate::spec::{LeaderLinks, Topology, TopologyKind};

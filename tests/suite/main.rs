@@ -37,6 +37,7 @@ mod model_unicycle;
 mod network_circles;
 mod network_classes;
 mod network_csr;
+mod network_distance;
 mod network_families;
 mod no_panic;
 mod numfmt_exact;
