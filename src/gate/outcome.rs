@@ -208,6 +208,7 @@ mod tests {
                 agents: 66,
                 max_deviation_per_circle: vec![0.1 + 0.2, 1e-300, f64::INFINITY],
                 disturbed_circles: vec![1],
+                max_deviation_per_distance: vec![2.5, f64::INFINITY],
                 bound_holds: false,
                 resolution: Some(0.1 + 0.7),
                 steps: 7,

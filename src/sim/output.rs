@@ -226,6 +226,8 @@ impl Sweep {
             "circles": self.circles,
             "per_circle_max": self.per_circle_max.iter().map(|&x| num(x)).collect::<Vec<_>>(),
             "per_circle_resolution": self.per_circle_resolution.iter().map(|&x| num(x)).collect::<Vec<_>>(),
+            "per_distance_max": self.per_distance_max.iter().map(|&x| num(x)).collect::<Vec<_>>(),
+            "per_distance_resolution": self.per_distance_resolution.iter().map(|&x| num(x)).collect::<Vec<_>>(),
             "amplified": self.amplified,
             "amplification": self.amplification.map(|(near, far)| json!({ "nearer_circle": near, "farther_circle": far })),
             "amplification_verdict": self.verdict.as_str(),

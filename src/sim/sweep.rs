@@ -34,6 +34,11 @@ pub struct SweepRun {
     pub max_deviation_per_circle: Vec<f64>,
     /// The 1-based circles of the disturbed agents, ascending, without repeats.
     pub disturbed_circles: Vec<usize>,
+    /// The largest deviation over the agents at each graph distance 0, 1, ... from the
+    /// nearest disturbed agent along the flow of information
+    /// ([`crate::network::distances_from`]); +inf for a diverged run, as above.
+    #[serde(with = "crate::json::unbounded_vec")]
+    pub max_deviation_per_distance: Vec<f64>,
     pub bound_holds: bool,
     /// The simulation's integration allowance on its maximum deviations (`None` when none is
     /// claimed: an uncertified spec).
@@ -54,6 +59,9 @@ impl SweepRun {
             .collect();
         disturbed.sort_unstable();
         disturbed.dedup();
+        let sources: Vec<usize> = spec.disturbances.iter().map(|d| d.agent).collect();
+        let distances = crate::network::distances_from(net.graph(), &sources);
+        let per_distance = crate::network::max_per_distance(&distances, &sim.max_deviation);
         let per_circle = sim
             .max_deviation_per_circle
             .iter()
@@ -69,6 +77,7 @@ impl SweepRun {
             agents: sim.agents,
             max_deviation_per_circle: per_circle,
             disturbed_circles: disturbed,
+            max_deviation_per_distance: per_distance,
             bound_holds: matches!(&sim.eq5, Ok(b) if b.holds),
             resolution: sim.max_allowance,
             steps: sim.steps,
@@ -106,6 +115,12 @@ pub struct Sweep {
     pub per_circle_max: Vec<f64>,
     /// The largest integration allowance on each circle's maximum (0 where none is claimed).
     pub per_circle_resolution: Vec<f64>,
+    /// The largest deviation at each graph distance from the disturbance, over every run
+    /// that reaches that distance.
+    pub per_distance_max: Vec<f64>,
+    /// The largest integration allowance on each of those maxima (0 where none is claimed):
+    /// a maximum below its allowance is not resolved.
+    pub per_distance_resolution: Vec<f64>,
     /// `verdict` is [`Amplification::Amplified`].
     pub amplified: bool,
     /// (nearer circle, farther circle) of the worst amplification, 1-based.
@@ -182,9 +197,32 @@ pub fn sweep(
     Ok(conclude(runs))
 }
 
+/// Entry k: the largest `values(r)[k]` over the runs, and the largest allowance of those runs
+/// (0 where none is claimed); at least `len(r)` entries for every run.
+fn max_over_runs(
+    runs: &[SweepRun],
+    len: impl Fn(&SweepRun) -> usize,
+    values: impl Fn(&SweepRun) -> &Vec<f64>,
+) -> (Vec<f64>, Vec<f64>) {
+    let n = runs
+        .iter()
+        .map(|r| len(r).max(values(r).len()))
+        .max()
+        .unwrap_or(0);
+    let mut per = vec![0.0_f64; n];
+    let mut res = vec![0.0_f64; n];
+    for r in runs {
+        for (k, v) in values(r).iter().enumerate() {
+            per[k] = per[k].max(*v);
+            res[k] = res[k].max(r.resolution.unwrap_or(0.0));
+        }
+    }
+    (per, res)
+}
+
 /// The sweep's conclusions from its runs (in the order they are to be reported): the largest
-/// deviation per circle over all runs, amplification and the bound. The unsharded sweep and
-/// `merge` both conclude here, so their results are the same.
+/// deviation per circle and per graph distance over all runs, amplification and the bound.
+/// The unsharded sweep and `merge` both conclude here, so their results are the same.
 pub fn conclude(runs: Vec<SweepRun>) -> Sweep {
     let mut disturbed: Vec<usize> = runs
         .iter()
@@ -192,19 +230,8 @@ pub fn conclude(runs: Vec<SweepRun>) -> Sweep {
         .collect();
     disturbed.sort_unstable();
     disturbed.dedup();
-    let kmax = runs
-        .iter()
-        .map(|r| r.circles.max(r.max_deviation_per_circle.len()))
-        .max()
-        .unwrap_or(0);
-    let mut per = vec![0.0_f64; kmax];
-    let mut res = vec![0.0_f64; kmax];
-    for r in &runs {
-        for (c, v) in r.max_deviation_per_circle.iter().enumerate() {
-            per[c] = per[c].max(*v);
-            res[c] = res[c].max(r.resolution.unwrap_or(0.0));
-        }
-    }
+    let (per, res) = max_over_runs(&runs, |r| r.circles, |r| &r.max_deviation_per_circle);
+    let kmax = per.len();
     let dist = |c: usize| {
         disturbed
             .iter()
@@ -246,10 +273,14 @@ pub fn conclude(runs: Vec<SweepRun>) -> Sweep {
         (None, Some((near, far, _))) => Amplification::BelowResolution { near, far },
         (None, None) => Amplification::NotAmplified,
     };
+    let (per_distance, per_distance_res) =
+        max_over_runs(&runs, |_| 0, |r| &r.max_deviation_per_distance);
     Sweep {
         circles: runs.iter().map(|r| r.circles).collect(),
         per_circle_max: per,
         per_circle_resolution: res,
+        per_distance_max: per_distance,
+        per_distance_resolution: per_distance_res,
         amplified: resolved.is_some(),
         amplification: resolved.map(|w| (w.0, w.1)),
         verdict,
@@ -268,6 +299,7 @@ mod tests {
             agents: 6 * circles,
             max_deviation_per_circle: per.to_vec(),
             disturbed_circles: vec![1],
+            max_deviation_per_distance: per.to_vec(),
             bound_holds: true,
             resolution: Some(resolution),
             steps: 1,

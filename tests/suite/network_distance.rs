@@ -121,3 +121,27 @@ fn maxima_per_distance_skip_the_unreached_and_count_nan_as_infinite() {
         Vec::<f64>::new()
     );
 }
+
+/// A sweep run's maxima per distance are the per-agent maxima of its simulation grouped by
+/// the relaxation's distances from the disturbed agent (the grouping done here, by hand).
+#[test]
+fn sweep_runs_group_deviations_by_distance_from_the_disturbance() {
+    use crate::util::examples::certified;
+    use scalecert::sim::{simulate, SimOptions, SweepRun};
+    let (spec, net, cert) = certified(
+        "examples/seed.toml",
+        &["topology.circles=3", "simulation.horizon=10"],
+    );
+    let sim = simulate(&spec, &net, &cert, &SimOptions::from_spec(&spec), None).expect("simulates");
+    let run = SweepRun::new(&spec, &net, &sim);
+    let sources: Vec<usize> = spec.disturbances.iter().map(|d| d.agent).collect();
+    let d = relaxed(&net, &sources);
+    let far = d.iter().flatten().max().copied().expect("reached") + 1;
+    let mut want = vec![f64::NEG_INFINITY; far];
+    for (i, di) in d.iter().enumerate() {
+        let k = di.expect("the circles are strongly connected");
+        want[k] = want[k].max(sim.max_deviation[i]);
+    }
+    assert_eq!(run.max_deviation_per_distance, want);
+    assert!(far >= 3, "distances reach {far}");
+}
