@@ -284,11 +284,7 @@ pub fn search(p: &Problem, s: &SearchSettings) -> SearchOutcome {
         };
     }
     let b = s.transform_box;
-    let grid = Grid {
-        points_per_axis: grid_size(q),
-        dimension: q,
-        half_width: b,
-    };
+    let grid = Grid::new(grid_size(q), q, b);
     let step = grid.spacing();
     let total = grid.len();
     let coords = |i: usize| grid.point(i);

@@ -188,11 +188,7 @@ pub fn design(
     };
     let q = spec.protocol.layers;
     let h = st.transform_box;
-    let grid = Grid {
-        points_per_axis: grid_points(q),
-        dimension: q,
-        half_width: h,
-    };
+    let grid = Grid::new(grid_points(q), q, h);
     let total = grid.len();
     let scores = grid.evaluate(|a| search.at(a, &mut Vec::new(), solve::SEARCH_TOL).0);
     let mut order = optimise::best_first(&scores);

@@ -14,6 +14,15 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// g points per axis on each of q axes of [-h, h].
+    pub fn new(points_per_axis: usize, dimension: usize, half_width: f64) -> Grid {
+        Grid {
+            points_per_axis,
+            dimension,
+            half_width,
+        }
+    }
+
     /// The number of points, g^q (1 for q = 0: the empty point).
     pub fn len(&self) -> usize {
         self.points_per_axis.pow(self.dimension as u32)
