@@ -75,7 +75,10 @@ impl Classify for DesignError {
 impl Classify for SweepError {
     fn fault(&self) -> Fault {
         match self {
-            SweepError::NotCircles | SweepError::Empty => Fault::Input,
+            SweepError::NotAFamily(_)
+            | SweepError::WrongSizing { .. }
+            | SweepError::BadSize { .. }
+            | SweepError::Empty => Fault::Input,
             SweepError::Network(e) => e.fault(),
             SweepError::Run { source, .. } => source.fault(),
         }

@@ -4,7 +4,8 @@
 
 use clap::builder::{StringValueParser, TypedValueParser};
 use clap::{Parser, Subcommand, ValueEnum};
-use scalecert::gate::{Shard, MAX_CIRCLES};
+use scalecert::gate::Shard;
+use scalecert::network::Sizing;
 use scalecert::spec::{Norm, Override, TransformChoice};
 use std::path::PathBuf;
 use std::str::FromStr;
@@ -82,10 +83,10 @@ impl FromStr for Set {
 }
 
 #[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("sizes").args(["circles", "agents", "side"])))]
 pub struct CheckArgs {
-    /// The numbers of circles to check: `1..=K`, `A..=B` or `K` (default 1..=topology.circles).
-    #[arg(long, value_parser = text::<Circles>())]
-    pub circles: Option<Circles>,
+    #[command(flatten)]
+    pub sizes: SizeArgs,
     /// Write JUnit XML here: one testsuite per instance, one testcase per check.
     #[arg(long, value_name = "FILE")]
     pub junit: Option<PathBuf>,
@@ -179,15 +180,15 @@ pub struct SimulateArgs {
 }
 
 #[derive(Debug, clap::Args)]
-#[command(mut_arg("spec", |a| a.help("The formation spec (TOML), topology.kind = \"circles\"")))]
+#[command(mut_arg("spec", |a| a.help("The formation spec (TOML): circles, ring, path or a square grid")))]
+#[command(group(clap::ArgGroup::new("sizes").required(true).args(["circles", "agents", "side"])))]
 pub struct SweepArgs {
-    /// The numbers of circles: `1..=K`, `A..=B` or `K`.
-    #[arg(long, value_parser = text::<Circles>())]
-    pub circles: Circles,
+    #[command(flatten)]
+    pub sizes: SizeArgs,
     /// Print exactly one JSON object on stdout (no progress bar).
     #[arg(long)]
     pub json: bool,
-    /// Run only the I-th of N shares of the circles; with --json print a partial result for
+    /// Run only the I-th of N shares of the sizes; with --json print a partial result for
     /// `scalecert merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<Shard>,
@@ -230,26 +231,47 @@ impl From<NormArg> for Norm {
     }
 }
 
-/// The numbers of circles `first..=last` a sweep or a check runs, at most [`MAX_CIRCLES`]:
-/// written `A..=B`, `A..B` or a single `K`.
+/// The sizes of a family that `sweep` and `check` run (at most one of the three; `check`
+/// without one checks its default instances).
+#[derive(Debug, clap::Args)]
+#[group(skip)]
+pub struct SizeArgs {
+    /// The numbers of circles (topology.kind = "circles"): `1..=K`, `A..=B` or `K`
+    /// (check's default: 1..=topology.circles).
+    #[arg(long, value_name = "RANGE", value_parser = sizes_of(Sizing::Circles))]
+    pub circles: Option<SizeRange>,
+    /// The numbers of agents (topology.kind = "ring" or "path"): `2..=200`, `A..B` or `N`.
+    #[arg(long, value_name = "RANGE", value_parser = sizes_of(Sizing::Agents))]
+    pub agents: Option<SizeRange>,
+    /// The sides of a square grid (topology.kind = "grid", rows = cols): `1..=10` or `S`.
+    #[arg(long, value_name = "RANGE", value_parser = sizes_of(Sizing::Side))]
+    pub side: Option<SizeRange>,
+}
+
+impl SizeArgs {
+    /// The flag given, as its sizing and every size in order.
+    pub fn requested(&self) -> Option<(Sizing, Vec<usize>)> {
+        [self.circles, self.agents, self.side]
+            .into_iter()
+            .flatten()
+            .next()
+            .map(|r| (r.sizing, (r.first..=r.last).collect()))
+    }
+}
+
+/// A range of sizes of a family (`--circles`, `--agents`, `--side`): non-empty, from 1, at
+/// most the sizing's largest; written `A..=B`, `A..B` or a single `K`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Circles {
+pub struct SizeRange {
+    sizing: Sizing,
     first: usize,
     last: usize,
 }
 
-impl Circles {
-    /// Every number of circles in the range, in order.
-    pub fn all(self) -> Vec<usize> {
-        (self.first..=self.last).collect()
-    }
-}
-
-impl FromStr for Circles {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Circles, String> {
-        let bad = || format!("`{s}` is not a range of circles; expected e.g. `1..=10`");
+impl SizeRange {
+    fn parse(s: &str, sizing: Sizing) -> Result<SizeRange, String> {
+        let name = sizing.name();
+        let bad = || format!("`{s}` is not a range of {name}; expected e.g. `1..=10`");
         let num = |t: &str| t.trim().parse::<usize>().map_err(|_| bad());
         let (first, last) = if let Some((a, b)) = s.split_once("..=") {
             (num(a)?, num(b)?)
@@ -264,10 +286,33 @@ impl FromStr for Circles {
                 "`{s}`: the range must be non-empty and start at 1 or more"
             ));
         }
-        if last > MAX_CIRCLES {
-            return Err(format!("`{s}`: at most {MAX_CIRCLES} circles"));
+        if last > sizing.largest() {
+            let most = sizing.largest();
+            return Err(format!(
+                "`{s}`: at most {most} {}",
+                match sizing {
+                    Sizing::Side => "on a side",
+                    _ => name,
+                }
+            ));
         }
-        Ok(Circles { first, last })
+        Ok(SizeRange {
+            sizing,
+            first,
+            last,
+        })
+    }
+}
+
+/// The value parser of one sizing's flag.
+fn sizes_of(sizing: Sizing) -> Checked<StringValueParser, SizeRange> {
+    Checked {
+        read: StringValueParser::new(),
+        check: match sizing {
+            Sizing::Circles => |s| SizeRange::parse(&s, Sizing::Circles),
+            Sizing::Agents => |s| SizeRange::parse(&s, Sizing::Agents),
+            Sizing::Side => |s| SizeRange::parse(&s, Sizing::Side),
+        },
     }
 }
 

@@ -1,6 +1,6 @@
 //! `sweep`, `check` and `merge`: runs across the instances of a family, whole or in shards.
 
-use super::args::{self, CheckArgs, MergeArgs, SweepArgs};
+use super::args::{CheckArgs, MergeArgs, SweepArgs};
 use super::{
     certify_spec, check_writable, fail, input_error, load_spec_and_source, stdout, write_atomic,
     EXIT_FAIL, EXIT_OK,
@@ -37,11 +37,17 @@ impl Progress {
     }
 }
 
-fn header(command: &str, shard: Shard, all: &[usize], source: &str, sets: &[String]) -> Header {
+fn header(
+    command: &str,
+    shard: Shard,
+    scope: &gate::Scope,
+    source: &str,
+    sets: &[String],
+) -> Header {
     Header {
         command: command.into(),
         shard,
-        circles: all.to_vec(),
+        scope: scope.clone(),
         spec: gate::digest(source, sets),
         version: env!("CARGO_PKG_VERSION").into(),
     }
@@ -56,11 +62,16 @@ fn sweep_code(s: &sim::Sweep) -> u8 {
 }
 
 pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
-    let all = a.circles.all();
     let (spec, source) = load_spec_and_source(&a.input.spec, &a.input.overrides())?;
+    let (sizing, all) = a
+        .sizes
+        .requested()
+        .expect("internal: clap requires one of --circles, --agents, --side");
+    let scope = gate::Scope::of(&spec, sizing, all).map_err(fail)?;
+    let all = &scope.sizes;
     let (_net, cert) = certify_spec(&spec)?;
     let opts = SimOptions::from_spec(&spec);
-    let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
+    let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(all));
     let bar = Progress::new(a.json, ks.len(), "simulations");
     let runs = sim::simulate_instances(&spec, &cert, &ks, &opts, &|| bar.tick()).map_err(fail)?;
     bar.finish();
@@ -70,17 +81,18 @@ pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
             let body =
                 json!({ "runs": runs.iter().map(sim::SweepRun::to_json).collect::<Vec<_>>() });
             stdout::json(&gate::partial(
-                &header("sweep", shard, &all, &source, &a.input.written()),
+                &header("sweep", shard, &scope, &source, &a.input.written()),
                 body,
             ))?;
         } else {
             let mut text = format!(
-                "{}\n  shard {}/{}: {} of {} simulations (circles {})\n",
+                "{}\n  shard {}/{}: {} of {} simulations ({} {})\n",
                 spec.name,
                 shard.index,
                 shard.count,
                 runs.len(),
                 all.len(),
+                sizing.name(),
                 ks.iter()
                     .map(|k| k.to_string())
                     .collect::<Vec<_>>()
@@ -94,7 +106,7 @@ pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
         }
         return Ok(if bound_holds { EXIT_OK } else { EXIT_FAIL });
     }
-    let result = sim::conclude(runs);
+    let result = sim::conclude(Some(sizing), runs);
     if a.json {
         stdout::json(&result.to_json())?;
     } else {
@@ -108,23 +120,28 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
         check_writable(j, "--junit")?;
     }
     let (spec, source) = load_spec_and_source(&a.input.spec, &a.input.overrides())?;
-    let all = gate::instances(&spec, a.circles.map(args::Circles::all)).map_err(fail)?;
+    let scope = gate::instances(&spec, a.sizes.requested()).map_err(fail)?;
     let (net, cert) = certify_spec(&spec)?;
     let opts = SimOptions::from_spec(&spec);
-    let ks = a.shard.map_or_else(|| all.clone(), |s| s.select(&all));
+    let ks = a
+        .shard
+        .map_or_else(|| scope.sizes.clone(), |s| s.select(&scope.sizes));
     let bar = Progress::new(a.json, ks.len(), "instances");
-    let instances =
-        gate::check_instances(&spec, &net, &cert, &ks, &opts, &|| bar.tick()).map_err(fail)?;
+    let instances = gate::check_instances(&spec, &net, &cert, (scope.sizing, &ks), &opts, &|| {
+        bar.tick()
+    })
+    .map_err(fail)?;
     bar.finish();
     let report = match a.shard {
         // A shard reports its own instances; the family is concluded by `merge`.
         Some(_) => gate::CheckRun {
             name: spec.name.clone(),
             certificate: cert.to_json(),
+            sizing: scope.sizing,
             instances,
             family: None,
         },
-        None => gate::conclude_check(spec.name.clone(), cert.to_json(), instances),
+        None => gate::conclude_check(spec.name.clone(), cert.to_json(), scope.sizing, instances),
     };
     if let Some(j) = &a.junit {
         write_atomic(j, report.junit().as_bytes())?;
@@ -137,7 +154,7 @@ pub(super) fn run_check(a: CheckArgs) -> Result<u8> {
                 "instances": report.instances.iter().map(gate::Instance::to_json).collect::<Vec<_>>(),
             });
             stdout::json(&gate::partial(
-                &header("check", shard, &all, &source, &a.input.written()),
+                &header("check", shard, &scope, &source, &a.input.written()),
                 body,
             ))?;
         }

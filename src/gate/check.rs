@@ -1,40 +1,40 @@
-//! `check`: the CI gate across N. For each instance of the family (each number of circles),
-//! four checks:
+//! `check`: the CI gate across N. For each instance of the family (each size in its
+//! [`Sizing`]: circles, agents or side; or the spec's own network), four checks:
 //!
 //! - `certificate`: C1-C3 per agent on the instance's explicit graph, at the uniform
 //!   certificate's transform (the reduced matrices of Lemma 1, [`explicit_check`]);
 //! - `uniform`: the per-agent maxima agree with the per-class evaluation of the instance and
 //!   do not exceed the uniform certificate (equal when the instance has the worst class);
 //! - `bound`: the simulation keeps the bound (5) with the uniform certificate's constants;
-//! - `amplification`: within the simulation, no circle farther from the disturbance has a
-//!   larger maximum deviation than a nearer one (the sweep's rule and tolerances);
+//! - `amplification`: within the simulation, no agent farther from the disturbance along the
+//!   graph (and, for circles, no circle farther) has a larger maximum deviation than a nearer
+//!   one (the sweep's rules and tolerances, [`crate::sim::compare_groups`]);
 //!
-//! and one check of the whole family, `non-amplification` across every simulation (the
-//! sweep's conclusion). The report concludes from per-instance records, so shards of a check
-//! merge into exactly the unsharded report ([`super::shard`]).
+//! and, for a family, one check of the whole range, `non-amplification` across every
+//! simulation (the sweep's conclusion). The report concludes from per-instance records, so
+//! shards of a check merge into exactly the unsharded report ([`super::shard`]).
 
 use super::outcome::{Check, FailureType, Instance, Outcome, Status};
 use crate::certify::{
     explicit_check, problem, same_sum, Certificate, ExplicitCheck, Problem, Verdict,
 };
 use crate::interval::Interval;
-use crate::network::Network;
+use crate::network::{Family, Network, Sizing, MAX_CIRCLES};
 use crate::numfmt::{self, Rounding};
-use crate::sim::{conclude, instance, simulate, Amplification, SimOptions, Sweep, SweepRun};
-use crate::spec::{Spec, TopologyKind};
+use crate::sim::{
+    check_sizes, conclude, instance, simulate, Amplification, SimOptions, Sweep, SweepError,
+    SweepRun,
+};
+use crate::spec::Spec;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
-
-/// The most circles one run checks (as `--circles` allows).
-pub const MAX_CIRCLES: usize = 1000;
 
 /// Why a check could not run at all (bad input).
 #[derive(Debug, thiserror::Error)]
 pub enum CheckError {
-    #[error(
-        "--circles needs topology.kind = \"circles\"; this spec's topology is a single instance"
-    )]
-    NotCircles,
+    #[error(transparent)]
+    Sizes(#[from] SweepError),
     #[error("{0}")]
     Instance(String),
     #[error(
@@ -43,28 +43,62 @@ pub enum CheckError {
     TooMany(usize),
 }
 
-/// The instances to check: `circles` of the circles family, or the spec's own network when
-/// `circles` is `None` (for the circles family: 1..=topology.circles).
-pub fn instances(spec: &Spec, circles: Option<Vec<usize>>) -> Result<Vec<usize>, CheckError> {
-    match (&spec.topology.kind, circles) {
-        (TopologyKind::Circles { .. }, Some(ks)) => Ok(ks),
-        (TopologyKind::Circles { circles }, None) if *circles <= MAX_CIRCLES => {
-            Ok((1..=*circles).collect())
-        }
-        (TopologyKind::Circles { circles }, None) => Err(CheckError::TooMany(*circles)),
-        (_, Some(_)) => Err(CheckError::NotCircles),
-        (_, None) => Ok(vec![0]),
+/// The instances a check or a sweep covers: sizes of a family, or the spec's own network
+/// (no sizing, the one size 0).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Scope {
+    pub sizing: Option<Sizing>,
+    pub sizes: Vec<usize>,
+}
+
+impl Scope {
+    /// The sizes given with a flag, checked against the family of `spec`.
+    pub fn of(spec: &Spec, sizing: Sizing, sizes: Vec<usize>) -> Result<Scope, SweepError> {
+        check_sizes(spec, sizing, &sizes)?;
+        Ok(Scope {
+            sizing: Some(sizing),
+            sizes,
+        })
     }
 }
 
-/// Run the checks of the instances `ks` (from [`instances`]; 0 is the spec's own network
-/// `net`) against the uniform certificate `cert` of `spec` on `net`, in parallel, in the
-/// order of `ks`. `done` is called once per finished instance (any thread).
+/// The instances to check: `requested` (a flag's sizing and sizes), or without one: circles
+/// 1..=topology.circles for the circles family, the spec's own size for the other families,
+/// the spec's own network for explicit edges or a grid that is not square.
+pub fn instances(
+    spec: &Spec,
+    requested: Option<(Sizing, Vec<usize>)>,
+) -> Result<Scope, CheckError> {
+    if let Some((sizing, sizes)) = requested {
+        return Ok(Scope::of(spec, sizing, sizes)?);
+    }
+    let family = Family::of(&spec.topology.kind);
+    Ok(match family.and_then(|f| f.sizing().map(|z| (f, z))) {
+        Some((Family::Circles { circles }, sizing)) if circles <= MAX_CIRCLES => Scope {
+            sizing: Some(sizing),
+            sizes: (1..=circles).collect(),
+        },
+        Some((Family::Circles { circles }, _)) => return Err(CheckError::TooMany(circles)),
+        Some((f, sizing)) => Scope {
+            sizing: Some(sizing),
+            sizes: vec![f.size()],
+        },
+        None => Scope {
+            sizing: None,
+            sizes: vec![0],
+        },
+    })
+}
+
+/// Run the checks of the instances of `scope` (from [`instances`]; without a sizing, the
+/// spec's own network `net`) against the uniform certificate `cert` of `spec` on `net`, in
+/// parallel, in the order of `sizes`, a subset of the scope's (a shard). `done` is called
+/// once per finished instance (any thread).
 pub fn check_instances(
     spec: &Spec,
     net: &Network,
     cert: &Certificate,
-    ks: &[usize],
+    (sizing, sizes): (Option<Sizing>, &[usize]),
     opts: &SimOptions,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<Instance>, CheckError> {
@@ -72,14 +106,16 @@ pub fn check_instances(
     // every instance; only the graph changes.
     let (p, _) = problem(spec, net, cert.norm).map_err(|e| CheckError::Instance(e.to_string()))?;
     let alpha: Vec<Interval> = cert.transform.iter().map(|&a| Interval::point(a)).collect();
-    ks.par_iter()
+    sizes
+        .par_iter()
         .map(|&k| {
-            let i = if k == 0 {
-                check_one(spec, net, cert, (&p, &alpha), k, opts)
-            } else {
-                let (s, n) = instance(spec, k)
-                    .map_err(|e| CheckError::Instance(format!("{k} circles: {e}")))?;
-                check_one(&s, &n, cert, (&p, &alpha), k, opts)
+            let i = match sizing {
+                None => check_one(spec, net, cert, (&p, &alpha), (sizing, k), opts),
+                Some(z) => {
+                    let (s, n) = instance(spec, k)
+                        .map_err(|e| CheckError::Instance(format!("{} {k}: {e}", z.flag())))?;
+                    check_one(&s, &n, cert, (&p, &alpha), (sizing, k), opts)
+                }
             };
             done();
             Ok(i)
@@ -92,7 +128,7 @@ fn check_one(
     net: &Network,
     cert: &Certificate,
     (p, alpha): (&Problem, &[Interval]),
-    k: usize,
+    (sizing, k): (Option<Sizing>, usize),
     opts: &SimOptions,
 ) -> Instance {
     let explicit = explicit_check(p, net, alpha);
@@ -139,7 +175,7 @@ fn check_one(
                 Err(why) => Outcome::failed(Check::Bound, FailureType::Bound5, format!("the bound (5) could not be checked: {why}"),
                 ),
             };
-            let run = (k > 0).then(|| SweepRun::new(spec, net, &sim));
+            let run = Some(SweepRun::new(spec, net, &sim));
             (outcome, run, ev)
         }
         Err(e) => (
@@ -154,11 +190,7 @@ fn check_one(
     };
     outcomes.push(bound);
     outcomes.push(match &run {
-        Some(r) => amplification_outcome(Check::Amplification, &conclude(vec![r.clone()])),
-        None if k == 0 => Outcome::skipped(
-            Check::Amplification,
-            "amplification across circles needs topology.kind = \"circles\"".into(),
-        ),
+        Some(r) => amplification_outcome(Check::Amplification, &conclude(sizing, vec![r.clone()])),
         None => Outcome::failed(
             Check::Amplification,
             FailureType::Simulation,
@@ -166,7 +198,8 @@ fn check_one(
         ),
     });
     Instance {
-        circles: k,
+        sizing,
+        size: k,
         agents: net.agents(),
         outcomes,
         evidence: json!({
@@ -288,39 +321,61 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
     }
 }
 
-/// The sweep's amplification rule as an outcome.
+/// The sweep's rules as an outcome: it fails when either finds amplification, naming the
+/// groups and their numbers.
 fn amplification_outcome(check: Check, s: &Sweep) -> Outcome {
-    let per = &s.per_circle_max;
-    let res = &s.per_circle_resolution;
     let tol = format!(
         "the relative tolerance {:e} and the integration allowances",
         crate::sim::REL_TOL
     );
-    match s.verdict {
-        Amplification::Amplified { near, far } => Outcome::failed(check, FailureType::Amplification, format!(
+    let mut failures = Vec::new();
+    let mut passes = Vec::new();
+    if let Some(v) = s.circle_verdict {
+        let per = &s.per_circle_max;
+        let res = &s.per_circle_resolution;
+        match v {
+            Amplification::Amplified { near, far } => failures.push(format!(
                 "circle {far} reaches {:.6e} (allowance {:.1e}), more than the nearer circle {near} ({:.6e}, allowance {:.1e}), beyond {tol}",
-                per[far - 1],
-                res[far - 1],
-                per[near - 1],
-                res[near - 1],
-            ),
-        ),
-        Amplification::BelowResolution { near, far } => Outcome::passed(check, format!(
+                per[far - 1], res[far - 1], per[near - 1], res[near - 1],
+            )),
+            Amplification::BelowResolution { near, far } => passes.push(format!(
                 "no circle exceeds a nearer one beyond {tol}; below the integrator's resolution: circle {far} ({:.3e}) against the nearer circle {near} ({:.3e}) is within the allowance {:.1e}",
-                per[far - 1],
-                per[near - 1],
-                res[far - 1].max(res[near - 1]),
-            ),
-        ),
-        Amplification::NotAmplified => Outcome::passed(check, match (per.first(), per.last()) {
+                per[far - 1], per[near - 1], res[far - 1].max(res[near - 1]),
+            )),
+            Amplification::NotAmplified => passes.push(match (per.first(), per.last()) {
                 (Some(a), Some(b)) if per.len() > 1 => format!(
                     "no circle exceeds a nearer one beyond {tol}: {a:.3e} on circle 1 to {b:.3e} on circle {}",
                     per.len()
                 ),
                 (Some(a), _) => format!("one circle: {a:.3e}"),
                 _ => "no circles".into(),
-            },
-        ),
+            }),
+        }
+    }
+    let per = &s.per_distance_max;
+    let res = &s.per_distance_resolution;
+    match s.distance_verdict {
+        Amplification::Amplified { near, far } => failures.push(format!(
+            "the agents at distance {far} from the disturbance reach {:.6e} (allowance {:.1e}), more than those at the nearer distance {near} ({:.6e}, allowance {:.1e}), beyond {tol}",
+            per[far], res[far], per[near], res[near],
+        )),
+        Amplification::BelowResolution { near, far } => passes.push(format!(
+            "along the graph no distance exceeds a nearer one beyond {tol}; below the integrator's resolution: distance {far} ({:.3e}) against the nearer distance {near} ({:.3e}) is within the allowance {:.1e}",
+            per[far], per[near], res[far].max(res[near]),
+        )),
+        Amplification::NotAmplified => passes.push(match (per.first(), per.last()) {
+            (Some(a), Some(b)) if per.len() > 1 => format!(
+                "along the graph no agent farther from the disturbance exceeds a nearer one beyond {tol}: {a:.3e} at distance 0 to {b:.3e} at distance {}",
+                per.len() - 1
+            ),
+            (Some(a), _) => format!("along the graph: the disturbance reaches only distance 0 ({a:.3e})"),
+            _ => "along the graph: no disturbed agent, nothing to compare".into(),
+        }),
+    }
+    if failures.is_empty() {
+        Outcome::passed(check, passes.join("; "))
+    } else {
+        Outcome::failed(check, FailureType::Amplification, failures.join("; "))
     }
 }
 
@@ -330,23 +385,29 @@ pub struct CheckRun {
     pub name: String,
     /// The uniform certificate's JSON (`certify --json`).
     pub certificate: Value,
+    /// How the instances are sized (`None`: the spec's own network).
+    pub sizing: Option<Sizing>,
     pub instances: Vec<Instance>,
-    /// The family check (circles only).
-    pub family: Option<(Outcome, Vec<f64>)>,
+    /// The family check and the sweep it concludes from (families only).
+    pub family: Option<(Outcome, Sweep)>,
 }
 
 /// Conclude a check from its instances (in the order they are to be reported). The unsharded
 /// check and `merge` both conclude here.
-pub fn conclude_check(name: String, certificate: Value, instances: Vec<Instance>) -> CheckRun {
-    let circles = instances.iter().any(|i| i.circles > 0);
-    let family = circles.then(|| {
+pub fn conclude_check(
+    name: String,
+    certificate: Value,
+    sizing: Option<Sizing>,
+    instances: Vec<Instance>,
+) -> CheckRun {
+    let family = sizing.map(|z| {
         let failed: Vec<String> = instances
             .iter()
             .filter(|i| i.run.is_none())
-            .map(|i| i.circles.to_string())
+            .map(|i| i.size.to_string())
             .collect();
         let runs: Vec<SweepRun> = instances.iter().filter_map(|i| i.run.clone()).collect();
-        let sweep = conclude(runs);
+        let sweep = conclude(sizing, runs);
         let outcome = if failed.is_empty() {
             amplification_outcome(Check::NonAmplification, &sweep)
         } else {
@@ -354,16 +415,18 @@ pub fn conclude_check(name: String, certificate: Value, instances: Vec<Instance>
                 Check::NonAmplification,
                 FailureType::Simulation,
                 format!(
-                    "the simulations of circles {} failed, so the family is not checked",
+                    "the simulations of {} {} failed, so the family is not checked",
+                    z.name(),
                     failed.join(", ")
                 ),
             )
         };
-        (outcome, sweep.per_circle_max)
+        (outcome, sweep)
     });
     CheckRun {
         name,
         certificate,
+        sizing,
         instances,
         family,
     }
@@ -389,16 +452,18 @@ impl CheckRun {
         self.counts().1 == 0
     }
 
-    /// The range of circles, for headings: `1..=10`, or `the spec's network`.
+    /// The range of sizes, for headings: `circles 1..=10`, `agents 2..=200`, or `the spec's
+    /// network`.
     pub(super) fn scope(&self) -> String {
-        let ks: Vec<usize> = self.instances.iter().map(|i| i.circles).collect();
-        match (ks.first(), ks.last()) {
-            (Some(&a), Some(&b)) if a > 0 => {
+        let ks: Vec<usize> = self.instances.iter().map(|i| i.size).collect();
+        match (self.sizing, ks.first(), ks.last()) {
+            (Some(z), Some(&a), Some(&b)) => {
                 if ks.len() as u64 == (b as u64).saturating_sub(a as u64) + 1 {
-                    format!("circles {a}..={b}")
+                    format!("{} {a}..={b}", z.name())
                 } else {
                     format!(
-                        "circles {}",
+                        "{} {}",
+                        z.name(),
                         ks.iter()
                             .map(|k| k.to_string())
                             .collect::<Vec<_>>()
@@ -406,27 +471,60 @@ impl CheckRun {
                     )
                 }
             }
-            (Some(_), _) => "the spec's network".into(),
-            (None, _) => "no instances (an empty shard)".into(),
+            (None, Some(_), _) => "the spec's network".into(),
+            _ => "no instances (an empty shard)".into(),
         }
     }
 
     /// The object of `check --json` (and of `merge` on check parts).
     pub fn to_json(&self) -> Value {
         let (tests, failures, skipped) = self.counts();
-        json!({
-            "name": self.name,
-            "passed": self.passed(),
-            "tests": tests,
-            "failures": failures,
-            "skipped": skipped,
-            "circles": self.instances.iter().filter(|i| i.circles > 0).map(|i| i.circles).collect::<Vec<_>>(),
-            "certificate": self.certificate,
-            "instances": self.instances.iter().map(Instance::to_json).collect::<Vec<_>>(),
-            "family": self.family.as_ref().map(|(o, per)| json!({
-                "checks": [o],
-                "per_circle_max": per.iter().map(|&x| if x.is_finite() { json!(x) } else { Value::Null }).collect::<Vec<_>>(),
+        let nums = |v: &[f64]| {
+            v.iter()
+                .map(|&x| if x.is_finite() { json!(x) } else { Value::Null })
+                .collect::<Vec<_>>()
+        };
+        let mut m = serde_json::Map::new();
+        m.insert("name".into(), json!(self.name));
+        m.insert("passed".into(), json!(self.passed()));
+        m.insert("tests".into(), json!(tests));
+        m.insert("failures".into(), json!(failures));
+        m.insert("skipped".into(), json!(skipped));
+        m.insert("sizing".into(), json!(self.sizing.map(Sizing::name)));
+        if let Some(z) = self.sizing {
+            m.insert(
+                z.name().into(),
+                json!(self.instances.iter().map(|i| i.size).collect::<Vec<_>>()),
+            );
+        }
+        m.insert("certificate".into(), self.certificate.clone());
+        m.insert(
+            "instances".into(),
+            json!(self
+                .instances
+                .iter()
+                .map(Instance::to_json)
+                .collect::<Vec<_>>()),
+        );
+        m.insert(
+            "family".into(),
+            json!(self.family.as_ref().map(|(o, sweep)| {
+                let mut f = serde_json::Map::new();
+                f.insert("checks".into(), json!([o]));
+                if sweep.circle_verdict.is_some() {
+                    f.insert("per_circle_max".into(), json!(nums(&sweep.per_circle_max)));
+                }
+                f.insert(
+                    "per_distance_max".into(),
+                    json!(nums(&sweep.per_distance_max)),
+                );
+                f.insert(
+                    "per_distance_resolution".into(),
+                    json!(nums(&sweep.per_distance_resolution)),
+                );
+                Value::Object(f)
             })),
-        })
+        );
+        Value::Object(m)
     }
 }

@@ -7,6 +7,6 @@ mod outcome;
 mod render;
 mod shard;
 
-pub use check::{check_instances, conclude_check, instances, CheckError, CheckRun, MAX_CIRCLES};
+pub use check::{check_instances, conclude_check, instances, CheckError, CheckRun, Scope};
 pub use outcome::{Check, FailureType, Instance, Outcome, Status};
 pub use shard::{digest, merge, partial, Header, Merged, Shard, MAX_SHARDS};

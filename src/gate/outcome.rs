@@ -1,6 +1,7 @@
 //! The results of `check` as values: which check, its status, what failed, and per instance
 //! the evidence; serialised as the `check --json` contract and read back by `merge`.
 
+use crate::network::Sizing;
 use crate::sim::SweepRun;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use serde_json::Value;
@@ -117,6 +118,7 @@ impl Outcome {
         }
     }
 
+    #[cfg(test)]
     pub(super) fn skipped(check: Check, message: String) -> Outcome {
         Outcome {
             check,
@@ -151,26 +153,26 @@ mod failure_or_empty {
 /// The checks of one instance.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Instance {
-    /// The number of circles; 0 for a topology that is not the circles family.
-    pub circles: usize,
+    /// How the family is sized; `None` for the spec's own network (no family's instance).
+    pub sizing: Option<Sizing>,
+    /// The size in `sizing` (circles, agents or side); 0 without one.
+    pub size: usize,
     pub agents: usize,
     #[serde(rename = "checks")]
     pub outcomes: Vec<Outcome>,
     /// The numbers behind the outcomes (explicit check, bound tightness), as JSON.
     #[serde(default)]
     pub evidence: Value,
-    /// The sweep's record of the simulation (circles only; `None` when it failed).
+    /// The sweep's record of the simulation (`None` when it failed).
     pub run: Option<SweepRun>,
 }
 
 impl Instance {
-    /// `3 circles (66 agents)` or `66 agents`.
+    /// `3 circles (24 agents)`, `side 4 (16 agents)` or `66 agents`.
     pub fn label(&self) -> String {
-        if self.circles > 0 {
-            let s = if self.circles == 1 { "" } else { "s" };
-            format!("{} circle{s} ({} agents)", self.circles, self.agents)
-        } else {
-            format!("{} agents", self.agents)
+        match self.sizing {
+            Some(z) => z.label(self.size, self.agents),
+            None => format!("{} agents", self.agents),
         }
     }
 
@@ -192,8 +194,9 @@ mod tests {
     #[test]
     fn outcomes_and_instances_round_trip_through_json() {
         let i = Instance {
-            circles: 3,
-            agents: 66,
+            sizing: Some(Sizing::Circles),
+            size: 3,
+            agents: 24,
             outcomes: vec![
                 Outcome::failed(
                     Check::Certificate,
@@ -204,8 +207,8 @@ mod tests {
             ],
             evidence: json!({ "x": 0.1 + 0.2 }),
             run: Some(SweepRun {
-                circles: 3,
-                agents: 66,
+                size: 3,
+                agents: 24,
                 max_deviation_per_circle: vec![0.1 + 0.2, 1e-300, f64::INFINITY],
                 disturbed_circles: vec![1],
                 max_deviation_per_distance: vec![2.5, f64::INFINITY],

@@ -154,10 +154,9 @@ impl CheckRun {
             x.push_str("  </testsuite>\n");
         };
         for i in &self.instances {
-            let class = if i.circles > 0 {
-                format!("{}.circles_{}", self.name, i.circles)
-            } else {
-                format!("{}.network", self.name)
+            let class = match i.sizing {
+                Some(z) => format!("{}.{}_{}", self.name, z.name(), i.size),
+                None => format!("{}.network", self.name),
             };
             let outcomes: Vec<&Outcome> = i.outcomes.iter().collect();
             suite(&mut x, &i.label(), &class, &outcomes);

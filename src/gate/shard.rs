@@ -4,10 +4,10 @@
 //! records (JSON numbers round-trip exactly: serde_json's `float_roundtrip`).
 //!
 //! A partial result is the command's own JSON with a `partial` header: the command, the
-//! shard, every number of circles of the whole run, and a digest of the spec text and its
+//! shard, every size of the whole run (with its sizing), and a digest of the spec text and its
 //! `--set` overrides, so parts of different runs are refused rather than mixed.
 
-use super::check::{conclude_check, CheckRun};
+use super::check::{conclude_check, CheckRun, Scope};
 use super::outcome::Instance;
 use crate::sim::{conclude, Sweep, SweepRun};
 use serde::{Deserialize, Serialize};
@@ -63,8 +63,9 @@ pub struct Header {
     pub command: String,
     #[serde(flatten)]
     pub shard: Shard,
-    /// Every number of circles of the whole run, in its order.
-    pub circles: Vec<usize>,
+    /// Every size of the whole run, in its order, and how they size the family.
+    #[serde(flatten)]
+    pub scope: Scope,
     /// [`digest`] of the spec text and the overrides.
     pub spec: String,
     /// The scalecert version that wrote the part.
@@ -129,7 +130,7 @@ pub enum Merged {
 
 /// Join parts (each named, for messages, and parsed) into the result of the unsharded run.
 /// Every part must carry a header of the same run, the shards 1..=N must each be present
-/// once, and together they must cover every number of circles exactly once.
+/// once, and together they must cover every size exactly once.
 pub fn merge(parts: &[(String, Value)]) -> Result<Merged, String> {
     let Some((first_name, _)) = parts.first() else {
         return Err("merge needs at least one part".into());
@@ -153,8 +154,8 @@ pub fn merge(parts: &[(String, Value)]) -> Result<Merged, String> {
             Some(format!("is a `{}` part, not `{}`", h.command, h0.command))
         } else if h.spec != h0.spec {
             Some("comes from a different spec or --set overrides".to_string())
-        } else if h.circles != h0.circles {
-            Some("covers a different range of circles".to_string())
+        } else if h.scope != h0.scope {
+            Some("covers a different range of sizes".to_string())
         } else if h.shard.count != h0.shard.count {
             Some(format!(
                 "is one of {} shards, not {}",
@@ -191,24 +192,29 @@ pub fn merge(parts: &[(String, Value)]) -> Result<Merged, String> {
         return Err(format!("missing shard(s) {}", missing.join(", ")));
     }
     match h0.command.as_str() {
-        "sweep" => merge_sweep(parts, &h0.circles).map(Merged::Sweep),
-        "check" => merge_check(parts, &h0.circles).map(Merged::Check),
+        "sweep" => merge_sweep(parts, &h0.scope).map(Merged::Sweep),
+        "check" => merge_check(parts, &h0.scope).map(Merged::Check),
         other => Err(format!(
             "{first_name}: unknown command `{other}` (expected sweep or check)"
         )),
     }
 }
 
-/// The items of every part's `key` array, each with its number of circles, in the order of
-/// `circles`; every number must come exactly once.
+/// The items of every part's `key` array, each with its size, in the order of the scope's
+/// sizes; every size must come exactly once.
 fn collect<T>(
     parts: &[(String, Value)],
     key: &str,
-    circles: &[usize],
+    scope: &Scope,
     read: impl Fn(&Value) -> Result<(usize, T), String>,
 ) -> Result<Vec<T>, String> {
-    let mut slot: Vec<Option<T>> = circles.iter().map(|_| None).collect();
-    let mut owner: Vec<Option<String>> = vec![None; circles.len()];
+    let sizes = &scope.sizes;
+    let what = |k: usize| match scope.sizing {
+        Some(z) => format!("{} {k}", z.name()),
+        None => "the spec's network".to_string(),
+    };
+    let mut slot: Vec<Option<T>> = sizes.iter().map(|_| None).collect();
+    let mut owner: Vec<Option<String>> = vec![None; sizes.len()];
     for (name, v) in parts {
         let items = v
             .get(key)
@@ -216,21 +222,21 @@ fn collect<T>(
             .ok_or_else(|| format!("{name}: `{key}` is missing or not an array"))?;
         for (i, item) in items.iter().enumerate() {
             let (k, t) = read(item).map_err(|e| format!("{name}: {key}[{i}]: {e}"))?;
-            let at = circles.iter().position(|&c| c == k).ok_or_else(|| {
-                format!("{name}: {key}[{i}] has {k} circles, outside the run's range")
+            let at = sizes.iter().position(|&c| c == k).ok_or_else(|| {
+                format!("{name}: {key}[{i}] is {}, outside the run's range", what(k))
             })?;
             if let Some(other) = &owner[at] {
                 return Err(if other == name {
-                    format!("{name}: {k} circles appear twice in it")
+                    format!("{name}: {} appears twice in it", what(k))
                 } else {
-                    format!("{k} circles appear in both {other} and {name}")
+                    format!("{} appears in both {other} and {name}", what(k))
                 });
             }
             owner[at] = Some(name.clone());
             slot[at] = Some(t);
         }
     }
-    let missing: Vec<String> = circles
+    let missing: Vec<String> = sizes
         .iter()
         .zip(&slot)
         .filter(|(_, s)| s.is_none())
@@ -238,22 +244,23 @@ fn collect<T>(
         .collect();
     if !missing.is_empty() {
         return Err(format!(
-            "no part has the results for circles {}",
+            "no part has the results for {} {}",
+            scope.sizing.map_or("sizes", |z| z.name()),
             missing.join(", ")
         ));
     }
     Ok(slot.into_iter().flatten().collect())
 }
 
-fn merge_sweep(parts: &[(String, Value)], circles: &[usize]) -> Result<Sweep, String> {
-    let runs = collect(parts, "runs", circles, |v| {
+fn merge_sweep(parts: &[(String, Value)], scope: &Scope) -> Result<Sweep, String> {
+    let runs = collect(parts, "runs", scope, |v| {
         let r = SweepRun::from_json(v)?;
-        Ok((r.circles, r))
+        Ok((r.size, r))
     })?;
-    Ok(conclude(runs))
+    Ok(conclude(scope.sizing, runs))
 }
 
-fn merge_check(parts: &[(String, Value)], circles: &[usize]) -> Result<CheckRun, String> {
+fn merge_check(parts: &[(String, Value)], scope: &Scope) -> Result<CheckRun, String> {
     let (first_name, first) = &parts[0];
     let same = |k: &str| -> Result<Value, String> {
         let v0 = first
@@ -273,11 +280,11 @@ fn merge_check(parts: &[(String, Value)], circles: &[usize]) -> Result<CheckRun,
         .ok_or(format!("{first_name}: `name` is not a string"))?
         .to_string();
     let certificate = same("certificate")?;
-    let instances = collect(parts, "instances", circles, |v| {
+    let instances = collect(parts, "instances", scope, |v| {
         let i = Instance::from_json(v)?;
-        Ok((i.circles, i))
+        Ok((i.size, i))
     })?;
-    Ok(conclude_check(name, certificate, instances))
+    Ok(conclude_check(name, certificate, scope.sizing, instances))
 }
 
 #[cfg(test)]

@@ -157,7 +157,7 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                 .zip(&res)
                 .take_while(|(&v, &a)| a <= 0.01 * v)
                 .count();
-            let verdict = match sw.map(|s| s.verdict) {
+            let verdict = match sw.and_then(|s| s.circle_verdict) {
                 Some(Amplification::Amplified { .. }) => "The deviation grows away from the disturbance: amplification.".to_string(),
                 Some(Amplification::BelowResolution { .. }) => format!(
                     "The deviation decreases away from the disturbed circle where the integrator \
@@ -599,10 +599,10 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
     });
     let sweep = a.sweep.as_ref().map(|s| {
         json!({
-            "from": s.circles.first().copied().unwrap_or(0),
-            "to": s.circles.last().copied().unwrap_or(0),
+            "from": s.sizes.first().copied().unwrap_or(0),
+            "to": s.sizes.last().copied().unwrap_or(0),
             "amplified": s.amplified,
-            "below_resolution": matches!(s.verdict, Amplification::BelowResolution { .. }),
+            "below_resolution": matches!(s.circle_verdict, Some(Amplification::BelowResolution { .. })),
             "bound_holds": s.bound_holds,
             "per_circle": s.per_circle_max.iter().enumerate().map(|(k, x)| json!({ "circle": k + 1, "value": simulated(*x) })).collect::<Vec<_>>(),
         })

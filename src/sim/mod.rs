@@ -15,6 +15,6 @@ pub use dde::{
 pub use model::{ClosedLoop, ModelError, ModelOptions};
 pub use run::{simulate, Eq5Check, Eq5Verdict, RunError, SimOptions, Simulation, Trajectory};
 pub use sweep::{
-    conclude, instance, simulate_instances, sweep, Amplification, Sweep, SweepError, SweepRun,
-    ABS_TOL, REL_TOL,
+    check_sizes, compare_groups, conclude, instance, simulate_instances, sizing_of, sweep,
+    Amplification, Sweep, SweepError, SweepRun, ABS_TOL, REL_TOL,
 };

@@ -220,45 +220,102 @@ impl SweepRun {
 }
 
 impl Sweep {
-    /// The object of `sweep --json`.
+    /// The object of `sweep --json`: `sizing` and the sizes under its name (`circles`,
+    /// `agents` or `side`), the rule along graph distance for every family and, for circles, the
+    /// per-circle rule under its original keys.
     pub fn to_json(&self) -> Value {
-        json!({
-            "circles": self.circles,
-            "per_circle_max": self.per_circle_max.iter().map(|&x| num(x)).collect::<Vec<_>>(),
-            "per_circle_resolution": self.per_circle_resolution.iter().map(|&x| num(x)).collect::<Vec<_>>(),
-            "per_distance_max": self.per_distance_max.iter().map(|&x| num(x)).collect::<Vec<_>>(),
-            "per_distance_resolution": self.per_distance_resolution.iter().map(|&x| num(x)).collect::<Vec<_>>(),
-            "amplified": self.amplified,
-            "amplification": self.amplification.map(|(near, far)| json!({ "nearer_circle": near, "farther_circle": far })),
-            "amplification_verdict": self.verdict.as_str(),
-            "unresolved": match self.verdict {
-                Amplification::BelowResolution { near, far } => json!({ "nearer_circle": near, "farther_circle": far }),
-                _ => Value::Null,
-            },
-            "bound_holds": self.bound_holds,
-            "tolerance": { "relative": super::sweep::REL_TOL, "absolute": super::sweep::ABS_TOL },
-            "runs": self.runs.iter().map(SweepRun::to_json).collect::<Vec<_>>(),
-        })
+        let pair = |p: Option<(usize, usize)>, what: &str| {
+            p.map(|(near, far)| json!({ format!("nearer_{what}"): near, format!("farther_{what}"): far }))
+        };
+        let nums = |v: &[f64]| v.iter().map(|&x| num(x)).collect::<Vec<_>>();
+        let mut m = serde_json::Map::new();
+        let name = self.sizing.map_or("sizes", |s| s.name());
+        m.insert("sizing".into(), json!(self.sizing.map(|s| s.name())));
+        m.insert(name.into(), json!(self.sizes));
+        if self.circle_verdict.is_some() {
+            m.insert("per_circle_max".into(), json!(nums(&self.per_circle_max)));
+            m.insert(
+                "per_circle_resolution".into(),
+                json!(nums(&self.per_circle_resolution)),
+            );
+        }
+        m.insert(
+            "per_distance_max".into(),
+            json!(nums(&self.per_distance_max)),
+        );
+        m.insert(
+            "per_distance_resolution".into(),
+            json!(nums(&self.per_distance_resolution)),
+        );
+        m.insert("amplified".into(), json!(self.amplified));
+        if let Some(v) = self.circle_verdict {
+            m.insert("amplification".into(), json!(pair(v.amplified(), "circle")));
+            m.insert("amplification_verdict".into(), json!(v.as_str()));
+            m.insert("unresolved".into(), json!(pair(v.unresolved(), "circle")));
+        }
+        let d = self.distance_verdict;
+        m.insert(
+            "distance_amplification".into(),
+            json!({
+                "verdict": d.as_str(),
+                "amplification": pair(d.amplified(), "distance"),
+                "unresolved": pair(d.unresolved(), "distance"),
+            }),
+        );
+        m.insert("bound_holds".into(), json!(self.bound_holds));
+        m.insert(
+            "tolerance".into(),
+            json!({ "relative": super::sweep::REL_TOL, "absolute": super::sweep::ABS_TOL }),
+        );
+        m.insert(
+            "runs".into(),
+            json!(self.runs.iter().map(SweepRun::to_json).collect::<Vec<_>>()),
+        );
+        Value::Object(m)
     }
 
     pub fn render(&self) -> String {
         let mut s = String::new();
+        let sizes = match (self.sizes.first(), self.sizes.last()) {
+            (Some(a), Some(b)) => {
+                format!("{} {a}..={b}", self.sizing.map_or("sizes", |z| z.name()))
+            }
+            _ => "no sizes".into(),
+        };
+        if self.circle_verdict.is_some() {
+            let _ = writeln!(
+                s,
+                "  {sizes}: largest deviation on each circle over all simulations"
+            );
+            let res = |c: usize| self.per_circle_resolution.get(c).copied();
+            for (c, &v) in self.per_circle_max.iter().enumerate() {
+                let _ = writeln!(s, "  circle {:>3}: {}", c + 1, shown(v, res(c), 6));
+            }
+        }
         let _ = writeln!(
             s,
-            "  circles {}..={}: largest deviation on each circle over all simulations",
-            self.circles.first().unwrap_or(&0),
-            self.circles.last().unwrap_or(&0)
+            "  {sizes}: largest deviation at each graph distance from the disturbance (hops along the flow of information)"
         );
-        let res = |c: usize| self.per_circle_resolution.get(c).copied();
-        for (c, &v) in self.per_circle_max.iter().enumerate() {
-            let _ = writeln!(s, "  circle {:>3}: {}", c + 1, shown(v, res(c), 6));
+        let per = &self.per_distance_max;
+        let dres = |d: usize| self.per_distance_resolution.get(d).copied();
+        // A long string is shown by its first and last distances.
+        for (d, &v) in per.iter().enumerate() {
+            if per.len() > 24 && (12..per.len() - 6).contains(&d) {
+                if d == 12 {
+                    let _ = writeln!(s, "  {:>12}", "...");
+                }
+                continue;
+            }
+            let _ = writeln!(s, "  distance {d:>3}: {}", shown(v, dres(d), 6));
         }
         let largest = self
             .per_circle_resolution
             .iter()
+            .chain(&self.per_distance_resolution)
             .fold(0.0_f64, |m, &a| m.max(a));
-        if (0..self.per_circle_max.len())
-            .any(|c| !resolved(self.per_circle_max[c], res(c).unwrap_or(0.0)))
+        let unresolved = |v: &[f64], r: &[f64]| v.iter().zip(r).any(|(&v, &a)| !resolved(v, a));
+        if unresolved(&self.per_circle_max, &self.per_circle_resolution)
+            || unresolved(per, &self.per_distance_resolution)
         {
             let _ = writeln!(
                 s,
@@ -266,31 +323,56 @@ impl Sweep {
                 up(largest, 2)
             );
         }
-        let tol = format!(
-            "relative tolerance {:e}, absolute {:e}, and each circle's integration allowance",
-            super::sweep::REL_TOL,
-            super::sweep::ABS_TOL
-        );
-        match self.verdict {
-            Amplification::Amplified { near, far } => {
-                let _ = writeln!(
+        let tol = |what: &str| {
+            format!(
+                "relative tolerance {:e}, absolute {:e}, and each {what}'s integration allowance",
+                super::sweep::REL_TOL,
+                super::sweep::ABS_TOL
+            )
+        };
+        if let Some(v) = self.circle_verdict {
+            let tol = tol("circle");
+            let _ = match v {
+                Amplification::Amplified { near, far } => writeln!(
                     s,
                     "AMPLIFIED: circle {far} has a larger maximum than the nearer circle {near}, beyond the {tol}"
-                );
-            }
-            Amplification::BelowResolution { near, far } => {
-                let _ = writeln!(
+                ),
+                Amplification::BelowResolution { near, far } => writeln!(
                     s,
                     "NOT AMPLIFIED, to the integrator's resolution: no circle exceeds a nearer one beyond the {tol}; circle {far} against the nearer circle {near} is within the allowance, so the run cannot tell there (below the integrator's resolution)"
-                );
-            }
-            Amplification::NotAmplified => {
-                let _ = writeln!(
+                ),
+                Amplification::NotAmplified => writeln!(
                     s,
                     "NOT AMPLIFIED: every circle stays below every circle nearer the disturbance, beyond the {tol}"
-                );
-            }
+                ),
+            };
         }
+        let tol = tol("distance");
+        let at = |d: usize| shown(per[d], dres(d), 4);
+        let _ = match self.distance_verdict {
+            Amplification::Amplified { near, far } => writeln!(
+                s,
+                "AMPLIFIED ALONG THE GRAPH: the agents at distance {far} reach {}, more than those at the nearer distance {near} ({}), beyond the {tol}",
+                at(far),
+                at(near)
+            ),
+            Amplification::BelowResolution { near, far } => writeln!(
+                s,
+                "NOT AMPLIFIED ALONG THE GRAPH, to the integrator's resolution: no distance exceeds a nearer one beyond the {tol}; distance {far} against distance {near} is within the allowance, so the run cannot tell there (below the integrator's resolution)"
+            ),
+            Amplification::NotAmplified if per.len() > 1 => writeln!(
+                s,
+                "NOT AMPLIFIED ALONG THE GRAPH: no agent farther from the disturbance has a larger maximum than a nearer one, beyond the {tol}"
+            ),
+            Amplification::NotAmplified if per.is_empty() => writeln!(
+                s,
+                "NOTHING TO COMPARE ALONG THE GRAPH: no agent is disturbed"
+            ),
+            Amplification::NotAmplified => writeln!(
+                s,
+                "NOTHING TO COMPARE ALONG THE GRAPH: the disturbance reaches no agent beyond distance 0"
+            ),
+        };
         if !self.bound_holds {
             let _ = writeln!(
                 s,

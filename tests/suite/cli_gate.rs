@@ -383,7 +383,7 @@ fn merge_refuses_parts_that_are_not_one_whole_run() {
     refused(
         &[&twice, &s2],
         &[],
-        "twice.json: 1 circles appear twice in it",
+        "twice.json: circles 1 appears twice in it",
     );
     // A header claiming more shards than exist.
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -397,7 +397,7 @@ fn merge_refuses_parts_that_are_not_one_whole_run() {
     v["runs"] = serde_json::json!([run]);
     let stolen = dir.path().join("stolen.json");
     std::fs::write(&stolen, v.to_string()).unwrap();
-    refused(&[&s1, &stolen], &[], "appear in both");
+    refused(&[&s1, &stolen], &[], "appears in both");
 }
 
 #[test]
@@ -430,25 +430,46 @@ fn check_input_errors_exit_2_and_write_nothing() {
 }
 
 #[test]
-fn check_of_a_single_network_skips_amplification() {
-    // A ring is one instance: the certificate, uniformity and bound (5) are checked,
-    // amplification across circles does not apply.
+fn check_of_a_ring_without_a_range_checks_its_own_size_along_the_graph() {
+    // Without --agents a ring is checked at its own size: the certificate, uniformity, the
+    // bound (5) and amplification along the graph, and the family's non-amplification over
+    // that one size.
     let r = gate(&["check", "examples/ring.toml", "--json"]);
     assert_eq!(r.code, 0, "{}", r.stdout);
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["sizing"], "agents");
+    assert_eq!(v["agents"], serde_json::json!([50]));
     assert_eq!(v["instances"].as_array().unwrap().len(), 1);
-    assert_eq!(v["instances"][0]["checks"][3]["status"], "skipped");
-    assert_eq!(v["family"], serde_json::Value::Null);
+    let amp = &v["instances"][0]["checks"][3];
+    assert_eq!(amp["check"], "amplification");
+    assert_eq!(amp["status"], "passed");
+    let message = amp["message"].as_str().unwrap();
+    // Far round the ring the deviations are below the integrator's resolution, which the
+    // message must say rather than claim a decay.
+    assert!(
+        message.contains("along the graph no distance exceeds a nearer one")
+            && message.contains("below the integrator's resolution"),
+        "{message}"
+    );
+    // The ring of 50 disturbed at agent 0: distances 0..=25 (both ways round).
+    let per = v["family"]["per_distance_max"].as_array().unwrap();
+    assert_eq!(per.len(), 26);
+    assert_eq!(v["family"]["checks"][0]["check"], "non-amplification");
     assert_eq!(
-        (v["tests"].as_u64(), v["failures"].as_u64()),
-        (Some(4), Some(0))
+        (
+            v["tests"].as_u64(),
+            v["failures"].as_u64(),
+            v["skipped"].as_u64()
+        ),
+        (Some(5), Some(0), Some(0))
     );
 }
 
 /// The failure types `check --junit` promises (README: `failure type` is `C1`, `C2`, `C3`,
 /// `bound (5)`, `not certified`, `amplification`), each from a real failing run of the seed
 /// over 1..=2 circles and 20 s: psi(0) = 0.1 breaks C1 (and, pushing every agent the same
-/// way, makes the outer circle deviate more: amplification); zero leader gains leave every
+/// way, makes the agents farther along the graph, and the outer circle, deviate more:
+/// amplification, which both rules word as "X reaches/reach ..., more than ..."); zero leader gains leave every
 /// A_bar_ii nilpotent, so mu_2 >= 0 and C2 fails; a quadratic disturbance is beyond what two
 /// layers reject, so the bound (5) cannot be checked although C1-C3 hold. Every failed
 /// testcase's `type=` attribute and message are checked, and the exit code.
@@ -466,7 +487,7 @@ fn junit_failure_types_come_from_real_failing_runs() {
             &[
                 ("certificate", "C1", "C1 fails: psi(0) != 0"),
                 ("bound", "not certified", "the bound (5) does not apply"),
-                ("amplification", "amplification", "circle 2 reaches"),
+                ("amplification", "amplification", ", more than "),
             ],
         ),
         (
@@ -638,7 +659,7 @@ fn merge_refuses_parts_of_another_range_or_version() {
         &[&first, &wider],
         &[],
         &format!(
-            "{} covers a different range of circles (compared with {})",
+            "{} covers a different range of sizes (compared with {})",
             path(&wider),
             path(&first)
         ),

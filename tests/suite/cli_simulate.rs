@@ -74,14 +74,54 @@ fn sweep_json_reports_per_circle_maxima() {
 }
 
 #[test]
-fn sweep_needs_circles_and_a_valid_range() {
+fn sweep_needs_the_flag_of_the_family_and_a_valid_range() {
     scalecert()
         .args(["sweep", "examples/ring.toml", "--circles", "1..=3"])
         .assert()
         .code(2)
         .stderr(predicate::str::contains(
-            "sweep needs topology.kind = \"circles\"",
+            "error: --circles needs topology.kind = \"circles\"; this spec's topology is ring (50 agents); give --agents A..=B",
         ));
+    scalecert()
+        .args(["sweep", "examples/grid.toml", "--agents", "1..=3"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "error: --agents needs topology.kind = \"ring\" or \"path\"; this spec's topology is grid (10 x 10); give --side A..=B",
+        ));
+    scalecert()
+        .args(["sweep", "examples/ring.toml", "--agents", "2..=5"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "error: --agents 2: a ring has at least 3 agents; start the range at 3",
+        ));
+    scalecert()
+        .args(["sweep", "examples/grid.toml", "--side", "1..=2", "--set", "topology.cols=3"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "error: --side needs a square grid (topology.kind = \"grid\" with rows = cols); this spec's topology is grid (10 x 3)",
+        ));
+    scalecert()
+        .args(["sweep", "examples/ring.toml"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "--circles <RANGE>|--agents <RANGE>|--side <RANGE>",
+        ));
+    scalecert()
+        .args([
+            "sweep",
+            "examples/path-one-layer.toml",
+            "--agents",
+            "1..=2",
+            "--circles",
+            "1",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("cannot be used with"));
     scalecert()
         .args(["sweep", "examples/seed.toml", "--circles", "3..=1"])
         .assert()
