@@ -67,13 +67,12 @@ impl Sizing {
     /// One instance for headings and messages: `3 circles (24 agents)`, `50 agents`,
     /// `side 4 (16 agents)`.
     pub fn label(self, size: usize, agents: usize) -> String {
+        let plural = |n: usize| if n == 1 { "" } else { "s" };
+        let all = format!("{agents} agent{}", plural(agents));
         match self {
-            Sizing::Circles => {
-                let s = if size == 1 { "" } else { "s" };
-                format!("{size} circle{s} ({agents} agents)")
-            }
-            Sizing::Agents => format!("{agents} agents"),
-            Sizing::Side => format!("side {size} ({agents} agents)"),
+            Sizing::Circles => format!("{size} circle{} ({all})", plural(size)),
+            Sizing::Agents => all,
+            Sizing::Side => format!("side {size} ({all})"),
         }
     }
 }
@@ -155,5 +154,6 @@ mod tests {
         assert_eq!(Family::Ring { agents: 9 }.smallest(), 3);
         assert_eq!(Sizing::Side.label(4, 16), "side 4 (16 agents)");
         assert_eq!(Sizing::Circles.label(1, 4), "1 circle (4 agents)");
+        assert_eq!(Sizing::Side.label(1, 1), "side 1 (1 agent)");
     }
 }

@@ -235,11 +235,17 @@ fn delayed_gains_past_the_limit_fail_the_check_naming_c3() {
 
 /// Run `cmd` in `n` shards, merge the parts (given in reverse order), and return the merged
 /// file, the merged JUnit (for check) and merge's exit code.
-fn sharded(cmd: &str, extra: &[&str], n: usize, dir: &Path) -> (String, Option<String>, i32) {
+fn sharded(
+    cmd: &str,
+    spec: &str,
+    extra: &[&str],
+    n: usize,
+    dir: &Path,
+) -> (String, Option<String>, i32) {
     let mut parts = Vec::new();
     for i in (1..=n).rev() {
         let shard = format!("{i}/{n}");
-        let mut args = vec![cmd, SEED, "--shard", &shard, "--json"];
+        let mut args = vec![cmd, spec, "--shard", &shard, "--json"];
         args.extend_from_slice(extra);
         let r = gate(&args);
         assert!(r.code == 0 || r.code == 1, "{}", r.stderr);
@@ -268,23 +274,43 @@ fn sharded(cmd: &str, extra: &[&str], n: usize, dir: &Path) -> (String, Option<S
 fn merged_shards_equal_the_unsharded_result_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
     let past = scaled(3.0);
-    let cases: [(&str, Vec<&str>); 3] = [
-        ("sweep", vec!["--circles", "1..=6"]),
-        ("check", vec!["--circles", "1..=6"]),
+    const PATH: &str = "examples/path-one-layer.toml";
+    const GRID: &str = "examples/grid.toml";
+    let grid_disturbed =
+        "disturbance=[{agent = 0, residual = [\"0.05*sin(t)*exp(-0.3*t)\", \"0.0\"]}]";
+    let short = "simulation.horizon=20";
+    let cases: [(&str, &str, Vec<&str>); 7] = [
+        ("sweep", SEED, vec!["--circles", "1..=6"]),
+        ("check", SEED, vec!["--circles", "1..=6"]),
         // A failing check: the failures merge too.
-        ("check", vec!["--circles", "2..=5", "--set", &past]),
+        ("check", SEED, vec!["--circles", "2..=5", "--set", &past]),
+        // The other families: paths over their number of agents, square grids over their
+        // side.
+        ("sweep", PATH, vec!["--agents", "2..=7", "--set", short]),
+        ("check", PATH, vec!["--agents", "2..=7", "--set", short]),
+        (
+            "sweep",
+            GRID,
+            vec!["--side", "1..=4", "--set", short, "--set", grid_disturbed],
+        ),
+        (
+            "check",
+            GRID,
+            vec!["--side", "1..=4", "--set", short, "--set", grid_disturbed],
+        ),
     ];
-    for (cmd, extra) in &cases {
+    for (cmd, spec, extra) in &cases {
         let xml = dir.path().join("whole.xml");
-        let mut args = vec![*cmd, SEED, "--json"];
+        let mut args = vec![*cmd, *spec, "--json"];
         args.extend_from_slice(extra);
         if *cmd == "check" {
             args.extend(["--junit", path(&xml)]);
         }
         let whole = gate(&args);
+        assert!(whole.code == 0 || whole.code == 1, "{}", whole.stderr);
         // 1 shard, uneven shards, and more shards than instances (some parts are empty).
         for n in [1, 4, 9] {
-            let (merged, merged_xml, code) = sharded(cmd, extra, n, dir.path());
+            let (merged, merged_xml, code) = sharded(cmd, spec, extra, n, dir.path());
             assert!(
                 merged == whole.stdout,
                 "{cmd} {extra:?} in {n} shards differs"
