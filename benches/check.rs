@@ -3,8 +3,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use scalecert::certify::{certify, CertifyOptions};
-use scalecert::gate::{check_instances, conclude_check, merge, partial, Header, Shard};
-use scalecert::network::Network;
+use scalecert::gate::{check_instances, conclude_check, merge, partial, Header, Scope, Shard};
+use scalecert::network::{Network, Sizing};
 use scalecert::sim::SimOptions;
 use scalecert::spec;
 use serde_json::json;
@@ -25,9 +25,10 @@ fn benches(c: &mut Criterion) {
                     let net = Network::build(&spec.topology).expect("builds");
                     let cert = certify(black_box(&spec), &net, &CertifyOptions::from_spec(&spec))
                         .expect("certifies");
-                    let inst =
-                        check_instances(&spec, &net, &cert, &ks, &opts, &|| {}).expect("runs");
-                    conclude_check(spec.name.clone(), cert.to_json(), inst)
+                    let sizing = Some(Sizing::Circles);
+                    let inst = check_instances(&spec, &net, &cert, (sizing, &ks), &opts, &|| {})
+                        .expect("runs");
+                    conclude_check(spec.name.clone(), cert.to_json(), sizing, inst)
                 })
             },
         );
@@ -39,12 +40,17 @@ fn benches(c: &mut Criterion) {
     let parts: Vec<(String, String)> = (1..=8)
         .map(|i| {
             let shard = Shard { index: i, count: 8 };
-            let inst = check_instances(&spec, &net, &cert, &shard.select(&all), &opts, &|| {})
+            let sizes = shard.select(&all);
+            let sizing = Some(Sizing::Circles);
+            let inst = check_instances(&spec, &net, &cert, (sizing, &sizes), &opts, &|| {})
                 .expect("runs");
             let header = Header {
                 command: "check".into(),
                 shard,
-                circles: all.clone(),
+                scope: Scope {
+                    sizing: Some(Sizing::Circles),
+                    sizes: all.clone(),
+                },
                 spec: "bench".into(),
                 version: "bench".into(),
             };
