@@ -41,6 +41,7 @@ mod network_distance;
 mod network_families;
 mod no_panic;
 mod numfmt_exact;
+mod platoon;
 mod report;
 mod report_figures;
 mod sim_allowance;
