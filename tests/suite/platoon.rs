@@ -530,3 +530,169 @@ fn amplifying_string_maxima_match_the_reference() {
         );
     }
 }
+
+const PLATOON: &str = "examples/platoon.toml";
+const AMPLIFYING: &str = "examples/platoon-amplifying.toml";
+
+fn numbers(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+/// `sweep --agents` along the string: at one length (20 vehicles) vehicle d is the only agent
+/// at distance d from the disturbed lead vehicle, so `per_distance_max[d]` is its maximum,
+/// and the first five agree with the reference to 1e-5 relative (the tolerance of
+/// [`platoon_simulation_matches_the_reference`]). Over 2..=24 vehicles each distance takes
+/// the largest over the lengths, so it is at least the 20-vehicle value; the maxima decrease
+/// along the string wherever the run resolves them, and the sweep says not amplified.
+#[test]
+fn platoon_sweep_decreases_along_the_string_and_matches_the_reference() {
+    let p = platoon();
+    let (one, _) = cli::run(&["sweep", PLATOON, "--agents", "20", "--json"], 0);
+    let one: serde_json::Value = serde_json::from_str(&one).expect("one JSON object");
+    assert_eq!(one["sizing"], "agents");
+    assert_eq!(one["agents"], serde_json::json!([20]));
+    let per = numbers(&one["per_distance_max"]);
+    assert_eq!(per.len(), p.vehicles, "distances 0..=19 along the string");
+    let r = reference_within(&p, 33, 1e-8, 5);
+    for d in 0..5 {
+        let rel = relative(per[d], r[d]);
+        assert!(
+            rel < 1e-5,
+            "distance {d}: swept {:e}, reference {:e} (relative {rel:e})",
+            per[d],
+            r[d]
+        );
+    }
+    let (all, _) = cli::run(&["sweep", PLATOON, "--agents", "2..=24", "--json"], 0);
+    let all: serde_json::Value = serde_json::from_str(&all).expect("one JSON object");
+    assert_eq!(all["amplified"], false);
+    assert_ne!(all["distance_amplification"]["verdict"], "amplified");
+    assert!(all.get("per_circle_max").is_none(), "no circles in a path");
+    let wide = numbers(&all["per_distance_max"]);
+    let res = numbers(&all["per_distance_resolution"]);
+    assert_eq!(wide.len(), 24);
+    for d in 0..per.len() {
+        assert!(wide[d] >= per[d], "distance {d}: {} < {}", wide[d], per[d]);
+    }
+    let resolved = (0..wide.len())
+        .take_while(|&d| res[d] <= 0.01 * wide[d])
+        .count();
+    assert!(resolved >= 2, "{wide:?} {res:?}");
+    for d in 1..resolved {
+        assert!(
+            wide[d] < wide[d - 1],
+            "distance {d}: {:e} not below {:e}",
+            wide[d],
+            wide[d - 1]
+        );
+    }
+    // The human text says so, with the family's words.
+    let (text, _) = cli::run(&["sweep", PLATOON, "--agents", "2..=24"], 0);
+    assert!(text.contains("agents 2..=24: largest deviation at each graph distance"), "{text}");
+    assert!(text.contains("NOT AMPLIFIED ALONG THE GRAPH"), "{text}");
+}
+
+/// `check --agents --junit` of the platoon passes: one testsuite per length and one for the
+/// family, every testcase passed; and the same check split into shards merges into the same
+/// JSON and JUnit bytes.
+#[test]
+fn platoon_check_passes_with_junit_and_merges_from_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = dir.path().join("check.xml");
+    let xml_s = xml.to_str().unwrap();
+    let (whole, _) = cli::run(
+        &["check", PLATOON, "--agents", "2..=9", "--junit", xml_s, "--json"],
+        0,
+    );
+    let v: serde_json::Value = serde_json::from_str(&whole).expect("one JSON object");
+    assert_eq!(v["passed"], true);
+    assert_eq!(v["agents"], serde_json::json!([2, 3, 4, 5, 6, 7, 8, 9]));
+    assert_eq!(v["tests"], 8 * 4 + 1);
+    let junit = std::fs::read_to_string(&xml).unwrap();
+    let doc = roxmltree::Document::parse(&junit).expect("well-formed JUnit");
+    let suites: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("testsuite"))
+        .filter_map(|n| n.attribute("name"))
+        .collect();
+    assert_eq!(suites.len(), 9, "{suites:?}");
+    assert!(suites.iter().any(|s| s.ends_with(": 9 agents")), "{suites:?}");
+    assert!(
+        doc.descendants().all(|n| !n.has_tag_name("failure")),
+        "{junit}"
+    );
+    // Three shards, merged (given out of order).
+    let mut parts = Vec::new();
+    for i in [3, 1, 2] {
+        let shard = format!("{i}/3");
+        let (part, _) = cli::run(
+            &["check", PLATOON, "--agents", "2..=9", "--shard", &shard, "--json"],
+            0,
+        );
+        let p = dir.path().join(format!("part-{i}.json"));
+        std::fs::write(&p, part).unwrap();
+        parts.push(p);
+    }
+    let out = dir.path().join("merged.json");
+    let merged_xml = dir.path().join("merged.xml");
+    let mut args = vec!["merge"];
+    args.extend(parts.iter().map(|p| p.to_str().unwrap()));
+    args.extend(["--out", out.to_str().unwrap(), "--junit", merged_xml.to_str().unwrap()]);
+    cli::run(&args, 0);
+    assert!(std::fs::read_to_string(&out).unwrap() == whole, "merged JSON differs");
+    assert!(
+        std::fs::read_to_string(&merged_xml).unwrap() == junit,
+        "merged JUnit differs"
+    );
+}
+
+/// The amplifying string fails `check` on amplification along the graph, naming the distances
+/// and their numbers, which are the family's `per_distance_max` (and grow, as the reference
+/// shows in [`amplifying_string_grows_along_the_reference_and_the_simulation`]).
+#[test]
+fn amplifying_string_fails_check_naming_the_distance_and_the_numbers() {
+    let args = [
+        "check",
+        AMPLIFYING,
+        "--agents",
+        "2..=8",
+        "--set",
+        "simulation.horizon=40",
+    ];
+    let (text, _) = cli::run(&args, 1);
+    assert!(text.contains("CHECK FAILED"), "{text}");
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let (json, _) = cli::run(&with_json, 1);
+    let v: serde_json::Value = serde_json::from_str(&json).expect("one JSON object");
+    let family = &v["family"]["checks"][0];
+    assert_eq!(family["check"], "non-amplification");
+    assert_eq!(family["status"], "failed");
+    assert_eq!(family["type"], "amplification");
+    let message = family["message"].as_str().unwrap();
+    // "the agents at distance F from the disturbance reach M_F (allowance 0.0e0), more than
+    // those at the nearer distance N (M_N, allowance 0.0e0), ..."
+    let after = |key: &str| -> usize {
+        let rest = &message[message.find(key).unwrap_or_else(|| panic!("{message}")) + key.len()..];
+        rest.split(|c: char| !c.is_ascii_digit()).next().unwrap().parse().unwrap()
+    };
+    let (far, near) = (after("the agents at distance "), after("the nearer distance "));
+    assert!(far > near, "{message}");
+    let per = numbers(&v["family"]["per_distance_max"]);
+    assert!(
+        message.contains(&format!("reach {:.6e}", per[far]))
+            && message.contains(&format!("distance {near} ({:.6e}", per[near])),
+        "{message} against {per:?}"
+    );
+    assert!(per[far] > per[near] * (1.0 + 1e-3), "{per:?}");
+    assert!(
+        text.contains(&format!(
+            "FAIL family (agents 2..=8): non-amplification: the agents at distance {far} from the disturbance reach"
+        )),
+        "{text}"
+    );
+}
