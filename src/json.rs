@@ -36,3 +36,17 @@ pub(crate) mod finite_option {
         Option::<f64>::deserialize(d)
     }
 }
+
+/// One number in which a non-finite value (+inf for a diverged run, or NaN) is written as
+/// `null` and read back as +inf.
+pub(crate) mod unbounded {
+    use super::*;
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        finite(*v).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+    }
+}

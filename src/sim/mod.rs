@@ -1,8 +1,10 @@
 //! Simulation of the delayed closed loop: the delay-differential integrator, the closed-loop
-//! models, and the check of the bound (5) along the trajectory.
+//! models, the check of the bound (5) along the trajectory, and the check that the deviation
+//! does not keep growing ([`growth`]).
 
 pub mod dde;
 pub mod eq5;
+pub mod growth;
 pub mod model;
 mod output;
 mod run;
@@ -12,6 +14,7 @@ pub use dde::{
     integrate, longest_horizon, time_resolution, DdeSettings, DdeSystem, Integrator, Observer,
     SimError, Stats, StepView, DELAY_SPAN,
 };
+pub use growth::{Growth, GrowthVerdict};
 pub use model::{ClosedLoop, ModelError, ModelOptions};
 pub use run::{simulate, Eq5Check, Eq5Verdict, RunError, SimOptions, Simulation, Trajectory};
 pub use sweep::{

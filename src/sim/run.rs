@@ -1,5 +1,6 @@
 //! One simulation of the closed loop: integrate, observe the deviations over the continuous
-//! solution, and check the bound (5) along the trajectory.
+//! solution, check the bound (5) along the trajectory and whether the deviation keeps growing
+//! ([`super::growth`]).
 //!
 //! # The integration allowance
 //!
@@ -37,6 +38,7 @@
 
 use super::dde::{integrate, DdeSettings, Observer, SimError, StepView};
 use super::eq5::{terms, DisturbanceTerms, Eq5Terms, NotApplicable};
+use super::growth::{Growth, GrowthRecorder};
 use super::model::{ClosedLoop, ModelError, ModelOptions};
 use crate::certify::Certificate;
 use crate::interval::{add_up, sub_down};
@@ -162,11 +164,27 @@ pub struct Simulation {
     pub eq5: Result<Eq5Check, NotApplicable>,
     /// For a local certificate: whether every argument of psi stayed in the coupling box.
     pub stayed_in_box: Option<bool>,
+    /// Whether the deviation keeps growing over the last third of the horizon, or exceeds
+    /// the bound's initial value ([`crate::sim::growth`]).
+    pub growth: Growth,
     pub steps: usize,
     pub rejected_steps: usize,
     pub rhs_evaluations: usize,
     pub history_peak_bytes: usize,
     pub trajectory: Option<Trajectory>,
+}
+
+impl Simulation {
+    /// Whether the bound (5) holds along the run (not violated beyond the allowance); false
+    /// when it does not apply.
+    pub fn bound_holds(&self) -> bool {
+        matches!(&self.eq5, Ok(b) if b.holds)
+    }
+
+    /// Whether the growth check fails the run ([`Growth::fails`] given [`Self::bound_holds`]).
+    pub fn growth_fails(&self) -> bool {
+        self.growth.fails(self.bound_holds())
+    }
 }
 
 /// Why a simulation could not run.
@@ -268,6 +286,7 @@ struct Recorder<'a> {
     final_dev: f64,
     bound: Option<&'a Eq5Terms>,
     judge: Judge,
+    growth: GrowthRecorder,
     /// (kappa, lambda_hat) of a certificate whose C1-C3 hold: the allowance's contraction.
     contraction: Option<(f64, f64)>,
     /// G: the local error estimates so far, each damped by e^{-lambda_hat (t - t_k)}.
@@ -373,12 +392,14 @@ impl Recorder<'_> {
         let agents = self.model.agents();
         let mut d2 = Vec::with_capacity(agents);
         let mut dp_max = 0.0_f64;
+        let mut d2_max = 0.0_f64;
         let mut rounding = 0.0_f64;
         let n = self.dev.len();
         for i in 0..agents {
             self.model.deviation(t, y, i, &mut self.dev);
             let d = norm_of(&self.dev, Norm::Two);
             d2.push(d);
+            d2_max = max_keeping_nan(d2_max, d);
             dp_max = max_keeping_nan(dp_max, norm_of(&self.dev, self.p));
             self.all_dev[i * n..(i + 1) * n].copy_from_slice(&self.dev);
             if self.contraction.is_some() {
@@ -386,6 +407,7 @@ impl Recorder<'_> {
                 rounding = rounding.max(self.rounding(t, i, &y[r]));
             }
         }
+        let mut allowance = None;
         if self.contraction.is_some() {
             let a = self.allowance_at(dp_max, rounding);
             self.max_allowance = max_keeping_nan(self.max_allowance, a);
@@ -393,7 +415,9 @@ impl Recorder<'_> {
             if let Some(b) = self.bound {
                 self.judge.judge(t, dp_max, b.at(t), a);
             }
+            allowance = Some(a);
         }
+        self.growth.observe(t, d2_max, dp_max, allowance);
         if let Some(limit) = self.box_limit {
             // The argument of psi on link i <- j is x_j - x_i - delta_ji = e_j - e_i.
             let g = self.net.graph();
@@ -674,6 +698,7 @@ pub fn simulate(
         final_dev: 0.0,
         bound: bound_ref,
         judge: Judge::default(),
+        growth: GrowthRecorder::new(opts.horizon, bound_ref.map(|b| b.at(0.0))),
         contraction: match (cert.certified(), cert.lambda_hat) {
             (true, Some(lambda)) => Some((cert.kappa, lambda)),
             _ => None,
@@ -718,6 +743,7 @@ pub fn simulate(
         Norm::Inf => (n as f64).sqrt(),
         Norm::One | Norm::Two => 1.0,
     };
+    let growth = rec.growth.finish(to_two, rec.contraction.is_some());
     let (final_allowance, max_allowance) = match rec.contraction {
         Some(_) => (
             Some(rec.final_allowance * to_two),
@@ -744,6 +770,7 @@ pub fn simulate(
         max_allowance,
         eq5: bound,
         stayed_in_box: spec.certificate.coupling_box.map(|_| !rec.left_box),
+        growth,
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,
         rhs_evaluations: stats.rhs_evaluations,
