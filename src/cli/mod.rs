@@ -344,6 +344,8 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
     } else {
         stdout::write(&format!("{}\n{}", spec.name, sim.render()))?;
     }
-    let ok = cert.certified() && matches!(&sim.eq5, Ok(b) if b.holds);
+    // Growth that fails the run (above b(0), growing, or not decaying without a bound that
+    // holds) is a failure as a violated bound is.
+    let ok = cert.certified() && sim.bound_holds() && !sim.growth_fails();
     Ok(if ok { EXIT_OK } else { EXIT_FAIL })
 }

@@ -1,6 +1,7 @@
 //! Simulation and sweep results as JSON, human text and CSV (returned as values; the CLI
 //! writes them).
 
+use super::growth::{GrowthVerdict, Window};
 use super::run::{Eq5Verdict, Simulation};
 use super::sweep::{Amplification, Sweep, SweepRun};
 use serde::Deserialize;
@@ -39,6 +40,36 @@ fn num(x: f64) -> Value {
     }
 }
 
+/// `a` and `b` rounded to nearest with the fewest significant digits, 3 to 17, at which they
+/// print differently (rounding to nearest keeps their order), so a printed comparison reads
+/// as the numbers compare.
+fn apart(a: f64, b: f64) -> (String, String) {
+    let mut digits = 3;
+    loop {
+        let (x, y) = (near(a, digits), near(b, digits));
+        if x != y || digits >= 17 {
+            return (x, y);
+        }
+        digits += 1;
+    }
+}
+
+/// A part of a result as the JSON its serde form writes.
+fn to_value<T: serde::Serialize>(v: &T) -> Value {
+    serde_json::to_value(v).expect("internal: the growth check serialises")
+}
+
+/// A third of the horizon as text: `[26.7, 53.3)` (the middle, its end excluded) or
+/// `[53.3, 80]` (the last).
+fn span(w: &Window, closed: bool) -> String {
+    format!(
+        "[{}, {}{}",
+        near(w.from, 3),
+        near(w.to, 3),
+        if closed { "]" } else { ")" }
+    )
+}
+
 impl Simulation {
     /// The object of `simulate --json` (DESIGN.md contract plus evidence).
     pub fn to_json(&self) -> Value {
@@ -71,12 +102,120 @@ impl Simulation {
             "final_deviation_resolved": self.final_allowance.map(|a| resolved(self.final_deviation, a)),
             "max_deviation_resolution": self.max_allowance.map(num),
             "bound": bound,
+            "growth": self.growth_json(),
             "stayed_in_box": self.stayed_in_box,
             "steps": self.steps,
             "rejected_steps": self.rejected_steps,
             "rhs_evaluations": self.rhs_evaluations,
             "history_peak_bytes": self.history_peak_bytes,
         })
+    }
+
+    /// The object `growth` of `simulate --json`: the verdict, whether it flags the run and
+    /// whether the flag fails it, the two thirds of the horizon, b(0) and the first
+    /// exceedance of it ([`crate::sim::growth`]).
+    fn growth_json(&self) -> Value {
+        let g = &self.growth;
+        json!({
+            "verdict": g.verdict.as_str(),
+            "flagged": g.flagged(),
+            "fails": self.growth_fails(),
+            "middle": to_value(&g.middle),
+            "last": to_value(&g.last),
+            "initial_bound": g.initial_bound.map(num),
+            "first_exceedance": g.first_exceedance.as_ref().map(to_value),
+            "tolerance": { "relative": super::sweep::REL_TOL, "absolute": super::sweep::ABS_TOL },
+        })
+    }
+
+    /// The line of [`Simulation::render`] that states the growth verdict with its numbers.
+    fn growth_line(&self) -> String {
+        let g = &self.growth;
+        let (m, l) = (&g.middle, &g.last);
+        let (sm, sl) = (span(m, false), span(l, true));
+        let largest = match (m.allowance, l.allowance) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            _ => None,
+        };
+        let tol = format!(
+            "the relative tolerance {:e}, the absolute {:e}",
+            super::sweep::REL_TOL,
+            super::sweep::ABS_TOL
+        );
+        let allowance = |lead: &str| match largest {
+            Some(a) => format!("{lead}the integration allowance {}", up(a, 2)),
+            None => String::new(),
+        };
+        match g.verdict {
+            GrowthVerdict::AboveBound => {
+                let (e, b0) = match (&g.first_exceedance, g.initial_bound) {
+                    (Some(e), Some(b0)) => (e, b0),
+                    _ => return "GROWTH: a deviation exceeds the bound's initial value".into(),
+                };
+                let p = self.eq5.as_ref().map_or("p", |b| b.terms.norm.as_str());
+                let (dev, limit) = apart(e.deviation, crate::interval::add_up(b0, e.allowance));
+                format!(
+                    "GROWTH: the deviation exceeds the certified bound's initial value: at t = \
+                     {:.4} s max_i |x_i - x_i*|_{p} = {dev} > b(0) + integration allowance = \
+                     {limit} (b(0) = {}, allowance {}); the bound (5) only decays from b(0)",
+                    e.t,
+                    up(b0, 4),
+                    up(e.allowance, 2)
+                )
+            }
+            GrowthVerdict::Grows => {
+                let (x, y) = apart(l.sup, m.sup);
+                format!(
+                    "GROWTH: the deviation grows over the last third of the horizon: sup over \
+                     {sl} s = {x} > sup over {sm} s = {y}, beyond {tol}{}",
+                    allowance(" and ")
+                )
+            }
+            GrowthVerdict::NoDecay => {
+                let (x, y) = apart(l.sup, m.sup);
+                let why = if self.bound_holds() {
+                    "the bound (5) holds, so a persistent residual explains a bounded deviation \
+                     that does not decay (flagged, not a failure)"
+                } else {
+                    "the bound (5) does not hold or does not apply, so this is a failure"
+                };
+                format!(
+                    "GROWTH: the deviation does not decay over the last third of the horizon: \
+                     sup over {sl} s = {x} >= sup over {sm} s = {y}{}; {why}",
+                    allowance(", beyond ")
+                )
+            }
+            GrowthVerdict::Decays => {
+                let (x, y) = apart(l.sup, m.sup);
+                format!(
+                    "no growth: the deviation decays over the last third of the horizon: sup \
+                     over {sl} s = {x} < sup over {sm} s = {y}{}",
+                    allowance(", beyond ")
+                )
+            }
+            GrowthVerdict::Settled => format!(
+                "no growth: the deviation has settled: sup over {sm} s = {} and over {sl} s = \
+                 {}, both at most {:e}{}",
+                near(m.sup, 3),
+                near(l.sup, 3),
+                super::sweep::ABS_TOL,
+                largest.map_or(String::new(), |a| format!(
+                    " with their integration allowance (up to {}) added",
+                    up(a, 2)
+                ))
+            ),
+            GrowthVerdict::BelowResolution => {
+                let (x, y) = apart(l.sup, m.sup);
+                format!(
+                    "growth NOT RESOLVED: sup over {sl} s = {x} against sup over {sm} s = {y}: \
+                     they differ by less than their integration allowances ({} and {}), so the \
+                     run cannot tell whether the deviation decays (below the integrator's \
+                     resolution); not flagged",
+                    m.allowance.map_or("none".into(), |a| up(a, 2)),
+                    l.allowance.map_or("none".into(), |a| up(a, 2)),
+                )
+            }
+        }
     }
 
     /// A short human summary.
@@ -183,6 +322,7 @@ impl Simulation {
                 let _ = writeln!(s, "BOUND (5) NOT APPLICABLE: {why}");
             }
         }
+        let _ = writeln!(s, "{}", self.growth_line());
         s
     }
 
