@@ -44,6 +44,7 @@ mod numfmt_exact;
 mod report;
 mod report_figures;
 mod sim_allowance;
+mod sim_growth;
 mod sim_memory;
 mod sim_seed;
 mod slope_couplings;
