@@ -45,6 +45,7 @@ mod platoon;
 mod report;
 mod report_figures;
 mod sim_allowance;
+mod sim_growth;
 mod sim_memory;
 mod sim_seed;
 mod slope_couplings;
