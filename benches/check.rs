@@ -42,8 +42,8 @@ fn benches(c: &mut Criterion) {
             let shard = Shard { index: i, count: 8 };
             let sizes = shard.select(&all);
             let sizing = Some(Sizing::Circles);
-            let inst = check_instances(&spec, &net, &cert, (sizing, &sizes), &opts, &|| {})
-                .expect("runs");
+            let inst =
+                check_instances(&spec, &net, &cert, (sizing, &sizes), &opts, &|| {}).expect("runs");
             let header = Header {
                 command: "check".into(),
                 shard,

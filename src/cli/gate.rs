@@ -54,7 +54,7 @@ fn header(
 }
 
 fn sweep_code(s: &sim::Sweep) -> u8 {
-    if s.amplified || !s.bound_holds {
+    if s.amplified || !s.bound_holds || !s.growth_failed.is_empty() {
         EXIT_FAIL
     } else {
         EXIT_OK
@@ -77,6 +77,7 @@ pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
     bar.finish();
     if let Some(shard) = a.shard {
         let bound_holds = runs.iter().all(|r| r.bound_holds);
+        let growth_fails = runs.iter().any(|r| r.growth.fails(r.bound_holds));
         if a.json {
             let body =
                 json!({ "runs": runs.iter().map(sim::SweepRun::to_json).collect::<Vec<_>>() });
@@ -102,9 +103,16 @@ pub(super) fn run_sweep(a: SweepArgs) -> Result<u8> {
             if !bound_holds {
                 text += "BOUND (5) did not hold (or does not apply) in at least one simulation\n";
             }
+            if growth_fails {
+                text += "GROWTH fails at least one simulation\n";
+            }
             stdout::write(&text)?;
         }
-        return Ok(if bound_holds { EXIT_OK } else { EXIT_FAIL });
+        return Ok(if bound_holds && !growth_fails {
+            EXIT_OK
+        } else {
+            EXIT_FAIL
+        });
     }
     let result = sim::conclude(Some(sizing), runs);
     if a.json {

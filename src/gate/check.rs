@@ -1,5 +1,5 @@
 //! `check`: the CI gate across N. For each instance of the family (each size in its
-//! [`Sizing`]: circles, agents or side; or the spec's own network), four checks:
+//! [`Sizing`]: circles, agents or side; or the spec's own network), five checks:
 //!
 //! - `certificate`: C1-C3 per agent on the instance's explicit graph, at the uniform
 //!   certificate's transform (the reduced matrices of Lemma 1, [`explicit_check`]);
@@ -9,6 +9,8 @@
 //! - `amplification`: within the simulation, no agent farther from the disturbance along the
 //!   graph (and, for circles, no circle farther) has a larger maximum deviation than a nearer
 //!   one (the sweep's rules and tolerances, [`crate::sim::compare_groups`]);
+//! - `growth`: the simulated deviation does not keep growing ([`crate::sim::growth`]: it
+//!   fails as it fails `simulate`);
 //!
 //! and, for a family, one check of the whole range, `non-amplification` across every
 //! simulation (the sweep's conclusion). The report concludes from per-instance records, so
@@ -136,7 +138,7 @@ fn check_one(
         certificate_outcome(cert, explicit.as_ref(), net.agents()),
         uniform_outcome(cert, explicit.as_ref(), net),
     ];
-    let (bound, run, evidence_bound) = match simulate(spec, net, cert, opts, None) {
+    let (bound, run, evidence_bound, growth) = match simulate(spec, net, cert, opts, None) {
         Ok(sim) => {
             let ev = match &sim.eq5 {
                 Ok(b) => json!({
@@ -176,7 +178,8 @@ fn check_one(
                 ),
             };
             let run = Some(SweepRun::new(spec, net, &sim));
-            (outcome, run, ev)
+            let growth = growth_outcome(&sim, cert);
+            (outcome, run, ev, growth)
         }
         Err(e) => (
             Outcome::failed(
@@ -186,6 +189,11 @@ fn check_one(
             ),
             None,
             json!({ "error": e.to_string() }),
+            Outcome::failed(
+                Check::Growth,
+                FailureType::Simulation,
+                "no simulation to check (it failed)".into(),
+            ),
         ),
     };
     outcomes.push(bound);
@@ -197,6 +205,7 @@ fn check_one(
             "no simulation to check (it failed)".into(),
         ),
     });
+    outcomes.push(growth);
     Instance {
         sizing,
         size: k,
@@ -318,6 +327,17 @@ fn uniform_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, net: &Network)
                 ),
             )
         }
+    }
+}
+
+/// The growth check of a simulation ([`crate::sim::growth`]): it fails as `simulate` does;
+/// a flagged run that does not fail (no decay under a bound (5) that holds) passes, saying so.
+fn growth_outcome(sim: &crate::sim::Simulation, cert: &Certificate) -> Outcome {
+    let message = sim.growth.describe(sim.bound_holds(), cert.norm.as_str());
+    if sim.growth_fails() {
+        Outcome::failed(Check::Growth, FailureType::Growth, message)
+    } else {
+        Outcome::passed(Check::Growth, message)
     }
 }
 

@@ -16,8 +16,10 @@ pub enum Check {
     Uniform,
     /// The simulation keeps the bound (5).
     Bound,
-    /// No circle farther from the disturbance deviates more than a nearer one.
+    /// No agent (or circle) farther from the disturbance deviates more than a nearer one.
     Amplification,
+    /// The simulated deviation does not keep growing ([`crate::sim::growth`]).
+    Growth,
     /// The same across every simulation of the family.
     NonAmplification,
 }
@@ -30,6 +32,7 @@ impl Check {
             Check::Uniform => "uniform",
             Check::Bound => "bound",
             Check::Amplification => "amplification",
+            Check::Growth => "growth",
             Check::NonAmplification => "non-amplification",
         }
     }
@@ -68,6 +71,10 @@ pub enum FailureType {
     Simulation,
     #[serde(rename = "amplification")]
     Amplification,
+    /// The deviation grows, exceeds the bound's initial value, or does not decay without a
+    /// bound (5) that holds.
+    #[serde(rename = "growth")]
+    Growth,
 }
 
 impl FailureType {
@@ -83,6 +90,7 @@ impl FailureType {
             FailureType::NotCertified => "not certified",
             FailureType::Simulation => "simulation",
             FailureType::Amplification => "amplification",
+            FailureType::Growth => "growth",
         }
     }
 }
@@ -213,6 +221,7 @@ mod tests {
                 disturbed_circles: vec![1],
                 max_deviation_per_distance: vec![2.5, f64::INFINITY],
                 bound_holds: false,
+                growth: crate::sim::Growth::decayed(60.0, 0.1 + 0.2, 1e-300),
                 resolution: Some(0.1 + 0.7),
                 steps: 7,
                 rhs_evaluations: 42,
@@ -239,6 +248,7 @@ mod tests {
             Check::Uniform,
             Check::Bound,
             Check::Amplification,
+            Check::Growth,
             Check::NonAmplification,
         ];
         for c in checks {
@@ -254,6 +264,7 @@ mod tests {
             FailureType::NotCertified,
             FailureType::Simulation,
             FailureType::Amplification,
+            FailureType::Growth,
         ];
         for f in failures {
             assert_eq!(serde_json::to_value(f).unwrap(), json!(f.name()));

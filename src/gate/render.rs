@@ -45,20 +45,21 @@ impl CheckRun {
         };
         let _ = writeln!(
             s,
-            "  {:<26} {:<12} {:<8} {:<9} amplification",
-            "instance", "certificate", "uniform", "bound (5)"
+            "  {:<26} {:<12} {:<8} {:<9} {:<13} growth",
+            "instance", "certificate", "uniform", "bound (5)", "amplification"
         );
         for i in &self.instances {
             let m: Vec<&str> = i.outcomes.iter().map(mark).collect();
             let get = |k: usize| m.get(k).copied().unwrap_or("-");
             let _ = writeln!(
                 s,
-                "  {:<26} {:<12} {:<8} {:<9} {}",
+                "  {:<26} {:<12} {:<8} {:<9} {:<13} {}",
                 i.label(),
                 get(0),
                 get(1),
                 get(2),
-                get(3)
+                get(3),
+                get(4)
             );
         }
         if let Some((o, _)) = &self.family {

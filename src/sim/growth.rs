@@ -29,9 +29,15 @@
 //! | [`AboveBound`](GrowthVerdict::AboveBound) | some deviation - A > b(0) | yes | yes |
 //! | [`Grows`](GrowthVerdict::Grows) | s_L - a_L > (s_M + a_M)(1 + REL_TOL) + ABS_TOL, or a sup is not finite | yes | yes |
 //! | [`Settled`](GrowthVerdict::Settled) | s_M + a_M <= ABS_TOL and s_L + a_L <= ABS_TOL | no | no |
-//! | [`NoDecay`](GrowthVerdict::NoDecay) | s_L - a_L >= s_M + a_M | yes | unless (5) holds |
-//! | [`Decays`](GrowthVerdict::Decays) | s_L + a_L < s_M - a_M | no | no |
+//! | [`NoDecay`](GrowthVerdict::NoDecay) | s_L - a_L > DECAY (s_M + a_M) | yes | unless (5) holds |
+//! | [`Decays`](GrowthVerdict::Decays) | s_L + a_L <= DECAY (s_M - a_M) | no | no |
 //! | [`BelowResolution`](GrowthVerdict::BelowResolution) | otherwise | no | no |
+//!
+//! DECAY = 1/2: a run decays when its deviation at least halves from the middle third of the
+//! horizon to the last. A decay slower than that (a time constant above H / (3 ln 2), 38 s
+//! for the seed's 80 s) or none at all, a constant offset, a bounded oscillation, a slow
+//! creep, is "no decay": the run shows nothing settling. (A certified run's transient decays
+//! like e^{-lambda_hat t}, by e^{-lambda_hat H / 3} over a third: 5.6e-4 for the seed.)
 //!
 //! `Grows` and `NoDecay` are claims about the true deviation only when they hold beyond the
 //! allowances; `Decays` likewise. When the allowances cannot separate the two sups the run
@@ -42,7 +48,11 @@
 //! is a failure whatever the bound says.
 
 use super::sweep::{ABS_TOL, REL_TOL};
-use crate::interval::{add_up, mul_up, sub_down};
+
+/// A run decays when the sup of its deviation over the last third of the horizon is at most
+/// this fraction of the sup over the middle third (module docs).
+pub const DECAY: f64 = 0.5;
+use crate::interval::{add_up, mul_down, mul_up, sub_down};
 
 /// One third of the horizon and what the deviation did in it.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -147,6 +157,29 @@ pub struct Growth {
 }
 
 impl Growth {
+    /// A run that decayed from `middle` to `last` with no allowance and no bound (for tests of
+    /// what consumes growth records).
+    #[cfg(test)]
+    pub(crate) fn decayed(horizon: f64, middle: f64, last: f64) -> Growth {
+        let window = |from: f64, to: f64, sup: f64| Window {
+            from,
+            to,
+            sup,
+            allowance: None,
+        };
+        let (m, l) = (
+            window(horizon / 3.0, 2.0 * horizon / 3.0, middle),
+            window(2.0 * horizon / 3.0, horizon, last),
+        );
+        Growth {
+            verdict: classify(&m, &l, false),
+            middle: m,
+            last: l,
+            initial_bound: None,
+            first_exceedance: None,
+        }
+    }
+
     /// [`GrowthVerdict::flagged`] of the verdict.
     pub fn flagged(&self) -> bool {
         self.verdict.flagged()
@@ -173,8 +206,8 @@ fn allowance_of(w: &Window) -> f64 {
 /// - `AboveBound` when `above_bound`;
 /// - `Grows` when a sup is not finite, or s_L - a_L > (s_M + a_M)(1 + REL_TOL) + ABS_TOL;
 /// - `Settled` when s_M + a_M <= ABS_TOL and s_L + a_L <= ABS_TOL;
-/// - `NoDecay` when s_L - a_L >= s_M + a_M;
-/// - `Decays` when s_L + a_L < s_M - a_M;
+/// - `NoDecay` when s_L - a_L > DECAY (s_M + a_M);
+/// - `Decays` when s_L + a_L <= DECAY (s_M - a_M);
 /// - `BelowResolution` otherwise.
 ///
 /// Each side is rounded outward (the lower ends down, the upper ends and the tolerance up),
@@ -196,9 +229,9 @@ pub fn classify(middle: &Window, last: &Window, above_bound: bool) -> GrowthVerd
         GrowthVerdict::Grows
     } else if hi_m <= ABS_TOL && hi_l <= ABS_TOL {
         GrowthVerdict::Settled
-    } else if lo_l >= hi_m {
+    } else if lo_l > mul_up(hi_m, DECAY) {
         GrowthVerdict::NoDecay
-    } else if hi_l < lo_m {
+    } else if hi_l <= mul_down(lo_m, DECAY) {
         GrowthVerdict::Decays
     } else {
         GrowthVerdict::BelowResolution
@@ -334,11 +367,9 @@ mod tests {
         assert_eq!(v((1.0, 0.0), (2.0, 0.0)), GrowthVerdict::Grows);
         // 1e-2 + 1e-4 against at least 2e-2 - 1e-4.
         assert_eq!(v((1e-2, 1e-4), (2e-2, 1e-4)), GrowthVerdict::Grows);
-        // The same sups with allowances that cover the difference: not resolved.
-        assert_eq!(
-            v((1e-2, 6e-3), (2e-2, 6e-3)),
-            GrowthVerdict::BelowResolution
-        );
+        // The same sups with allowances that cover the difference: growth is not resolved,
+        // but the deviation certainly does not halve.
+        assert_eq!(v((1e-2, 6e-3), (2e-2, 6e-3)), GrowthVerdict::NoDecay);
     }
 
     #[test]
@@ -367,36 +398,42 @@ mod tests {
     }
 
     #[test]
-    fn a_flat_deviation_is_no_decay_down_to_equality_with_the_allowances() {
+    fn a_deviation_that_does_not_halve_is_no_decay() {
         assert_eq!(v((1.0, 0.0), (1.0, 0.0)), GrowthVerdict::NoDecay);
-        // s_L - a_L = s_M + a_M exactly (all sums exact in binary).
-        assert_eq!(v((1.0, 0.25), (1.5, 0.25)), GrowthVerdict::NoDecay);
-        // One ulp less: not resolved.
+        assert_eq!(v((1.0, 0.0), (0.6, 0.0)), GrowthVerdict::NoDecay);
+        // s_L - a_L = DECAY (s_M + a_M) exactly (0.625 = 1.25 / 2): not beyond it, and not a
+        // decay either.
         assert_eq!(
-            v((1.0, 0.25), (1.5f64.next_down(), 0.25)),
+            v((1.0, 0.25), (0.875, 0.25)),
             GrowthVerdict::BelowResolution
         );
+        assert_eq!(
+            v((1.0, 0.25), (0.875f64.next_up(), 0.25)),
+            GrowthVerdict::NoDecay
+        );
+        // Growth the allowances cannot resolve is still resolved as no decay.
+        assert_eq!(v((1e-6, 1e-7), (1.1e-6, 1e-7)), GrowthVerdict::NoDecay);
     }
 
     #[test]
-    fn a_decay_beyond_the_allowances_is_decays_at_equality_it_is_not_resolved() {
+    fn a_halving_beyond_the_allowances_is_decays() {
         assert_eq!(v((1.0, 0.0), (0.5, 0.0)), GrowthVerdict::Decays);
-        // s_L + a_L = s_M - a_M = 0.75: not below, not resolved.
+        // s_L + a_L = 0.75 against DECAY (s_M - a_M) = 0.375: not resolved.
         assert_eq!(v((1.0, 0.25), (0.5, 0.25)), GrowthVerdict::BelowResolution);
-        // 2^-53 less: 0.75 - 2^-53 is a double, below 0.75 (one ulp less, 0.5 - 2^-54, would
-        // round back up to 0.75 in s_L + a_L, and is not resolved).
+        // s_L + a_L = 0.375 = DECAY (s_M - a_M): a decay; one ulp more is not resolved.
+        assert_eq!(v((1.0, 0.25), (0.125, 0.25)), GrowthVerdict::Decays);
         assert_eq!(
-            v((1.0, 0.25), (0.5 - f64::EPSILON / 2.0, 0.25)),
-            GrowthVerdict::Decays
-        );
-        assert_eq!(
-            v((1.0, 0.25), (0.5f64.next_down(), 0.25)),
+            v((1.0, 0.25), (0.125f64.next_up(), 0.25)),
             GrowthVerdict::BelowResolution
         );
-        // Without an allowance any decrease is resolved.
+        // Without an allowance the halving decides alone.
         assert_eq!(
-            classify(&w(1.0, None), &w(1.0f64.next_down(), None), false),
+            classify(&w(1.0, None), &w(0.5, None), false),
             GrowthVerdict::Decays
+        );
+        assert_eq!(
+            classify(&w(1.0, None), &w(0.5f64.next_up(), None), false),
+            GrowthVerdict::NoDecay
         );
     }
 
@@ -415,14 +452,14 @@ mod tests {
 
     #[test]
     fn sups_within_each_others_allowance_are_below_resolution() {
-        // Decreasing, but by less than the allowances.
+        // Halving, but not beyond the allowances.
         assert_eq!(
-            v((1e-6, 1e-7), (0.9e-6, 1e-7)),
+            v((1e-6, 2e-7), (0.5e-6, 2e-7)),
             GrowthVerdict::BelowResolution
         );
         // Increasing, but by less than the allowances.
         assert_eq!(
-            v((1e-6, 1e-7), (1.1e-6, 1e-7)),
+            v((1e-6, 1e-6), (1.1e-6, 1e-6)),
             GrowthVerdict::BelowResolution
         );
         // A NaN allowance resolves nothing.

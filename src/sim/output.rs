@@ -130,7 +130,16 @@ impl Simulation {
 
     /// The line of [`Simulation::render`] that states the growth verdict with its numbers.
     fn growth_line(&self) -> String {
-        let g = &self.growth;
+        let p = self.eq5.as_ref().map_or("p", |b| b.terms.norm.as_str());
+        self.growth.describe(self.bound_holds(), p)
+    }
+}
+
+impl super::growth::Growth {
+    /// The verdict with its numbers, in one line (`simulate`'s text, `check`'s message):
+    /// `bound_holds` says whether the run kept the bound (5), `p` is the certificate's norm.
+    pub fn describe(&self, bound_holds: bool, p: &str) -> String {
+        let g = self;
         let (m, l) = (&g.middle, &g.last);
         let (sm, sl) = (span(m, false), span(l, true));
         let largest = match (m.allowance, l.allowance) {
@@ -152,7 +161,6 @@ impl Simulation {
                     (Some(e), Some(b0)) => (e, b0),
                     _ => return "GROWTH: a deviation exceeds the bound's initial value".into(),
                 };
-                let p = self.eq5.as_ref().map_or("p", |b| b.terms.norm.as_str());
                 let (dev, limit) = apart(e.deviation, crate::interval::add_up(b0, e.allowance));
                 format!(
                     "GROWTH: the deviation exceeds the certified bound's initial value: at t = \
@@ -173,7 +181,7 @@ impl Simulation {
             }
             GrowthVerdict::NoDecay => {
                 let (x, y) = apart(l.sup, m.sup);
-                let why = if self.bound_holds() {
+                let why = if bound_holds {
                     "the bound (5) holds, so a persistent residual explains a bounded deviation \
                      that does not decay (flagged, not a failure)"
                 } else {
@@ -181,7 +189,7 @@ impl Simulation {
                 };
                 format!(
                     "GROWTH: the deviation does not decay over the last third of the horizon: \
-                     sup over {sl} s = {x} >= sup over {sm} s = {y}{}; {why}",
+                     sup over {sl} s = {x}, more than half the sup over {sm} s = {y}{}; {why}",
                     allowance(", beyond ")
                 )
             }
@@ -189,7 +197,7 @@ impl Simulation {
                 let (x, y) = apart(l.sup, m.sup);
                 format!(
                     "no growth: the deviation decays over the last third of the horizon: sup \
-                     over {sl} s = {x} < sup over {sm} s = {y}{}",
+                     over {sl} s = {x}, at most half the sup over {sm} s = {y}{}",
                     allowance(", beyond ")
                 )
             }
@@ -208,16 +216,17 @@ impl Simulation {
                 let (x, y) = apart(l.sup, m.sup);
                 format!(
                     "growth NOT RESOLVED: sup over {sl} s = {x} against sup over {sm} s = {y}: \
-                     they differ by less than their integration allowances ({} and {}), so the \
-                     run cannot tell whether the deviation decays (below the integrator's \
-                     resolution); not flagged",
+                     their integration allowances ({} and {}) leave open whether the deviation \
+                     halves (below the integrator's resolution); not flagged",
                     m.allowance.map_or("none".into(), |a| up(a, 2)),
                     l.allowance.map_or("none".into(), |a| up(a, 2)),
                 )
             }
         }
     }
+}
 
+impl Simulation {
     /// A short human summary.
     pub fn render(&self) -> String {
         let mut s = String::new();
@@ -404,6 +413,10 @@ impl Sweep {
         );
         m.insert("bound_holds".into(), json!(self.bound_holds));
         m.insert(
+            "growth".into(),
+            json!({ "flagged": self.growth_flagged, "failed": self.growth_failed }),
+        );
+        m.insert(
             "tolerance".into(),
             json!({ "relative": super::sweep::REL_TOL, "absolute": super::sweep::ABS_TOL }),
         );
@@ -517,6 +530,35 @@ impl Sweep {
             let _ = writeln!(
                 s,
                 "BOUND (5) did not hold (or does not apply) in at least one simulation"
+            );
+        }
+        let name = self.sizing.map_or("size", |z| z.name());
+        // The certificate's norm is not in the runs' records: the exceedance of b(0) is
+        // written with a generic p.
+        for r in self.runs.iter().filter(|r| r.growth.flagged()) {
+            let _ = writeln!(
+                s,
+                "{name} {}: {}",
+                r.size,
+                r.growth.describe(r.bound_holds, "p")
+            );
+        }
+        if !self.growth_flagged.is_empty() {
+            let _ = writeln!(
+                s,
+                "GROWTH flagged in {} of {} simulations ({} {}), failing {}",
+                self.growth_flagged.len(),
+                self.runs.len(),
+                name,
+                self.growth_flagged
+                    .iter()
+                    .map(|k| k.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                match self.growth_failed.len() {
+                    0 => "none".to_string(),
+                    n => format!("{n}"),
+                }
             );
         }
         s

@@ -302,6 +302,8 @@ struct Recorder<'a> {
     full: Vec<f64>,
     dev: Vec<f64>,
     sample_max: Vec<(f64, usize)>,
+    /// |dev_i|_2 at the current step's samples 0..=SAMPLES, agent by agent.
+    step_samples: Vec<f64>,
     /// |dev_i|_2 at the end of the previous step.
     prev: Vec<f64>,
 }
@@ -480,6 +482,18 @@ impl Recorder<'_> {
     }
 }
 
+/// How far the vertex of the parabola through three equally spaced values rises above the
+/// largest of them (0 when it opens upwards or its vertex is not above them).
+fn parabola_gain(y0: f64, y1: f64, y2: f64) -> f64 {
+    let curvature = y0 - 2.0 * y1 + y2;
+    // Not opening downwards, or NaN.
+    if curvature.is_nan() || curvature >= 0.0 {
+        return 0.0;
+    }
+    let vertex = y1 - (y2 - y0) * (y2 - y0) / (8.0 * curvature);
+    (vertex - y0.max(y1).max(y2)).max(0.0)
+}
+
 impl Recorder<'_> {
     /// Between samples: the agent largest in this step may peak between two samples; its
     /// peak is located on the continuous extension and judged at its own time, with its
@@ -547,6 +561,9 @@ impl Observer for Recorder<'_> {
         for (m, &v) in self.sample_max.iter_mut().zip(&self.prev) {
             *m = (v, 0);
         }
+        for (i, &v) in self.prev.iter().enumerate() {
+            self.step_samples[i * (SAMPLES + 1)] = v;
+        }
         let mut full = std::mem::take(&mut self.full);
         for j in 1..=SAMPLES {
             let s = if j == SAMPLES {
@@ -564,6 +581,7 @@ impl Observer for Recorder<'_> {
                 if *v > self.sample_max[i].0 {
                     self.sample_max[i] = (*v, j);
                 }
+                self.step_samples[i * (SAMPLES + 1) + j] = *v;
             }
             if j == SAMPLES {
                 self.final_dev = d.iter().fold(0.0, |m: f64, v| m.max(*v));
@@ -574,7 +592,14 @@ impl Observer for Recorder<'_> {
         for i in 0..agents {
             let (v, j) = self.sample_max[i];
             let mut best = v;
-            if v >= self.max_dev[i] * (1.0 - 1e-9) {
+            // The peak near the largest sample can exceed it by up to what a parabola through
+            // it and its neighbours adds (samples h/4 apart, a peak up to h/8 from the
+            // nearest); twice that, so that a peak rising above the running maximum between
+            // samples that stay below it is still located.
+            let row = &self.step_samples[i * (SAMPLES + 1)..(i + 1) * (SAMPLES + 1)];
+            let centre = j.clamp(1, SAMPLES - 1);
+            let gain = parabola_gain(row[centre - 1], row[centre], row[centre + 1]);
+            if v + 2.0 * gain >= self.max_dev[i] * (1.0 - 1e-9) {
                 if j < SAMPLES {
                     // A maximum inside the step: locate it on the continuous extension.
                     let a = t0 + h * j.saturating_sub(1) as f64 / SAMPLES as f64;
@@ -724,6 +749,7 @@ pub fn simulate(
         full: vec![0.0; crate::sim::DdeSystem::dim(&model)],
         dev: vec![0.0; n],
         sample_max: vec![(0.0, 0); agents],
+        step_samples: vec![0.0; agents * (SAMPLES + 1)],
         prev: vec![0.0; agents],
     };
     let settings = DdeSettings {

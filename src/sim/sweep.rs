@@ -22,6 +22,7 @@
 //!
 //! A sweep is amplified when either rule finds amplification.
 
+use super::growth::Growth;
 use super::run::{simulate, RunError, SimOptions, Simulation};
 use crate::certify::Certificate;
 use crate::network::{Family, Network, NetworkError, Sizing};
@@ -53,6 +54,8 @@ pub struct SweepRun {
     #[serde(with = "crate::json::unbounded_vec")]
     pub max_deviation_per_distance: Vec<f64>,
     pub bound_holds: bool,
+    /// Whether the deviation keeps growing ([`crate::sim::growth`]).
+    pub growth: Growth,
     /// The simulation's integration allowance on its maximum deviations (`None` when none is
     /// claimed: an uncertified spec).
     #[serde(with = "crate::json::finite_option")]
@@ -87,7 +90,8 @@ impl SweepRun {
             max_deviation_per_circle: per_circle,
             disturbed_circles: disturbed,
             max_deviation_per_distance: per_distance,
-            bound_holds: matches!(&sim.eq5, Ok(b) if b.holds),
+            bound_holds: sim.bound_holds(),
+            growth: sim.growth.clone(),
             resolution: sim.max_allowance,
             steps: sim.steps,
             rhs_evaluations: sim.rhs_evaluations,
@@ -161,6 +165,9 @@ pub struct Sweep {
     pub runs: Vec<SweepRun>,
     /// Whether every simulation kept the bound (5) (false also when it does not apply).
     pub bound_holds: bool,
+    /// The sizes whose simulation the growth check flags, and those it fails (a subset).
+    pub growth_flagged: Vec<usize>,
+    pub growth_failed: Vec<usize>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -342,10 +349,14 @@ pub fn compare_groups(
     order.sort_by_key(|&g| (distance[g], name(g)));
     // The worst excess so far: (excess, nearer name, farther name).
     type Worst = Option<(f64, usize, usize)>;
+    // The smallest limit so far and its group's name.
+    type Least = Option<(f64, usize)>;
     let keep = |w: &mut Worst, excess: f64, near: usize, far: usize| {
         let better = match *w {
             None => true,
-            Some((e, n, f)) => excess > e || (excess == e && (near, far) < (n, f)),
+            Some((e, n, f)) => {
+                excess.total_cmp(&e).then_with(|| (n, f).cmp(&(near, far))).is_gt()
+            }
         };
         if excess > 0.0 && better {
             *w = Some((excess, near, far));
@@ -353,12 +364,12 @@ pub fn compare_groups(
     };
     // The smallest limits over the groups strictly nearer: (limit, name) for the resolved
     // comparison (M + a) and the unresolved one (M - a).
-    let smaller = |best: &mut Option<(f64, usize)>, v: f64, g: usize| {
-        if best.is_none_or(|(b, n)| v < b || (v == b && g < n)) {
+    let smaller = |best: &mut Least, v: f64, g: usize| {
+        if best.is_none_or(|(b, n)| v.total_cmp(&b).then_with(|| g.cmp(&n)).is_lt()) {
             *best = Some((v, g));
         }
     };
-    let (mut high, mut low): (Option<(f64, usize)>, Option<(f64, usize)>) = (None, None);
+    let (mut high, mut low): (Least, Least) = (None, None);
     let (mut resolved, mut unresolved): (Worst, Worst) = (None, None);
     let mut i = 0;
     while i < order.len() {
@@ -442,6 +453,16 @@ pub fn conclude(sizing: Option<Sizing>, runs: Vec<SweepRun>) -> Sweep {
         distance_verdict,
         amplified,
         bound_holds: runs.iter().all(|r| r.bound_holds),
+        growth_flagged: runs
+            .iter()
+            .filter(|r| r.growth.flagged())
+            .map(|r| r.size)
+            .collect(),
+        growth_failed: runs
+            .iter()
+            .filter(|r| r.growth.fails(r.bound_holds))
+            .map(|r| r.size)
+            .collect(),
         runs,
     }
 }
@@ -458,6 +479,7 @@ mod tests {
             disturbed_circles: vec![1],
             max_deviation_per_distance: per.to_vec(),
             bound_holds: true,
+            growth: crate::sim::Growth::decayed(80.0, 1e-3, 1e-6),
             resolution: Some(resolution),
             steps: 1,
             rhs_evaluations: 1,
@@ -549,10 +571,8 @@ mod tests {
             let res: Vec<f64> = (0..g).map(|_| [0.0, 1e-3][(next() % 2) as usize]).collect();
             let dist: Vec<usize> = (0..g).map(|_| (next() % 4) as usize).collect();
             let limit = |m: f64| m * (1.0 + REL_TOL) + ABS_TOL;
-            let (mut resolved, mut unresolved): (
-                Option<(f64, usize, usize)>,
-                Option<(f64, usize, usize)>,
-            ) = (None, None);
+            type Pair = Option<(f64, usize, usize)>;
+            let (mut resolved, mut unresolved): (Pair, Pair) = (None, None);
             for near in 0..g {
                 for far in 0..g {
                     if dist[far] > dist[near] {

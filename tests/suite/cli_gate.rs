@@ -103,7 +103,7 @@ fn check_of_the_seed_over_ten_circles_passes_with_valid_junit() {
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     assert!(
         r.stdout
-            .contains("CHECK PASSED: 41 checks, 0 failed, 0 skipped"),
+            .contains("CHECK PASSED: 51 checks, 0 failed, 0 skipped"),
         "{}",
         r.stdout
     );
@@ -112,7 +112,10 @@ fn check_of_the_seed_over_ten_circles_passes_with_valid_junit() {
     for (k, (name, cases)) in suites[..10].iter().enumerate() {
         assert!(name.contains(&format!("{} circle", k + 1)), "{name}");
         let names: Vec<&str> = cases.iter().map(|c| c.0.as_str()).collect();
-        assert_eq!(names, ["certificate", "uniform", "bound", "amplification"]);
+        assert_eq!(
+            names,
+            ["certificate", "uniform", "bound", "amplification", "growth"]
+        );
         assert!(cases.iter().all(|c| c.1.is_empty()), "{name}: {cases:?}");
     }
     assert_eq!(
@@ -487,7 +490,18 @@ fn check_of_a_ring_without_a_range_checks_its_own_size_along_the_graph() {
             v["failures"].as_u64(),
             v["skipped"].as_u64()
         ),
-        (Some(5), Some(0), Some(0))
+        (Some(6), Some(0), Some(0))
+    );
+    // The growth check: the ring's deviation decays over the horizon.
+    let growth = &v["instances"][0]["checks"][4];
+    assert_eq!(growth["check"], "growth");
+    assert_eq!(growth["status"], "passed");
+    assert!(
+        growth["message"]
+            .as_str()
+            .unwrap()
+            .starts_with("no growth: the deviation decays"),
+        "{growth}"
     );
 }
 

@@ -507,15 +507,13 @@ fn amplifying_string_is_not_certified_because_c3_fails() {
 /// The amplifying string's maxima against the reference (h = tau/66, error below 1e-7
 /// relative), to 1e-5 relative on the first ten vehicles, as for the certified platoon (the
 /// oscillation stays in tanh's range where the runs agree to 2e-8 once the simulator locates
-/// every peak). Ignored: the simulator misses peaks here. Its recorder (src/sim/run.rs,
-/// `Recorder::step`) locates a peak between samples only when the step's largest sample
-/// reaches the running maximum; this oscillation's peaks (period 0.65 s) grow by about 1.5e-4
-/// per period near the horizon, less than the 1e-3 a sample h/8 away from a peak loses, so a
-/// higher peak whose samples stay below the previous located one is never located:
-/// vehicles 2 and 6 come out 1.9e-4 and 2.2e-4 low. Refining every sampled local maximum
-/// makes all ten agree to 2e-8.
+/// every peak). This test found that the recorder (src/sim/run.rs, `Recorder::step`) located
+/// a peak between samples only when the step's largest sample reached the running maximum:
+/// this oscillation's peaks (period 0.65 s) grow by about 1.5e-4 per period near the horizon,
+/// less than the 1e-3 a sample h/8 from a peak loses, so vehicles 2 and 6 came out 1.9e-4 and
+/// 2.2e-4 low. The recorder now searches whenever the parabola through the largest sample and
+/// its neighbours could reach the running maximum.
 #[test]
-#[ignore = "simulate misses growing peaks between its samples (src/sim/run.rs, Recorder::step)"]
 fn amplifying_string_maxima_match_the_reference() {
     let p = amplifying();
     let r = reference_within(&p, 66, 1e-7, 10);
@@ -592,7 +590,10 @@ fn platoon_sweep_decreases_along_the_string_and_matches_the_reference() {
     }
     // The human text says so, with the family's words.
     let (text, _) = cli::run(&["sweep", PLATOON, "--agents", "2..=24"], 0);
-    assert!(text.contains("agents 2..=24: largest deviation at each graph distance"), "{text}");
+    assert!(
+        text.contains("agents 2..=24: largest deviation at each graph distance"),
+        "{text}"
+    );
     assert!(text.contains("NOT AMPLIFIED ALONG THE GRAPH"), "{text}");
 }
 
@@ -605,13 +606,15 @@ fn platoon_check_passes_with_junit_and_merges_from_shards() {
     let xml = dir.path().join("check.xml");
     let xml_s = xml.to_str().unwrap();
     let (whole, _) = cli::run(
-        &["check", PLATOON, "--agents", "2..=9", "--junit", xml_s, "--json"],
+        &[
+            "check", PLATOON, "--agents", "2..=9", "--junit", xml_s, "--json",
+        ],
         0,
     );
     let v: serde_json::Value = serde_json::from_str(&whole).expect("one JSON object");
     assert_eq!(v["passed"], true);
     assert_eq!(v["agents"], serde_json::json!([2, 3, 4, 5, 6, 7, 8, 9]));
-    assert_eq!(v["tests"], 8 * 4 + 1);
+    assert_eq!(v["tests"], 8 * 5 + 1);
     let junit = std::fs::read_to_string(&xml).unwrap();
     let doc = roxmltree::Document::parse(&junit).expect("well-formed JUnit");
     let suites: Vec<&str> = doc
@@ -620,7 +623,10 @@ fn platoon_check_passes_with_junit_and_merges_from_shards() {
         .filter_map(|n| n.attribute("name"))
         .collect();
     assert_eq!(suites.len(), 9, "{suites:?}");
-    assert!(suites.iter().any(|s| s.ends_with(": 9 agents")), "{suites:?}");
+    assert!(
+        suites.iter().any(|s| s.ends_with(": 9 agents")),
+        "{suites:?}"
+    );
     assert!(
         doc.descendants().all(|n| !n.has_tag_name("failure")),
         "{junit}"
@@ -630,7 +636,9 @@ fn platoon_check_passes_with_junit_and_merges_from_shards() {
     for i in [3, 1, 2] {
         let shard = format!("{i}/3");
         let (part, _) = cli::run(
-            &["check", PLATOON, "--agents", "2..=9", "--shard", &shard, "--json"],
+            &[
+                "check", PLATOON, "--agents", "2..=9", "--shard", &shard, "--json",
+            ],
             0,
         );
         let p = dir.path().join(format!("part-{i}.json"));
@@ -641,9 +649,17 @@ fn platoon_check_passes_with_junit_and_merges_from_shards() {
     let merged_xml = dir.path().join("merged.xml");
     let mut args = vec!["merge"];
     args.extend(parts.iter().map(|p| p.to_str().unwrap()));
-    args.extend(["--out", out.to_str().unwrap(), "--junit", merged_xml.to_str().unwrap()]);
+    args.extend([
+        "--out",
+        out.to_str().unwrap(),
+        "--junit",
+        merged_xml.to_str().unwrap(),
+    ]);
     cli::run(&args, 0);
-    assert!(std::fs::read_to_string(&out).unwrap() == whole, "merged JSON differs");
+    assert!(
+        std::fs::read_to_string(&out).unwrap() == whole,
+        "merged JSON differs"
+    );
     assert!(
         std::fs::read_to_string(&merged_xml).unwrap() == junit,
         "merged JUnit differs"
@@ -678,9 +694,16 @@ fn amplifying_string_fails_check_naming_the_distance_and_the_numbers() {
     // those at the nearer distance N (M_N, allowance 0.0e0), ..."
     let after = |key: &str| -> usize {
         let rest = &message[message.find(key).unwrap_or_else(|| panic!("{message}")) + key.len()..];
-        rest.split(|c: char| !c.is_ascii_digit()).next().unwrap().parse().unwrap()
+        rest.split(|c: char| !c.is_ascii_digit())
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
     };
-    let (far, near) = (after("the agents at distance "), after("the nearer distance "));
+    let (far, near) = (
+        after("the agents at distance "),
+        after("the nearer distance "),
+    );
     assert!(far > near, "{message}");
     let per = numbers(&v["family"]["per_distance_max"]);
     assert!(

@@ -487,3 +487,61 @@ fn simulate_json_carries_the_growth_object() {
     let shown_m = printed_after(lines[0], "sup over [10, 20) s = ");
     assert!((shown_l / s_l - 1.0).abs() < 5e-3 && (shown_m / s_m - 1.0).abs() < 5e-3);
 }
+
+/// `check` and `sweep` flag growth as `simulate` does: the residual ramp above grows under a
+/// bound (5) that holds, so every instance fails its `growth` check (type `growth`, the
+/// numbers in the message), the other checks pass, and `sweep` exits 1 naming the sizes; the
+/// levelling residual is flagged in the message but passes.
+#[test]
+fn check_and_sweep_fail_a_growing_run_and_pass_a_flagged_bounded_one() {
+    let (_dir, spec) = no_layer_spec();
+    let ramp = r#"disturbance.0.residual=["0.001*t", "0.0"]"#;
+    let (out, _) = crate::util::cli::run(
+        &["check", &spec, "--agents", "3..=4", "--set", ramp, "--json"],
+        1,
+    );
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for inst in v["instances"].as_array().unwrap() {
+        let checks = inst["checks"].as_array().unwrap();
+        let growth = &checks[4];
+        assert_eq!(growth["check"], "growth");
+        assert_eq!(growth["status"], "failed", "{growth}");
+        assert_eq!(growth["type"], "growth");
+        let message = growth["message"].as_str().unwrap();
+        assert!(
+            message.starts_with("GROWTH: the deviation grows over the last third"),
+            "{message}"
+        );
+        let g = &inst["run"]["growth"];
+        let (s_l, _) = window(g, "last");
+        assert!(message.contains("sup over [40, 60] s"), "{message} {s_l}");
+        for c in &checks[..4] {
+            assert_eq!(c["status"], "passed", "{c}");
+        }
+    }
+    assert_eq!(v["failures"], 2);
+    let (text, _) = crate::util::cli::run(&["sweep", &spec, "--agents", "3..=4", "--set", ramp], 1);
+    assert!(
+        text.contains("GROWTH flagged in 2 of 2 simulations (agents 3, 4), failing 2"),
+        "{text}"
+    );
+    let level = r#"disturbance.0.residual=["0.05*(1 - exp(-0.2*t))", "0.0"]"#;
+    let (out, _) = crate::util::cli::run(
+        &["check", &spec, "--agents", "20", "--set", level, "--json"],
+        0,
+    );
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let growth = &v["instances"][0]["checks"][4];
+    assert_eq!(growth["status"], "passed", "{growth}");
+    assert!(
+        growth["message"]
+            .as_str()
+            .unwrap()
+            .contains("does not decay over the last third")
+            && growth["message"]
+                .as_str()
+                .unwrap()
+                .contains("flagged, not a failure"),
+        "{growth}"
+    );
+}
