@@ -136,7 +136,7 @@ pub(super) fn decide(e: &Evidence<'_>) -> Verdict {
                 agent: None,
                 class: None,
                 amount: at_least,
-                message: format!("C1 fails: psi(0) != 0 (|psi(0)| >= {}), so the desired formation is not an equilibrium of the couplings", numfmt::lower(at_least)),
+                message: format!("C1 fails: psi(0) != 0 (|psi(0)| >= {}), so the desired positions are not an equilibrium of the couplings", numfmt::lower(at_least)),
             },
         }
     } else if !positive(ev.sigma_bar()) && !e.c2_fixable {

@@ -230,7 +230,7 @@ fn certificate_outcome(cert: &Certificate, e: Option<&ExplicitCheck>, agents: us
         return fail(
             FailureType::C1,
             format!(
-                "C1 fails: psi(0) != 0 (|psi(0)| >= {}), the formation is not an equilibrium",
+                "C1 fails: psi(0) != 0 (|psi(0)| >= {}), the desired positions are not an equilibrium",
                 numfmt::lower(cert.c1.value)
             ),
         );

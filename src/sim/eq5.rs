@@ -73,7 +73,7 @@ pub enum NotApplicable {
 impl std::fmt::Display for NotApplicable {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            NotApplicable::NotCertified => write!(f, "the formation is not certified, so (5) does not apply"),
+            NotApplicable::NotCertified => write!(f, "C1-C3 are not certified, so (5) does not apply"),
             NotApplicable::PolynomialDegree { agent, degree, layers } => write!(
                 f,
                 "the disturbance on agent {agent} is polynomial of degree {degree}, but {layers} layers reject degrees < {layers} only"
