@@ -354,9 +354,10 @@ pub fn compare_groups(
     let keep = |w: &mut Worst, excess: f64, near: usize, far: usize| {
         let better = match *w {
             None => true,
-            Some((e, n, f)) => {
-                excess.total_cmp(&e).then_with(|| (n, f).cmp(&(near, far))).is_gt()
-            }
+            Some((e, n, f)) => excess
+                .total_cmp(&e)
+                .then_with(|| (n, f).cmp(&(near, far)))
+                .is_gt(),
         };
         if excess > 0.0 && better {
             *w = Some((excess, near, far));

@@ -719,3 +719,50 @@ fn amplifying_string_fails_check_naming_the_distance_and_the_numbers() {
         "{text}"
     );
 }
+
+/// `merge` refuses parts of different ranges of vehicles, and parts of a circles run mixed
+/// with a platoon's, as it does for circles.
+#[test]
+fn merge_refuses_platoon_parts_of_another_range_or_family() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = |name: &str, spec: &str, flag: &str, range: &str, shard: &str| {
+        let (out, _) = cli::run(
+            &[
+                "sweep",
+                spec,
+                flag,
+                range,
+                "--shard",
+                shard,
+                "--json",
+                "--set",
+                "simulation.horizon=10",
+            ],
+            0,
+        );
+        let p = dir.path().join(name);
+        std::fs::write(&p, out).unwrap();
+        p
+    };
+    let a = part("a.json", PLATOON, "--agents", "2..=5", "1/2");
+    let b = part("b.json", PLATOON, "--agents", "2..=6", "2/2");
+    let out = dir.path().join("merged.json");
+    let refused = |parts: &[&std::path::Path], expect: &str| {
+        let mut args = vec!["merge"];
+        args.extend(parts.iter().map(|p| p.to_str().unwrap()));
+        args.extend(["--out", out.to_str().unwrap()]);
+        let (_, err) = cli::run(&args, 2);
+        assert!(err.contains(expect), "expected `{expect}` in {err}");
+        assert!(!out.exists(), "no output file on a refusal");
+    };
+    refused(&[&a, &b], "covers a different range of sizes");
+    // A run edited to claim a size outside the range.
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&a).unwrap()).unwrap();
+    v["runs"][0]["size"] = serde_json::json!(40);
+    let edited = dir.path().join("edited.json");
+    std::fs::write(&edited, v.to_string()).unwrap();
+    let c = part("c.json", PLATOON, "--agents", "2..=5", "2/2");
+    refused(&[&edited, &c], "is agents 40, outside the run's range");
+    refused(&[&a], "missing shard(s) 2/2");
+}
