@@ -336,6 +336,8 @@ fn growth_outcome(sim: &crate::sim::Simulation, cert: &Certificate) -> Outcome {
     let message = sim.growth.describe(sim.bound_holds(), cert.norm.as_str());
     if sim.growth_fails() {
         Outcome::failed(Check::Growth, FailureType::Growth, message)
+    } else if sim.growth.flagged() {
+        Outcome::flagged(Check::Growth, message)
     } else {
         Outcome::passed(Check::Growth, message)
     }

@@ -105,6 +105,10 @@ pub struct Outcome {
     pub failure: Option<FailureType>,
     /// The numbers, in words.
     pub message: String,
+    /// A check that passes but says something a reader should see (the growth check of a
+    /// run whose deviation does not decay under a bound (5) that holds).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub flagged: bool,
 }
 
 impl Outcome {
@@ -114,6 +118,7 @@ impl Outcome {
             status: Status::Passed,
             failure: None,
             message,
+            flagged: false,
         }
     }
 
@@ -123,6 +128,7 @@ impl Outcome {
             status: Status::Failed,
             failure: Some(failure),
             message,
+            flagged: false,
         }
     }
 
@@ -133,6 +139,15 @@ impl Outcome {
             status: Status::Skipped,
             failure: None,
             message,
+            flagged: false,
+        }
+    }
+
+    /// A check that passes, flagged for the reader.
+    pub(super) fn flagged(check: Check, message: String) -> Outcome {
+        Outcome {
+            flagged: true,
+            ..Outcome::passed(check, message)
         }
     }
 }

@@ -39,6 +39,7 @@ impl CheckRun {
             let _ = writeln!(s, "  certificate: NOT CERTIFIED: {why}");
         }
         let mark = |o: &Outcome| match o.status {
+            Status::Passed if o.flagged => "flag",
             Status::Passed => "pass",
             Status::Failed => "FAIL",
             Status::Skipped => "skip",
@@ -69,6 +70,17 @@ impl CheckRun {
                 self.scope(),
                 mark(o)
             );
+        }
+        for i in &self.instances {
+            for o in i.outcomes.iter().filter(|o| o.flagged) {
+                let _ = writeln!(
+                    s,
+                    "FLAGGED {}: {}: {}",
+                    i.label(),
+                    o.check.name(),
+                    o.message
+                );
+            }
         }
         for i in &self.instances {
             for o in i.outcomes.iter().filter(|o| o.status == Status::Failed) {

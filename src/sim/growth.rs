@@ -27,7 +27,7 @@
 //! | verdict | when | flagged | a failure |
 //! |---|---|---|---|
 //! | [`AboveBound`](GrowthVerdict::AboveBound) | some deviation - A > b(0) | yes | yes |
-//! | [`Grows`](GrowthVerdict::Grows) | s_L - a_L > (s_M + a_M)(1 + REL_TOL) + ABS_TOL, or a sup is not finite | yes | yes |
+//! | [`Grows`](GrowthVerdict::Grows) | s_L - a_L > (s_M + a_M)(1 + REL_TOL) + ABS_TOL, or a sup is not finite | yes | unless (5) holds |
 //! | [`Settled`](GrowthVerdict::Settled) | s_M + a_M <= ABS_TOL and s_L + a_L <= ABS_TOL | no | no |
 //! | [`NoDecay`](GrowthVerdict::NoDecay) | s_L - a_L > DECAY (s_M + a_M) | yes | unless (5) holds |
 //! | [`Decays`](GrowthVerdict::Decays) | s_L + a_L <= DECAY (s_M - a_M) | no | no |
@@ -41,11 +41,12 @@
 //!
 //! `Grows` and `NoDecay` are claims about the true deviation only when they hold beyond the
 //! allowances; `Decays` likewise. When the allowances cannot separate the two sups the run
-//! says so (`BelowResolution`) and claims neither. A deviation that does not decay but stays
-//! under a bound (5) that holds is what a persistent residual w_i leaves (the term gamma W),
-//! so `NoDecay` is a failure only when (5) does not hold or does not apply
-//! ([`GrowthVerdict::fails`]); a deviation above b(0) or one that grows beyond the tolerances
-//! is a failure whatever the bound says.
+//! says so (`BelowResolution`) and claims neither. A deviation that does not decay, or still
+//! grows, under a bound (5) that holds stays within what is certified: the bound only decays
+//! from b(0), and a persistent residual w_i leaves a deviation that does not decay (the term
+//! gamma W), a short horizon a transient still rising. So `Grows` and `NoDecay` fail a run
+//! only when (5) does not hold or does not apply ([`GrowthVerdict::fails`]); under a bound
+//! that holds they flag it. A deviation above b(0) fails whatever the bound says.
 
 use super::sweep::{ABS_TOL, REL_TOL};
 
@@ -127,13 +128,14 @@ impl GrowthVerdict {
     }
 
     /// Whether the flag is a failure of the run, given whether the bound (5) holds along it
-    /// (`false` when it does not apply): `AboveBound` and `Grows` always, `NoDecay` unless the
-    /// bound holds (then a persistent residual explains a bounded deviation that does not
-    /// decay), the others never.
+    /// (`false` when it does not apply): `AboveBound` always, `Grows` and `NoDecay` unless
+    /// the bound holds (then the certified bound, which only decays from b(0), contains the
+    /// deviation: a transient still rising when the horizon ends, or a persistent residual;
+    /// the flag stays), the others never.
     pub fn fails(self, bound_holds: bool) -> bool {
         match self {
-            GrowthVerdict::AboveBound | GrowthVerdict::Grows => true,
-            GrowthVerdict::NoDecay => !bound_holds,
+            GrowthVerdict::AboveBound => true,
+            GrowthVerdict::Grows | GrowthVerdict::NoDecay => !bound_holds,
             GrowthVerdict::Decays | GrowthVerdict::Settled | GrowthVerdict::BelowResolution => {
                 false
             }
@@ -481,7 +483,7 @@ mod tests {
         use GrowthVerdict::*;
         for (verdict, flagged, fails_holding, fails_otherwise) in [
             (AboveBound, true, true, true),
-            (Grows, true, true, true),
+            (Grows, true, false, true),
             (NoDecay, true, false, true),
             (Decays, false, false, false),
             (Settled, false, false, false),

@@ -173,9 +173,16 @@ impl super::growth::Growth {
             }
             GrowthVerdict::Grows => {
                 let (x, y) = apart(l.sup, m.sup);
+                let why = if bound_holds {
+                    "the bound (5) holds, so the deviation stays within the certified bound: a \
+                     transient still rising when the horizon ends, or a residual that grows \
+                     (flagged, not a failure; a longer horizon shows which)"
+                } else {
+                    "the bound (5) does not hold or does not apply, so this is a failure"
+                };
                 format!(
                     "GROWTH: the deviation grows over the last third of the horizon: sup over \
-                     {sl} s = {x} > sup over {sm} s = {y}, beyond {tol}{}",
+                     {sl} s = {x} > sup over {sm} s = {y}, beyond {tol}{}; {why}",
                     allowance(" and ")
                 )
             }

@@ -282,11 +282,11 @@ fn no_layer_spec() -> (tempfile::TempDir, String) {
 }
 
 /// A residual ramp w = 0.001 t: the bound (5) holds (its gamma W takes W = sup |w| = 0.06 over
-/// the horizon), so `simulate` exited 0 before the growth check; the deviation grows at
-/// (M_0^-1)_00 0.001 m/s (the lag of the first-order response shifts both windows alike; tanh
-/// at arguments below 0.04 is linear to 1e-5), which fails the run.
+/// the horizon); the deviation grows at (M_0^-1)_00 0.001 m/s (the lag of the first-order
+/// response shifts both windows alike; tanh at arguments below 0.04 is linear to 1e-5). The
+/// run is flagged, not failed: the certified bound that holds contains it.
 #[test]
-fn a_deviation_that_grows_under_a_bound_that_holds_fails_simulate() {
+fn a_deviation_that_grows_under_a_bound_that_holds_is_flagged_not_failed() {
     let (_dir, spec) = no_layer_spec();
     let (code, v, text) = simulate_both(
         &spec,
@@ -297,13 +297,29 @@ fn a_deviation_that_grows_under_a_bound_that_holds_fails_simulate() {
     assert_eq!(g["verdict"], "grows", "{g}");
     assert_eq!(
         (g["flagged"].clone(), g["fails"].clone()),
-        (true.into(), true.into())
+        (true.into(), false.into())
     );
-    assert_eq!(code, 1, "growth fails the run even though the bound holds");
+    assert_eq!(code, 0, "the bound holds: growth is flagged, not a failure");
     let (s_m, _) = window(g, "middle");
     let (s_l, _) = window(g, "last");
     assert_linear_growth(s_m, s_l, no_layer_gain() * 0.001, 3e-3);
-    assert!(text.contains("GROWTH: the deviation grows"), "{text}");
+    assert!(
+        text.contains("GROWTH: the deviation grows") && text.contains("(flagged, not a failure"),
+        "{text}"
+    );
+}
+
+/// The seed over 5 s: the residual's transient still rises in the last third, under a bound
+/// (5) that holds, so the run is flagged and passes (over its 80 s it decays,
+/// [`the_seed_decays_over_its_last_third_as_its_residual_envelope_predicts`]).
+#[test]
+fn the_seed_over_a_short_horizon_still_grows_under_its_bound_and_passes() {
+    let (code, v, text) = simulate_both("examples/seed.toml", &["--horizon", "5"]);
+    assert_eq!(v["bound"]["holds"], true);
+    assert_eq!(v["growth"]["verdict"], "grows", "{}", v["growth"]);
+    assert_eq!(v["growth"]["fails"], false);
+    assert_eq!(code, 0);
+    assert!(text.contains("a transient still rising"), "{text}");
 }
 
 /// A residual that levels off, w = 0.05 (1 - e^{-0.2 t}): D = (M_0^-1)_00 w to first order,
@@ -488,60 +504,66 @@ fn simulate_json_carries_the_growth_object() {
     assert!((shown_l / s_l - 1.0).abs() < 5e-3 && (shown_m / s_m - 1.0).abs() < 5e-3);
 }
 
-/// `check` and `sweep` flag growth as `simulate` does: the residual ramp above grows under a
-/// bound (5) that holds, so every instance fails its `growth` check (type `growth`, the
-/// numbers in the message), the other checks pass, and `sweep` exits 1 naming the sizes; the
-/// levelling residual is flagged in the message but passes.
+/// `check` and `sweep` judge growth as `simulate` does. Where the bound (5) does not apply (a
+/// quadratic on one layer, [`a_quadratic_disturbance_on_one_layer_grows_linearly_and_fails_simulate`])
+/// every instance fails its `growth` check, type `growth`, with the numbers; `sweep` exits 1
+/// naming the sizes. Under a bound that holds (the residual ramp) the check passes, flagged,
+/// and says so.
 #[test]
-fn check_and_sweep_fail_a_growing_run_and_pass_a_flagged_bounded_one() {
-    let (_dir, spec) = no_layer_spec();
-    let ramp = r#"disturbance.0.residual=["0.001*t", "0.0"]"#;
+fn check_and_sweep_fail_a_growing_run_and_flag_a_bounded_one() {
+    let quadratic = "disturbance.0.polynomial=[[0.05, -0.02], [0.0, 0.0], [0.001, 0.0]]";
+    let path = "examples/path-one-layer.toml";
     let (out, _) = crate::util::cli::run(
-        &["check", &spec, "--agents", "3..=4", "--set", ramp, "--json"],
+        &[
+            "check", path, "--agents", "3..=4", "--set", quadratic, "--json",
+        ],
         1,
     );
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     for inst in v["instances"].as_array().unwrap() {
-        let checks = inst["checks"].as_array().unwrap();
-        let growth = &checks[4];
+        let growth = &inst["checks"][4];
         assert_eq!(growth["check"], "growth");
         assert_eq!(growth["status"], "failed", "{growth}");
         assert_eq!(growth["type"], "growth");
         let message = growth["message"].as_str().unwrap();
         assert!(
-            message.starts_with("GROWTH: the deviation grows over the last third"),
+            message.starts_with("GROWTH: the deviation grows over the last third")
+                && message.contains("sup over [40, 60] s")
+                && message.contains("so this is a failure"),
             "{message}"
         );
-        let g = &inst["run"]["growth"];
-        let (s_l, _) = window(g, "last");
-        assert!(message.contains("sup over [40, 60] s"), "{message} {s_l}");
-        for c in &checks[..4] {
-            assert_eq!(c["status"], "passed", "{c}");
-        }
+        assert_eq!(inst["run"]["growth"]["verdict"], "grows");
     }
-    assert_eq!(v["failures"], 2);
-    let (text, _) = crate::util::cli::run(&["sweep", &spec, "--agents", "3..=4", "--set", ramp], 1);
+    let (text, _) =
+        crate::util::cli::run(&["sweep", path, "--agents", "3..=4", "--set", quadratic], 1);
     assert!(
         text.contains("GROWTH flagged in 2 of 2 simulations (agents 3, 4), failing 2"),
         "{text}"
     );
-    let level = r#"disturbance.0.residual=["0.05*(1 - exp(-0.2*t))", "0.0"]"#;
+    let (_dir, spec) = no_layer_spec();
+    let ramp = r#"disturbance.0.residual=["0.001*t", "0.0"]"#;
     let (out, _) = crate::util::cli::run(
-        &["check", &spec, "--agents", "20", "--set", level, "--json"],
+        &["check", &spec, "--agents", "20", "--set", ramp, "--json"],
         0,
     );
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let growth = &v["instances"][0]["checks"][4];
     assert_eq!(growth["status"], "passed", "{growth}");
+    assert_eq!(growth["flagged"], true, "{growth}");
+    let message = growth["message"].as_str().unwrap();
     assert!(
-        growth["message"]
-            .as_str()
-            .unwrap()
-            .contains("does not decay over the last third")
-            && growth["message"]
-                .as_str()
-                .unwrap()
-                .contains("flagged, not a failure"),
-        "{growth}"
+        message.starts_with("GROWTH: the deviation grows")
+            && message.contains("flagged, not a failure"),
+        "{message}"
+    );
+    let (text, _) = crate::util::cli::run(&["check", &spec, "--agents", "20", "--set", ramp], 0);
+    assert!(
+        text.contains("FLAGGED 20 agents: growth: GROWTH: the deviation grows"),
+        "{text}"
+    );
+    let (text, _) = crate::util::cli::run(&["sweep", &spec, "--agents", "20", "--set", ramp], 0);
+    assert!(
+        text.contains("GROWTH flagged in 1 of 1 simulations (agents 20), failing none"),
+        "{text}"
     );
 }
