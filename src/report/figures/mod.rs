@@ -13,7 +13,7 @@ mod per_circle;
 
 pub use bound::bound_figure;
 pub use delay::delay_figure;
-pub use deviations::deviations_figure;
+pub use deviations::{deviations_coloured, deviations_figure, Colouring};
 pub use formation::formation_figure;
 pub use landscape::landscape_figure;
 pub use per_circle::per_circle_figure;
