@@ -10,6 +10,7 @@ mod deviations;
 mod formation;
 mod landscape;
 mod per_circle;
+mod per_distance;
 
 pub use bound::bound_figure;
 pub use delay::delay_figure;
@@ -17,6 +18,7 @@ pub use deviations::{deviations_coloured, deviations_figure, Colouring};
 pub use formation::formation_figure;
 pub use landscape::landscape_figure;
 pub use per_circle::per_circle_figure;
+pub use per_distance::{per_distance_figure, shown_runs, MAX_LINES};
 
 use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::Ranged;
