@@ -8,11 +8,15 @@ use proptest::prelude::*;
 use scalecert::certify::{certify, evaluate, lambda_lower, CertifyOptions, Mode};
 use scalecert::interval::Interval;
 use scalecert::network::Network;
+use scalecert::report::figures::{
+    deviations_coloured, layout_figure, per_distance_figure, shown_runs, string_figure, Colouring,
+    MAX_LINES,
+};
 use scalecert::report::{
     bound_figure, delay_figure, delay_tradeoff, deviations_figure, formation_figure, landscape,
     landscape_figure, per_circle_figure, Figure, FigureError, LandscapeKind, Width,
 };
-use scalecert::sim::{simulate, sweep, SimOptions};
+use scalecert::sim::{conclude, simulate, sweep, SimOptions, SweepRun};
 use scalecert::spec;
 
 fn seed(sets: &[&str]) -> spec::Spec {
@@ -680,4 +684,135 @@ fn serif_figures_are_set_in_libertinus() {
         .unwrap()
         .svg
         .contains("DejaVu Sans"));
+}
+
+/// A spec of the seed's protocol on another family: `kind` replaces the circles.
+fn family(kind: &str, sets: &[&str]) -> spec::Spec {
+    let seed = std::fs::read_to_string("examples/seed.toml").unwrap();
+    let src = seed
+        .replacen("kind = \"circles\"", kind, 1)
+        .replacen("circles = 10 ", "", 1);
+    let ov: Vec<spec::Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
+    spec::parse(&src, "family.toml", &ov).unwrap()
+}
+
+/// The deviation along the graph: a sweep's lines (at most MAX_LINES, the smallest and the
+/// largest of the runs reaching beyond distance 0 among them), a single simulation on its
+/// own, both fit for print at both widths; nothing to plot is a data error.
+#[test]
+fn per_distance_figure_draws_a_sweep_and_a_single_simulation() {
+    let spec = family("kind = \"path\"\nagents = 9", &["simulation.horizon=40"]);
+    let net = Network::build(&spec.topology).unwrap();
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
+    let opts = SimOptions::from_spec(&spec);
+    let sizes: Vec<usize> = (1..=9).collect();
+    let sw = sweep(&spec, &cert, &sizes, &opts, &|| {}).unwrap();
+    let shown: Vec<usize> = shown_runs(&sw).iter().map(|&r| sw.runs[r].size).collect();
+    assert_eq!(shown.len(), MAX_LINES);
+    assert_eq!((shown[0], shown[MAX_LINES - 1]), (2, 9), "{shown:?}");
+    check_both(
+        &|w| per_distance_figure(&sw, "agents", w).unwrap(),
+        "per-distance-path",
+        0.5,
+    );
+    let svg = per_distance_figure(&sw, "agents", Width::Column)
+        .unwrap()
+        .svg;
+    let texts: Vec<String> = text_boxes(&svg).into_iter().map(|b| b.text).collect();
+    assert!(
+        texts.iter().any(|t| t == "agents"),
+        "the key's title: {texts:?}"
+    );
+    let sim = simulate(&spec, &net, &cert, &opts, None).unwrap();
+    let single = conclude(None, vec![SweepRun::new(&spec, &net, &sim)]);
+    assert!(shown_runs(&single).is_empty(), "no lines for one run");
+    check_both(
+        &|w| per_distance_figure(&single, "agents", w).unwrap(),
+        "per-distance-single",
+        0.5,
+    );
+    let mut quiet = spec.clone();
+    quiet.disturbances.clear();
+    let calm = simulate(&quiet, &net, &cert, &opts, None).unwrap();
+    let none = conclude(None, vec![SweepRun::new(&quiet, &net, &calm)]);
+    match per_distance_figure(&none, "agents", Width::Column) {
+        Err(FigureError::Data(m)) => assert_eq!(
+            m,
+            "no distance from the disturbance has a positive maximum deviation to plot"
+        ),
+        other => panic!("expected a data error, got {:?}", other.map(|f| f.size)),
+    }
+}
+
+/// A platoon's string diagram: every vehicle at the double width, a long path shortened
+/// with its disturbed vehicle kept, fit for print; a graph that is no path is refused.
+#[test]
+fn string_figure_draws_a_platoon_and_shortens_a_long_path() {
+    for (agents, disturbed, name) in [(20, 0, "string-20"), (300, 150, "string-300")] {
+        let spec = family(&format!("kind = \"path\"\nagents = {agents}"), &[]);
+        let net = Network::build(&spec.topology).unwrap();
+        check_both(
+            &|w| string_figure(&net, &[disturbed], "vehicle", w).unwrap(),
+            name,
+            0.5,
+        );
+        let wide = string_figure(&net, &[disturbed], "vehicle", Width::Double).unwrap();
+        let texts: Vec<String> = text_boxes(&wide.svg).into_iter().map(|b| b.text).collect();
+        let labelled = |i: usize| texts.iter().any(|t| *t == i.to_string());
+        assert!(labelled(agents - 1), "{name}: the last vehicle labelled");
+        assert!(labelled(disturbed), "{name}: the disturbed one labelled");
+        assert_eq!(texts.iter().any(|t| t == "…"), agents > 30, "{name}");
+    }
+    let ring = family("kind = \"ring\"\nagents = 5", &[]);
+    let net = Network::build(&ring.topology).unwrap();
+    match string_figure(&net, &[0], "agent", Width::Column) {
+        Err(FigureError::Data(m)) => assert_eq!(
+            m,
+            "a string diagram links neighbours in index order only; agent 0 hears agent 4"
+        ),
+        other => panic!("expected a data error, got {:?}", other.map(|f| f.size)),
+    }
+}
+
+/// Without a planar reference (n != 2) the layout is the graph alone: no axes, no leader.
+#[test]
+fn layout_figure_without_a_planar_reference_draws_the_graph_alone() {
+    let spec = family("kind = \"ring\"\nagents = 12", &[]);
+    let net = Network::build(&spec.topology).unwrap();
+    check_both(
+        &|w| layout_figure(&net, Some((&[0.5][..], 60.0)), &[0], w).unwrap(),
+        "layout-ring-n1",
+        0.5,
+    );
+    let texts =
+        |f: &Figure| -> Vec<String> { text_boxes(&f.svg).into_iter().map(|b| b.text).collect() };
+    let alone = texts(&layout_figure(&net, None, &[0], Width::Column).unwrap());
+    assert_eq!(alone, ["disturbed"], "the key alone");
+    let planar =
+        texts(&layout_figure(&net, Some((&[0.04, 0.0][..], 80.0)), &[0], Width::Column).unwrap());
+    assert!(planar.iter().any(|t| t == "x (m)") && planar.iter().any(|t| t == "leader"));
+}
+
+/// Outside the circles, the deviations are coloured by distance from the disturbance, keyed
+/// up to the farthest distance the log panel shows.
+#[test]
+fn deviations_of_a_ring_are_coloured_by_distance() {
+    let spec = family("kind = \"ring\"\nagents = 16", &["simulation.horizon=40"]);
+    let net = Network::build(&spec.topology).unwrap();
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
+    let mut opts = SimOptions::from_spec(&spec);
+    opts.record_every = Some(0.1);
+    let sim = simulate(&spec, &net, &cert, &opts, None).unwrap();
+    let d = scalecert::network::distances_from(net.graph(), &[0]);
+    check_both(
+        &|w| deviations_coloured(&sim, Colouring::Distance(&d), &[0], w).unwrap(),
+        "deviations-ring",
+        0.5,
+    );
+    let svg = deviations_coloured(&sim, Colouring::Distance(&d), &[0], Width::Column)
+        .unwrap()
+        .svg;
+    let texts: Vec<String> = text_boxes(&svg).into_iter().map(|b| b.text).collect();
+    assert!(texts.iter().any(|t| t == "distance"), "{texts:?}");
+    assert!(!texts.iter().any(|t| t == "circle"), "{texts:?}");
 }

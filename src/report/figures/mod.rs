@@ -11,14 +11,16 @@ mod formation;
 mod landscape;
 mod per_circle;
 mod per_distance;
+mod string;
 
 pub use bound::bound_figure;
 pub use delay::delay_figure;
 pub use deviations::{deviations_coloured, deviations_figure, Colouring};
-pub use formation::formation_figure;
+pub use formation::{formation_figure, layout_figure};
 pub use landscape::landscape_figure;
 pub use per_circle::per_circle_figure;
 pub use per_distance::{per_distance_figure, shown_runs, MAX_LINES};
+pub use string::{shows_every_agent, string_figure};
 
 use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::Ranged;
@@ -389,6 +391,8 @@ pub(crate) enum Mark {
     Ring(RGBColor),
     /// A filled square with a thin grey border (an area colour, visible even when light).
     Swatch(RGBColor),
+    /// A thin line with a filled head on the right (a link, pointing at the listener).
+    Arrow(RGBColor),
 }
 
 /// Draw `mark` centred at (x, y) in backend pixels, `r` points across, scale `s`.
@@ -456,6 +460,24 @@ where
             area.draw(&Rectangle::new(
                 [(x - h, y - h), (x + h, y + h)],
                 ShapeStyle::from(&RGBColor(110, 110, 110)).stroke_width(stroke(0.5, s)),
+            ))
+            .map_err(draw_err)
+        }
+        Mark::Arrow(c) => {
+            let head = ((1.2 * f64::from(h)).round() as i32).max(1);
+            area.draw(&PathElement::new(
+                vec![(x - 2 * h, y), (x + 2 * h - head, y)],
+                ShapeStyle::from(&c).stroke_width(stroke(0.6, s)),
+            ))
+            .map_err(draw_err)?;
+            let half = (0.45 * f64::from(head)).round() as i32;
+            area.draw(&Polygon::new(
+                vec![
+                    (x + 2 * h, y),
+                    (x + 2 * h - head, y - half),
+                    (x + 2 * h - head, y + half),
+                ],
+                c.filled(),
             ))
             .map_err(draw_err)
         }
