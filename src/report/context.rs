@@ -3,29 +3,29 @@
 //! written from the results, and the provenance of the report.
 
 use super::analysis::Analysis;
-use super::document::{Drawn, Provenance, Skipped};
+pub use super::captions::{figure_entries, noun, FigureEntry, Noun};
+use super::document::Provenance;
 use super::numbers::Quantity;
 use crate::certify::{SearchClaim, Verdict};
 use crate::sim::Amplification;
-use serde::Serialize;
 use serde_json::{json, Value};
 
-fn down(x: f64) -> String {
+pub(super) fn down(x: f64) -> String {
     Quantity::Lower.text(x)
 }
-fn up(x: f64) -> String {
+pub(super) fn up(x: f64) -> String {
     Quantity::Upper.text(x)
 }
-fn simulated(x: f64) -> String {
+pub(super) fn simulated(x: f64) -> String {
     Quantity::Simulated.text(x)
 }
 /// A spec input as written ([`Quantity::Input`]).
-fn plain(x: f64) -> String {
+pub(super) fn plain(x: f64) -> String {
     Quantity::Input.text(x)
 }
 
 /// The norm's subscript: ₁, ₂ or ∞.
-fn norm_sub(p: crate::spec::Norm) -> &'static str {
+pub(super) fn norm_sub(p: crate::spec::Norm) -> &'static str {
     match p.as_str() {
         "1" => "₁",
         "2" => "₂",
@@ -46,54 +46,9 @@ fn superscript(k: usize) -> String {
         .collect()
 }
 
-/// One figure as the templates list it.
-#[derive(Clone, Debug, Serialize)]
-pub struct FigureEntry {
-    pub id: String,
-    pub number: usize,
-    pub title: String,
-    pub caption: String,
-    pub alt: String,
-    /// Empty when drawn; otherwise why the figure is not in this report.
-    pub skipped: String,
-}
-
-/// Titles, captions and alt texts of the figures, numbered in report order.
-pub fn figure_entries(a: &Analysis, drawn: &[Drawn], skipped: &[Skipped]) -> Vec<FigureEntry> {
-    let order = [
-        "formation",
-        "per-circle",
-        "deviations",
-        "bound",
-        "landscape",
-        "delay",
-    ];
-    let mut out = Vec::new();
-    for id in order {
-        let is_drawn = drawn.iter().any(|d| d.id == id);
-        let reason = skipped
-            .iter()
-            .find(|s| s.id == id)
-            .map(|s| s.reason.clone());
-        if !is_drawn && reason.is_none() {
-            continue;
-        }
-        let (title, caption, alt) = describe(a, id);
-        out.push(FigureEntry {
-            id: id.to_string(),
-            number: out.len() + 1,
-            title,
-            caption,
-            alt,
-            skipped: reason.unwrap_or_default(),
-        });
-    }
-    out
-}
-
 /// The deviation at the horizon as the run resolves it: the value when its integration
 /// allowance is within 1% of it, else "below v + a" (rounded up).
-fn final_text(a: &Analysis) -> String {
+pub(super) fn final_text(a: &Analysis) -> String {
     let v = a.sim.final_deviation;
     match a.sim.final_allowance {
         Some(al) if al > 0.01 * v => format!(
@@ -104,189 +59,12 @@ fn final_text(a: &Analysis) -> String {
     }
 }
 
-fn peak(a: &Analysis) -> (usize, f64) {
+pub(super) fn peak(a: &Analysis) -> (usize, f64) {
     a.sim
         .max_deviation
         .iter()
         .enumerate()
         .fold((0, 0.0), |m, (i, &v)| if v > m.1 { (i, v) } else { m })
-}
-
-fn describe(a: &Analysis, id: &str) -> (String, String, String) {
-    let n = a.net.agents();
-    match id {
-        "formation" => {
-            let v = &a.spec.simulation.leader_velocity;
-            let speed = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            (
-                "Formation and reference trajectory".into(),
-                format!(
-                    "The desired formation of the {n} agents around the virtual leader, \
-                     coloured by circle, with the links each agent listens to, and the \
-                     leader's reference trajectory over the {} s horizon (speed {} m/s). \
-                     Compare Fig. 2 of the seed paper.",
-                    plain(a.spec.simulation.horizon),
-                    plain(speed)
-                ),
-                format!(
-                    "Scatter plot of {n} agent positions in metres around a leader at the \
-                     origin, with grey links between neighbours and a straight reference path."
-                ),
-            )
-        }
-        "per-circle" => {
-            let sw = a.sweep.as_ref();
-            let vals = sw.map(|s| s.per_circle_max.clone()).unwrap_or_default();
-            let res = sw
-                .map(|s| s.per_circle_resolution.clone())
-                .unwrap_or_default();
-            // A maximum the integrator does not resolve to 1% is quoted as the upper end of
-            // its allowance, "below v".
-            let value = |k: usize| match (vals.get(k), res.get(k)) {
-                (Some(&v), Some(&a)) if a > 0.01 * v => format!(
-                    "below {}",
-                    Quantity::SimulatedBound.text(crate::interval::add_up(v, a))
-                ),
-                (Some(&v), _) => simulated(v),
-                _ => simulated(f64::NAN),
-            };
-            let last_k = vals.len().saturating_sub(1);
-            let (first, last) = (value(0), value(last_k));
-            let resolved = vals
-                .iter()
-                .zip(&res)
-                .take_while(|(&v, &a)| a <= 0.01 * v)
-                .count();
-            let verdict = match sw.and_then(|s| s.circle_verdict) {
-                Some(Amplification::Amplified { .. }) => "The deviation grows away from the disturbance: amplification.".to_string(),
-                Some(Amplification::BelowResolution { .. }) => format!(
-                    "The deviation decreases away from the disturbed circle where the integrator \
-                     resolves it to 1% ({}) and nowhere grows beyond the integration allowance; \
-                     farther out the run cannot tell.",
-                    match resolved {
-                        0 => "on no circle".to_string(),
-                        1 => "circle 1".to_string(),
-                        n => format!("circles 1 to {n}"),
-                    }
-                ),
-                _ => "The deviation decreases away from the disturbed circle: the residual disturbance is not amplified.".to_string(),
-            };
-            (
-                "Maximum deviation on each circle".into(),
-                format!(
-                    "Largest hand-position deviation on each circle over the simulations with \
-                     1 to {} circles (log scale), from {} m on circle 1 to {} m on circle {}. \
-                     {verdict} Compare Fig. 3 of the seed paper.",
-                    vals.len(),
-                    first,
-                    last,
-                    vals.len()
-                ),
-                format!(
-                    "Line plot on a log scale of the maximum deviation against the circle \
-                     index 1 to {}, falling from {} to {} metres.",
-                    vals.len(),
-                    first,
-                    last
-                ),
-            )
-        }
-        "deviations" => {
-            let (who, p) = peak(a);
-            let last = final_text(a);
-            (
-                "Deviation of every robot over time".into(),
-                format!(
-                    "|xᵢ(t) − xᵢ*(t)| of all {n} agents on a linear axis (top, while the \
-                     deviations exceed 1% of the peak) and on a log axis down to the \
-                     integrator's resolution (bottom), coloured by circle, the disturbed agent \
-                     in black. Peak {} m on agent {who}; {last} m at t = {} s. Compare Fig. 4 \
-                     of the seed paper.",
-                    simulated(p),
-                    plain(a.sim.horizon)
-                ),
-                format!(
-                    "Two stacked time plots of the deviation of each agent: a peak of {} metres, \
-                     {last} metres at the end of the {} second run.",
-                    simulated(p),
-                    plain(a.sim.horizon)
-                ),
-            )
-        }
-        "bound" => {
-            let tight = a
-                .sim
-                .eq5
-                .as_ref()
-                .map(|b| simulated(b.tightness))
-                .unwrap_or_else(|_| "—".into());
-            (
-                "The bound (5) against the simulation".into(),
-                format!(
-                    "The right-hand side of the bound (5) and the simulated \
-                     maxᵢ |xᵢ(t) − xᵢ*(t)|{} (log scale), drawn where it exceeds the \
-                     integration allowance (grey, the integrator's resolution) and ended where \
-                     it falls below. {}",
-                    norm_sub(a.cert.norm),
-                    match &a.sim.eq5 {
-                        Ok(b) if b.verdict == crate::sim::Eq5Verdict::Holds => format!(
-                            "The simulation stays below the bound beyond the integration \
-                             allowance; the largest ratio of the two is {tight}."
-                        ),
-                        Ok(b) if b.verdict == crate::sim::Eq5Verdict::BelowResolution => format!(
-                            "The simulation never exceeds the bound by more than the \
-                             integration allowance; at t = {} s the two differ by less than \
-                             the allowance {} (below the integrator's resolution).",
-                            Quantity::Time.text(b.worst.0),
-                            Quantity::SimulatedBound.text(b.allowance)
-                        ),
-                        Ok(b) => format!(
-                            "The simulation crosses the bound by more than the integration \
-                             allowance {}: the largest ratio of the two is {tight}.",
-                            Quantity::SimulatedBound.text(b.allowance)
-                        ),
-                        Err(_) => String::new(),
-                    }
-                ),
-                "Log-scale time plot of the bound (5) and of the simulated maximum deviation."
-                    .into(),
-            )
-        }
-        "landscape" => {
-            let alphas = a
-                .cert
-                .transform
-                .iter()
-                .map(|x| Quantity::Transform.text(*x))
-                .collect::<Vec<_>>()
-                .join(", ");
-            (
-                "Certificate landscape over the transform".into(),
-                format!(
-                    "The margin σ̄ − σ̲ as a function of the transform parameters α (floating-point \
-                     estimates on a grid), the region where it is positive (the transforms that \
-                     certify), and the chosen transform α = ({alphas})."
-                ),
-                "Heat map of the certificate margin over the transform parameters, with the certified region outlined and the chosen transform marked."
-                    .into(),
-            )
-        }
-        "delay" => (
-            "Delay trade-off".into(),
-            match &a.delay {
-                Some(d) => format!(
-                    "The convergence rate λ̂ of the bound (5) against the delay bound τ_max \
-                     (seed Remark 5). {}",
-                    d.caption()
-                ),
-                None => String::new(),
-            },
-            "Convergence rate against the delay on a logarithmic delay axis, flat for short \
-             delays and falling for long ones, with the spec's delay marked."
-                .into(),
-        ),
-        _ => (id.to_string(), String::new(), String::new()),
-    }
 }
 
 /// The verdict in words: a headline and the reason.
@@ -386,6 +164,10 @@ fn assumptions(a: &Analysis) -> Vec<String> {
         TopologyKind::Ring { agents } => format!(
             "A ring of {agents} agents {d} m apart on a circle; each hears the agents before \
              and after it."
+        ),
+        TopologyKind::Path { agents } if spec.dimension == 1 => format!(
+            "A platoon: a path of {agents} vehicles {d} m apart on a line, each vehicle's state \
+             its position along it (n = 1); each hears the vehicles before and after it."
         ),
         TopologyKind::Path { agents } => format!(
             "A path of {agents} agents {d} m apart on a line; each hears the agents before and \
@@ -598,11 +380,12 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "per_circle": a.sim.max_deviation_per_circle.as_ref().map(|v| v.iter().map(|x| simulated(*x)).collect::<Vec<_>>()),
     });
     let sweep = a.sweep.as_ref().map(|s| {
+        let unresolved = |v: Option<Amplification>| matches!(v, Some(Amplification::BelowResolution { .. }));
         json!({
-            "from": s.sizes.first().copied().unwrap_or(0),
-            "to": s.sizes.last().copied().unwrap_or(0),
+            "sizes": super::captions::sweep_sizes_text(a, s),
+            "rules": if s.circle_verdict.is_some() { "per circle and along the graph" } else { "along the graph" },
             "amplified": s.amplified,
-            "below_resolution": matches!(s.circle_verdict, Some(Amplification::BelowResolution { .. })),
+            "below_resolution": !s.amplified && (unresolved(s.circle_verdict) || unresolved(Some(s.distance_verdict))),
             "bound_holds": s.bound_holds,
             "per_circle": s.per_circle_max.iter().enumerate().map(|(k, x)| json!({ "circle": k + 1, "value": simulated(*x) })).collect::<Vec<_>>(),
         })
@@ -620,6 +403,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "verdict": verdict(a),
         "summary": {
             "agents": c.agents,
+            "noun": noun(a).many,
             "topology": c.topology,
             "layers": c.layers,
             "dimension": c.dimension,
@@ -642,6 +426,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "explicit": explicit,
         "simulation": sim,
         "sweep": sweep,
+        "no_sweep": a.no_sweep,
         "delay": delay,
         "figures": figures,
         "decimals": super::numbers::DECIMALS,

@@ -54,45 +54,88 @@ pub struct Skipped {
 
 type Draw<'a> = Box<dyn Fn(Width) -> Result<Figure, FigureError> + Sync + 'a>;
 
+/// The id of the report's first figure, the picture of the network: `formation` for the
+/// seed's circles (the seed's Fig. 2), `string` for a path (a string diagram: in a row the
+/// positions say nothing a diagram of who hears whom does not), `layout` for every other
+/// topology.
+pub fn network_figure_id(a: &Analysis) -> &'static str {
+    use crate::spec::TopologyKind as K;
+    match a.spec.topology.kind {
+        K::Circles { .. } => "formation",
+        K::Path { .. } => "string",
+        _ => "layout",
+    }
+}
+
 /// Draw every figure the analysis supports, in report order.
 pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderError> {
     let disturbed: Vec<usize> = a.spec.disturbances.iter().map(|d| d.agent).collect();
-    let circle_of: Vec<u32> = a
-        .net
-        .circle_indices()
-        .map(<[u32]>::to_vec)
-        .unwrap_or_else(|| vec![1; a.net.agents()]);
+    let distance = crate::network::distances_from(a.net.graph(), &disturbed);
     let mut jobs: Vec<(&'static str, Option<Draw<'_>>, String)> = Vec::new();
-    jobs.push((
-        "formation",
-        Some(Box::new(|w| {
-            figures::formation_figure(
-                &a.net,
-                &a.spec.simulation.leader_velocity,
-                a.spec.simulation.horizon,
-                &disturbed,
-                w,
-            )
-        })),
-        String::new(),
-    ));
+    let noun = context::noun(a).one;
+    let disturbed_ref = &disturbed;
+    let reference = (
+        a.spec.simulation.leader_velocity.as_slice(),
+        a.spec.simulation.horizon,
+    );
+    jobs.push(match network_figure_id(a) {
+        "string" => (
+            "string",
+            Some(Box::new(move |w| {
+                figures::string_figure(&a.net, disturbed_ref, noun, w)
+            })),
+            String::new(),
+        ),
+        id => (
+            id,
+            Some(Box::new(move |w| {
+                figures::layout_figure(&a.net, Some(reference), disturbed_ref, w)
+            })),
+            String::new(),
+        ),
+    });
     match &a.sweep {
-        Some(sw) => jobs.push((
+        Some(sw) if sw.circle_verdict.is_some() => jobs.push((
             "per-circle",
             Some(Box::new(move |w| figures::per_circle_figure(sw, w))),
             String::new(),
         )),
-        None => jobs.push((
+        _ => jobs.push((
             "per-circle",
             None,
             "the topology is not a family of circles".into(),
         )),
     }
-    let (circle_ref, disturbed_ref) = (&circle_of, &disturbed);
+    let along = a.sweep.as_ref().unwrap_or(&a.single);
+    let key_title = match along.sizing {
+        Some(crate::network::Sizing::Circles) => "circles",
+        Some(crate::network::Sizing::Side) => "side",
+        _ => context::noun(a).many,
+    };
+    if disturbed.is_empty() {
+        jobs.push((
+            "per-distance",
+            None,
+            "no agent is disturbed, so no agent has a distance from a disturbance".into(),
+        ));
+    } else {
+        jobs.push((
+            "per-distance",
+            Some(Box::new(move |w| {
+                figures::per_distance_figure(along, key_title, w)
+            })),
+            String::new(),
+        ));
+    }
+    let distance_ref = &distance;
     jobs.push((
         "deviations",
         Some(Box::new(move |w| {
-            figures::deviations_figure(&a.sim, circle_ref, disturbed_ref, w)
+            let colouring = match a.net.circle_indices() {
+                Some(c) => figures::Colouring::Circles(c),
+                None => figures::Colouring::Distance(distance_ref),
+            };
+            figures::deviations_coloured(&a.sim, colouring, disturbed_ref, w)
         })),
         String::new(),
     ));

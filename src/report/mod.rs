@@ -3,6 +3,7 @@
 //! [`render`]; the CLI writes them.
 
 pub mod analysis;
+pub mod captions;
 pub mod context;
 pub mod delay;
 pub mod document;

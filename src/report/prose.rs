@@ -15,9 +15,25 @@ const UNITS: &[&str] = &["s", "m", "mm", "1/s", "m/s", "s⁻¹", "m/s²"];
 /// Relations and operators that stay on the line of both their operands.
 const RELATIONS: &[&str] = &["=", "<", ">", "≤", "≥", "≈", "∈", "×", "−", "+"];
 
-/// Words a number that follows belongs to ("Fig. 2", "circle 10", "agent 0").
+/// Words a number that follows belongs to ("Fig. 2", "circle 10", "agent 0", "vehicle 3",
+/// "distance 4").
 const COUNTED: &[&str] = &[
-    "Fig.", "Figs.", "Figure", "Table", "circle", "circles", "agent", "agents", "robot",
+    "Fig.",
+    "Figs.",
+    "Figure",
+    "Table",
+    "circle",
+    "circles",
+    "agent",
+    "agents",
+    "robot",
+    "robots",
+    "vehicle",
+    "vehicles",
+    "distance",
+    "distances",
+    "side",
+    "sides",
 ];
 
 fn is_number(word: &str) -> bool {

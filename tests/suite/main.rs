@@ -42,6 +42,7 @@ mod network_families;
 mod no_panic;
 mod numfmt_exact;
 mod report;
+mod report_families;
 mod report_figures;
 mod sim_allowance;
 mod sim_memory;

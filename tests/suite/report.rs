@@ -77,10 +77,11 @@ fn pdf_text(pdf: &Path, args: &[&str]) -> Option<String> {
     Some(String::from_utf8_lossy(&out.stdout).into())
 }
 
-/// The six figures every report draws (each at two widths and in three formats).
-const FIGURES: [&str; 6] = [
+/// The seven figures the seed report draws (each at two widths and in three formats).
+const FIGURES: [&str; 7] = [
     "formation",
     "per-circle",
+    "per-distance",
     "deviations",
     "bound",
     "landscape",
@@ -243,7 +244,7 @@ fn html_is_self_contained_and_leads_with_the_verdict() {
     assert_eq!(
         html.matches("<svg").count(),
         2 * FIGURES.len(),
-        "six inline figures at both widths"
+        "seven inline figures at both widths"
     );
     // Prose: no code-style exponent, numbers bound to their units and relations.
     horizon_deviation_is_an_upper_bound(&html);
@@ -326,7 +327,7 @@ fn pdf_has_pages_text_and_embedded_fonts() {
     let bytes = std::fs::read(seed_report().join("report.pdf")).expect("report.pdf");
     let doc = lopdf::Document::load_mem(&bytes).expect("the PDF parses");
     let pages = doc.get_pages();
-    assert!((3..=6).contains(&pages.len()), "{} pages", pages.len());
+    assert!((3..=7).contains(&pages.len()), "{} pages", pages.len());
     let pdf = seed_report().join("report.pdf");
     if let Some(text) = pdf_text(&pdf, &[]) {
         let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
@@ -521,10 +522,10 @@ function done(id, doc) {
         .replace("&lt;", "<")
         .replace("&gt;", ">");
     let all: serde_json::Value = serde_json::from_str(&json).expect("harness JSON");
-    // A desktop window: the six wide figures, text at least 8 pt (10.7 CSS px).
+    // A desktop window: the seven wide figures, text at least 8 pt (10.7 CSS px).
     let v = &all["f"];
     let sizes = v["sizes"].as_array().expect("sizes");
-    assert_eq!(sizes.len(), 6, "six figures laid out: {v}");
+    assert_eq!(sizes.len(), FIGURES.len(), "seven figures laid out: {v}");
     assert_eq!(v["column"], 0, "{v}");
     for s in sizes {
         let (w, h) = (s[0].as_f64().unwrap_or(0.0), s[1].as_f64().unwrap_or(0.0));
@@ -538,7 +539,11 @@ function done(id, doc) {
     // text (at least 9 CSS px; the wide figures would shrink it to about 6), and the class
     // labels on at most two lines.
     let p = &all["p"];
-    assert_eq!(p["column"], 6, "the column figures on a phone: {p}");
+    assert_eq!(
+        p["column"],
+        FIGURES.len(),
+        "the column figures on a phone: {p}"
+    );
     assert!(
         p["scroll"].as_f64().unwrap() <= p["width"].as_f64().unwrap(),
         "the page scrolls sideways at 420 px: {p}"
@@ -654,7 +659,9 @@ fn user_strings_are_escaped_in_html_and_typst() {
         "the spec's text leaked unescaped"
     );
     assert!(
-        html.contains("is not drawn"),
+        html.contains(
+            "Not drawn: maximum deviation on each circle, since the topology is not a family of circles."
+        ),
         "the skipped per-circle figure is explained"
     );
     let pdf = out.join("report.pdf");
