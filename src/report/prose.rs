@@ -12,6 +12,10 @@ pub const NBSP: char = '\u{a0}';
 /// Units a number may be followed by in report prose.
 const UNITS: &[&str] = &["s", "m", "mm", "1/s", "m/s", "s⁻¹", "m/s²"];
 
+/// What a count counts: a number stays on the line of the noun after it ("10 circles",
+/// "20 vehicles").
+const COUNTS: &[&str] = &["circles", "agents", "robots", "vehicles", "sizes"];
+
 /// Relations and operators that stay on the line of both their operands.
 const RELATIONS: &[&str] = &["=", "<", ">", "≤", "≥", "≈", "∈", "×", "−", "+"];
 
@@ -42,8 +46,8 @@ fn is_number(word: &str) -> bool {
 }
 
 /// The text with the spaces that must not break replaced by [`NBSP`]: between a number and
-/// its unit, on both sides of a relation, and between "Fig.", "circle" and the like and the
-/// number after them.
+/// its unit or what it counts, on both sides of a relation, and between "Fig.", "circle"
+/// and the like and the number after them.
 pub fn bind(text: &str) -> String {
     let words: Vec<&str> = text.split(' ').collect();
     let mut out = String::with_capacity(text.len() + 8);
@@ -51,7 +55,7 @@ pub fn bind(text: &str) -> String {
         if k > 0 {
             let prev = words[k - 1];
             let bare = w.trim_end_matches([',', '.', ';', ':', ')']);
-            let glue = (is_number(prev) && UNITS.contains(&bare))
+            let glue = (is_number(prev) && (UNITS.contains(&bare) || COUNTS.contains(&bare)))
                 || RELATIONS.contains(w)
                 || RELATIONS.contains(&prev)
                 || (COUNTED.contains(&prev) && is_number(w));
@@ -236,6 +240,7 @@ mod tests {
             "with σ̄\u{a0}=\u{a0}0.44286\u{a0}>\u{a0}σ̲\u{a0}=\u{a0}0.22106\u{a0}≥\u{a0}0"
         );
         assert_eq!(bind("Compare Fig. 2 of"), "Compare Fig.\u{a0}2 of");
+        assert_eq!(bind("1 to 20 vehicles:"), "1 to 20\u{a0}vehicles:");
         // A unit word without a number before it is prose.
         assert_eq!(bind("the s axis"), "the s axis");
         assert_eq!(bind("below 3.8e−9 m at"), "below 3.8e−9\u{a0}m at");

@@ -347,7 +347,10 @@ fn pdf_has_pages_text_and_embedded_fonts() {
     if let Some(bbox) = pdf_text(&pdf, &["-bbox"]) {
         let blank = page_blanks(&bbox);
         assert_eq!(blank.len(), pages.len(), "{blank:?}");
-        for (k, b) in blank.iter().enumerate() {
+        // No page but the last has a hole; the last ends where the report does, and holds
+        // more than a spilled line or two.
+        let (last, before) = blank.split_last().expect("pages");
+        for (k, b) in before.iter().enumerate() {
             assert!(
                 *b <= 0.40,
                 "page {} is {:.0}% empty: {blank:?}",
@@ -355,6 +358,7 @@ fn pdf_has_pages_text_and_embedded_fonts() {
                 b * 100.0
             );
         }
+        assert!(*last <= 0.85, "the last page is a spill: {blank:?}");
     }
     let mut fonts = 0;
     for (_, obj) in doc.objects.iter() {
