@@ -653,7 +653,7 @@ fn the_seed_report_figures_are_fit_for_print() {
             n += 1;
         }
     }
-    assert_eq!(n, 12, "six figures at two widths");
+    assert_eq!(n, 14, "seven figures at two widths");
 }
 
 /// `[report] font = "serif"`: the figures name Libertinus Serif (no other family), carry
