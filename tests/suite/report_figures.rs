@@ -731,6 +731,24 @@ fn per_distance_figure_draws_a_sweep_and_a_single_simulation() {
         "per-distance-single",
         0.5,
     );
+    // A string that amplifies spans less than two decades: one decade label would be no
+    // scale, so 1, 2 and 5 times the powers of ten are labelled.
+    let mut run = SweepRun::new(&spec, &net, &sim);
+    run.max_deviation_per_distance = vec![0.067, 0.18, 0.25, 0.31, 0.32, 0.26, 0.07];
+    run.resolution = Some(1e-6);
+    let amplifying = conclude(None, vec![run]);
+    check_both(
+        &|w| per_distance_figure(&amplifying, "vehicles", w).unwrap(),
+        "per-distance-narrow",
+        0.5,
+    );
+    let svg = per_distance_figure(&amplifying, "vehicles", Width::Column)
+        .unwrap()
+        .svg;
+    let texts: Vec<String> = text_boxes(&svg).into_iter().map(|b| b.text).collect();
+    for label in ["0.05", "0.1", "0.2", "0.5"] {
+        assert!(texts.iter().any(|t| t == label), "{label}: {texts:?}");
+    }
     let mut quiet = spec.clone();
     quiet.disturbances.clear();
     let calm = simulate(&quiet, &net, &cert, &opts, None).unwrap();

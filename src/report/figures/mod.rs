@@ -273,6 +273,56 @@ where
     Ok(())
 }
 
+/// Labels of a log y axis over [lo, hi] (both > 0) at the axis points `at(v)`: the decades
+/// of [`decades`] when two or more fall in the range; else (one decade label is no scale to
+/// read a value against) 1, 2 and 5 times each power of ten in it, as decimals ("0.02",
+/// "0.5") from 10^-3 up and as "2×10⁻⁴" below, right-aligned 3 pt left of the axis at 8 pt.
+pub(crate) fn draw_log_labels<DB: DrawingBackend + Typeface>(
+    area: &DrawingArea<DB, Shift>,
+    (lo, hi): (f64, f64),
+    at: &dyn Fn(f64) -> (i32, i32),
+    s: f64,
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let ks = decades(lo, hi);
+    if ks.len() >= 2 {
+        return draw_decade_labels(area, &ks, at, s);
+    }
+    let style = TextStyle::from(font::<DB>(TEXT_PT, s)).pos(Pos::new(HPos::Right, VPos::Center));
+    for k in lo.log10().floor() as i32..=hi.log10().ceil() as i32 {
+        for m in [1u8, 2, 5] {
+            let v = f64::from(m) * 10f64.powi(k);
+            if !(lo..=hi).contains(&v) {
+                continue;
+            }
+            let (x, y) = at(v);
+            let right = x - (3.0 * s) as i32;
+            if k >= -3 {
+                let text = format!("{v:.*}", (-k).max(0) as usize);
+                area.draw(&Text::new(text, (right, y), style.clone()))
+                    .map_err(draw_err)?;
+                continue;
+            }
+            let exp = k.to_string().replace('-', "\u{2212}");
+            let (w, _) = area.estimate_text_size(&exp, &style).map_err(draw_err)?;
+            let raise = (0.38 * TEXT_PT * s) as i32;
+            area.draw(&Text::new(exp, (right, y - raise), style.clone()))
+                .map_err(draw_err)?;
+            let base = if m == 1 {
+                "10".to_string()
+            } else {
+                format!("{m}×10")
+            };
+            area.draw(&Text::new(base, (right - w as i32, y), style.clone()))
+                .map_err(draw_err)?;
+        }
+    }
+    Ok(())
+}
+
 /// A length unit for values up to `max` metres that keeps tick labels plain decimals:
 /// (metres per unit, name).
 pub(crate) fn length_unit(max: f64) -> (f64, &'static str) {

@@ -77,8 +77,8 @@ pub fn per_circle_figure(sweep: &Sweep, width: Width) -> Result<Figure, FigureEr
             .y_label_formatter(&|_| String::new())
             .draw()
             .map_err(draw_err)?;
-        let ks = super::decades(range.0 / 2.0, range.1 * 2.0);
-        super::draw_decade_labels(root, &ks, &|v| chart.backend_coord(&(0.5, v)), s)?;
+        let y = (range.0 / 2.0, range.1 * 2.0);
+        super::draw_log_labels(root, y, &|v| chart.backend_coord(&(0.5, v)), s)?;
         let line = ShapeStyle::from(&colour(0)).stroke_width((1.2 * s).max(1.0) as u32);
         chart
             .draw_series(LineSeries::new(ys.iter().copied(), line))

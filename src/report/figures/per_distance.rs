@@ -206,8 +206,7 @@ where
         .y_label_formatter(&|_| String::new())
         .draw()
         .map_err(draw_err)?;
-    let ks = super::decades(data.y.0, data.y.1);
-    super::draw_decade_labels(root, &ks, &|v| chart.backend_coord(&(-0.5, v)), s)?;
+    super::draw_log_labels(root, data.y, &|v| chart.backend_coord(&(-0.5, v)), s)?;
     let n = data.lines.len();
     for (k, line) in data.lines.iter().enumerate() {
         let style = ShapeStyle::from(&line_colour(k, n)).stroke_width(super::stroke(1.0, s));
