@@ -102,7 +102,9 @@ struct Scene {
 /// the agent that hears it (double-headed where two agents hear each other) and the
 /// leader's line with an arrow down to every agent that hears it; indices below the boxes.
 /// A long path is shown by its first agents, its last two and the disturbed agents with
-/// their neighbours, "…" where agents are left out. `noun` names the agents in the legend
+/// their neighbours, "…" where agents are left out; its indices are labelled as far as they
+/// keep apart, the disturbed, the first, the last and the ends of each run first. `noun`
+/// names the agents in the legend
 /// ("vehicle" for a platoon).
 ///
 /// # Errors
@@ -278,23 +280,60 @@ where
     let text = TextStyle::from(super::font::<DB>(TEXT_PT, s));
     let below = text.pos(Pos::new(HPos::Center, VPos::Top));
     let centred = text.pos(Pos::new(HPos::Center, VPos::Center));
-    // Index labels: every agent's when they fit in a slot, else the first, the last, the
-    // disturbed and every fifth.
-    let widest = sc
+    // Index labels, as many as keep 2 pt apart, placed in order of what a reader needs: the
+    // disturbed agents, the first and the last, the ends of each run of agents shown, every
+    // fifth, then the rest.
+    let shown: Vec<(usize, usize)> = sc
         .slots
         .iter()
-        .filter_map(|sl| match sl {
-            Slot::Agent(i) => Some(i.to_string()),
+        .enumerate()
+        .filter_map(|(k, sl)| match sl {
+            Slot::Agent(i) => Some((k, *i)),
             _ => None,
         })
-        .map(|t| root.estimate_text_size(&t, &text).map(|(w, _)| w))
-        .collect::<Result<Vec<u32>, _>>()
-        .map_err(draw_err)?
-        .into_iter()
-        .max()
-        .unwrap_or(0);
-    let every = f64::from(widest) / s + 1.5 <= sc.slot;
-    let last_agent = sc.leader.len().saturating_sub(1);
+        .collect();
+    let run_end = |n: usize| {
+        let k = shown[n].0;
+        !matches!(sc.slots.get(k - 1), Some(Slot::Agent(_)))
+            || !matches!(sc.slots.get(k + 1), Some(Slot::Agent(_)))
+    };
+    let last = sc.leader.len().saturating_sub(1);
+    let rank = |n: usize| {
+        let i = shown[n].1;
+        if sc.disturbed.contains(&i) {
+            0
+        } else if i == 0 || i == last {
+            1
+        } else if run_end(n) {
+            2
+        } else if i % 5 == 0 {
+            3
+        } else {
+            4
+        }
+    };
+    let mut order: Vec<usize> = (0..shown.len()).collect();
+    order.sort_by_key(|&n| (rank(n), n));
+    // Placed labels as (left, right) in points.
+    let mut placed: Vec<(f64, f64)> = Vec::new();
+    let mut labelled = vec![false; shown.len()];
+    for n in order {
+        let (w, _) = root
+            .estimate_text_size(&shown[n].1.to_string(), &text)
+            .map_err(draw_err)?;
+        let (x, half) = (centre(shown[n].0), 0.5 * f64::from(w) / s);
+        let (l, r) = (x - half, x + half);
+        if placed.iter().all(|&(a, b)| l >= b + 2.0 || r + 2.0 <= a) {
+            placed.push((l, r));
+            labelled[n] = true;
+        }
+    }
+    let labelled: Vec<usize> = shown
+        .iter()
+        .zip(&labelled)
+        .filter(|(_, &y)| y)
+        .map(|((_, i), _)| *i)
+        .collect();
     for (k, sl) in sc.slots.iter().enumerate() {
         let x = centre(k);
         match *sl {
@@ -311,9 +350,7 @@ where
                 let corners = [px(x - 0.5 * bw, top), px(x + 0.5 * bw, top + bh)];
                 root.draw(&Rectangle::new(corners, fill.filled()))
                     .map_err(draw_err)?;
-                let label =
-                    every || i == 0 || i == last_agent || i % 5 == 0 || sc.disturbed.contains(&i);
-                if label {
+                if labelled.contains(&i) {
                     root.draw(&Text::new(
                         i.to_string(),
                         px(x, top + bh + BELOW),
