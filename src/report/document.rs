@@ -165,7 +165,7 @@ pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderEr
         None => jobs.push((
             "delay",
             None,
-            "the formation is not certified, so there is no convergence rate to trade against the delay"
+            "C1–C3 are not certified, so there is no convergence rate to trade against the delay"
                 .into(),
         )),
     }

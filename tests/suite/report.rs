@@ -664,7 +664,7 @@ fn user_strings_are_escaped_in_html_and_typst() {
     );
     assert!(
         html.contains(
-            "Not drawn: maximum deviation on each circle, since the topology is not a family of circles."
+            "Not drawn: maximum deviation on each circle (the topology is not a family of circles)."
         ),
         "the skipped per-circle figure is explained"
     );

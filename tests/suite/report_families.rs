@@ -164,7 +164,7 @@ fn a_platoon_report_speaks_of_vehicles_and_draws_the_string_and_the_deviation_al
         dir,
         &html,
         "per-circle",
-        "Not drawn: maximum deviation on each circle, since the topology is not a family of circles.",
+        "Not drawn: maximum deviation on each circle (the topology is not a family of circles).",
     );
     let words = prose(&html);
     for needle in [
@@ -357,13 +357,13 @@ fn ring_and_grid_reports_draw_their_layout_and_list_every_figure() {
         &grid,
         &html,
         "per-distance",
-        "since no agent is disturbed, so no agent has a distance from a disturbance.",
+        "(no agent is disturbed, so no agent has a distance from a disturbance).",
     );
     assert_skipped(
         &grid,
         &html,
         "deviations",
-        "since no deviation exceeds the integrator's resolution",
+        "(no deviation exceeds the integrator's resolution, so there is nothing to draw).",
     );
     assert!(prose(&html).contains("Sweep</dt><dd>sides 1 to 10:"));
 }
