@@ -306,7 +306,7 @@ where
             1
         } else if run_end(n) {
             2
-        } else if i % 5 == 0 {
+        } else if i.is_multiple_of(5) {
             3
         } else {
             4
