@@ -43,6 +43,7 @@ mod no_panic;
 mod numfmt_exact;
 mod platoon;
 mod report;
+mod report_families;
 mod report_figures;
 mod sim_allowance;
 mod sim_growth;
