@@ -350,6 +350,21 @@ fn amplification_outcome(check: Check, s: &Sweep) -> Outcome {
         "the relative tolerance {:e} and the integration allowances",
         crate::sim::REL_TOL
     );
+    // An uncertified run claims no integration allowance: its numbers carry no error bound,
+    // and the message says so rather than print an allowance of 0.
+    let claimed = s.runs.iter().any(|r| r.resolution.is_some());
+    let allowance = |a: f64| {
+        if claimed {
+            format!("allowance {a:.1e}")
+        } else {
+            "no allowance".to_string()
+        }
+    };
+    let unbounded = if claimed {
+        ""
+    } else {
+        " (without C1-C3 no integration allowance is claimed: the deviations carry no error bound)"
+    };
     let mut failures = Vec::new();
     let mut passes = Vec::new();
     if let Some(v) = s.circle_verdict {
@@ -357,8 +372,8 @@ fn amplification_outcome(check: Check, s: &Sweep) -> Outcome {
         let res = &s.per_circle_resolution;
         match v {
             Amplification::Amplified { near, far } => failures.push(format!(
-                "circle {far} reaches {:.6e} (allowance {:.1e}), more than the nearer circle {near} ({:.6e}, allowance {:.1e}), beyond {tol}",
-                per[far - 1], res[far - 1], per[near - 1], res[near - 1],
+                "circle {far} reaches {:.6e} ({}), more than the nearer circle {near} ({:.6e}, {}), beyond {tol}{unbounded}",
+                per[far - 1], allowance(res[far - 1]), per[near - 1], allowance(res[near - 1]),
             )),
             Amplification::BelowResolution { near, far } => passes.push(format!(
                 "no circle exceeds a nearer one beyond {tol}; below the integrator's resolution: circle {far} ({:.3e}) against the nearer circle {near} ({:.3e}) is within the allowance {:.1e}",
@@ -378,8 +393,8 @@ fn amplification_outcome(check: Check, s: &Sweep) -> Outcome {
     let res = &s.per_distance_resolution;
     match s.distance_verdict {
         Amplification::Amplified { near, far } => failures.push(format!(
-            "the agents at distance {far} from the disturbance reach {:.6e} (allowance {:.1e}), more than those at the nearer distance {near} ({:.6e}, allowance {:.1e}), beyond {tol}",
-            per[far], res[far], per[near], res[near],
+            "the agents at distance {far} from the disturbance reach {:.6e} ({}), more than those at the nearer distance {near} ({:.6e}, {}), beyond {tol}{unbounded}",
+            per[far], allowance(res[far]), per[near], allowance(res[near]),
         )),
         Amplification::BelowResolution { near, far } => passes.push(format!(
             "along the graph no distance exceeds a nearer one beyond {tol}; below the integrator's resolution: distance {far} ({:.3e}) against the nearer distance {near} ({:.3e}) is within the allowance {:.1e}",

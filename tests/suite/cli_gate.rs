@@ -649,17 +649,18 @@ fn amplification_is_detected_by_sweep_and_check() {
     let two = &v["instances"][1]["checks"][3];
     assert_eq!(two["check"], "amplification");
     assert_eq!(two["type"], "amplification");
-    // "circle 2 reaches M2 (allowance A2), more than the nearer circle 1 (M1, allowance A1),
-    // ...": the two maxima printed are the reference's to the 1e-5 argued above.
+    // "circle 2 reaches M2 (no allowance), more than the nearer circle 1 (M1, no allowance),
+    // ...": not certified, so no allowance is claimed; the two maxima printed are the
+    // reference's to the 1e-5 argued above.
     let message = two["message"].as_str().unwrap();
     let rest = message
         .strip_prefix("circle 2 reaches ")
         .unwrap_or_else(|| panic!("{message}"));
-    let (m2, rest) = rest.split_once(" (allowance ").unwrap();
+    let (m2, rest) = rest.split_once(" (no allowance").unwrap();
     let (_, rest) = rest
         .split_once("), more than the nearer circle 1 (")
         .unwrap_or_else(|| panic!("{message}"));
-    let (m1, _) = rest.split_once(", allowance ").unwrap();
+    let (m1, _) = rest.split_once(", no allowance").unwrap();
     for (printed, want) in [(m2, m[1]), (m1, m[0])] {
         let x: f64 = printed.parse().unwrap();
         assert!(

@@ -690,8 +690,9 @@ fn amplifying_string_fails_check_naming_the_distance_and_the_numbers() {
     assert_eq!(family["status"], "failed");
     assert_eq!(family["type"], "amplification");
     let message = family["message"].as_str().unwrap();
-    // "the agents at distance F from the disturbance reach M_F (allowance 0.0e0), more than
-    // those at the nearer distance N (M_N, allowance 0.0e0), ..."
+    // "the agents at distance F from the disturbance reach M_F (no allowance), more than
+    // those at the nearer distance N (M_N, no allowance), ... (without C1-C3 no integration
+    // allowance is claimed: ...)": the run is not certified.
     let after = |key: &str| -> usize {
         let rest = &message[message.find(key).unwrap_or_else(|| panic!("{message}")) + key.len()..];
         rest.split(|c: char| !c.is_ascii_digit())
@@ -712,6 +713,11 @@ fn amplifying_string_fails_check_naming_the_distance_and_the_numbers() {
         "{message} against {per:?}"
     );
     assert!(per[far] > per[near] * (1.0 + 1e-3), "{per:?}");
+    assert!(
+        message.contains("(no allowance)")
+            && message.contains("without C1-C3 no integration allowance is claimed"),
+        "{message}"
+    );
     assert!(
         text.contains(&format!(
             "FAIL family (agents 2..=8): non-amplification: the agents at distance {far} from the disturbance reach"
