@@ -109,12 +109,24 @@ impl Family {
         }
     }
 
-    /// The smallest size the family has: 3 agents for a ring (agent i hears i - 1 and
-    /// i + 1, which must be two different agents), 1 otherwise.
+    /// The smallest size the family has, as the spec's validation allows: a network has at
+    /// least 2 agents (a path of 2, a grid of side 2), a ring 3 (agent i hears i - 1 and
+    /// i + 1, which must be two different agents); one circle holds 4 robots.
     pub fn smallest(self) -> usize {
         match self {
+            Family::Circles { .. } => 1,
             Family::Ring { .. } => 3,
-            _ => 1,
+            Family::Path { .. } | Family::Grid { .. } => 2,
+        }
+    }
+
+    /// The family's name as a spec writes it.
+    pub fn kind(self) -> &'static str {
+        match self {
+            Family::Circles { .. } => "circles",
+            Family::Ring { .. } => "ring",
+            Family::Path { .. } => "path",
+            Family::Grid { .. } => "grid",
         }
     }
 
@@ -152,6 +164,8 @@ mod tests {
         }
         assert_eq!(Family::Grid { rows: 3, cols: 4 }.sizing(), None);
         assert_eq!(Family::Ring { agents: 9 }.smallest(), 3);
+        assert_eq!(Family::Path { agents: 9 }.smallest(), 2);
+        assert_eq!(Family::Grid { rows: 3, cols: 3 }.smallest(), 2);
         assert_eq!(Sizing::Side.label(4, 16), "side 4 (16 agents)");
         assert_eq!(Sizing::Circles.label(1, 4), "1 circle (4 agents)");
         assert_eq!(Sizing::Side.label(1, 1), "side 1 (1 agent)");

@@ -146,7 +146,7 @@ mod tests {
         let circles = sweep_sizes(&TopologyKind::Circles { circles: 10 }).unwrap();
         assert_eq!(circles, ((1..=10).collect(), 10));
         let path = sweep_sizes(&TopologyKind::Path { agents: 20 }).unwrap();
-        assert_eq!(path, ((1..=20).collect(), 20));
+        assert_eq!(path, ((2..=20).collect(), 19));
         let (ring, all) = sweep_sizes(&TopologyKind::Ring { agents: 50 }).unwrap();
         assert_eq!(all, 48);
         assert_eq!(ring.len(), MAX_SWEEP_RUNS);
@@ -155,7 +155,7 @@ mod tests {
         // Even: consecutive sizes differ by 47/19 rounded, 2 or 3.
         assert!(ring.windows(2).all(|w| (2..=3).contains(&(w[1] - w[0]))));
         let grid = sweep_sizes(&TopologyKind::Grid { rows: 4, cols: 4 }).unwrap();
-        assert_eq!(grid, ((1..=4).collect(), 4));
+        assert_eq!(grid, ((2..=4).collect(), 3));
     }
 
     #[test]

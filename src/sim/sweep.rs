@@ -245,18 +245,19 @@ pub fn check_sizes(spec: &Spec, sizing: Sizing, sizes: &[usize]) -> Result<(), S
         });
     }
     if let Some(&size) = sizes.iter().find(|&&k| k < family.smallest()) {
+        let least = family.smallest();
         return Err(SweepError::BadSize {
             flag: sizing.flag(),
             size,
-            why: format!(
-                "a {} has at least {} agents; start the range at {}",
-                match family {
-                    Family::Ring { .. } => "ring",
-                    _ => "family instance",
-                },
-                family.smallest(),
-                family.smallest()
-            ),
+            why: match family {
+                Family::Grid { .. } => format!(
+                    "a grid has a side of at least {least} (a network has at least 2 agents); start the range at {least}"
+                ),
+                f => format!(
+                    "a {} has at least {least} agents; start the range at {least}",
+                    f.kind()
+                ),
+            },
         });
     }
     Ok(())

@@ -294,12 +294,12 @@ fn merged_shards_equal_the_unsharded_result_byte_for_byte() {
         (
             "sweep",
             GRID,
-            vec!["--side", "1..=4", "--set", short, "--set", grid_disturbed],
+            vec!["--side", "2..=5", "--set", short, "--set", grid_disturbed],
         ),
         (
             "check",
             GRID,
-            vec!["--side", "1..=4", "--set", short, "--set", grid_disturbed],
+            vec!["--side", "2..=5", "--set", short, "--set", grid_disturbed],
         ),
     ];
     for (cmd, spec, extra) in &cases {

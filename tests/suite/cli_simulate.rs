@@ -97,11 +97,18 @@ fn sweep_needs_the_flag_of_the_family_and_a_valid_range() {
             "error: --agents 2: a ring has at least 3 agents; start the range at 3",
         ));
     scalecert()
-        .args(["sweep", "examples/grid.toml", "--side", "1..=2", "--set", "topology.cols=3"])
+        .args(["sweep", "examples/grid.toml", "--side", "2..=3", "--set", "topology.cols=3"])
         .assert()
         .code(2)
         .stderr(predicate::str::contains(
             "error: --side needs a square grid (topology.kind = \"grid\" with rows = cols); this spec's topology is grid (10 x 3)",
+        ));
+    scalecert()
+        .args(["sweep", "examples/grid.toml", "--side", "1..=3"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "error: --side 1: a grid has a side of at least 2 (a network has at least 2 agents); start the range at 2",
         ));
     scalecert()
         .args(["sweep", "examples/ring.toml"])

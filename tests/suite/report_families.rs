@@ -8,34 +8,6 @@ use crate::util::{require_tool, scalecert};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-/// A platoon: a path of 20 one-dimensional agents (n = 1), one integral layer, the first
-/// disturbed. The report names them vehicles.
-const PLATOON: &str = r#"
-name = "Platoon of 20"
-dimension = 1
-
-[topology]
-kind = "path"
-agents = 20
-spacing = 1.0
-
-[protocol]
-layers = 1
-delay = 0.25
-leader_gains = [1.6, 0.64]
-delayed_gains = [0.3, 0.3]
-coupling = "tanh(0.1*x)"
-
-[[disturbance]]
-agent = 0
-polynomial = [[0.05]]
-residual = ["0.05*sin(t)*exp(-0.3*t)"]
-
-[simulation]
-horizon = 60.0
-leader_velocity = [0.5]
-"#;
-
 /// Runs `report` on `spec` (a path the binary reads from the repository's root) into a
 /// fresh directory; expects exit 0 (certified and the bound holds).
 fn report(spec: &Path, out: &Path) {
@@ -50,17 +22,11 @@ fn report(spec: &Path, out: &Path) {
         .code(0);
 }
 
-/// The platoon's report, made once per test binary.
+/// The report of the platoon example (`examples/platoon.toml`: 20 vehicles, n = 1, the
+/// seed's gains), made once per test binary.
 fn platoon() -> &'static Path {
     static DIR: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
-    let (_, out) = DIR.get_or_init(|| {
-        let tmp = tempfile::tempdir().expect("temp dir");
-        let spec = tmp.path().join("platoon.toml");
-        std::fs::write(&spec, PLATOON).expect("write spec");
-        let out = tmp.path().join("report");
-        report(&spec, &out);
-        (tmp, out)
-    });
+    let (_, out) = DIR.get_or_init(|| example("platoon"));
     out
 }
 
@@ -172,12 +138,12 @@ fn a_platoon_report_speaks_of_vehicles_and_draws_the_string_and_the_deviation_al
         "<b>Figure 1. String diagram of the platoon.</b> The 20 vehicles of the path",
         "In black, the disturbed vehicle (vehicle 0).",
         "<b>Figure 2. Maximum deviation along the string.</b>",
-        "over the simulations with 1 to 20 vehicles (log scale)",
+        "over the simulations with 2 to 20 vehicles (log scale)",
         "not amplified along the string, to the integrator's resolution",
         "Deviation of every vehicle over time",
         "coloured by graph distance from the disturbance",
-        "Sweep</dt><dd>1 to 20 vehicles:",
-        "A platoon: a path of 20 vehicles 1 m apart on a line",
+        "Sweep</dt><dd>2 to 20 vehicles:",
+        "A platoon: a path of 20 vehicles 8 m apart on a line",
     ] {
         assert!(words.contains(needle), "missing: {needle}");
     }
@@ -365,5 +331,5 @@ fn ring_and_grid_reports_draw_their_layout_and_list_every_figure() {
         "deviations",
         "(no deviation exceeds the integrator's resolution, so there is nothing to draw).",
     );
-    assert!(prose(&html).contains("Sweep</dt><dd>sides 1 to 10:"));
+    assert!(prose(&html).contains("Sweep</dt><dd>sides 2 to 10:"));
 }
