@@ -416,14 +416,13 @@ pub fn conclude(sizing: Option<Sizing>, runs: Vec<SweepRun>) -> Sweep {
             .collect();
         disturbed.sort_unstable();
         disturbed.dedup();
-        let (per, res) = max_over_runs(&runs, |r| &r.max_deviation_per_circle);
+        let (mut per, mut res) = max_over_runs(&runs, |r| &r.max_deviation_per_circle);
         let kmax = runs
             .iter()
             .map(|r| r.size)
             .max()
             .unwrap_or(0)
             .max(per.len());
-        let (mut per, mut res) = (per, res);
         per.resize(kmax, 0.0);
         res.resize(kmax, 0.0);
         // Circle c (1-based) is |c - c_d| from the nearest disturbed circle c_d; with no

@@ -313,6 +313,20 @@ fn simulated(path: &str, code: i32) -> (Vec<f64>, Option<f64>) {
     (max, v["max_deviation_resolution"].as_f64())
 }
 
+/// Asserts that the first `count` of `got` agree with the reference `want` to `tol`
+/// relative; `what` names an entry in the message (`vehicle`, `distance`).
+fn agree(what: &str, got: &[f64], want: &[f64], count: usize, tol: f64) {
+    for i in 0..count {
+        let rel = relative(got[i], want[i]);
+        assert!(
+            rel < tol,
+            "{what} {i}: simulated {:e}, reference {:e} (relative {rel:e})",
+            got[i],
+            want[i]
+        );
+    }
+}
+
 fn relative(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
@@ -379,15 +393,7 @@ fn platoon_simulation_matches_the_reference() {
     let resolution = resolution.expect("certified: a resolution");
     assert_eq!(sim.len(), p.vehicles);
     let r = reference_within(&p, 33, 1e-8, 5);
-    for i in 0..5 {
-        let rel = relative(sim[i], r[i]);
-        assert!(
-            rel < 1e-5,
-            "vehicle {i}: simulated {:e}, reference {:e} (relative {rel:e})",
-            sim[i],
-            r[i]
-        );
-    }
+    agree("vehicle", &sim, &r, 5, 1e-5);
     for i in 0..p.vehicles {
         assert!(
             (sim[i] - r[i]).abs() <= resolution + 1e-8 * r[i],
@@ -518,15 +524,7 @@ fn amplifying_string_maxima_match_the_reference() {
     let p = amplifying();
     let r = reference_within(&p, 66, 1e-7, 10);
     let (sim, _) = simulated("examples/platoon-amplifying.toml", 1);
-    for i in 0..10 {
-        let rel = relative(sim[i], r[i]);
-        assert!(
-            rel < 1e-5,
-            "vehicle {i}: simulated {:e}, reference {:e} (relative {rel:e})",
-            sim[i],
-            r[i]
-        );
-    }
+    agree("vehicle", &sim, &r, 10, 1e-5);
 }
 
 const PLATOON: &str = "examples/platoon.toml";
@@ -556,15 +554,7 @@ fn platoon_sweep_decreases_along_the_string_and_matches_the_reference() {
     let per = numbers(&one["per_distance_max"]);
     assert_eq!(per.len(), p.vehicles, "distances 0..=19 along the string");
     let r = reference_within(&p, 33, 1e-8, 5);
-    for d in 0..5 {
-        let rel = relative(per[d], r[d]);
-        assert!(
-            rel < 1e-5,
-            "distance {d}: swept {:e}, reference {:e} (relative {rel:e})",
-            per[d],
-            r[d]
-        );
-    }
+    agree("distance", &per, &r, 5, 1e-5);
     let (all, _) = cli::run(&["sweep", PLATOON, "--agents", "2..=24", "--json"], 0);
     let all: serde_json::Value = serde_json::from_str(&all).expect("one JSON object");
     assert_eq!(all["amplified"], false);

@@ -219,28 +219,21 @@ where
         .map_err(draw_err)?;
     let p = sc.positions;
     let thin = ShapeStyle::from(&LINK).stroke_width(stroke(0.5, s));
-    let Some((end, _)) = sc.reference else {
-        chart
-            .draw_series(
-                sc.links
-                    .iter()
-                    .map(|&(i, j)| PathElement::new(vec![tuple(p[i]), tuple(p[j])], thin)),
-            )
+    // Axes only for positions in the plane (with a reference trajectory).
+    if sc.reference.is_some() {
+        super::print_lines(&mut chart.configure_mesh(), s)
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .label_style(font(super::TEXT_PT))
+            .axis_desc_style(font(super::TEXT_PT))
+            .disable_mesh()
+            .x_labels(8)
+            .y_labels(8)
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
+            .draw()
             .map_err(draw_err)?;
-        return agents_and_marks(root, &chart, s, sc);
-    };
-    super::print_lines(&mut chart.configure_mesh(), s)
-        .x_desc("x (m)")
-        .y_desc("y (m)")
-        .label_style(font(super::TEXT_PT))
-        .axis_desc_style(font(super::TEXT_PT))
-        .disable_mesh()
-        .x_labels(8)
-        .y_labels(8)
-        .x_label_formatter(&|v| tick_label(*v))
-        .y_label_formatter(&|v| tick_label(*v))
-        .draw()
-        .map_err(draw_err)?;
+    }
     chart
         .draw_series(
             sc.links
@@ -248,6 +241,9 @@ where
                 .map(|&(i, j)| PathElement::new(vec![tuple(p[i]), tuple(p[j])], thin)),
         )
         .map_err(draw_err)?;
+    let Some((end, _)) = sc.reference else {
+        return agents_and_marks(root, &chart, s, sc);
+    };
     // Reference trajectory with an arrow head at its end.
     let line = ShapeStyle::from(&REFERENCE).stroke_width(stroke(1.0, s));
     chart
