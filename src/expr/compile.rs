@@ -1,10 +1,10 @@
 //! A flat postfix program for fast repeated f64 evaluation.
 //!
-//! `Compiled::eval` applies exactly the operations of `Expr::eval` to the same operands
-//! (children before parents), so both give bit-identical results.
+//! `Compiled::eval_env` applies exactly the operations of `Expr::eval_env` to the same
+//! operands (children before parents), so both give bit-identical results.
 
 use super::eval::{apply_bin, apply_func};
-use super::{BinOp, Expr, Func, Node, Var};
+use super::{BinOp, Expr, Func, Node};
 
 /// Stack slots kept on the native stack; deeper programs use a heap buffer per call.
 const INLINE_STACK: usize = 64;
@@ -12,8 +12,8 @@ const INLINE_STACK: usize = 64;
 #[derive(Clone, Copy, Debug)]
 enum Op {
     Const(f64),
-    X,
-    T,
+    /// The environment's entry at this slot (NaN when there is none).
+    Slot(usize),
     Neg,
     Bin(BinOp),
     Call(Func),
@@ -37,7 +37,7 @@ impl Expr {
         let mut stack_size = 0usize;
         for op in &ops {
             match op {
-                Op::Const(_) | Op::X | Op::T => depth += 1,
+                Op::Const(_) | Op::Slot(_) => depth += 1,
                 Op::Bin(_) => depth -= 1,
                 Op::Neg | Op::Call(_) => {}
             }
@@ -52,8 +52,8 @@ fn emit(n: &Node, ops: &mut Vec<Op>) {
         Node::Num(v) => ops.push(Op::Const(*v)),
         Node::Lit(l) => ops.push(Op::Const(l.value)),
         Node::Pi => ops.push(Op::Const(std::f64::consts::PI)),
-        Node::Var(Var::X) => ops.push(Op::X),
-        Node::Var(Var::T) => ops.push(Op::T),
+        // An unbound parameter evaluates to NaN, as in `Expr::eval_env`.
+        Node::Var(v) => ops.push(v.slot().map_or(Op::Const(f64::NAN), Op::Slot)),
         Node::Neg(a) => {
             emit(a, ops);
             ops.push(Op::Neg);
@@ -73,16 +73,22 @@ fn emit(n: &Node, ops: &mut Vec<Op>) {
 impl Compiled {
     /// The f64 value at (x, t), bit-identical to [`Expr::eval`].
     pub fn eval(&self, x: f64, t: f64) -> f64 {
+        self.eval_env(&[x, t])
+    }
+
+    /// The f64 value in the environment `env` (indexed by [`super::Var::slot`]),
+    /// bit-identical to [`Expr::eval_env`].
+    pub fn eval_env(&self, env: &[f64]) -> f64 {
         if self.stack_size <= INLINE_STACK {
             let mut stack = [0.0; INLINE_STACK];
-            self.run(x, t, &mut stack)
+            self.run(env, &mut stack)
         } else {
             let mut stack = vec![0.0; self.stack_size];
-            self.run(x, t, &mut stack)
+            self.run(env, &mut stack)
         }
     }
 
-    fn run(&self, x: f64, t: f64, stack: &mut [f64]) -> f64 {
+    fn run(&self, env: &[f64], stack: &mut [f64]) -> f64 {
         let mut top = 0usize;
         for op in &self.ops {
             match *op {
@@ -90,12 +96,8 @@ impl Compiled {
                     stack[top] = v;
                     top += 1;
                 }
-                Op::X => {
-                    stack[top] = x;
-                    top += 1;
-                }
-                Op::T => {
-                    stack[top] = t;
+                Op::Slot(i) => {
+                    stack[top] = env.get(i).copied().unwrap_or(f64::NAN);
                     top += 1;
                 }
                 Op::Neg => stack[top - 1] = -stack[top - 1],

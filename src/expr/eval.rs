@@ -5,7 +5,7 @@
 //! interval holding the exact value, so by induction over the tree the f64 value at a point
 //! lies in the interval value over any box holding that point (whenever both are finite).
 
-use super::{BinOp, Expr, Func, Node};
+use super::{BinOp, Expr, Func, Node, Var};
 use crate::interval::Interval;
 
 /// The double just above pi; [PI, PI_HI] encloses pi.
@@ -68,9 +68,17 @@ pub(super) fn apply_bin(op: BinOp, a: f64, b: f64) -> f64 {
 }
 
 impl Expr {
-    /// The f64 value at (x, t); NaN or infinite outside the domain.
+    /// The f64 value at (x, t); NaN or infinite outside the domain. The environment `[x, t]`
+    /// of [`Expr::eval_env`].
     pub fn eval(&self, x: f64, t: f64) -> f64 {
-        eval(&self.root, x, t)
+        eval(&self.root, &[x, t])
+    }
+
+    /// The f64 value with each variable `v` at `env[v.slot()]`, every operation rounded
+    /// correctly as in [`Expr::eval`]. NaN where a variable has no entry in `env` and at an
+    /// unbound parameter.
+    pub fn eval_env(&self, env: &[f64]) -> f64 {
+        eval(&self.root, env)
     }
 
     /// An interval holding the value at every (x, t) in the box `x` x `t`.
@@ -80,33 +88,61 @@ impl Expr {
     /// argument that may be <= 0, sqrt of one that may be < 0, division by one that may be 0,
     /// tan with a possible pole.
     pub fn eval_interval(&self, x: Interval, t: Interval) -> Result<Interval, EvalError> {
-        enclose(&self.root, x, t)
+        enclose(&self.root, &[x, t])
+    }
+
+    /// An interval holding the value at every point of the box whose side for a variable `v`
+    /// is `env[v.slot()]` (see [`Expr::eval_interval`] for the domain errors). Also fails
+    /// when a variable has no entry in `env` or a parameter is not bound.
+    pub fn eval_interval_env(&self, env: &[Interval]) -> Result<Interval, EvalError> {
+        enclose(&self.root, env)
     }
 }
 
-fn eval(n: &Node, x: f64, t: f64) -> f64 {
+/// The f64 value of the variable `v` in `env`: NaN when it has none.
+pub(super) fn var_value(v: Var, env: &[f64]) -> f64 {
+    v.slot()
+        .and_then(|i| env.get(i))
+        .copied()
+        .unwrap_or(f64::NAN)
+}
+
+/// The enclosure of the variable `v` in `env`, or why there is none.
+pub(super) fn var_enclosure(v: Var, env: &[Interval]) -> Result<Interval, EvalError> {
+    match v.slot() {
+        Some(i) => env.get(i).copied().ok_or_else(|| EvalError {
+            message: format!(
+                "variable {v} has no value (the box has {} sides)",
+                env.len()
+            ),
+        }),
+        None => Err(EvalError {
+            message: format!("parameter {v} is not bound to a number"),
+        }),
+    }
+}
+
+fn eval(n: &Node, env: &[f64]) -> f64 {
     match n {
         Node::Num(v) => *v,
         Node::Lit(l) => l.value,
         Node::Pi => std::f64::consts::PI,
-        Node::Var(super::Var::X) => x,
-        Node::Var(super::Var::T) => t,
-        Node::Neg(a) => -eval(a, x, t),
-        Node::Bin(op, a, b) => apply_bin(*op, eval(a, x, t), eval(b, x, t)),
-        Node::Call(f, a) => apply_func(*f, eval(a, x, t)),
+        Node::Var(v) => var_value(*v, env),
+        Node::Neg(a) => -eval(a, env),
+        Node::Bin(op, a, b) => apply_bin(*op, eval(a, env), eval(b, env)),
+        Node::Call(f, a) => apply_func(*f, eval(a, env)),
     }
 }
 
-fn enclose(n: &Node, x: Interval, t: Interval) -> Result<Interval, EvalError> {
+fn enclose(n: &Node, env: &[Interval]) -> Result<Interval, EvalError> {
     Ok(match n {
         Node::Num(v) => Interval::point(*v),
         Node::Lit(l) => Interval::new(l.lo, l.hi),
         Node::Pi => Interval::new(std::f64::consts::PI, PI_HI),
-        Node::Var(super::Var::X) => x,
-        Node::Var(super::Var::T) => t,
-        Node::Neg(a) => -enclose(a, x, t)?,
-        Node::Bin(op, a, b) => enclose_bin(*op, enclose(a, x, t)?, enclose(b, x, t)?)?,
-        Node::Call(f, a) => enclose_call(*f, enclose(a, x, t)?)?,
+        Node::Var(v) => var_enclosure(*v, env)?,
+        Node::Neg(a) => -enclose(a, env)?,
+        Node::Bin(op, a, b) => enclose_bin(*op, enclose(a, env)?, enclose(b, env)?)?,
+        Node::Call(f, a) => enclose_call(*f, enclose(a, env)?)?,
     })
 }
 

@@ -127,6 +127,105 @@ pub(super) fn exact_text(v: f64) -> String {
     }
 }
 
+/// The shortest decimal text that parses to the double `m` (finite, >= 0) and denotes a
+/// number strictly above `m` (`above`) or strictly below it, so that the parser encloses it
+/// by `m` and its neighbour on that side. `None` when there is none (below 0).
+pub(super) fn text_beside(m: f64, above: bool) -> Option<String> {
+    if !m.is_finite() || m < 0.0 {
+        return None;
+    }
+    if m == 0.0 {
+        // 10^-400 is above 0 and rounds to it; nothing below 0 is >= 0.
+        return above.then(|| "1e-400".to_string());
+    }
+    let s = format!("{:.*e}", EXACT_DIGITS, m);
+    let (mantissa, exponent) = s.split_once('e')?;
+    let exp: i64 = exponent.parse().ok()?;
+    let digits: Vec<u8> = mantissa.bytes().filter(u8::is_ascii_digit).collect();
+    let wanted = if above {
+        Ordering::Less
+    } else {
+        Ordering::Greater
+    };
+    // m = int(digits[..n]) x 10^(exp - n + 1) + (the digits after n); the candidates with n
+    // significant digits are the truncation moved one unit to the wanted side (or the
+    // truncation itself when it is already below m).
+    for n in 1..=digits.len() {
+        let (head, rest) = digits.split_at(n);
+        let exact = rest.iter().all(|&d| d == b'0');
+        let candidate = match (above, exact) {
+            (true, _) => step(head, 1),
+            (false, false) => Some(head.to_vec()),
+            (false, true) => step(head, -1),
+        };
+        let Some(candidate) = candidate else { continue };
+        let text = decimal_text(&candidate, exp - n as i64 + 1);
+        let parses = text
+            .parse::<f64>()
+            .is_ok_and(|v| v.to_bits() == m.to_bits());
+        if parses && compare_to_literal(m, &text) == wanted {
+            return Some(text);
+        }
+    }
+    None
+}
+
+/// The digit string int(digits) + delta (delta = +-1), with a carry digit in front when
+/// needed; `None` when the result would be 0.
+fn step(digits: &[u8], delta: i8) -> Option<Vec<u8>> {
+    let mut out = digits.to_vec();
+    let mut i = out.len();
+    loop {
+        if i == 0 {
+            // Carried out of the front (only when adding): 999 + 1 = 1000.
+            out.insert(0, b'1');
+            break;
+        }
+        i -= 1;
+        match (delta > 0, out[i]) {
+            (true, b'9') => out[i] = b'0',
+            (false, b'0') => out[i] = b'9',
+            (true, d) => {
+                out[i] = d + 1;
+                break;
+            }
+            (false, d) => {
+                out[i] = d - 1;
+                break;
+            }
+        }
+    }
+    let first = out.iter().position(|&d| d != b'0')?;
+    Some(out[first..].to_vec())
+}
+
+/// int(digits) x 10^q as a literal of the grammar: plain when short, else `d.ddde-q`.
+fn decimal_text(digits: &[u8], q: i64) -> String {
+    let last = digits.iter().rposition(|&d| d != b'0').unwrap_or(0);
+    let q = q + (digits.len() - 1 - last) as i64;
+    let body = std::str::from_utf8(&digits[..=last]).unwrap_or("0");
+    let len = body.len() as i64;
+    if (0..=6).contains(&q) {
+        return format!("{body}{}", "0".repeat(q as usize));
+    }
+    if q < 0 && -q <= 20 {
+        let point = len + q;
+        return if point > 0 {
+            format!("{}.{}", &body[..point as usize], &body[point as usize..])
+        } else {
+            format!("0.{}{body}", "0".repeat((-point) as usize))
+        };
+    }
+    // d.ddd x 10^(q + len - 1).
+    let (first, tail) = body.split_at(1);
+    let e = q + len - 1;
+    if tail.is_empty() {
+        format!("{first}e{e}")
+    } else {
+        format!("{first}.{tail}e{e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

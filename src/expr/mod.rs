@@ -1,5 +1,6 @@
-//! Expressions in `x` (the argument of psi) and `t` (time): parsing, symbolic derivatives,
-//! evaluation on f64 and on intervals, and compilation to a flat program.
+//! Expressions in `x` (the argument of psi), `t` (time), the states `x1..xn` of an agent's
+//! dynamics and named parameters: parsing, symbolic derivatives, evaluation on f64 and on
+//! intervals, and compilation to a flat program.
 //!
 //! Grammar (whitespace is ignored):
 //!
@@ -8,12 +9,24 @@
 //! term    := unary (('*' | '/') unary)*
 //! unary   := '-'* power                     -x^2 = -(x^2)
 //! power   := primary ('^' unary)?           right-associative: 2^3^2 = 2^9
-//! primary := number | 'x' | 't' | 'pi' | func '(' expr ')' | lattice '(' expr ',' expr ')'
+//! primary := number | variable | 'pi' | func '(' expr ')' | lattice '(' expr ',' expr ')'
 //!          | '(' expr ')'
+//! variable := 'x' | 't' | state | param   (only those the [`Scope`] allows)
+//! state   := 'x' digits                   x1 .. x<states>, no leading zero
+//! param   := [A-Za-z_][A-Za-z0-9_]*       a name of the scope's parameters
 //! func    := sin cos tan exp log sqrt abs tanh atan sinh cosh
 //! lattice := min max
 //! number  := digits ['.' digits] [('e' | 'E') ['+' | '-'] digits]   (or '.' digits ...)
 //! ```
+//!
+//! Names are resolved in this order: a function or lattice name followed by `(`, then `x`,
+//! `t` and `pi`, then `x<digits>`, then the parameters; a parameter therefore never shadows
+//! any of these. [`parse`] allows x and t only; [`parse_in`] takes a [`Scope`] with states and
+//! parameters, which [`Expr::bind_params`] replaces by numbers before evaluation.
+//!
+//! Evaluation takes an environment slice indexed by [`Var::slot`]: x, t, x1, x2, ...
+//! ([`Expr::eval_env`], [`Expr::eval_interval_env`], [`Expr::tight_range_env`]); `eval(x, t)`
+//! is the environment `[x, t]`.
 //!
 //! `log` is the natural logarithm; `pi` is the only named constant. A number denotes the
 //! decimal the user wrote: one that is not a double (such as `0.1`) is enclosed in interval
@@ -26,6 +39,7 @@
 //! [`tight_range`] encloses the range of an expression over a box (sides possibly infinite)
 //! to a tolerance by branch and bound.
 
+mod bind;
 mod build;
 mod compile;
 mod deriv;
@@ -34,12 +48,15 @@ mod eval;
 mod literal;
 mod parse;
 mod range;
+mod range_expr;
 mod tail;
 
+pub use bind::ParamValue;
 pub use compile::Compiled;
+pub use display::Named;
 pub use eval::EvalError;
 pub(crate) use literal::compare_to_literal;
-pub use parse::{parse, ParseError, MAX_DEPTH, MAX_TOKENS};
+pub use parse::{parse, parse_in, ParseError, Scope, MAX_DEPTH, MAX_TOKENS};
 pub use range::{tight_range, BoxFunction, Encl, Range, RangeError, Tolerance};
 
 /// A variable of an expression.
@@ -49,21 +66,49 @@ pub enum Var {
     X,
     /// Time.
     T,
+    /// A state of the agent's dynamics: `State(0)` is x1.
+    State(u8),
+    /// A parameter: the index into the [`Scope`]'s parameter names. Bound to a number by
+    /// [`Expr::bind_params`] before evaluation.
+    Param(u16),
 }
 
 impl Var {
-    /// The name in expression syntax: `x` or `t`.
-    pub fn name(self) -> &'static str {
+    /// The name in expression syntax: `x`, `t`, `x1`, ...; an unbound parameter has no name
+    /// here (its index is printed as `<param k>`, which does not parse).
+    pub fn name(self) -> std::borrow::Cow<'static, str> {
         match self {
-            Var::X => "x",
-            Var::T => "t",
+            Var::X => "x".into(),
+            Var::T => "t".into(),
+            Var::State(k) => format!("x{}", u32::from(k) + 1).into(),
+            Var::Param(k) => format!("<param {k}>").into(),
+        }
+    }
+
+    /// Index of the variable in an environment slice: X -> 0, T -> 1, State(k) -> 2 + k.
+    /// A parameter has no slot (`None`): parameters are bound to numbers before evaluation.
+    pub fn slot(self) -> Option<usize> {
+        match self {
+            Var::X => Some(0),
+            Var::T => Some(1),
+            Var::State(k) => Some(2 + usize::from(k)),
+            Var::Param(_) => None,
+        }
+    }
+
+    /// The variable of an environment slot (the inverse of [`Var::slot`]).
+    pub(crate) fn of_slot(slot: usize) -> Option<Var> {
+        match slot {
+            0 => Some(Var::X),
+            1 => Some(Var::T),
+            k => u8::try_from(k - 2).ok().map(Var::State),
         }
     }
 }
 
 impl std::fmt::Display for Var {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+        f.write_str(&self.name())
     }
 }
 
@@ -204,6 +249,17 @@ impl Expr {
         self.root.depends_on(v)
     }
 
+    /// The parameters the expression mentions (indices into the scope's names).
+    pub fn params(&self) -> std::collections::BTreeSet<u16> {
+        let mut out = std::collections::BTreeSet::new();
+        self.root.visit_vars(&mut |v| {
+            if let Var::Param(k) = v {
+                out.insert(k);
+            }
+        });
+        out
+    }
+
     /// The value when the expression is a plain number (exact double, possibly negative).
     pub fn as_number(&self) -> Option<f64> {
         match self.root {
@@ -220,6 +276,19 @@ impl Node {
             Node::Num(_) | Node::Lit(_) | Node::Pi | Node::Var(_) => 1,
             Node::Neg(a) | Node::Call(_, a) => 1 + a.size(),
             Node::Bin(_, a, b) => 1 + a.size() + b.size(),
+        }
+    }
+
+    /// Calls `f` on every variable occurrence.
+    fn visit_vars(&self, f: &mut impl FnMut(Var)) {
+        match self {
+            Node::Num(_) | Node::Lit(_) | Node::Pi => {}
+            Node::Var(v) => f(*v),
+            Node::Neg(a) | Node::Call(_, a) => a.visit_vars(f),
+            Node::Bin(_, a, b) => {
+                a.visit_vars(f);
+                b.visit_vars(f);
+            }
         }
     }
 

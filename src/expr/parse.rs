@@ -149,14 +149,47 @@ fn number_end(b: &[u8], mut i: usize) -> usize {
     i
 }
 
-/// Parses `src`; a variable outside `allowed` is an error naming the allowed ones.
+/// The most states a scope can have: [`Var::State`] holds the index in a `u8`.
+pub const MAX_STATES: usize = 256;
+
+/// What names an expression may use.
+#[derive(Clone, Copy, Debug)]
+pub struct Scope<'a> {
+    /// Which of [`Var::X`] and [`Var::T`] are allowed (the `allowed` of [`parse`]).
+    pub vars: &'a [Var],
+    /// The states x1..x<states> are allowed (0: none; at most [`MAX_STATES`] are used).
+    pub states: usize,
+    /// Parameter names: `Param(k)` is `params[k]`. Names that are functions, `pi`, `x`,
+    /// `t` or `x<digits>` are never reached (those meanings come first); the caller
+    /// refuses them with a message of its own.
+    pub params: &'a [&'a str],
+}
+
+/// Parses `src`; a variable outside `allowed` is an error naming the allowed ones. The
+/// scope with these variables, no states and no parameters ([`parse_in`]).
 pub fn parse(src: &str, allowed: &[Var]) -> Result<Expr, ParseError> {
+    parse_in(
+        src,
+        &Scope {
+            vars: allowed,
+            states: 0,
+            params: &[],
+        },
+    )
+}
+
+/// Parses `src` in `scope`: a name the scope does not allow is an error naming the ones it
+/// does.
+pub fn parse_in(src: &str, scope: &Scope<'_>) -> Result<Expr, ParseError> {
     let toks = lex(src)?;
     let mut p = Parser {
         src,
         toks,
         pos: 0,
-        allowed,
+        scope: Scope {
+            states: scope.states.min(MAX_STATES),
+            ..*scope
+        },
         depth: 0,
     };
     if p.peek().tok == Tok::End {
@@ -199,7 +232,7 @@ struct Parser<'a> {
     src: &'a str,
     toks: Vec<Token>,
     pos: usize,
-    allowed: &'a [Var],
+    scope: Scope<'a>,
     depth: usize,
 }
 
@@ -453,6 +486,8 @@ impl<'a> Parser<'a> {
             "t" => Some(Var::T),
             _ => None,
         };
+        let state = state_number(name);
+        let param = self.param(name);
         if self.peek().tok == Tok::LParen {
             if let Some(op) = [BinOp::Min, BinOp::Max]
                 .into_iter()
@@ -461,7 +496,11 @@ impl<'a> Parser<'a> {
                 return self.lattice(t, op);
             }
             let Some(f) = Func::from_name(name) else {
-                let message = if var.is_some() || name == "pi" {
+                let known = var.is_some()
+                    || name == "pi"
+                    || (state.is_some() && self.scope.states > 0)
+                    || param.is_some();
+                let message = if known {
                     format!("`{name}` is not a function; write `{name}*(...)` to multiply")
                 } else {
                     let names: Vec<&str> = Func::ALL.iter().map(|f| f.name()).collect();
@@ -481,30 +520,89 @@ impl<'a> Parser<'a> {
             return Ok((Node::Call(f, Box::new(arg)), depth + 1));
         }
         if let Some(v) = var {
-            if !self.allowed.contains(&v) {
-                return Err(error(
-                    t.offset,
-                    t.len,
-                    format!(
-                        "variable `{name}` is not allowed here; {}",
-                        self.allowed_list()
-                    ),
-                ));
+            if !self.scope.vars.contains(&v) {
+                return Err(error(t.offset, t.len, self.not_allowed(v)));
             }
             return Ok((Node::Var(v), 1));
         }
         if name == "pi" {
             return Ok((Node::Pi, 1));
         }
+        if let (Some(k), true) = (state, self.scope.states > 0) {
+            return match k.checked_sub(1).filter(|&i| i < self.scope.states) {
+                Some(i) => {
+                    let i = u8::try_from(i).expect("internal: states are at most MAX_STATES");
+                    Ok((Node::Var(Var::State(i)), 1))
+                }
+                None => Err(error(
+                    t.offset,
+                    t.len,
+                    format!(
+                        "`{name}` is not a state of this model: the dynamics use {}",
+                        self.states_text()
+                    ),
+                )),
+            };
+        }
+        if let Some(k) = param {
+            return Ok((Node::Var(Var::Param(k)), 1));
+        }
         let message = if name == "min" || name == "max" {
             format!("function `{name}` needs two arguments in parentheses, e.g. `{name}(1, x)`")
         } else if Func::from_name(name).is_some() {
             format!("function `{name}` needs its argument in parentheses, e.g. `{name}(x)`")
         } else {
-            let vars: String = self.allowed.iter().map(|v| format!("{v}, ")).collect();
+            let mut names: Vec<String> = self.scope.vars.iter().map(|v| v.to_string()).collect();
+            if self.scope.states > 0 {
+                names.push(self.states_text());
+            }
+            match self.scope.params {
+                [] => {}
+                [p] => names.push(format!("the parameter {p}")),
+                ps => names.push(format!("the parameters {}", ps.join(", "))),
+            }
+            let vars: String = names.iter().map(|v| format!("{v}, ")).collect();
             format!("unknown name `{name}`; expected {vars}the constant pi or a function call")
         };
         Err(error(t.offset, t.len, message))
+    }
+
+    /// The index of the parameter called `name`, if the scope has one.
+    fn param(&self, name: &str) -> Option<u16> {
+        let k = self.scope.params.iter().position(|p| *p == name)?;
+        u16::try_from(k).ok()
+    }
+
+    /// The states as a message lists them: `x1`, `x1, x2`, `x1..x5`.
+    fn states_text(&self) -> String {
+        match self.scope.states {
+            0 => "no states".to_string(),
+            1 => "x1".to_string(),
+            2 => "x1, x2".to_string(),
+            n => format!("x1..x{n}"),
+        }
+    }
+
+    /// Why the variable `v` (x or t) is refused.
+    fn not_allowed(&self, v: Var) -> String {
+        let name = v.name();
+        if self.scope.states == 0 {
+            return format!(
+                "variable `{name}` is not allowed here; {}",
+                self.allowed_list()
+            );
+        }
+        let mut names: Vec<String> = self.scope.vars.iter().map(|v| v.to_string()).collect();
+        names.push(self.states_text());
+        let hint = if v == Var::X {
+            " (the first state is x1)"
+        } else {
+            ""
+        };
+        format!(
+            "variable `{name}` is not allowed here; allowed variables are {}{hint}",
+            names.join(", ")
+        )
     }
 
     /// `min(a, b)` or `max(a, b)`, after the name token `t`.
@@ -535,13 +633,27 @@ impl<'a> Parser<'a> {
     }
 
     fn allowed_list(&self) -> String {
-        match self.allowed {
+        match self.scope.vars {
             [] => "no variables are allowed here".to_string(),
             [v] => format!("the only allowed variable is {v}"),
             vs => {
-                let names: Vec<&str> = vs.iter().map(|v| v.name()).collect();
+                let names: Vec<String> = vs.iter().map(|v| v.to_string()).collect();
                 format!("allowed variables are {}", names.join(", "))
             }
         }
     }
+}
+
+/// The k of a name `x<k>` (digits only, no leading zero except in `x0`); `None` for other
+/// names. Numbers beyond `usize` saturate (they are no state either).
+fn state_number(name: &str) -> Option<usize> {
+    let digits = name.strip_prefix('x')?;
+    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    if digits.len() > 1 && digits.starts_with('0') {
+        // x01: written like a state but not one; reported as not a state.
+        return Some(0);
+    }
+    Some(digits.parse().unwrap_or(usize::MAX))
 }

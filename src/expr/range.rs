@@ -1,8 +1,8 @@
 //! Tight enclosures of a function's range over a box, by branch and bound.
 //!
 //! [`tight_range`] encloses {f(p) : p in D} for a box D whose sides may be infinite, for any
-//! function that can be enclosed on sub-boxes ([`BoxFunction`]; every [`Expr`] is one, in
-//! (x, t)). The sup is found by best-first subdivision: the box with the largest upper bound
+//! function that can be enclosed on sub-boxes ([`BoxFunction`]; every [`super::Expr`] is
+//! one, its box indexed by [`super::Var::slot`]). The sup is found by best-first subdivision: the box with the largest upper bound
 //! is bisected until that bound is within the tolerance of the incumbent, the largest lower
 //! bound of f at a single point (a point evaluation, itself enclosed as an interval); the inf
 //! likewise with lower bounds. The answer [lo, hi] therefore satisfies
@@ -24,8 +24,6 @@
 //! left, the answer is an error: the range is not known.
 
 use super::eval::EvalError;
-use super::tail::Tail;
-use super::{Expr, Var};
 use crate::interval::{add_down, add_up, div_down, div_up, sub_down, sub_up, Interval};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, VecDeque};
@@ -446,133 +444,4 @@ pub fn prove_defined(
         }
     }
     Ok(())
-}
-
-impl BoxFunction for Expr {
-    /// The box is (x, t). Plain interval evaluation, intersected with the order-keeping
-    /// evaluation of `super::tail` on a variable that stays away from 0 (|v| >= 1).
-    fn enclose(&self, b: &[Interval]) -> Result<Encl, EvalError> {
-        let (x, t) = (b[0], b[1]);
-        let plain = self.eval_interval(x, t);
-        let far = |v: Var, i: Interval| -> Option<(Var, Interval)> {
-            (self.depends_on(v) && i.mig() >= 1.0 && !i.contains(0.0)).then_some((v, i))
-        };
-        // Each variable far from 0 gets its own order-keeping evaluation (the others
-        // enclosed plainly); all successful enclosures are intersected.
-        let tails = [far(Var::X, x), far(Var::T, t)]
-            .into_iter()
-            .flatten()
-            .map(|(var, i)| {
-                let (sign, near, far_end) = if i.lo() > 0.0 {
-                    (1.0, i.lo(), i.hi())
-                } else {
-                    (-1.0, -i.hi(), -i.lo())
-                };
-                let w_lo = if far_end.is_infinite() {
-                    0.0
-                } else {
-                    div_down(1.0, far_end)
-                };
-                let w = Interval::new(w_lo, div_up(1.0, near));
-                Tail { var, sign, w, x, t }.enclose(&self.root)
-            });
-        let mut out: Result<Encl, EvalError> = plain.map(|value| Encl { value, diverges: 0 });
-        for tail in tails.flatten() {
-            out = Ok(match out {
-                Ok(o) => Encl {
-                    value: o
-                        .value
-                        .intersect(tail.value)
-                        .unwrap_or(o.value.hull(tail.value)),
-                    diverges: if o.diverges != 0 {
-                        o.diverges
-                    } else {
-                        tail.diverges
-                    },
-                },
-                Err(_) => Encl {
-                    value: tail.value,
-                    diverges: tail.diverges,
-                },
-            });
-        }
-        out
-    }
-
-    /// The f64 value at the point is NaN or infinite (as 1/0 is).
-    fn undefined_at(&self, p: &[f64]) -> bool {
-        !self.eval(p[0], p[1]).is_finite()
-    }
-}
-
-/// An expression with its partial derivatives: on a finite box the plain (and tail)
-/// enclosure is intersected with the mean value form
-/// f(c) + sum_v f_v(box) (v - c_v), c the centre, whose overestimation shrinks with the
-/// square of the width near a smooth extremum (plain evaluation: linearly), so the search
-/// does not split a cluster of boxes around it. f_v is the generalised derivative where f
-/// is only Lipschitz (Clarke's mean value theorem); where it cannot be enclosed the plain
-/// enclosure stands alone.
-struct Centered<'a> {
-    e: &'a Expr,
-    grads: Vec<(usize, Expr)>,
-}
-
-impl BoxFunction for Centered<'_> {
-    fn enclose(&self, b: &[Interval]) -> Result<Encl, EvalError> {
-        let base = self.e.enclose(b)?;
-        if !b.iter().all(|i| i.is_finite()) || b.iter().all(|i| i.is_point()) {
-            return Ok(base);
-        }
-        let c: Vec<f64> = b.iter().map(|i| i.mid()).collect();
-        let mean_value = || -> Result<Interval, EvalError> {
-            let mut acc = self
-                .e
-                .eval_interval(Interval::point(c[0]), Interval::point(c[1]))?;
-            for (i, g) in &self.grads {
-                let gi = g.eval_interval(b[0], b[1])?;
-                acc += gi * (b[*i] - Interval::point(c[*i]));
-            }
-            Ok(acc)
-        };
-        Ok(match mean_value() {
-            Ok(mv) => Encl {
-                value: base.value.intersect(mv).unwrap_or(base.value),
-                diverges: base.diverges,
-            },
-            Err(_) => base,
-        })
-    }
-
-    fn undefined_at(&self, p: &[f64]) -> bool {
-        self.e.undefined_at(p)
-    }
-}
-
-impl Expr {
-    /// A tight enclosure of the expression over x in `x`, t in `t` ([`tight_range`]), with
-    /// the mean value form on finite boxes. The budget shrinks for very large expressions
-    /// (at most about 2e7 node evaluations per end), so a long one cannot stall validation.
-    pub fn tight_range(
-        &self,
-        x: Interval,
-        t: Interval,
-        tol: Tolerance,
-    ) -> Result<Range, RangeError> {
-        let grads = [(0, Var::X), (1, Var::T)]
-            .into_iter()
-            .filter(|(_, v)| self.depends_on(*v))
-            .map(|(i, v)| (i, self.derivative(v)))
-            .collect();
-        let size = self.root.size();
-        let tol = Tolerance {
-            budget: tol.budget.min((20_000_000 / size.max(1)).max(500)),
-            ..tol
-        };
-        tight_range(&Centered { e: self, grads }, &[x, t], tol)
-    }
-
-    /// Proves the expression defined for every x in `x`, t in `t` (`prove_defined`).
-    pub fn prove_defined(&self, x: Interval, t: Interval, budget: usize) -> Result<(), RangeError> {
-        prove_defined(self, &[x, t], budget)
-    }
 }

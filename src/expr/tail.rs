@@ -19,7 +19,7 @@
 //! rule is an identity for every w in W followed by interval enclosures, so the result is as
 //! rigorous as plain interval evaluation, and the two may be intersected.
 
-use super::eval::{enclose_bin, enclose_call, fail, sign, EvalError, PI_HI};
+use super::eval::{enclose_bin, enclose_call, fail, sign, var_enclosure, EvalError, PI_HI};
 use super::{BinOp, Func, Node, Var};
 use crate::interval::{add_down, add_up, div_down, div_up, mul_down, mul_up, Interval};
 
@@ -31,16 +31,15 @@ struct Pair {
 }
 
 /// The far-out variable and the box of the others.
-pub(super) struct Tail {
+pub(super) struct Tail<'a> {
     /// The variable written s / w.
     pub var: Var,
     /// s = +-1.
     pub sign: f64,
     /// W: 0 <= lo <= hi, finite.
     pub w: Interval,
-    /// The plain enclosure of each variable (the far-out one included, unused).
-    pub x: Interval,
-    pub t: Interval,
+    /// The plain enclosure of each variable by slot (the far-out one included, unused).
+    pub env: &'a [Interval],
 }
 
 /// The enclosure of the expression over the box, and whether it is proven to grow without
@@ -50,7 +49,7 @@ pub(super) struct TailEncl {
     pub diverges: i8,
 }
 
-impl Tail {
+impl Tail<'_> {
     /// Encloses `root` on the box.
     pub(super) fn enclose(&self, root: &Node) -> Result<TailEncl, EvalError> {
         let p = self.pair(root)?;
@@ -129,8 +128,7 @@ impl Tail {
                 k: 1.0,
                 f: Interval::point(self.sign),
             },
-            Node::Var(Var::X) => Self::num(self.x),
-            Node::Var(Var::T) => Self::num(self.t),
+            Node::Var(v) => Self::num(var_enclosure(*v, self.env)?),
             Node::Neg(a) => {
                 let p = self.pair(a)?;
                 Pair { k: p.k, f: -p.f }

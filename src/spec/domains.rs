@@ -28,10 +28,7 @@ pub(crate) fn check_defined(
 ) -> bool {
     let (x, t) = domain;
     let at = |p: &[f64]| {
-        let v = match var {
-            Var::X => p.first(),
-            Var::T => p.get(1),
-        };
+        let v = var.slot().and_then(|i| p.get(i));
         v.map_or_else(String::new, |v| {
             format!(" at {var} = {}", super::expression::num(*v))
         })
