@@ -35,6 +35,7 @@
 
 pub mod certify;
 pub mod design;
+pub mod equilibrium;
 pub mod error;
 pub mod expr;
 pub mod gate;

@@ -1,0 +1,232 @@
+//! The Krawczyk test: a proof that F has exactly one zero in the box x~ + [-r, r]^m.
+//!
+//! In the deviation z = x - x~, G(z) = F(x~ + z) and Z = [-r, r]^m (exactly representable, so
+//! no rounding of the box centre is involved). For any real matrix Y and any interval matrix
+//! J(X) enclosing the Jacobian of F over a box X containing x~ + Z, the Krawczyk operator is
+//!
+//! K(Z) = -Y F([x~]) + (I - Y J(X)) Z.
+//!
+//! Krawczyk's theorem: if K(Z) lies in the interior of Z, then G has exactly one zero in Z and it
+//! lies in K(Z). Since Z is symmetric, the i-th component of (I - Y J(X)) Z is [-r c_i, r c_i]
+//! with c_i = sum_j |(I - Y J(X))_ij|, and K(Z) is in the interior of Z exactly when
+//!
+//! |Y F([x~])|_i + r c_i < r   for every i,
+//!
+//! every quantity rounded up. The zero then lies within max_i (|Y F|_i + r c_i) of x~: the
+//! reported error. A row with c_i >= 1 fails at every radius (the Jacobian over the box is not
+//! invertible enough); a row whose residual term is too large fails at small radii only, hence
+//! the epsilon-inflation over growing radii.
+
+use super::imat::Preconditioner;
+use super::lu::Lu;
+use super::newton::{inf_norm, singular_words};
+use super::sparse::SparseRows;
+use super::{Settings, System};
+use crate::interval::{add_up, max_nan, mul_up, sub_down, Interval};
+use crate::numfmt::{format, Rounding};
+
+/// The first radius tried is this multiple of the Newton and residual scales.
+const START_MULTIPLE: f64 = 16.0;
+
+/// A verified box: exactly one zero within `radius` of x~, and it lies within `error` of x~.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Proof {
+    pub radius: f64,
+    pub error: f64,
+}
+
+/// The outcome of the test at one radius.
+#[derive(Clone, Debug, PartialEq)]
+enum Attempt {
+    Verified {
+        error: f64,
+    },
+    /// max_i c_i >= 1: no radius this large or larger can succeed.
+    NotContracting {
+        norm: f64,
+    },
+    /// The image reaches `reach` >= r from x~: the box is too small for the residual.
+    TooSmall {
+        reach: f64,
+    },
+    /// F or its Jacobian is undefined somewhere on the box.
+    Undefined(String),
+}
+
+/// Verifies the Newton point `x`; `last_step` is the size of the last Newton step.
+///
+/// # Panics
+/// If the Jacobians returned by `sys` are not m x m for m = `x.len()`.
+pub(super) fn verify(
+    sys: &impl System,
+    x: &[f64],
+    last_step: f64,
+    settings: &Settings,
+) -> Result<Proof, String> {
+    let m = x.len();
+    let j = sys.jacobian(x);
+    assert!(
+        j.nrows() == m && j.ncols() == m,
+        "System::jacobian returned a {} x {} matrix for dimension {m}",
+        j.nrows(),
+        j.ncols()
+    );
+    if j.values().iter().any(|v| !v.is_finite()) {
+        return Err("the Jacobian at x has a non-finite entry".to_string());
+    }
+    let y = preconditioner(&j, settings.dense_limit)?;
+    let point: Vec<Interval> = x.iter().map(|&v| Interval::point(v)).collect();
+    let mut fx = vec![Interval::ZERO; m];
+    sys.eval_interval(&point, &mut fx)
+        .map_err(|u| format!("F cannot be enclosed at x: {}", u.message))?;
+    let yf: Vec<f64> = y.apply(&fx).iter().map(|v| v.mag()).collect();
+    let yf_norm = yf.iter().fold(0.0, |a: f64, &b| max_nan(a, b));
+    if !yf_norm.is_finite() {
+        return Err("the enclosure of F at x is not finite".to_string());
+    }
+    let r0 = (START_MULTIPLE * max_nan(last_step, yf_norm))
+        .max(4.0 * f64::EPSILON * inf_norm(x))
+        .max(f64::MIN_POSITIVE);
+    let tight = inflate(sys, x, &yf, &y, r0, settings);
+    let Some(r) = settings.radius else {
+        return tight;
+    };
+    if !(r > 0.0 && r.is_finite()) {
+        return Err(format!(
+            "the requested radius {r} is not a positive finite number"
+        ));
+    }
+    match attempt(sys, x, &yf, &y, r) {
+        Attempt::Verified { error } => {
+            // Both boxes hold exactly one zero and one contains the other: the same zero.
+            let error = match tight {
+                Ok(t) => error.min(t.error),
+                Err(_) => error,
+            };
+            Ok(Proof { radius: r, error })
+        }
+        failed => Err(format!("the Krawczyk test failed: {}", words(&failed, r))),
+    }
+}
+
+/// Y ~ J(x~)^-1: dense up to `dense_limit` unknowns, the inverse diagonal above.
+fn preconditioner(j: &SparseRows<f64>, dense_limit: usize) -> Result<Preconditioner, String> {
+    let m = j.nrows();
+    if m <= dense_limit {
+        let y = Lu::factor(j)
+            .and_then(|lu| lu.inverse(m))
+            .map_err(|s| format!("the Jacobian at x is singular ({})", singular_words(&s)))?;
+        return Ok(Preconditioner::Dense { m, y });
+    }
+    let mut d = Vec::with_capacity(m);
+    for i in 0..m {
+        let jii = j.get(i, i).copied().unwrap_or(0.0);
+        let yi = 1.0 / jii;
+        if !yi.is_finite() || yi == 0.0 {
+            return Err(format!(
+                "the Jacobian at x has a zero diagonal entry in row {i}; above {dense_limit} \
+                 unknowns the Krawczyk test preconditions with the inverse of the diagonal, \
+                 which needs a dominant diagonal"
+            ));
+        }
+        d.push(yi);
+    }
+    Ok(Preconditioner::Diagonal(d))
+}
+
+/// Epsilon-inflation: radii r0, g r0, g^2 r0, ... (g = `settings.inflation_growth`), at most
+/// `settings.inflation_tries` of them; the first that verifies. Stops early when the Jacobian
+/// is not contracting, since larger boxes only widen its enclosure.
+fn inflate(
+    sys: &impl System,
+    x: &[f64],
+    yf: &[f64],
+    y: &Preconditioner,
+    r0: f64,
+    settings: &Settings,
+) -> Result<Proof, String> {
+    let tries = settings.inflation_tries.max(1);
+    let mut r = r0;
+    let mut first: Option<(Attempt, f64)> = None;
+    let mut last = None;
+    for k in 0..tries {
+        let outcome = attempt(sys, x, yf, y, r);
+        if let Attempt::Verified { error } = outcome {
+            return Ok(Proof { radius: r, error });
+        }
+        let stop = matches!(outcome, Attempt::NotContracting { .. }) || k + 1 == tries;
+        if first.is_none() {
+            first = Some((outcome.clone(), r));
+        }
+        last = Some((outcome, r));
+        if stop {
+            break;
+        }
+        r *= settings.inflation_growth;
+        if !r.is_finite() {
+            break;
+        }
+    }
+    let (last, r_last) = last.unwrap_or((Attempt::TooSmall { reach: f64::NAN }, r0));
+    let (first, r_first) = first.unwrap_or((last.clone(), r_last));
+    let mut msg = format!("the Krawczyk test failed: {}", words(&last, r_last));
+    if std::mem::discriminant(&first) != std::mem::discriminant(&last) {
+        msg.push_str(&format!(", and {}", words(&first, r_first)));
+    } else if r_first < r_last {
+        msg.push_str(&format!(
+            " (radii from {} tried)",
+            format(r_first, 3, Rounding::Nearest)
+        ));
+    }
+    Err(msg)
+}
+
+/// The test at one radius r.
+fn attempt(sys: &impl System, x: &[f64], yf: &[f64], y: &Preconditioner, r: f64) -> Attempt {
+    let boxed: Vec<Interval> = x
+        .iter()
+        .map(|&xi| Interval::new(sub_down(xi, r), add_up(xi, r)))
+        .collect();
+    let jx = match sys.jacobian_enclosure(&boxed) {
+        Ok(jx) => jx,
+        Err(u) => return Attempt::Undefined(u.message),
+    };
+    let c = y.contraction_rows(&jx);
+    let (mut norm, mut reach) = (0.0_f64, 0.0_f64);
+    for (&ci, &yfi) in c.iter().zip(yf) {
+        norm = max_nan(norm, ci);
+        reach = max_nan(reach, add_up(yfi, mul_up(ci, r)));
+    }
+    if reach < r {
+        Attempt::Verified { error: reach }
+    } else if norm >= 1.0 || norm.is_nan() {
+        Attempt::NotContracting { norm }
+    } else {
+        Attempt::TooSmall { reach }
+    }
+}
+
+/// A failed attempt in words.
+fn words(a: &Attempt, r: f64) -> String {
+    let r_text = format(r, 3, Rounding::Nearest);
+    match a {
+        Attempt::Verified { .. } => format!("verified at radius {r_text}"),
+        Attempt::NotContracting { norm } if norm.is_finite() => format!(
+            "the Jacobian over radius {r_text} is not invertible enough \
+             (||I - YJ|| <= {} is not below 1)",
+            format(*norm, 3, Rounding::Up)
+        ),
+        Attempt::NotContracting { .. } => format!(
+            "the Jacobian over radius {r_text} is not invertible enough \
+             (||I - YJ|| has no finite bound)"
+        ),
+        Attempt::TooSmall { reach } => format!(
+            "the box of radius {r_text} is too small for the residual \
+             (the Krawczyk image reaches {} from x)",
+            format(*reach, 3, Rounding::Up)
+        ),
+        Attempt::Undefined(msg) => {
+            format!("F's Jacobian is undefined on the box of radius {r_text}: {msg}")
+        }
+    }
+}
