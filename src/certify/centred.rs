@@ -513,6 +513,10 @@ fn rate(sb: Ad, su: Ad, tau: f64) -> Option<Ad> {
 /// Rigorous upper bounds (margin, objective) over the box `b` by the centred form, or `None`
 /// where the majorant does not apply (see the module documentation).
 pub fn upper(p: &Problem, b: &[Interval], objective: Objective) -> Option<(f64, f64)> {
+    // The majorants follow the class formulas; a general network keeps the plain bound.
+    if p.general.is_some() {
+        return None;
+    }
     let c: Vec<f64> = b.iter().map(|x| x.mid()).collect();
     let k = pieces(p, &c, objective)?;
     let point: Vec<Interval> = c.iter().map(|&x| Interval::point(x)).collect();

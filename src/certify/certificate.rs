@@ -160,6 +160,8 @@ pub struct Certificate {
     pub polynomial: PolynomialCheck,
     /// The headroom of the delayed coupling, when it was computed (`certify` computes it).
     pub headroom: Option<super::headroom::Headroom>,
+    /// For a general network: its coupling form, weights, state box and equilibrium.
+    pub general: Option<super::general::GeneralSummary>,
 }
 
 impl Certificate {
@@ -201,7 +203,12 @@ fn topology_text(spec: &Spec) -> String {
 pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
     let p = inp.problem;
     let instance = inp.net.classes();
-    let first_of = |c: &AgentClass| instance.get(c).map(|info| info.first_agent);
+    // The first agent of entry k of the problem's classes: of its class in the instance, or
+    // the agent of a general network's row.
+    let first_of = |k: usize| match &p.general {
+        Some(g) => g.rows.rows[k].first_agent,
+        None => instance.get(&p.classes[k]).map(|info| info.first_agent),
+    };
     let c1 = ConditionValue {
         holds: inp.c1.holds(),
         value: inp.c1.value(),
@@ -240,7 +247,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             ConditionValue {
                 holds: sb > 0.0,
                 value: e.c2_max(),
-                worst_agent: first_of(&cl),
+                worst_agent: first_of(e.c2_worst),
                 worst_class: Some(cl),
             }
         });
@@ -249,7 +256,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             ConditionValue {
                 holds: su < sb,
                 value: e.c3_max(),
-                worst_agent: first_of(&cl),
+                worst_agent: first_of(e.c3_worst),
                 worst_class: Some(cl),
             }
         });
@@ -266,8 +273,11 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                     .enumerate()
                     .map(|(k, cl)| ClassValues {
                         class: *cl,
-                        agents: instance.get(cl).map_or(0, |i| i.count),
-                        first_agent: first_of(cl),
+                        agents: match &p.general {
+                            Some(g) => g.rows.rows[k].agents,
+                            None => instance.get(cl).map_or(0, |i| i.count),
+                        },
+                        first_agent: first_of(k),
                         c2: e.c2[k].value,
                         c3: e.c3[k].value,
                     })
@@ -298,7 +308,12 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             },
             uniform_in_n: inp.uniform,
             max_in_degree: inp.net.max_in_degree(),
-            local: inp.spec.certificate.coupling_box.is_some(),
+            local: inp.spec.certificate.coupling_box.is_some()
+                || inp
+                    .spec
+                    .agent
+                    .custom()
+                    .is_some_and(|c| c.state_box.is_some()),
             coupling_box: inp.spec.certificate.coupling_box,
             slopes: (p.slopes.lo(), p.slopes.hi()),
             tau_max: p.tau_max,
@@ -312,6 +327,10 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
             topology: topology_text(inp.spec),
             polynomial: PolynomialCheck::of(inp.spec),
             headroom: None,
+            general: p
+                .general
+                .as_ref()
+                .map(|g| super::general::GeneralSummary::of(inp.spec, g)),
         }
     };
     let verdict = verdict::decide(&Evidence {
@@ -324,6 +343,10 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
         culprit: inp.culprit,
         c2_fixable: inp.c2_fixable,
         search_proved_none: inp.search.as_ref().map(|o| o.complete && o.upper.is_none()),
+        unverified: p
+            .general
+            .as_ref()
+            .and_then(|g| g.desired.as_ref()?.failure()),
     });
     // Without rigorous bounds the certificate shows the floating-point estimates.
     let ev = inp.rigorous.as_ref().ok().or(inp.approx.as_ref());
@@ -424,6 +447,7 @@ impl Certificate {
             })),
         });
         self.headroom.iter().for_each(|h| h.add_json(&mut v));
+        self.general.iter().for_each(|g| g.add_json(&mut v));
         v
     }
 }

@@ -18,7 +18,7 @@
 
 use super::transform::{t_inverse, t_inverse_first_row, t_matrix, t_times};
 use crate::interval::{add_down, add_up, max_nan, mul_down, mul_up, Interval};
-use crate::jacobian::{a_ii, delayed_column, instant_column, Gains, SlopeVertices};
+use crate::jacobian::{a_ii, delayed_column, instant_column, GainVector, Gains, SlopeVertices};
 use crate::measure::{self, IMat, MeasureError};
 use crate::network::AgentClass;
 use crate::spec::Norm;
@@ -89,6 +89,10 @@ pub struct Problem {
     pub classes: Vec<AgentClass>,
     /// tau_max
     pub tau_max: f64,
+    /// For a general network (custom dynamics, weights or the neighbour form): its rows,
+    /// one per entry of `classes` (each row's agent's class), evaluated instead of the
+    /// class formulas.
+    pub general: Option<std::sync::Arc<super::general::General>>,
 }
 
 /// C2 of one class split as the paper's row of Lemma 1: the diagonal term mu_p(T A_ii T^-1)
@@ -197,7 +201,25 @@ pub fn evaluate_with(
     };
     let mut c2 = Vec::with_capacity(p.classes.len());
     let mut c3 = Vec::with_capacity(p.classes.len());
-    for class in &p.classes {
+    if let Some(g) = &p.general {
+        for row in &g.rows.rows {
+            let diagonal = general_mu(p, row, g.rows.dimension, &t, &ti, mode)?;
+            let off = mode.mul(beta, row.off);
+            c2.push(C2Row {
+                diagonal,
+                off_high: off,
+                off_low: off,
+                count_high: 1,
+                value: mode.add(diagonal, off),
+            });
+            c3.push(C3Row {
+                diagonal: mode.mul(gamma_c, row.delayed - row.off),
+                per_link: mode.mul(gamma_c, row.off),
+                value: mode.mul(gamma_c, row.delayed),
+            });
+        }
+    }
+    for class in p.classes.iter().filter(|_| p.general.is_none()) {
         let d = class.in_degree;
         let df = Interval::point(d as f64);
         let row = if SlopeVertices::of(p.dimension, d, instant_zero) == SlopeVertices::Endpoints {
@@ -247,6 +269,16 @@ pub fn evaluate_with(
             value: mode.mul(2.0, diagonal),
         });
     }
+    finish(mode, c2, c3, kappa)
+}
+
+/// The evaluation of the rows C2 and C3 computed.
+fn finish(
+    mode: Mode,
+    c2: Vec<C2Row>,
+    c3: Vec<C3Row>,
+    kappa: f64,
+) -> Result<Evaluation, MeasureError> {
     // A NaN value counts as the worst (+inf), so it surfaces instead of being skipped.
     let argmax = |v: &mut dyn Iterator<Item = f64>| {
         let mut best = (0, f64::NEG_INFINITY);
@@ -267,5 +299,110 @@ pub fn evaluate_with(
         c2_worst,
         c3_worst,
         kappa,
+    })
+}
+
+/// Most uncertain entries of D_i and S_i a row's sup of mu_p enumerates the vertices of;
+/// beyond, mu_p of the interval matrix itself bounds the sup (rigorous, possibly looser).
+const MAX_VERTEX_ENTRIES: usize = 10;
+
+/// sup over D_i and S_i of mu_p(T A_bar_ii T^-1) for a general row (in the mode's sense),
+/// with T = T (x) I_n. mu_p is convex and the matrix affine in the entries of D_i and S_i,
+/// so the sup over their box is the max over its vertices: enumerated while there are at
+/// most [`MAX_VERTEX_ENTRIES`] uncertain entries. Without D_i the matrix is block diagonal
+/// over the n components (a permutation, an isometry of every p-norm), so mu_p is the max
+/// over components of the scalar (q+1) x (q+1) blocks of [`a_ii`].
+fn general_mu(
+    p: &Problem,
+    row: &crate::jacobian::Row,
+    n: usize,
+    t: &IMat,
+    ti: &IMat,
+    mode: Mode,
+) -> Result<f64, MeasureError> {
+    let scalar = |s: Interval| -> Result<f64, MeasureError> {
+        let m = &(t * &a_ii(&p.gains, row.leader, s)) * ti;
+        mode.mu(&m, p.norm)
+    };
+    let Some(d) = &row.dynamics else {
+        let mut worst = f64::NEG_INFINITY;
+        let slopes: Vec<Interval> = if row.self_slopes.is_empty() {
+            vec![Interval::ZERO]
+        } else {
+            row.self_slopes.clone()
+        };
+        for s in slopes {
+            for v in [s.lo(), s.hi()] {
+                worst = max_nan(worst, scalar(Interval::point(v))?);
+            }
+        }
+        return Ok(worst);
+    };
+    let q1 = p.gains.leader.len();
+    let big_t = kron_identity(t, n);
+    let big_ti = kron_identity(ti, n);
+    // The uncertain entries: D_i's (index k * n + l) then S_i's (n * n + k).
+    let mut uncertain: Vec<usize> = (0..n * n)
+        .filter(|&e| !d.as_slice()[e].is_point())
+        .collect();
+    uncertain.extend(
+        (0..row.self_slopes.len())
+            .filter(|&k| !row.self_slopes[k].is_point())
+            .map(|k| n * n + k),
+    );
+    let build = |pick: &dyn Fn(usize, Interval) -> Interval| -> IMat {
+        let mut a = IMat::zeros(q1 * n, q1 * n);
+        for k in 0..q1 {
+            let lead = if row.leader {
+                p.gains.exact(GainVector::Leader, k)
+            } else {
+                Interval::ZERO
+            };
+            let b = p.gains.exact(GainVector::Instant, k);
+            for c in 0..n {
+                if k + 1 < q1 {
+                    a.set(k * n + c, (k + 1) * n + c, Interval::ONE);
+                }
+                let s = row
+                    .self_slopes
+                    .get(c)
+                    .map_or(Interval::ZERO, |&s| pick(n * n + c, s));
+                let v = -(lead + b * s);
+                a.set(k * n + c, c, a.get(k * n + c, c) + v);
+            }
+        }
+        for k in 0..n {
+            for l in 0..n {
+                let e = pick(k * n + l, d.get(k, l));
+                a.set(k, l, a.get(k, l) + e);
+            }
+        }
+        a
+    };
+    let mu_of = |a: IMat| mode.mu(&(&(&big_t * &a) * &big_ti), p.norm);
+    if uncertain.len() > MAX_VERTEX_ENTRIES {
+        return mu_of(build(&|_, x| x));
+    }
+    let mut worst = f64::NEG_INFINITY;
+    for mask in 0u32..(1 << uncertain.len()) {
+        let pick = |e: usize, x: Interval| match uncertain.iter().position(|&u| u == e) {
+            Some(bit) if mask >> bit & 1 == 1 => Interval::point(x.hi()),
+            Some(_) => Interval::point(x.lo()),
+            None => x,
+        };
+        worst = max_nan(worst, mu_of(build(&pick))?);
+    }
+    Ok(worst)
+}
+
+/// M (x) I_n.
+fn kron_identity(m: &IMat, n: usize) -> IMat {
+    let (r, c) = (m.rows(), m.cols());
+    IMat::from_fn(r * n, c * n, |i, j| {
+        if i % n == j % n {
+            m.get(i / n, j / n)
+        } else {
+            Interval::ZERO
+        }
     })
 }

@@ -43,6 +43,10 @@ pub fn reduced_matrices(
     net: &Network,
     alpha: &[Interval],
 ) -> Option<(ReducedMatrix, ReducedMatrix, (f64, f64))> {
+    // A general network's rows are its agents' own; the class reduction does not apply.
+    if p.general.is_some() {
+        return None;
+    }
     let classes: Vec<AgentClass> = net.classes().keys().copied().collect();
     let local = Problem {
         classes: classes.clone(),

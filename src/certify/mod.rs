@@ -11,6 +11,7 @@ mod centred;
 mod certificate;
 mod evaluate;
 mod explicit;
+mod general;
 pub mod headroom;
 mod rate;
 mod render;
@@ -24,6 +25,7 @@ pub use certificate::{
 };
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
+pub use general::{equilibrium_json, is_general, General};
 pub use rate::{lambda_approx, lambda_lower, lambda_upper};
 pub use search::{score, score_lower, search, Score, SearchOutcome, SearchSettings};
 pub use transform::{t_inverse, t_matrix};
@@ -73,13 +75,11 @@ fn classes_for(spec: &Spec, net: &Network) -> (Vec<AgentClass>, bool) {
     }
 }
 
-/// Build the problem C2/C3 depend on.
-pub fn problem(spec: &Spec, net: &Network, norm: Norm) -> Result<(Problem, bool), CertifyError> {
-    let slopes = coupling_slopes(&spec.protocol.coupling, spec.coupling_box_upper())?;
-    let (classes, uniform) = classes_for(spec, net);
+/// The spec's gains, with the enclosures of the numbers as written.
+pub fn gains_of(spec: &Spec) -> Gains {
     let pr = &spec.protocol;
     let written = |field: &str, v: &[f64]| spec.decimals.enclose_all(field, v);
-    let gains = Gains {
+    Gains {
         written: [
             written("protocol.leader_gains", &pr.leader_gains),
             written("protocol.instant_gains", &pr.instant_gains),
@@ -88,15 +88,25 @@ pub fn problem(spec: &Spec, net: &Network, norm: Norm) -> Result<(Problem, bool)
         leader: pr.leader_gains.clone(),
         instant: pr.instant_gains.clone(),
         delayed: pr.delayed_gains.clone(),
-    };
+    }
+}
+
+/// Build the problem C2/C3 depend on, and whether it holds for every number of agents.
+pub fn problem(spec: &Spec, net: &Network, norm: Norm) -> Result<(Problem, bool), CertifyError> {
+    if general::is_general(spec, net) {
+        return general::problem(spec, net, norm);
+    }
+    let slopes = coupling_slopes(&spec.protocol.coupling, spec.coupling_box_upper())?;
+    let (classes, uniform) = classes_for(spec, net);
     Ok((
         Problem {
-            gains,
+            gains: gains_of(spec),
             norm,
             slopes,
             dimension: spec.dimension,
             classes,
             tau_max: spec.tau_max_upper(),
+            general: None,
         },
         uniform,
     ))
@@ -157,7 +167,9 @@ pub fn certify(
     // delayed couplings, C3, are what no transform can accommodate) or which agent makes
     // C2 fail for every transform.
     let (c2_fixable, culprit) = match (&opts.transform, &rigorous) {
-        (TransformChoice::Auto, Ok(ev)) if !evaluate::positive(ev.sigma_bar()) => {
+        (TransformChoice::Auto, Ok(ev))
+            if !evaluate::positive(ev.sigma_bar()) && p.general.is_none() =>
+        {
             if c2_alone_feasible(&p, &opts.search) {
                 (true, None)
             } else {
@@ -174,7 +186,12 @@ pub fn certify(
         alpha,
         rigorous,
         approx,
-        c1: C1::of(&spec.protocol.coupling),
+        // At a verified equilibrium the couplings' deviations vanish by construction (an
+        // unverified one makes the verdict inconclusive).
+        c1: match spec.agent.custom().map(|c| c.desired) {
+            Some(crate::spec::Desired::Equilibrium) => C1::Holds,
+            _ => C1::of(&spec.protocol.coupling),
+        },
         explicit,
         search: outcome,
         opts,

@@ -97,8 +97,8 @@ pub(super) struct Evidence<'a> {
     /// The floating-point evaluation there, to tell a margin within rounding of zero.
     pub approx: Option<&'a Evaluation>,
     pub c1: C1,
-    /// The first agent of a class in the instance, if it occurs in it.
-    pub first_agent: &'a dyn Fn(&AgentClass) -> Option<usize>,
+    /// The first agent of entry k of the problem's classes.
+    pub first_agent: &'a dyn Fn(usize) -> Option<usize>,
     /// B of the search box [-B, B]^q.
     pub transform_box: f64,
     /// A class that fails C2 for every transform of the search box on its own.
@@ -109,11 +109,20 @@ pub(super) struct Evidence<'a> {
     /// Whether the transform search proved that no transform in the box certifies (`None`:
     /// no search ran).
     pub search_proved_none: Option<bool>,
+    /// Why the desired solution (a computed equilibrium) is not verified, if it is not.
+    pub unverified: Option<String>,
 }
 
 /// The verdict: inconclusive when the rigorous bounds could not be computed or C1 not
 /// decided, not certified naming the first failing condition, else certified.
 pub(super) fn decide(e: &Evidence<'_>) -> Verdict {
+    if let Some(why) = &e.unverified {
+        return Verdict::Inconclusive {
+            reason: format!(
+                "the equilibrium could not be verified ({why}), so nothing is certified on top of it"
+            ),
+        };
+    }
     let ev = match e.rigorous {
         Ok(ev) => ev,
         Err(err) => {
@@ -145,7 +154,7 @@ pub(super) fn decide(e: &Evidence<'_>) -> Verdict {
             .and_then(|c| e.problem.classes.iter().position(|x| *x == c))
             .unwrap_or(ev.c2_worst);
         let cl = e.problem.classes[k];
-        let agent = (e.first_agent)(&cl);
+        let agent = (e.first_agent)(k);
         let value = ev.c2[k].value;
         let why = if e.culprit.is_some() {
             format!(
@@ -169,7 +178,7 @@ pub(super) fn decide(e: &Evidence<'_>) -> Verdict {
         }
     } else if !positive(ev.margin()) {
         let cl = e.problem.classes[ev.c3_worst];
-        let agent = (e.first_agent)(&cl);
+        let agent = (e.first_agent)(ev.c3_worst);
         let approx_margin = e.approx.map_or(f64::NAN, |a| a.margin());
         if approx_margin > 0.0 && approx_margin < 1e-12 * ev.sigma_bar().abs().max(1.0) {
             Verdict::Inconclusive {

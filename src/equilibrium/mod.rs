@@ -166,5 +166,8 @@ pub fn solve(sys: &impl System, start: &[f64], settings: &Settings) -> Equilibri
     }
 }
 
+mod network;
 #[cfg(test)]
 mod tests;
+
+pub use network::{desired, DesiredSolution, NetworkSystem};

@@ -18,6 +18,10 @@
 //! the n components, so mu_p and ||.||_p of the blocks are maxima over components of the
 //! (q+1) x (q+1) scalar matrices built here; the certifier combines components (see there).
 
+mod rows;
+
+pub use rows::{class_rows, rows, Row, Rows, StateDomain};
+
 use crate::expr::{Expr, Tolerance, Var};
 use crate::interval::Interval;
 use crate::measure::IMat;
@@ -30,6 +34,14 @@ pub enum JacobianError {
     )]
     Unbounded {
         psi: String,
+        domain: String,
+        enclosure: String,
+    },
+    #[error("the Jacobian entry {entry} = {expression} of agent {agent}'s dynamics is unbounded or undefined on {domain} (enclosure {enclosure}); the certificate needs it bounded: set agent.state_box to certify locally")]
+    Dynamics {
+        entry: String,
+        expression: String,
+        agent: usize,
         domain: String,
         enclosure: String,
     },

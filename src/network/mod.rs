@@ -48,6 +48,14 @@ pub enum NetworkError {
         /// The family and its size.
         topology: String,
     },
+    /// Weights that are not one per explicit edge.
+    #[error("{weights} weights for a network with {edges} edges; weights are given one per explicit edge")]
+    Weights {
+        /// Number of weights given.
+        weights: usize,
+        /// Number of edges.
+        edges: usize,
+    },
     /// A ring needs N >= 3 so that i-1, i and i+1 are distinct.
     #[error(
         "a ring needs at least 3 agents, got {agents}: with fewer, agent i's neighbours i-1 and \
@@ -134,6 +142,35 @@ pub struct Network {
     positions: Vec<[f64; 2]>,
     circle: Option<Vec<u32>>,
     family: Option<Family>,
+    weights: Option<Weights>,
+}
+
+/// The weights w_ij of a weighted network, in the order of the graph's storage: entry s
+/// belongs to the s-th stored in-neighbour (`Csr::raw_parts`), row by row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Weights {
+    /// w_ij per stored edge.
+    pub values: Vec<f64>,
+    /// The index k of the stored edge in the spec's edge list (`topology.weights[k]`).
+    pub spec_index: Vec<usize>,
+}
+
+impl Weights {
+    /// Orders the per-edge weights of `edges` as `graph` stores its edges.
+    fn arrange(graph: &Csr, edges: &[(usize, usize)], weights: &[f64]) -> Weights {
+        let (offsets, cols) = graph.raw_parts();
+        let mut values = vec![0.0; cols.len()];
+        let mut spec_index = vec![0; cols.len()];
+        for (k, (&(i, j), &w)) in edges.iter().zip(weights).enumerate() {
+            let row = &cols[offsets[i]..offsets[i + 1]];
+            // Rows are sorted and edges unique (checked by `build`).
+            if let Ok(p) = row.binary_search(&(j as u32)) {
+                values[offsets[i] + p] = w;
+                spec_index[offsets[i] + p] = k;
+            }
+        }
+        Weights { values, spec_index }
+    }
 }
 
 impl Network {
@@ -175,7 +212,20 @@ impl Network {
         };
         debug_assert_eq!(layout.graph.agents(), agents);
         let (leader, leader_count) = leader_bits(agents, &t.leader)?;
+        let weights = match (&t.kind, &t.weights) {
+            (TopologyKind::Edges { edges, .. }, Some(w)) if w.len() == edges.len() => {
+                Some(Weights::arrange(&layout.graph, edges, w))
+            }
+            (_, None) => None,
+            (_, Some(w)) => {
+                return Err(NetworkError::Weights {
+                    weights: w.len(),
+                    edges: layout.graph.edges(),
+                })
+            }
+        };
         Ok(Network {
+            weights,
             graph: layout.graph,
             leader,
             leader_count,
@@ -223,6 +273,11 @@ impl Network {
     /// The family this network is an instance of, `None` for explicit edges.
     pub fn family(&self) -> Option<Family> {
         self.family
+    }
+
+    /// The weights w_ij, `None` when every weight is 1.
+    pub fn weights(&self) -> Option<&Weights> {
+        self.weights.as_ref()
     }
 
     /// max_i |N_i|.

@@ -193,18 +193,21 @@ fn assumptions(a: &Analysis) -> Vec<String> {
                 .join(", ")
         ),
     });
-    out.push(format!(
-        "The leader moves at the constant velocity v_l = {} m/s, from the origin.",
-        vector(&spec.simulation.leader_velocity)
-    ));
-    out.push(match spec.agent {
+    if spec.agent.custom().is_none() {
+        out.push(format!(
+            "The leader moves at the constant velocity v_l = {} m/s, from the origin.",
+            vector(&spec.simulation.leader_velocity)
+        ));
+    }
+    out.push(match &spec.agent {
+        AgentModel::Custom(c) => custom_words(spec, c),
         AgentModel::HandPosition => {
             "Each agent is the hand-position model x_i' = v_l + u_i + d_i (the seed's eq. (10))."
                 .to_string()
         }
         AgentModel::Unicycle { hand_offset } => format!(
             "Each agent is a unicycle, feedback-linearised at a hand {} m ahead of its wheel axis.",
-            plain(hand_offset)
+            plain(*hand_offset)
         ),
     });
     out.push(if spec.simulation.offsets.is_empty() {
@@ -438,4 +441,43 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "command": prov.command,
         "versions": versions,
     })
+}
+
+/// The sentence on custom agents: their dynamics, parameters and desired solution.
+fn custom_words(spec: &crate::spec::Spec, c: &crate::spec::CustomAgent) -> String {
+    let names: Vec<&str> = c.parameters.iter().map(|p| p.name.as_str()).collect();
+    let f: Vec<String> = c
+        .dynamics
+        .iter()
+        .map(|e| e.display_in(&names).to_string())
+        .collect();
+    let params: Vec<String> = c
+        .parameters
+        .iter()
+        .map(|p| match &p.values {
+            crate::spec::ParameterValues::Every(v) => format!("{} = {}", p.name, plain(*v)),
+            crate::spec::ParameterValues::PerAgent(_) => format!("{} per agent", p.name),
+        })
+        .collect();
+    let desired = match c.desired {
+        crate::spec::Desired::Zero => "Deviations are measured from x* = 0.",
+        crate::spec::Desired::Equilibrium => {
+            "Deviations are measured from the network's equilibrium x*, computed by Newton's method and verified by an interval Krawczyk test."
+        }
+    };
+    let form = match spec.protocol.coupling_form {
+        crate::spec::CouplingForm::Difference => "",
+        crate::spec::CouplingForm::Neighbour => {
+            " The coupling acts on the neighbours' states, psi(x_j)."
+        }
+    };
+    let with = if params.is_empty() {
+        String::new()
+    } else {
+        format!(" with {}", params.join(", "))
+    };
+    format!(
+        "Each agent follows x_i' = f_i(x_i, t) + u_i + d_i, f_i = ({}){with}.{form} {desired}",
+        f.join(", ")
+    )
 }

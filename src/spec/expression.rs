@@ -3,7 +3,7 @@
 
 use super::reader::Ctx;
 use super::tree::{Node, Value};
-use crate::expr::{self, Expr, Var};
+use crate::expr::{self, Expr, Scope, Var};
 use crate::interval::Interval;
 
 /// An expression read from a string field, with the text the user wrote.
@@ -20,26 +20,39 @@ pub(crate) fn read(
     node: &Node,
     allowed: &[Var],
 ) -> Option<Written> {
-    let vars = match allowed {
-        [Var::X] => "an expression in x",
-        [Var::T] => "an expression in t",
-        _ => "an expression",
+    let (vars, names) = match allowed {
+        [Var::X] => ("an expression in x", "x"),
+        [Var::T] => ("an expression in t", "t"),
+        _ => ("an expression", "x and t"),
     };
+    let scope = Scope {
+        vars: allowed,
+        states: 0,
+        params: &[],
+    };
+    read_in(ctx, field, node, &scope, vars, names)
+}
+
+/// [`read`] in a general scope; `vars` says what the field holds ("an expression in x"),
+/// `names` the names it may use, for messages.
+pub(crate) fn read_in(
+    ctx: &mut Ctx<'_>,
+    field: &str,
+    node: &Node,
+    scope: &Scope<'_>,
+    vars: &str,
+    names: &str,
+) -> Option<Written> {
     let Value::Str(text) = &node.value else {
         ctx.wrong_type(field, node, &format!("a string holding {vars}"));
         return None;
     };
-    match expr::parse(text, allowed) {
+    match expr::parse_in(text, scope) {
         Ok(expr) => Some(Written {
             expr,
             text: text.clone(),
         }),
         Err(e) => {
-            let names = match allowed {
-                [Var::X] => "x",
-                [Var::T] => "t",
-                _ => "x and t",
-            };
             let hint = format!(
                 "expressions use {names}, numbers, + - * / ^, parentheses, the functions sin cos tan exp log sqrt abs tanh atan sinh cosh and min(a, b), max(a, b)"
             );

@@ -15,6 +15,8 @@
 //! [`CertificateSettings::default`], [`SimulationSettings::default_for`],
 //! [`DesignSettings::default`] and [`ReportSettings::default`].
 
+mod csv;
+mod custom;
 mod decimals;
 mod diag;
 mod disturbance;
@@ -189,7 +191,7 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
     )
     .and_then(|n| topology::read(ctx, n));
     let agents = topology.as_ref().map(|(_, a)| *a);
-    let agent = settings::agent(ctx, top.get("agent"), dimension);
+    let agent = settings::agent(ctx, top.get("agent"), dimension, agents);
     let protocol = required_table(
         ctx,
         top,
@@ -224,6 +226,18 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
         }
     }
 
+    if let (Some(p), Some(model)) = (&protocol, &agent) {
+        check_general(
+            ctx,
+            top,
+            root,
+            &p.protocol,
+            model,
+            agents,
+            simulation.as_ref(),
+        );
+    }
+
     let (topology, _) = topology?;
     Some(Spec {
         name: name?,
@@ -238,6 +252,52 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
         report: report?,
         decimals: std::mem::take(&mut ctx.decimals),
     })
+}
+
+/// What custom agents and the neighbour form need of the other tables.
+fn check_general(
+    ctx: &mut Ctx<'_>,
+    top: &tree::Table,
+    root: &Node,
+    protocol: &Protocol,
+    model: &AgentModel,
+    agents: Option<usize>,
+    simulation: Option<&SimulationSettings>,
+) {
+    let table_of = |name: &str| match top.get(name).map(|n| &n.value) {
+        Some(Value::Table(t)) => Some(t),
+        _ => None,
+    };
+    let custom = model.custom();
+    if protocol.coupling_form == CouplingForm::Neighbour && custom.is_none() {
+        if let Some(n) = table_of("protocol").and_then(|t| t.get("coupling_form")) {
+            let msg = "protocol.coupling_form = \"neighbour\" needs agent.model = \"custom\": psi of a hand position is not a formation protocol";
+            ctx.error("protocol.coupling_form", n, msg, None);
+        }
+    }
+    let Some(custom) = custom else {
+        return;
+    };
+    if let Some(sim) = simulation.filter(|s| s.leader_velocity.iter().any(|&v| v != 0.0)) {
+        let at = table_of("simulation")
+            .and_then(|t| t.get("leader_velocity"))
+            .unwrap_or(root);
+        let msg = format!(
+            "simulation.leader_velocity = {:?} applies to hand-position and unicycle agents; custom agents have no leader velocity",
+            sim.leader_velocity
+        );
+        ctx.error(
+            "simulation.leader_velocity",
+            at,
+            msg,
+            Some("remove it".to_string()),
+        );
+    }
+    if let (Some(agent_node), Some(n)) = (top.get("agent"), agents) {
+        if let Value::Table(t) = &agent_node.value {
+            custom::check_with(ctx, custom, t, agent_node, protocol.layers, n);
+        }
+    }
 }
 
 /// A table the spec must have; a missing one is reported at the top of the file.

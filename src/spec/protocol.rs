@@ -4,7 +4,7 @@
 use super::expression::{self, Written};
 use super::reader::Ctx;
 use super::tree::{Node, Table, Value};
-use super::types::{Delay, Protocol, MAX_LAYERS};
+use super::types::{CouplingForm, Delay, Protocol, MAX_LAYERS};
 use crate::expr::Var;
 
 const FIELDS: &[&str] = &[
@@ -14,6 +14,7 @@ const FIELDS: &[&str] = &[
     "delayed_gains",
     "instant_gains",
     "coupling",
+    "coupling_form",
 ];
 const LABEL: &str = "in [protocol]";
 
@@ -61,6 +62,17 @@ pub(crate) fn read<'n>(ctx: &mut Ctx<'_>, node: &'n Node) -> Option<Read<'n>> {
         Some(n) => expression::read(ctx, "protocol.coupling", n, &[Var::X]).map(|w| (w, Some(n))),
         None => default_coupling(ctx, node).map(|w| (w, None)),
     };
+    let coupling_form = match table.get("coupling_form") {
+        Some(n) => ctx.choice(
+            "protocol.coupling_form",
+            n,
+            &[
+                ("difference", CouplingForm::Difference),
+                ("neighbour", CouplingForm::Neighbour),
+            ],
+        ),
+        None => Some(CouplingForm::Difference),
+    };
     let (coupling, coupling_node) = coupling?;
     Some(Read {
         protocol: Protocol {
@@ -70,6 +82,7 @@ pub(crate) fn read<'n>(ctx: &mut Ctx<'_>, node: &'n Node) -> Option<Read<'n>> {
             delayed_gains: delayed_gains?,
             instant_gains: instant_gains?,
             coupling: coupling.expr.clone(),
+            coupling_form: coupling_form?,
         },
         coupling: coupling_node.map(|n| (coupling, n)),
     })

@@ -265,6 +265,26 @@ impl<'a> Ctx<'a> {
         ok.then_some(out)
     }
 
+    /// `{ csv = "file.csv" }`: the file's path resolved against the spec's directory, and
+    /// the path as written (for messages). `None` with a diagnostic for anything else.
+    pub fn csv_file(&mut self, field: &str, node: &Node) -> Option<(std::path::PathBuf, String)> {
+        let table = self.table(field, node, "{ csv = \"file.csv\" }")?;
+        self.check_fields(field, &format!("in {field}"), table, &["csv"]);
+        let name_node = self.require(
+            field,
+            &format!("in {field}"),
+            table,
+            node,
+            "csv",
+            "{ csv = \"file.csv\" }, a path relative to the spec file",
+        )?;
+        let shown = self.string(&format!("{field}.csv"), name_node, "a file name")?;
+        let base = std::path::Path::new(self.file_name)
+            .parent()
+            .unwrap_or(std::path::Path::new(""));
+        Some((base.join(shown), shown.to_string()))
+    }
+
     /// One of `choices` (a string), reporting the valid ones and the nearest.
     pub fn choice<T: Copy>(
         &mut self,

@@ -1,5 +1,6 @@
 //! `[agent]`, `[certificate]`, `[simulation]` and `[design]`: small tables with defaults.
 
+use super::custom::{self, CUSTOM_FIELDS};
 use super::reader::Ctx;
 use super::tree::{Node, Value};
 use super::types::{
@@ -7,46 +8,81 @@ use super::types::{
     Objective, ReportSettings, SimulationSettings, TransformChoice, DEFAULT_HAND_OFFSET,
 };
 
-/// `[agent]`; absent means hand-position.
+/// `[agent]`; absent means hand-position. N (`agents`) sizes per-agent parameters.
 pub(crate) fn agent(
     ctx: &mut Ctx<'_>,
     node: Option<&Node>,
     dimension: Option<usize>,
+    agents: Option<usize>,
 ) -> Option<AgentModel> {
     let Some(node) = node else {
         return Some(AgentModel::HandPosition);
     };
     let table = ctx.table("agent", node, "a table ([agent])")?;
-    ctx.check_fields("agent", "in [agent]", table, &["model", "hand_offset"]);
-    let unicycle = match table.get("model") {
+    let mut fields = vec!["model", "hand_offset"];
+    fields.extend_from_slice(CUSTOM_FIELDS);
+    ctx.check_fields("agent", "in [agent]", table, &fields);
+    #[derive(Clone, Copy, PartialEq)]
+    enum Model {
+        Hand,
+        Unicycle,
+        Custom,
+    }
+    let model = match table.get("model") {
         Some(n) => ctx.choice(
             "agent.model",
             n,
-            &[("hand-position", false), ("unicycle", true)],
+            &[
+                ("hand-position", Model::Hand),
+                ("unicycle", Model::Unicycle),
+                ("custom", Model::Custom),
+            ],
         )?,
-        None => false,
+        None => Model::Hand,
     };
-    let offset = table.get("hand_offset");
-    if !unicycle {
-        if let Some((key, _)) = table.entry("hand_offset") {
-            let msg = "agent.hand_offset applies only to model = \"unicycle\"";
-            ctx.error_key("agent.hand_offset", key, msg, None);
-            return None;
+    let mut misplaced = false;
+    for (key, _) in &table.entries {
+        let name = key.name.as_str();
+        let applies = match name {
+            "hand_offset" => model == Model::Unicycle,
+            _ if CUSTOM_FIELDS.contains(&name) => model == Model::Custom,
+            _ => true,
+        };
+        if !applies {
+            let to = if name == "hand_offset" {
+                "model = \"unicycle\""
+            } else {
+                "model = \"custom\""
+            };
+            let msg = format!("agent.{name} applies only to {to}");
+            ctx.error_key(&format!("agent.{name}"), key, msg, None);
+            misplaced = true;
         }
-        return Some(AgentModel::HandPosition);
     }
-    if let Some(n) = dimension.filter(|&n| n != 2) {
-        let msg = format!(
-            "agent.model = \"unicycle\" moves in the plane and needs dimension = 2, found {n}"
-        );
-        ctx.error("agent.model", table.get("model")?, msg, None);
+    if misplaced {
         return None;
     }
-    let hand_offset = match offset {
-        Some(n) => ctx.number_where("agent.hand_offset", n, "> 0 (metres)", |v| v > 0.0, None)?,
-        None => DEFAULT_HAND_OFFSET,
-    };
-    Some(AgentModel::Unicycle { hand_offset })
+    match model {
+        Model::Hand => Some(AgentModel::HandPosition),
+        Model::Custom => custom::read(ctx, table, node, dimension, agents)
+            .map(|c| AgentModel::Custom(Box::new(c))),
+        Model::Unicycle => {
+            if let Some(n) = dimension.filter(|&n| n != 2) {
+                let msg = format!(
+                    "agent.model = \"unicycle\" moves in the plane and needs dimension = 2, found {n}"
+                );
+                ctx.error("agent.model", table.get("model")?, msg, None);
+                return None;
+            }
+            let hand_offset = match table.get("hand_offset") {
+                Some(n) => {
+                    ctx.number_where("agent.hand_offset", n, "> 0 (metres)", |v| v > 0.0, None)?
+                }
+                None => DEFAULT_HAND_OFFSET,
+            };
+            Some(AgentModel::Unicycle { hand_offset })
+        }
+    }
 }
 
 /// `[certificate]`; every field has a default.

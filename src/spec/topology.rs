@@ -2,6 +2,7 @@
 
 use std::collections::{HashMap, HashSet};
 
+use super::csv::CsvMatrix;
 use super::reader::{nearest, Ctx};
 use super::tree::{Node, Table, Value};
 use super::types::{LeaderLinks, Topology, TopologyKind};
@@ -11,7 +12,7 @@ use super::types::{LeaderLinks, Topology, TopologyKind};
 pub const MAX_AGENTS: usize = 50_000_000;
 
 const ALL_FIELDS: &[&str] = &[
-    "kind", "circles", "agents", "rows", "cols", "edges", "spacing", "leader",
+    "kind", "circles", "agents", "rows", "cols", "edges", "weights", "spacing", "leader",
 ];
 
 const KINDS: &[(&str, &[&str])] = &[
@@ -19,7 +20,10 @@ const KINDS: &[(&str, &[&str])] = &[
     ("ring", &["kind", "agents", "spacing", "leader"]),
     ("path", &["kind", "agents", "spacing", "leader"]),
     ("grid", &["kind", "rows", "cols", "spacing", "leader"]),
-    ("edges", &["kind", "agents", "edges", "spacing", "leader"]),
+    (
+        "edges",
+        &["kind", "agents", "edges", "weights", "spacing", "leader"],
+    ),
 ];
 
 const KIND_HINT: &str = "kind = \"circles\" | \"ring\" | \"path\" | \"grid\" | \"edges\"";
@@ -56,6 +60,10 @@ pub(crate) fn read(ctx: &mut Ctx<'_>, node: &Node) -> Option<(Topology, usize)> 
         }
     }
     let kind = read_kind(ctx, kind_name, table, node);
+    let (kind, weights) = match kind {
+        Some((k, w)) => (Some(k), w),
+        None => (None, None),
+    };
     let agents = kind.as_ref().map(agent_count);
     let leader = match (table.get("leader"), agents) {
         (None, _) => Some(LeaderLinks::All),
@@ -66,6 +74,7 @@ pub(crate) fn read(ctx: &mut Ctx<'_>, node: &Node) -> Option<(Topology, usize)> 
             kind: kind?,
             spacing: spacing?,
             leader: leader?,
+            weights,
         },
         agents?,
     ))
@@ -91,7 +100,20 @@ pub(crate) fn agent_count(kind: &TopologyKind) -> usize {
     }
 }
 
-fn read_kind(ctx: &mut Ctx<'_>, kind: &str, table: &Table, at: &Node) -> Option<TopologyKind> {
+/// The kind and, for explicit edges, the weights (one per edge, `None` for unit weights).
+fn read_kind(
+    ctx: &mut Ctx<'_>,
+    kind: &str,
+    table: &Table,
+    at: &Node,
+) -> Option<(TopologyKind, Option<Vec<f64>>)> {
+    match kind {
+        "edges" => edges(ctx, table, at),
+        _ => family(ctx, kind, table, at).map(|k| (k, None)),
+    }
+}
+
+fn family(ctx: &mut Ctx<'_>, kind: &str, table: &Table, at: &Node) -> Option<TopologyKind> {
     let label = "in [topology]";
     let field = |ctx: &mut Ctx<'_>, name: &str, min: u64, hint: &str| -> Option<u64> {
         let n = ctx.require("topology", label, table, at, name, hint)?;
@@ -138,7 +160,8 @@ fn read_kind(ctx: &mut Ctx<'_>, kind: &str, table: &Table, at: &Node) -> Option<
                 TopologyKind::Path { agents }
             })
         }
-        "grid" => {
+        // "grid"
+        _ => {
             let rows = field(ctx, "rows", 1, "rows = R, cols = C with R*C >= 2");
             let cols = field(ctx, "cols", 1, "rows = R, cols = C with R*C >= 2");
             let (rows, cols) = (rows?, cols?);
@@ -167,7 +190,6 @@ fn read_kind(ctx: &mut Ctx<'_>, kind: &str, table: &Table, at: &Node) -> Option<
                 }
             }
         }
-        _ => edges(ctx, table, at),
     }
 }
 
@@ -192,8 +214,10 @@ fn capped(ctx: &mut Ctx<'_>, field: &str, node: &Node, n: u64) -> Option<usize> 
     usize::try_from(n).ok()
 }
 
-/// `kind = "edges"`: `edges = [[i, j], ...]` (i hears j), `agents` optional.
-fn edges(ctx: &mut Ctx<'_>, table: &Table, at: &Node) -> Option<TopologyKind> {
+/// `kind = "edges"`: `edges = [[i, j], ...]` (i hears j), `agents` optional, and `weights`:
+/// one number per edge, or `{ csv = "w.csv" }`, an N x N matrix whose nonzero entries are
+/// the edges (then `edges` may be omitted; when given, it must list exactly those).
+fn edges(ctx: &mut Ctx<'_>, table: &Table, at: &Node) -> Option<(TopologyKind, Option<Vec<f64>>)> {
     let hint = "edges = [[i, j], ...], where [i, j] means agent i hears agent j";
     let given = match table.get("agents") {
         Some(n) => {
@@ -202,6 +226,22 @@ fn edges(ctx: &mut Ctx<'_>, table: &Table, at: &Node) -> Option<TopologyKind> {
         }
         None => None,
     };
+    let matrix = match table.get("weights") {
+        Some(n) if matches!(n.value, Value::Table(_)) => {
+            Some((n, weight_matrix(ctx, n, given, at)?))
+        }
+        _ => None,
+    };
+    if let Some((node, m)) = &matrix {
+        if table.get("edges").is_none() {
+            let kind = TopologyKind::Edges {
+                agents: m.size,
+                edges: m.entries.iter().map(|e| (e.row, e.col)).collect(),
+            };
+            return Some((kind, Some(m.entries.iter().map(|e| e.value).collect())))
+                .filter(|_| !no_edges(ctx, node, m));
+        }
+    }
     let list_node = ctx.require("topology", "in [topology]", table, at, "edges", hint)?;
     let list = ctx.array("topology.edges", list_node, "an array of [i, j] pairs")?;
     if list.is_empty() {
@@ -223,9 +263,10 @@ fn edges(ctx: &mut Ctx<'_>, table: &Table, at: &Node) -> Option<TopologyKind> {
         }
     }
     let max_index = pairs.iter().map(|(i, j, _)| *i.max(j)).max().unwrap_or(0);
-    let agents = match given {
-        Some(a) => a,
-        None if max_index >= MAX_AGENTS => {
+    let agents = match (given, &matrix) {
+        (_, Some((_, m))) => m.size,
+        (Some(a), None) => a,
+        (None, None) if max_index >= MAX_AGENTS => {
             let (_, _, node) = pairs.iter().find(|(i, j, _)| *i.max(j) == max_index)?;
             too_many(
                 ctx,
@@ -238,7 +279,7 @@ fn edges(ctx: &mut Ctx<'_>, table: &Table, at: &Node) -> Option<TopologyKind> {
             );
             return None;
         }
-        None => max_index + 1,
+        (None, None) => max_index + 1,
     };
     let mut first_seen: HashMap<(usize, usize), usize> = HashMap::new();
     for (e, (i, j, node)) in pairs.iter().enumerate() {
@@ -267,10 +308,152 @@ fn edges(ctx: &mut Ctx<'_>, table: &Table, at: &Node) -> Option<TopologyKind> {
             first_seen.insert((*i, *j), e);
         }
     }
-    ok.then(|| TopologyKind::Edges {
-        agents,
-        edges: pairs.iter().map(|(i, j, _)| (*i, *j)).collect(),
+    let weights = match (&matrix, table.get("weights")) {
+        (Some((node, m)), _) => matrix_weights(ctx, node, m, &pairs),
+        (None, Some(n)) => inline_weights(ctx, n, pairs.len()),
+        (None, None) => Some(None),
+    };
+    let weights = weights?;
+    ok.then(|| {
+        let edges = pairs.iter().map(|(i, j, _)| (*i, *j)).collect();
+        (TopologyKind::Edges { agents, edges }, weights)
     })
+}
+
+/// `weights = { csv = "w.csv" }`: the matrix, `expected` x `expected` when `topology.agents`
+/// is given. Its inexact decimals are recorded as `topology.weights[k]`, k counting the
+/// nonzero entries row by row (the order of the edges it defines).
+fn weight_matrix(
+    ctx: &mut Ctx<'_>,
+    node: &Node,
+    expected: Option<usize>,
+    at: &Node,
+) -> Option<CsvMatrix> {
+    let (path, shown) = ctx.csv_file("topology.weights", node)?;
+    let Some(expected) = expected else {
+        let msg = "topology.weights = { csv = ... } needs topology.agents = N: the matrix is N x N";
+        ctx.error("topology.agents", at, msg, None);
+        return None;
+    };
+    match super::csv::read_matrix(&path, &shown, expected) {
+        Ok(m) => Some(m),
+        Err(e) => {
+            let hint = "an N x N matrix, entry (row i, column j) = w_ij, 0 for no edge; comma-separated as MATLAB's writematrix writes it";
+            ctx.error(
+                "topology.weights",
+                node,
+                e.to_string(),
+                Some(hint.to_string()),
+            );
+            None
+        }
+    }
+}
+
+/// A matrix without a nonzero entry defines no network: reported, `true`.
+fn no_edges(ctx: &mut Ctx<'_>, node: &Node, m: &CsvMatrix) -> bool {
+    if m.entries.is_empty() {
+        let msg = "topology.weights has no nonzero entry; a network needs at least one edge";
+        ctx.error("topology.weights", node, msg, None);
+    }
+    m.entries.is_empty()
+}
+
+/// The matrix's weights in the order of the listed edges, which must be exactly its nonzero
+/// entries.
+fn matrix_weights(
+    ctx: &mut Ctx<'_>,
+    node: &Node,
+    m: &CsvMatrix,
+    pairs: &[(usize, usize, &Node)],
+) -> Option<Option<Vec<f64>>> {
+    let by_edge: HashMap<(usize, usize), usize> = m
+        .entries
+        .iter()
+        .enumerate()
+        .map(|(k, e)| ((e.row, e.col), k))
+        .collect();
+    let mut weights = Vec::with_capacity(pairs.len());
+    let mut ok = true;
+    for (e, (i, j, item)) in pairs.iter().enumerate() {
+        match by_edge.get(&(*i, *j)) {
+            Some(&k) => weights.push(m.entries[k].value),
+            None => {
+                let msg = format!("edge [{i}, {j}] has weight 0 in the matrix topology.weights (row {}, column {})", i + 1, j + 1);
+                let hint = "omit topology.edges: the matrix's nonzero entries are the edges";
+                ctx.error(
+                    &format!("topology.edges[{e}]"),
+                    item,
+                    msg,
+                    Some(hint.to_string()),
+                );
+                ok = false;
+            }
+        }
+    }
+    if ok && pairs.len() != m.entries.len() {
+        let listed: HashSet<(usize, usize)> = pairs.iter().map(|(i, j, _)| (*i, *j)).collect();
+        let extra = m
+            .entries
+            .iter()
+            .find(|e| !listed.contains(&(e.row, e.col)))?;
+        let msg = format!(
+            "the matrix topology.weights has the nonzero entry (row {}, column {}) = {}, but topology.edges does not list [{}, {}]",
+            extra.row + 1,
+            extra.col + 1,
+            extra.value,
+            extra.row,
+            extra.col
+        );
+        let hint = "omit topology.edges: the matrix's nonzero entries are the edges";
+        ctx.error("topology.weights", node, msg, Some(hint.to_string()));
+        ok = false;
+    }
+    // Record the enclosures in the listed order.
+    for (k, (i, j, _)) in pairs.iter().enumerate() {
+        if let Some(&e) = by_edge.get(&(*i, *j)) {
+            ctx.decimals
+                .record(&format!("topology.weights[{k}]"), m.entries[e].enclosure);
+        }
+    }
+    ok.then_some(Some(weights))
+}
+
+/// `weights = [w, ...]`: one nonzero number per listed edge.
+fn inline_weights(ctx: &mut Ctx<'_>, node: &Node, edges: usize) -> Option<Option<Vec<f64>>> {
+    let list = ctx.array(
+        "topology.weights",
+        node,
+        "an array with one weight per edge, or { csv = \"w.csv\" }",
+    )?;
+    if list.len() != edges {
+        let msg = format!(
+            "topology.weights has {} entries but topology.edges lists {edges} edges; give one weight per edge",
+            list.len()
+        );
+        ctx.error("topology.weights", node, msg, None);
+        return None;
+    }
+    let mut out = Vec::with_capacity(list.len());
+    let mut ok = true;
+    for (k, item) in list.iter().enumerate() {
+        let field = format!("topology.weights[{k}]");
+        match ctx.number(&field, item) {
+            Some(w) if w != 0.0 => out.push(w),
+            Some(_) => {
+                let msg = format!("{field} is 0; a weight of 0 means no edge");
+                ctx.error(
+                    &field,
+                    item,
+                    msg,
+                    Some("remove the edge, or give it a nonzero weight".to_string()),
+                );
+                ok = false;
+            }
+            None => ok = false,
+        }
+    }
+    ok.then_some(Some(out))
 }
 
 /// One edge `[i, j]`.

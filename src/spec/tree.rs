@@ -56,14 +56,6 @@ impl Table {
             .find(|(k, _)| k.name == name)
             .map(|(_, v)| v)
     }
-
-    /// The key and value under `name`, if present.
-    pub fn entry(&self, name: &str) -> Option<(&Key, &Node)> {
-        self.entries
-            .iter()
-            .find(|(k, _)| k.name == name)
-            .map(|(k, v)| (k, v))
-    }
 }
 
 impl Value {

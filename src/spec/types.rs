@@ -1,7 +1,7 @@
 //! The checked configuration a spec file is turned into. Everything downstream reads these
 //! types only; no strings that still need interpreting travel past `spec`.
 
-use crate::expr::Expr;
+use crate::expr::{Expr, ParamValue};
 
 /// A whole formation spec, version 1 (DESIGN.md, "Spec file").
 #[derive(Clone, Debug)]
@@ -79,6 +79,9 @@ pub struct Topology {
     /// Geometry scale in metres (circle radius step, ring/path/grid spacing).
     pub spacing: f64,
     pub leader: LeaderLinks,
+    /// w_ij, one per edge of [`TopologyKind::Edges`] in its order; `None`: every weight 1.
+    /// The numbers as written are enclosed by `Spec::decimals` under `topology.weights[k]`.
+    pub weights: Option<Vec<f64>>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -87,6 +90,126 @@ pub enum AgentModel {
     HandPosition,
     /// Unicycle with heading, feedback-linearised at the hand, `hand_offset` = l_i > 0.
     Unicycle { hand_offset: f64 },
+    /// x_i' = f_i(x_i, t) + u_i + d_i with f_i written by the user.
+    Custom(Box<CustomAgent>),
+}
+
+impl AgentModel {
+    /// The custom agent, if the model is one.
+    pub fn custom(&self) -> Option<&CustomAgent> {
+        match self {
+            AgentModel::Custom(c) => Some(c),
+            _ => None,
+        }
+    }
+}
+
+/// `model = "custom"`: intrinsic dynamics f_i(x_i, t) written as expressions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CustomAgent {
+    /// f_i, n expressions in x1..xn, t and the parameters (`Var::Param(k)` is
+    /// `parameters[k]`), unbound: [`CustomAgent::dynamics_of`] binds agent i's values.
+    pub dynamics: Vec<Expr>,
+    /// The named parameters, in the order `Var::Param` indexes them.
+    pub parameters: Vec<Parameter>,
+    pub desired: Desired,
+    /// Bound the Jacobian of f_i only where every component of x_i - x_i* lies in
+    /// [-box, box] (a local certificate).
+    pub state_box: Option<f64>,
+}
+
+impl CustomAgent {
+    /// Agent i's value of each parameter, with the enclosure of the number as written.
+    pub fn parameter_values(&self, i: usize, decimals: &super::Decimals) -> Vec<ParamValue> {
+        self.parameters
+            .iter()
+            .map(|p| {
+                let value = p.values.of(i);
+                let field = match p.values {
+                    ParameterValues::Every(_) => format!("agent.parameters.{}", p.name),
+                    ParameterValues::PerAgent(_) => format!("agent.parameters.{}[{i}]", p.name),
+                };
+                ParamValue {
+                    value,
+                    enclosure: decimals.enclose(&field, value),
+                }
+            })
+            .collect()
+    }
+
+    /// f_i: the dynamics with agent i's parameters bound.
+    pub fn dynamics_of(&self, i: usize, decimals: &super::Decimals) -> Vec<Expr> {
+        let values = self.parameter_values(i, decimals);
+        self.dynamics
+            .iter()
+            .map(|f| f.bind_params(&values))
+            .collect()
+    }
+
+    /// Whether every agent has the same parameters (no per-agent lists).
+    pub fn uniform_parameters(&self) -> bool {
+        self.parameters
+            .iter()
+            .all(|p| matches!(p.values, ParameterValues::Every(_)))
+    }
+}
+
+/// A named parameter of the custom dynamics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    pub name: String,
+    pub values: ParameterValues,
+}
+
+/// A parameter's value for every agent, or one per agent (a list or a CSV column). The
+/// numbers as written are enclosed by `Spec::decimals` under `agent.parameters.NAME` or
+/// `agent.parameters.NAME[i]`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParameterValues {
+    Every(f64),
+    PerAgent(Vec<f64>),
+}
+
+impl ParameterValues {
+    /// Agent i's value.
+    ///
+    /// # Panics
+    /// If the values are per agent and `i` is out of range.
+    pub fn of(&self, i: usize) -> f64 {
+        match self {
+            ParameterValues::Every(v) => *v,
+            ParameterValues::PerAgent(v) => v[i],
+        }
+    }
+}
+
+/// The solution the deviations are measured from, for custom agents.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Desired {
+    /// x_i* = 0, which the spec checks is an equilibrium: f_i(0, t) = 0 for every t.
+    Zero,
+    /// The network's equilibrium, computed by Newton and verified by a Krawczyk test.
+    Equilibrium,
+}
+
+/// What the coupling function psi is applied to.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CouplingForm {
+    /// psi(x_j - x_i - delta_ji), the seed's protocol.
+    #[default]
+    Difference,
+    /// psi(x_j): the neighbour's state (Hopfield-type networks).
+    Neighbour,
+}
+
+impl CouplingForm {
+    /// The name in the spec: "difference" or "neighbour".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CouplingForm::Difference => "difference",
+            CouplingForm::Neighbour => "neighbour",
+        }
+    }
 }
 
 /// The communication delay tau(t).
@@ -122,6 +245,8 @@ pub struct Protocol {
     pub instant_gains: Vec<f64>,
     /// psi, an expression in `x` (default `x`); bounded slope checked on the coupling box.
     pub coupling: Expr,
+    /// psi of the difference of the states (default) or of the neighbour's state.
+    pub coupling_form: CouplingForm,
 }
 
 /// Largest number of multiplex layers a spec may ask for.

@@ -9,6 +9,7 @@ fn circles(k: usize) -> Network {
         kind: TopologyKind::Circles { circles: k },
         spacing: 0.4,
         leader: LeaderLinks::All,
+        weights: None,
     };
     Network::build(&t).expect("circles build")
 }

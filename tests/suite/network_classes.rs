@@ -12,6 +12,7 @@ fn topo(kind: TopologyKind, leader: LeaderLinks) -> Topology {
         kind,
         spacing: 1.0,
         leader,
+        weights: None,
     }
 }
 

@@ -10,6 +10,7 @@ fn build(kind: TopologyKind) -> Network {
         kind,
         spacing: 1.0,
         leader: LeaderLinks::All,
+        weights: None,
     })
     .expect("valid topology")
 }

@@ -8,6 +8,7 @@ fn topo(kind: TopologyKind) -> Topology {
         kind,
         spacing: 0.5,
         leader: LeaderLinks::All,
+        weights: None,
     }
 }
 

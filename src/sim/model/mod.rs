@@ -30,6 +30,7 @@
 
 mod coupling;
 mod disturbance;
+mod general;
 mod hand;
 mod psi;
 mod unicycle;
@@ -85,6 +86,9 @@ pub enum ModelError {
         /// q + 1 for gains, n for vectors of the state space.
         expected: usize,
     },
+    /// The unicycle model has no weights, custom dynamics or neighbour form.
+    #[error("the unicycle model takes neither weights nor the neighbour coupling form")]
+    UnicycleWeights,
     /// A disturbance or an offset names an agent the network does not have.
     #[error("{what} names agent {agent}, but the network has {agents} agents")]
     AgentOutOfRange {
@@ -101,7 +105,11 @@ pub enum ModelError {
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Kind {
     HandPosition,
-    Unicycle { hand_offset: f64 },
+    Unicycle {
+        hand_offset: f64,
+    },
+    /// Custom dynamics, weights or the neighbour form ([`general`]).
+    General,
 }
 
 /// tau(t), evaluated.
@@ -138,7 +146,14 @@ pub struct ClosedLoop {
     disturbances: Disturbances,
     delayed: Vec<usize>,
     /// Unicycle: [hand errors now (2N) | delayed hand errors (2N) | cos, sin of theta (2N)].
+    /// General: [psi now (nN) | psi delayed (nN) | the environment of f_i (2 + n)].
     scratch: RefCell<Vec<f64>>,
+    /// The parts of a general closed loop.
+    general: Option<general::General>,
+    /// The desired solution of custom agents (its equilibrium, if computed).
+    solution: Option<crate::equilibrium::DesiredSolution>,
+    /// The state box of a local certificate of custom agents.
+    state_box: Option<f64>,
 }
 
 impl ClosedLoop {
@@ -182,25 +197,33 @@ impl ClosedLoop {
             check_agent("an offset", *i, agents)?;
             check_len("simulation.offsets value", v.len(), n)?;
         }
+        let is_general = crate::certify::is_general(spec, network);
         let kind = match spec.agent {
-            AgentModel::HandPosition => Kind::HandPosition,
+            AgentModel::Unicycle { .. } if is_general => return Err(ModelError::UnicycleWeights),
             AgentModel::Unicycle { .. } if n != 2 => {
                 return Err(ModelError::UnicycleDimension { dimension: n })
             }
             AgentModel::Unicycle { hand_offset } => Kind::Unicycle { hand_offset },
+            _ if is_general => Kind::General,
+            _ => Kind::HandPosition,
         };
         let block = match kind {
-            Kind::HandPosition => n * (q + 1),
+            Kind::HandPosition | Kind::General => n * (q + 1),
             Kind::Unicycle { .. } => 3 + 2 * q,
         };
-        let desired = network
-            .positions()
-            .iter()
-            .flat_map(|pos| (0..n).map(move |c| pos.get(c).copied().unwrap_or(0.0)))
-            .collect();
-        // e_i for the hand-position model; p_i and theta_i for the unicycle.
+        let solution = crate::equilibrium::desired(spec, network);
+        let desired = match &solution {
+            Some(s) => s.x.clone(),
+            None => network
+                .positions()
+                .iter()
+                .flat_map(|pos| (0..n).map(move |c| pos.get(c).copied().unwrap_or(0.0)))
+                .collect(),
+        };
+        let general = (kind == Kind::General).then(|| general_parts(spec, network, &solution));
+        // e_i for the hand-position and general models; p_i and theta_i for the unicycle.
         let width = match kind {
-            Kind::HandPosition => n,
+            Kind::HandPosition | Kind::General => n,
             Kind::Unicycle { .. } => 3,
         };
         let delayed = (0..agents)
@@ -216,6 +239,7 @@ impl ClosedLoop {
         let scratch = match kind {
             Kind::HandPosition => Vec::new(),
             Kind::Unicycle { .. } => vec![0.0; 6 * agents],
+            Kind::General => vec![0.0; 2 * n * agents + 2 + n],
         };
         let mut offsets = spec.simulation.offsets.clone();
         offsets.sort_by_key(|(i, _)| *i);
@@ -240,7 +264,20 @@ impl ClosedLoop {
             ),
             delayed,
             scratch: RefCell::new(scratch),
+            general,
+            solution,
+            state_box: spec.agent.custom().and_then(|c| c.state_box),
         })
+    }
+
+    /// The equilibrium the deviations are measured from, when the spec asks for one.
+    pub fn equilibrium(&self) -> Option<&crate::equilibrium::Equilibrium> {
+        self.solution.as_ref()?.equilibrium.as_ref()
+    }
+
+    /// The state box of a local certificate of custom agents.
+    pub fn state_box(&self) -> Option<f64> {
+        self.state_box
     }
 
     /// N, the number of agents.
@@ -258,10 +295,10 @@ impl ClosedLoop {
         self.q
     }
 
-    /// l_i of the unicycle model, `None` for the hand-position model.
+    /// l_i of the unicycle model, `None` for the other models.
     pub fn hand_offset(&self) -> Option<f64> {
         match self.kind {
-            Kind::HandPosition => None,
+            Kind::HandPosition | Kind::General => None,
             Kind::Unicycle { hand_offset } => Some(hand_offset),
         }
     }
@@ -291,7 +328,9 @@ impl ClosedLoop {
         assert_eq!(y.len(), self.dim(), "deviation: y must have dim() entries");
         assert_eq!(out.len(), self.n, "deviation: out must have n entries");
         match self.kind {
-            Kind::HandPosition => out.copy_from_slice(&y[i * self.block..][..self.n]),
+            Kind::HandPosition | Kind::General => {
+                out.copy_from_slice(&y[i * self.block..][..self.n])
+            }
             Kind::Unicycle { .. } => {
                 let s = &y[i * self.block..][..3];
                 out.copy_from_slice(&self.hand_error(t, i, s));
@@ -365,7 +404,7 @@ impl ClosedLoop {
     /// Offset of r_{i,1} inside an agent's block.
     fn first_layer(&self) -> usize {
         match self.kind {
-            Kind::HandPosition => self.n,
+            Kind::HandPosition | Kind::General => self.n,
             Kind::Unicycle { .. } => 3,
         }
     }
@@ -426,6 +465,13 @@ impl DdeSystem for ClosedLoop {
         match self.kind {
             Kind::HandPosition => self.hand_rhs(y, z, dy),
             Kind::Unicycle { hand_offset } => self.unicycle_rhs(t, hand_offset, y, z, dy),
+            Kind::General => {
+                let g = self
+                    .general
+                    .as_ref()
+                    .expect("a general closed loop has its parts");
+                self.general_rhs(g, t, y, z, dy);
+            }
         }
         self.add_disturbances(t, dy);
     }
@@ -439,7 +485,7 @@ impl DdeSystem for ClosedLoop {
     /// the positions or the ramp's size.
     fn tolerance_origin(&self, t: f64, c: &mut [f64]) -> bool {
         let polynomial = self.disturbances.iter().any(|d| !d.polynomial.is_empty());
-        if matches!(self.kind, Kind::HandPosition) && !polynomial {
+        if matches!(self.kind, Kind::HandPosition | Kind::General) && !polynomial {
             return false;
         }
         c.fill(0.0);
@@ -475,9 +521,50 @@ impl DdeSystem for ClosedLoop {
     fn history(&self, t: f64, y: &mut [f64]) {
         assert_eq!(y.len(), self.dim(), "history: y must have dim() entries");
         match self.kind {
-            Kind::HandPosition => self.hand_history(y),
+            Kind::HandPosition | Kind::General => self.hand_history(y),
             Kind::Unicycle { hand_offset } => self.unicycle_history(t, hand_offset, y),
         }
+    }
+}
+
+/// The parts of the general closed loop of `spec` on `network`.
+fn general_parts(
+    spec: &Spec,
+    network: &Network,
+    solution: &Option<crate::equilibrium::DesiredSolution>,
+) -> general::General {
+    let n = spec.dimension;
+    let mut group_of = Vec::with_capacity(network.agents());
+    let dynamics = spec.agent.custom().map(|c| {
+        let mut index: std::collections::HashMap<Vec<u64>, usize> = Default::default();
+        let mut groups: Vec<Vec<Compiled>> = Vec::new();
+        for i in 0..network.agents() {
+            let key: Vec<u64> = c
+                .parameters
+                .iter()
+                .map(|p| p.values.of(i).to_bits())
+                .collect();
+            let g = *index.entry(key).or_insert_with(|| {
+                groups.push(
+                    c.dynamics_of(i, &spec.decimals)
+                        .iter()
+                        .map(crate::expr::Expr::compile)
+                        .collect(),
+                );
+                groups.len() - 1
+            });
+            group_of.push(g);
+        }
+        groups
+    });
+    general::General {
+        form: spec.protocol.coupling_form,
+        dynamics,
+        group_of,
+        x_star: solution
+            .as_ref()
+            .map_or_else(|| vec![0.0; n * network.agents()], |s| s.x.clone()),
+        weights: network.weights().map(|w| w.values.clone()),
     }
 }
 

@@ -1,0 +1,132 @@
+//! The certificate of a general network (DESIGN.md, "General networks: spec version 2
+//! additions"): custom dynamics f_i, weights w_ij, the neighbour form. The rows of C2 and C3
+//! are enclosed agent by agent around the desired solution ([`crate::jacobian::rows`]) and
+//! evaluated by the same transform search and rigorous evaluation as the formation's classes.
+
+use std::sync::Arc;
+
+use serde_json::{json, Value};
+
+use super::{CertifyError, Problem};
+use crate::equilibrium::{desired, DesiredSolution};
+use crate::jacobian::{rows, Rows, StateDomain};
+use crate::network::{family_classes, AgentClass, Network};
+use crate::spec::{CouplingForm, Desired, Norm, Spec};
+
+/// What a general network's certificate rests on besides the gains.
+#[derive(Clone, Debug)]
+pub struct General {
+    /// One row per entry of the problem's classes.
+    pub rows: Rows,
+    /// x* for custom agents (`None` for the formation models).
+    pub desired: Option<DesiredSolution>,
+}
+
+/// Whether a spec needs the general certificate: custom agents, weights or the neighbour form.
+pub fn is_general(spec: &Spec, net: &Network) -> bool {
+    spec.agent.custom().is_some()
+        || net.weights().is_some()
+        || spec.protocol.coupling_form == CouplingForm::Neighbour
+}
+
+/// The problem of a general network and whether it holds for every N: it does for a family
+/// of custom agents with the same parameters and x* = 0, whose rows then depend on the
+/// agent's class alone (its leader link and in-degree; no weights on a family).
+pub(super) fn problem(
+    spec: &Spec,
+    net: &Network,
+    norm: Norm,
+) -> Result<(Problem, bool), CertifyError> {
+    let custom = spec.agent.custom();
+    let desired = desired(spec, net);
+    let domain = StateDomain {
+        x_star: desired.as_ref().map(|d| d.enclosure.as_slice()),
+        state_box: custom.and_then(|c| c.state_box),
+    };
+    let uniform_rows = custom.is_some_and(|c| c.uniform_parameters() && c.desired == Desired::Zero)
+        && net.weights().is_none();
+    let family = family_classes(&spec.topology).filter(|_| uniform_rows);
+    let (rows, classes, uniform) = match family {
+        Some(set) => {
+            let classes: Vec<AgentClass> = set.into_iter().collect();
+            let r = crate::jacobian::class_rows(spec, net, &domain, &classes)?;
+            (r, classes, true)
+        }
+        None => {
+            let r = rows(spec, net, &domain)?;
+            let classes = r
+                .rows
+                .iter()
+                .map(|row| net.class_of(row.first_agent.unwrap_or(0)))
+                .collect();
+            (r, classes, false)
+        }
+    };
+    let slopes =
+        crate::jacobian::coupling_slopes(&spec.protocol.coupling, spec.coupling_box_upper())?;
+    Ok((
+        Problem {
+            gains: super::gains_of(spec),
+            norm,
+            slopes,
+            dimension: spec.dimension,
+            classes,
+            tau_max: spec.tau_max_upper(),
+            general: Some(Arc::new(General { rows, desired })),
+        },
+        uniform,
+    ))
+}
+
+/// What a general network's certificate says besides the numbers of the conditions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeneralSummary {
+    pub coupling_form: CouplingForm,
+    /// Whether the couplings carry weights w_ij.
+    pub weighted: bool,
+    /// The state box of a local certificate of custom agents.
+    pub state_box: Option<f64>,
+    /// The computed equilibrium, for `desired = "equilibrium"`.
+    pub equilibrium: Option<crate::equilibrium::Equilibrium>,
+}
+
+impl GeneralSummary {
+    pub(super) fn of(spec: &Spec, general: &General) -> GeneralSummary {
+        GeneralSummary {
+            coupling_form: spec.protocol.coupling_form,
+            weighted: spec.topology.weights.is_some(),
+            state_box: spec.agent.custom().and_then(|c| c.state_box),
+            equilibrium: general.desired.as_ref().and_then(|d| d.equilibrium.clone()),
+        }
+    }
+
+    /// Adds `coupling_form`, `weighted`, `state_box` and `equilibrium` to `certify --json`.
+    pub(super) fn add_json(&self, v: &mut Value) {
+        v["coupling_form"] = json!(self.coupling_form.as_str());
+        v["weighted"] = json!(self.weighted);
+        v["state_box"] = json!(self.state_box);
+        if let Some(e) = &self.equilibrium {
+            v["equilibrium"] = equilibrium_json(e);
+        }
+    }
+}
+
+/// `{ "x": [...], "verified": bool, "radius": r, "error": e }` (radius and error null when
+/// not verified).
+pub fn equilibrium_json(e: &crate::equilibrium::Equilibrium) -> Value {
+    let finite = |x: f64| {
+        if x.is_finite() && e.verified {
+            json!(x)
+        } else {
+            Value::Null
+        }
+    };
+    json!({
+        "x": e.x,
+        "verified": e.verified,
+        "radius": finite(e.radius),
+        "error": finite(e.error),
+        "newton_steps": e.newton_steps,
+        "failure": e.failure,
+    })
+}
