@@ -100,6 +100,20 @@ impl GeneralSummary {
         }
     }
 
+    /// The lines `certify` prints on the state box and the equilibrium.
+    pub fn render(&self) -> String {
+        let mut s = String::new();
+        if let Some(b) = self.state_box {
+            s.push_str(&format!(
+                "  state box |x_i - x_i*| <= {b} in every component (local certificate): the Jacobians of f_i are enclosed there\n"
+            ));
+        }
+        if let Some(e) = &self.equilibrium {
+            s.push_str(&format!("  equilibrium x*: {}\n", equilibrium_words(e)));
+        }
+        s
+    }
+
     /// Adds `coupling_form`, `weighted`, `state_box` and `equilibrium` to `certify --json`.
     pub(super) fn add_json(&self, v: &mut Value) {
         v["coupling_form"] = json!(self.coupling_form.as_str());
@@ -129,4 +143,22 @@ pub fn equilibrium_json(e: &crate::equilibrium::Equilibrium) -> Value {
         "newton_steps": e.newton_steps,
         "failure": e.failure,
     })
+}
+
+/// What the equilibrium's verification showed, in words.
+pub fn equilibrium_words(e: &crate::equilibrium::Equilibrium) -> String {
+    let size = e.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if e.verified {
+        format!(
+            "verified by the Krawczyk test: exactly one equilibrium within {} (inf-norm) of the computed x, and it lies within {} of x; max_i |x_i*| = {}",
+            crate::numfmt::lower(e.radius),
+            crate::numfmt::upper(e.error),
+            crate::numfmt::format(size, 4, crate::numfmt::Rounding::Nearest)
+        )
+    } else {
+        format!(
+            "NOT verified ({}); nothing is certified on top of it",
+            e.failure.as_deref().unwrap_or("the Krawczyk test failed")
+        )
+    }
 }

@@ -25,7 +25,7 @@ pub use certificate::{
 };
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
-pub use general::{equilibrium_json, is_general, General};
+pub use general::{equilibrium_json, equilibrium_words, is_general, General};
 pub use rate::{lambda_approx, lambda_lower, lambda_upper};
 pub use search::{score, score_lower, search, Score, SearchOutcome, SearchSettings};
 pub use transform::{t_inverse, t_matrix};

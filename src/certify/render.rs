@@ -17,9 +17,11 @@ impl Certificate {
             "  {} agents ({}), q = {} layers, n = {}, tau_max = {} s, norm {}",
             self.agents, self.topology, self.layers, self.dimension, self.tau_max, p
         );
-        let domain = match self.coupling_box {
-            Some(b) => format!("|argument| <= {b} (local certificate)"),
-            None => "all of R (global certificate)".to_string(),
+        let state_box = self.general.as_ref().and_then(|g| g.state_box);
+        let domain = match (self.coupling_box, state_box) {
+            (Some(b), _) => format!("|argument| <= {b} (local certificate)"),
+            (None, Some(_)) => "all of R, enclosed per link over the state box".to_string(),
+            (None, None) => "all of R (global certificate)".to_string(),
         };
         let _ = writeln!(
             s,
@@ -69,6 +71,9 @@ impl Certificate {
             _ => "fixed".to_string(),
         };
         let _ = writeln!(s, "  transform alpha = ({alphas})  [{how}]");
+        if let Some(g) = &self.general {
+            s.push_str(&g.render());
+        }
         let _ = writeln!(s);
         let _ = writeln!(
             s,
@@ -76,15 +81,18 @@ impl Certificate {
             "class", "agents", "C2_i", "C3_i"
         );
         for c in &self.classes {
-            let name = format!(
-                "in-degree {}, {}",
-                c.class.in_degree,
-                if c.class.hears_leader {
-                    "leader"
-                } else {
-                    "no leader"
+            let leader = if c.class.hears_leader {
+                "leader"
+            } else {
+                "no leader"
+            };
+            // A general network's rows are agents' own, named by their first agent.
+            let name = match (&self.general, c.first_agent) {
+                (Some(_), Some(a)) if !self.uniform_in_n => {
+                    format!("like agent {a} (degree {}, {leader})", c.class.in_degree)
                 }
-            );
+                _ => format!("in-degree {}, {leader}", c.class.in_degree),
+            };
             let _ = writeln!(
                 s,
                 "  {:<28} {:>8} {:>14} {:>14}",
@@ -156,10 +164,11 @@ impl Certificate {
                 } else {
                     "for this graph"
                 };
-                let local = if self.local {
-                    " (local: while every argument of psi stays within the coupling box)"
-                } else {
-                    ""
+                let local = match (self.coupling_box, state_box) {
+                    (Some(_), Some(_)) => " (local: while every argument of psi stays within the coupling box and every agent within the state box)",
+                    (Some(_), None) => " (local: while every argument of psi stays within the coupling box)",
+                    (None, Some(_)) => " (local: while every agent stays within the state box)",
+                    (None, None) => "",
                 };
                 let _ = writeln!(
                     s,

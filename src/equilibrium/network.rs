@@ -56,7 +56,20 @@ pub fn desired(spec: &Spec, net: &Network) -> Option<DesiredSolution> {
         }),
         Desired::Equilibrium => {
             let sys = NetworkSystem::new(spec, net);
-            let eq = solve(&sys, &vec![0.0; m], &Settings::default());
+            let start = vec![0.0; m];
+            // Uniqueness over the state box a local certificate covers, when it can be
+            // proven there; else the Krawczyk test's own smallest radius.
+            let eq = custom
+                .state_box
+                .map(|b| {
+                    let settings = Settings {
+                        radius: Some(b),
+                        ..Settings::default()
+                    };
+                    solve(&sys, &start, &settings)
+                })
+                .filter(|e| e.verified)
+                .unwrap_or_else(|| solve(&sys, &start, &Settings::default()));
             let enclosure =
                 eq.x.iter()
                     .map(|&x| {

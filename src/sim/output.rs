@@ -92,7 +92,7 @@ impl Simulation {
                 json!({ "applicable": false, "holds": false, "tightness": Value::Null, "reason": why.to_string() })
             }
         };
-        json!({
+        let mut v = json!({
             "agents": self.agents,
             "horizon": self.horizon,
             "max_deviation": self.max_deviation.iter().map(|&x| num(x)).collect::<Vec<_>>(),
@@ -108,7 +108,14 @@ impl Simulation {
             "rejected_steps": self.rejected_steps,
             "rhs_evaluations": self.rhs_evaluations,
             "history_peak_bytes": self.history_peak_bytes,
-        })
+        });
+        if let Some(inside) = self.stayed_in_state_box {
+            v["stayed_in_state_box"] = json!(inside);
+        }
+        if let Some(e) = &self.equilibrium {
+            v["equilibrium"] = crate::certify::equilibrium_json(e);
+        }
+        v
     }
 
     /// The object `growth` of `simulate --json`: the verdict, whether it flags the run and
@@ -271,9 +278,10 @@ impl Simulation {
                 let _ = writeln!(
                     s,
                     "  values marked < are below the integrator's resolution (not right to 1%): \
-                     the integration allowance is {} m over the run, {} m at the horizon",
+                     the integration allowance is {}{unit} over the run, {}{unit} at the horizon",
                     up(max, 2),
-                    up(last, 2)
+                    up(last, 2),
+                    unit = self.unit
                 );
             }
             (None, _) | (_, None) => {
@@ -291,6 +299,17 @@ impl Simulation {
                 "  coupling arguments {} the coupling box",
                 if inside { "stayed inside" } else { "LEFT" }
             );
+        }
+        if let Some(inside) = self.stayed_in_state_box {
+            let _ = writeln!(
+                s,
+                "  every agent {} the state box of the local certificate{}",
+                if inside { "stayed inside" } else { "LEFT" },
+                if inside { "" } else { ": the certificate does not cover this run" }
+            );
+        }
+        if let Some(e) = &self.equilibrium {
+            let _ = writeln!(s, "  equilibrium x*: {}", crate::certify::equilibrium_words(e));
         }
         match &self.eq5 {
             Ok(b) if b.verdict == Eq5Verdict::Holds && b.tightness == 0.0 => {

@@ -164,6 +164,14 @@ pub struct Simulation {
     pub eq5: Result<Eq5Check, NotApplicable>,
     /// For a local certificate: whether every argument of psi stayed in the coupling box.
     pub stayed_in_box: Option<bool>,
+    /// For custom agents with a state box: whether every agent stayed within it (every
+    /// component of x_i - x_i* in [-box, box]) at every sample.
+    pub stayed_in_state_box: Option<bool>,
+    /// The equilibrium the deviations are measured from, when the spec asks for one.
+    pub equilibrium: Option<crate::equilibrium::Equilibrium>,
+    /// The unit of the deviations in words: " m" for the formations' positions, empty for
+    /// custom agents, whose states have the user's units.
+    pub unit: &'static str,
     /// Whether the deviation keeps growing over the last third of the horizon, or exceeds
     /// the bound's initial value ([`crate::sim::growth`]).
     pub growth: Growth,
@@ -298,6 +306,8 @@ struct Recorder<'a> {
     final_allowance: f64,
     box_limit: Option<f64>,
     left_box: bool,
+    state_limit: Option<f64>,
+    left_state_box: bool,
     record: Option<(f64, usize, Trajectory)>,
     full: Vec<f64>,
     dev: Vec<f64>,
@@ -420,20 +430,23 @@ impl Recorder<'_> {
             allowance = Some(a);
         }
         self.growth.observe(t, d2_max, dp_max, allowance);
-        if let Some(limit) = self.box_limit {
-            // The argument of psi on link i <- j is x_j - x_i - delta_ji = e_j - e_i.
+        if let Some(limit) = self.box_limit.filter(|_| !self.left_box) {
             let g = self.net.graph();
             'agents: for i in 0..agents {
                 for &j in g.neighbours(i) {
                     let j = j as usize;
                     for c in 0..n {
-                        if (self.all_dev[j * n + c] - self.all_dev[i * n + c]).abs() > limit {
+                        let arg = self.model.psi_argument(i, j, c, &self.all_dev);
+                        if arg.abs() > limit {
                             self.left_box = true;
                             break 'agents;
                         }
                     }
                 }
             }
+        }
+        if let Some(limit) = self.state_limit.filter(|_| !self.left_state_box) {
+            self.left_state_box = self.all_dev.iter().any(|e| e.abs() > limit);
         }
         d2
     }
@@ -734,6 +747,8 @@ pub fn simulate(
         final_allowance: 0.0,
         box_limit: spec.certificate.coupling_box,
         left_box: false,
+        state_limit: model.state_box(),
+        left_state_box: false,
         record: opts.record_every.map(|dt| {
             (
                 dt,
@@ -796,6 +811,9 @@ pub fn simulate(
         max_allowance,
         eq5: bound,
         stayed_in_box: spec.certificate.coupling_box.map(|_| !rec.left_box),
+        stayed_in_state_box: rec.state_limit.map(|_| !rec.left_state_box),
+        equilibrium: model.equilibrium().cloned(),
+        unit: if spec.agent.custom().is_some() { "" } else { " m" },
         growth,
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,

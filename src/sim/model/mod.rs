@@ -280,6 +280,22 @@ impl ClosedLoop {
         self.state_box
     }
 
+    /// The argument of psi on link i <- j, component c, at the deviations `dev` (n per
+    /// agent): e_j - e_i for the formations, around x* for the general closed loop.
+    pub fn psi_argument(&self, i: usize, j: usize, c: usize, dev: &[f64]) -> f64 {
+        let n = self.n;
+        let (ei, ej) = (dev[i * n + c], dev[j * n + c]);
+        match &self.general {
+            None => ej - ei,
+            Some(g) => match g.form {
+                crate::spec::CouplingForm::Difference => {
+                    (g.x_star[j * n + c] - g.x_star[i * n + c]) + (ej - ei)
+                }
+                crate::spec::CouplingForm::Neighbour => g.x_star[j * n + c] + ej,
+            },
+        }
+    }
+
     /// N, the number of agents.
     pub fn agents(&self) -> usize {
         self.agents
