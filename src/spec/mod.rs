@@ -15,6 +15,7 @@
 //! [`CertificateSettings::default`], [`SimulationSettings::default_for`],
 //! [`DesignSettings::default`] and [`ReportSettings::default`].
 
+mod csv;
 mod decimals;
 mod diag;
 mod disturbance;
@@ -29,6 +30,9 @@ mod topology;
 mod tree;
 mod types;
 
+pub use csv::{
+    parse_column, parse_matrix, read_column, read_matrix, CsvError, CsvMatrix, Entry, FieldProblem,
+};
 pub use decimals::Decimals;
 pub use diag::{shorten, Diagnostic, Diagnostics, Origin};
 pub use overrides::{Override, OverrideSyntaxError};
