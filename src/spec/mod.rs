@@ -31,6 +31,9 @@ mod topology;
 mod tree;
 mod types;
 
+pub use csv::{
+    parse_column, parse_matrix, read_column, read_matrix, CsvError, CsvMatrix, Entry, FieldProblem,
+};
 pub use decimals::Decimals;
 pub use diag::{shorten, Diagnostic, Diagnostics, Origin};
 pub use overrides::{Override, OverrideSyntaxError};
