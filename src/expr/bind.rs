@@ -55,7 +55,11 @@ fn bind(n: &Node, values: &[ParamValue]) -> Node {
             _ => n.clone(),
         },
         Node::Num(_) | Node::Lit(_) | Node::Pi | Node::Var(_) => n.clone(),
-        Node::Neg(a) => Node::Neg(Box::new(bind(a, values))),
+        // -(number) folds, as the parser folds the `-` of a number.
+        Node::Neg(a) => match bind(a, values) {
+            Node::Num(v) => Node::Num(-v),
+            other => Node::Neg(Box::new(other)),
+        },
         Node::Bin(op, a, b) => Node::Bin(*op, Box::new(bind(a, values)), Box::new(bind(b, values))),
         Node::Call(f, a) => Node::Call(*f, Box::new(bind(a, values))),
     }

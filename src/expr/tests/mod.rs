@@ -1,6 +1,7 @@
 //! Tests of the expression module.
 
 mod deriv_tests;
+mod dynamics_tests;
 mod eval_tests;
 mod parse_tests;
 mod range_tests;
