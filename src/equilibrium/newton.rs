@@ -28,7 +28,8 @@ pub(super) struct NewtonRun {
     /// F(x) in floating point.
     pub f: Vec<f64>,
     pub steps: usize,
-    /// |d|_inf of the last Newton direction (0 if none was computed).
+    /// |d|_inf of the Newton direction at x: 0 when F(x) = 0, and when Newton stopped early
+    /// the last direction computed (0 if none was).
     pub last_step: f64,
     /// Why Newton did not converge, `None` when it did.
     pub failure: Option<NewtonFailure>,
@@ -63,7 +64,8 @@ pub(super) fn newton(sys: &impl System, start: &[f64], max_steps: usize) -> Newt
     let mut trial_f = vec![0.0; m];
     for step in 0..max_steps {
         if fnorm == 0.0 {
-            return run(x, f, step, last_step, None);
+            // The Newton step from x is 0; the previous one says nothing about x's error.
+            return run(x, f, step, 0.0, None);
         }
         let stopped = |msg: String| Some(NewtonFailure::Stopped(msg));
         let j = sys.jacobian(&x);
@@ -123,7 +125,7 @@ pub(super) fn newton(sys: &impl System, start: &[f64], max_steps: usize) -> Newt
         }
     }
     if fnorm == 0.0 {
-        return run(x, f, max_steps, last_step, None);
+        return run(x, f, max_steps, 0.0, None);
     }
     let msg = format!(
         "Newton did not converge in {max_steps} steps (last step {}, residual {}); \
