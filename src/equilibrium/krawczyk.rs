@@ -16,6 +16,12 @@
 //! reported error. A row with c_i >= 1 fails at every radius (the Jacobian over the box is not
 //! invertible enough); a row whose residual term is too large fails at small radii only, hence
 //! the epsilon-inflation over growing radii.
+//!
+//! Two preconditioners are tried at every radius: Y = J(x~)^-1 (dense, up to
+//! [`Settings::dense_limit`] unknowns) and Y = diag(J(x~))^-1. The dense one is the better near
+//! x~, but over a wide box its fill multiplies the widths of every entry of J(X): the 50-neuron
+//! Hopfield chain over radius 5 has ||I - J(x~)^-1 J(X)|| <= 2.9 while the diagonal Y gives
+//! 0.75. Either passing is a proof.
 
 use super::imat::Preconditioner;
 use super::lu::Lu;
@@ -74,20 +80,25 @@ pub(super) fn verify(
     if j.values().iter().any(|v| !v.is_finite()) {
         return Err("the Jacobian at x has a non-finite entry".to_string());
     }
-    let y = preconditioner(&j, settings.dense_limit)?;
     let point: Vec<Interval> = x.iter().map(|&v| Interval::point(v)).collect();
     let mut fx = vec![Interval::ZERO; m];
     sys.eval_interval(&point, &mut fx)
         .map_err(|u| format!("F cannot be enclosed at x: {}", u.message))?;
-    let yf: Vec<f64> = y.apply(&fx).iter().map(|v| v.mag()).collect();
-    let yf_norm = yf.iter().fold(0.0, |a: f64, &b| max_nan(a, b));
+    let candidates: Vec<Candidate> = preconditioners(&j, settings.dense_limit)?
+        .into_iter()
+        .map(|y| Candidate::new(y, &fx))
+        .collect();
+    let yf_norm = candidates[0]
+        .yf
+        .iter()
+        .fold(0.0, |a: f64, &b| max_nan(a, b));
     if !yf_norm.is_finite() {
         return Err("the enclosure of F at x is not finite".to_string());
     }
     let r0 = (START_MULTIPLE * max_nan(last_step, yf_norm))
         .max(4.0 * f64::EPSILON * inf_norm(x))
         .max(f64::MIN_POSITIVE);
-    let tight = inflate(sys, x, &yf, &y, r0, settings);
+    let tight = inflate(sys, x, &candidates, r0, settings);
     let Some(r) = settings.radius else {
         return tight;
     };
@@ -96,7 +107,7 @@ pub(super) fn verify(
             "the requested radius {r} is not a positive finite number"
         ));
     }
-    match attempt(sys, x, &yf, &y, r) {
+    match attempt(sys, x, &candidates, r) {
         Attempt::Verified { error } => {
             // Both boxes hold exactly one zero and one contains the other: the same zero.
             let error = match tight {
@@ -109,29 +120,55 @@ pub(super) fn verify(
     }
 }
 
-/// Y ~ J(x~)^-1: dense up to `dense_limit` unknowns, the inverse diagonal above.
-fn preconditioner(j: &SparseRows<f64>, dense_limit: usize) -> Result<Preconditioner, String> {
-    let m = j.nrows();
-    if m <= dense_limit {
-        let y = Lu::factor(j)
-            .and_then(|lu| lu.inverse(m))
-            .map_err(|s| format!("the Jacobian at x is singular ({})", singular_words(&s)))?;
-        return Ok(Preconditioner::Dense { m, y });
+/// A preconditioner with |Y F([x~])| (componentwise upper bounds).
+struct Candidate {
+    y: Preconditioner,
+    yf: Vec<f64>,
+}
+
+impl Candidate {
+    fn new(y: Preconditioner, fx: &[Interval]) -> Candidate {
+        let yf = y.apply(fx).iter().map(|v| v.mag()).collect();
+        Candidate { y, yf }
     }
-    let mut d = Vec::with_capacity(m);
-    for i in 0..m {
-        let jii = j.get(i, i).copied().unwrap_or(0.0);
-        let yi = 1.0 / jii;
-        if !yi.is_finite() || yi == 0.0 {
-            return Err(format!(
+}
+
+/// The preconditioners to try, the primary first: J(x~)^-1 up to `dense_limit` unknowns, then
+/// (or only, above the limit) the inverse diagonal when the diagonal has no zero.
+fn preconditioners(j: &SparseRows<f64>, dense_limit: usize) -> Result<Vec<Preconditioner>, String> {
+    let m = j.nrows();
+    let diagonal = inverse_diagonal(j);
+    if m > dense_limit {
+        return match diagonal {
+            Ok(d) => Ok(vec![d]),
+            Err(i) => Err(format!(
                 "the Jacobian at x has a zero diagonal entry in row {i}; above {dense_limit} \
                  unknowns the Krawczyk test preconditions with the inverse of the diagonal, \
                  which needs a dominant diagonal"
-            ));
-        }
-        d.push(yi);
+            )),
+        };
     }
-    Ok(Preconditioner::Diagonal(d))
+    let y = Lu::factor(j)
+        .and_then(|lu| lu.inverse(m))
+        .map_err(|s| format!("the Jacobian at x is singular ({})", singular_words(&s)))?;
+    let mut all = vec![Preconditioner::Dense { m, y }];
+    all.extend(diagonal.ok());
+    Ok(all)
+}
+
+/// diag(1 / J_ii(x~)), or the first row whose diagonal entry is zero (or missing).
+fn inverse_diagonal(j: &SparseRows<f64>) -> Result<Preconditioner, usize> {
+    (0..j.nrows())
+        .map(|i| {
+            let yi = 1.0 / j.get(i, i).copied().unwrap_or(0.0);
+            if yi.is_finite() && yi != 0.0 {
+                Ok(yi)
+            } else {
+                Err(i)
+            }
+        })
+        .collect::<Result<Vec<f64>, usize>>()
+        .map(Preconditioner::Diagonal)
 }
 
 /// Epsilon-inflation: radii r0, g r0, g^2 r0, ... (g = `settings.inflation_growth`), at most
@@ -140,8 +177,7 @@ fn preconditioner(j: &SparseRows<f64>, dense_limit: usize) -> Result<Preconditio
 fn inflate(
     sys: &impl System,
     x: &[f64],
-    yf: &[f64],
-    y: &Preconditioner,
+    candidates: &[Candidate],
     r0: f64,
     settings: &Settings,
 ) -> Result<Proof, String> {
@@ -150,7 +186,7 @@ fn inflate(
     let mut first: Option<(Attempt, f64)> = None;
     let mut last = None;
     for k in 0..tries {
-        let outcome = attempt(sys, x, yf, y, r);
+        let outcome = attempt(sys, x, candidates, r);
         if let Attempt::Verified { error } = outcome {
             return Ok(Proof { radius: r, error });
         }
@@ -181,8 +217,10 @@ fn inflate(
     Err(msg)
 }
 
-/// The test at one radius r.
-fn attempt(sys: &impl System, x: &[f64], yf: &[f64], y: &Preconditioner, r: f64) -> Attempt {
+/// The test at one radius r with every candidate preconditioner: the first that verifies, or
+/// the failure closest to success (a box too small before a Jacobian not contracting), the
+/// primary preconditioner's among equals.
+fn attempt(sys: &impl System, x: &[f64], candidates: &[Candidate], r: f64) -> Attempt {
     let boxed: Vec<Interval> = x
         .iter()
         .map(|&xi| Interval::new(sub_down(xi, r), add_up(xi, r)))
@@ -191,9 +229,25 @@ fn attempt(sys: &impl System, x: &[f64], yf: &[f64], y: &Preconditioner, r: f64)
         Ok(jx) => jx,
         Err(u) => return Attempt::Undefined(u.message),
     };
-    let c = y.contraction_rows(&jx);
+    let mut best: Option<Attempt> = None;
+    for cand in candidates {
+        let outcome = judge(cand, &jx, r);
+        match (&outcome, &best) {
+            (Attempt::Verified { .. }, _) => return outcome,
+            (Attempt::TooSmall { .. }, Some(Attempt::NotContracting { .. })) | (_, None) => {
+                best = Some(outcome);
+            }
+            _ => {}
+        }
+    }
+    best.unwrap_or(Attempt::NotContracting { norm: f64::NAN })
+}
+
+/// The test at radius r for one preconditioner and the Jacobian enclosure over the box.
+fn judge(cand: &Candidate, jx: &SparseRows<Interval>, r: f64) -> Attempt {
+    let c = cand.y.contraction_rows(jx);
     let (mut norm, mut reach) = (0.0_f64, 0.0_f64);
-    for (&ci, &yfi) in c.iter().zip(yf) {
+    for (&ci, &yfi) in c.iter().zip(&cand.yf) {
         norm = max_nan(norm, ci);
         reach = max_nan(reach, add_up(yfi, mul_up(ci, r)));
     }

@@ -13,9 +13,10 @@
 //!   (`newton`). Linear solves: a dense LU up to 64 unknowns, faer's sparse LU above.
 //! - Krawczyk (`krawczyk`): K(Z) = -Y F([x~]) + (I - Y J(X)) Z with Z = [-r, r]^m, accepted when
 //!   K(Z) is in the interior of Z. The preconditioner Y is J(x~)^-1 (dense) for
-//!   m <= [`Settings::dense_limit`] (default [`DENSE_LIMIT`]), the inverse of the diagonal of
-//!   J(x~) above, which verifies diagonally dominant Jacobians (contracting Hopfield networks:
-//!   c_i > sum_j |w_ij| sup tanh').
+//!   m <= [`Settings::dense_limit`] (default [`DENSE_LIMIT`]), with the inverse of the diagonal
+//!   of J(x~) as a second try (it is the tighter one over wide boxes); above the limit only the
+//!   inverse diagonal, which verifies diagonally dominant Jacobians (contracting Hopfield
+//!   networks: c_i > sum_j |w_ij| sup tanh'), not general ones.
 //! - The radius: epsilon-inflation from a multiple of the last Newton step and of |Y F(x~)|,
 //!   growing geometrically; or a radius the caller asks for ([`Settings::radius`]).
 //!

@@ -53,11 +53,20 @@ fn dense_mat_vec_encloses_the_exact_range_tightly() {
             lo += a;
             hi += b;
         }
-        assert!(rat(got.lo()) <= lo, "row {i}: {got} misses the exact lower end");
-        assert!(rat(got.hi()) >= hi, "row {i}: {got} misses the exact upper end");
+        assert!(
+            rat(got.lo()) <= lo,
+            "row {i}: {got} misses the exact lower end"
+        );
+        assert!(
+            rat(got.hi()) >= hi,
+            "row {i}: {got} misses the exact upper end"
+        );
         // Outward rounding of 3 products and 3 sums: a few ulps, no more.
         let slack = rat(8.0 * f64::EPSILON);
-        assert!(lo - rat(got.lo()) <= slack.clone(), "row {i} too wide below");
+        assert!(
+            lo - rat(got.lo()) <= slack.clone(),
+            "row {i} too wide below"
+        );
         assert!(rat(got.hi()) - hi <= slack, "row {i} too wide above");
     }
 }
@@ -115,7 +124,13 @@ fn contraction_rows_bound_the_exact_row_sums() {
         if !diagonal_seen {
             exact += rat(1.0);
         }
-        assert!(rat(ci) >= exact, "diagonal row {i}: {ci} below the exact row sum");
-        assert!(rat(ci) - exact <= rat(1e-14), "diagonal row {i}: {ci} not tight");
+        assert!(
+            rat(ci) >= exact,
+            "diagonal row {i}: {ci} below the exact row sum"
+        );
+        assert!(
+            rat(ci) - exact <= rat(1e-14),
+            "diagonal row {i}: {ci} not tight"
+        );
     }
 }

@@ -69,7 +69,11 @@ impl System for Linear {
         let mut j = SparseRows::new(m);
         for i in 0..m {
             let (cols, vals) = self.a.row(i);
-            j.push_row(cols.iter().zip(vals).map(|(&c, &v)| (c, Interval::point(v))));
+            j.push_row(
+                cols.iter()
+                    .zip(vals)
+                    .map(|(&c, &v)| (c, Interval::point(v))),
+            );
         }
         Ok(j)
     }

@@ -82,7 +82,11 @@ fn linear_system_solution_is_enclosed_exactly() {
     ];
     for (x, q) in e.x.iter().zip(&exact) {
         let err = rat(e.error);
-        assert!(rat(*x) - &err <= *q && *q <= rat(*x) + &err, "{x} +- {}", e.error);
+        assert!(
+            rat(*x) - &err <= *q && *q <= rat(*x) + &err,
+            "{x} +- {}",
+            e.error
+        );
     }
     // Tight: the rounding of one solve, a few ulps of 0.64.
     assert!(e.error <= 8.0 * f64::EPSILON, "error {}", e.error);
@@ -146,6 +150,24 @@ fn diagonal_preconditioner_agrees_with_the_dense_one() {
     for (a, b) in dense.x.iter().zip(&diag.x) {
         assert!((a - b).abs() <= dense.error + diag.error);
     }
+}
+
+#[test]
+fn wide_box_falls_back_to_the_diagonal_preconditioner() {
+    // Over radius 5 the dense J(x~)^-1 bounds ||I - YJ|| only by 2.9 (its fill multiplies the
+    // widths of sech^2 over [-5, 5]); the diagonal one gives 2 * 15 / 40 = 0.75. The chain is
+    // a global contraction, so its equilibrium is unique in R^50 and the claim is true.
+    let h = hopfield(50);
+    let wide = Settings {
+        radius: Some(5.0),
+        ..Settings::default()
+    };
+    let e = solve(&h, &[0.0; 50], &wide);
+    assert_verified(&e);
+    assert_eq!(e.radius, 5.0);
+    // The error is still the tight one of the inflation.
+    assert_encloses(&e, &hopfield_fixed_point(&h), 1e-15);
+    assert!(e.error <= 1e-14, "error {}", e.error);
 }
 
 #[test]
@@ -230,7 +252,9 @@ fn double_root_is_not_verified() {
     assert!(!e.verified);
     let msg = e.failure.expect("a reason");
     assert!(
-        msg.starts_with("Newton did not converge in 50 steps (last step 8.88e-16, residual 7.89e-31)"),
+        msg.starts_with(
+            "Newton did not converge in 50 steps (last step 8.88e-16, residual 7.89e-31)"
+        ),
         "{msg}"
     );
     assert!(msg.contains("; the Krawczyk test failed: "), "{msg}");
