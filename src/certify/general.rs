@@ -78,6 +78,59 @@ pub(super) fn problem(
     ))
 }
 
+/// The per-agent check of a general network at the transform `alpha`: its own rows, agent
+/// by agent (also for a family, whose certificate is taken over the family's classes), as
+/// an [`super::ExplicitCheck`]. `None` when a verified bound fails or the rows cannot be
+/// enclosed.
+pub fn agent_check(
+    spec: &Spec,
+    net: &Network,
+    alpha: &[crate::interval::Interval],
+    norm: Norm,
+) -> Option<super::ExplicitCheck> {
+    let custom = spec.agent.custom();
+    let desired = desired(spec, net);
+    let domain = StateDomain {
+        x_star: desired.as_ref().map(|d| d.enclosure.as_slice()),
+        state_box: custom.and_then(|c| c.state_box),
+    };
+    let r = rows(spec, net, &domain).ok()?;
+    let classes = r
+        .rows
+        .iter()
+        .map(|row| net.class_of(row.first_agent.unwrap_or(0)))
+        .collect();
+    let first: Vec<usize> = r
+        .rows
+        .iter()
+        .map(|row| row.first_agent.unwrap_or(0))
+        .collect();
+    let slopes =
+        crate::jacobian::coupling_slopes(&spec.protocol.coupling, spec.coupling_box_upper())
+            .ok()?;
+    let p = Problem {
+        gains: super::gains_of(spec),
+        norm,
+        slopes,
+        dimension: spec.dimension,
+        classes,
+        tau_max: spec.tau_max_upper(),
+        general: Some(Arc::new(General { rows: r, desired })),
+    };
+    let ev = super::evaluate(&p, alpha, super::Mode::Upper).ok()?;
+    let (c2, c3) = (ev.c2_max(), ev.c3_max());
+    Some(super::ExplicitCheck {
+        agents: net.agents(),
+        c2_max: c2,
+        c2_worst_agent: first[ev.c2_worst],
+        c3_max: c3,
+        c3_worst_agent: first[ev.c3_worst],
+        certified: -c2 > crate::interval::max_nan(c3, 0.0),
+        consistent: true,
+        nonzeros: 0,
+    })
+}
+
 /// What a general network's certificate says besides the numbers of the conditions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GeneralSummary {

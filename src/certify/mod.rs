@@ -25,7 +25,7 @@ pub use certificate::{
 };
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
-pub use general::{equilibrium_json, equilibrium_words, is_general, General};
+pub use general::{agent_check, equilibrium_json, equilibrium_words, is_general, General};
 pub use rate::{lambda_approx, lambda_lower, lambda_upper};
 pub use search::{score, score_lower, search, Score, SearchOutcome, SearchSettings};
 pub use transform::{t_inverse, t_matrix};
@@ -162,7 +162,10 @@ pub fn certify(
     let point: Vec<Interval> = alpha.iter().map(|&a| Interval::point(a)).collect();
     let rigorous = evaluate(&p, &point, Mode::Upper);
     let approx = evaluate(&p, &point, Mode::Approx).ok();
-    let explicit = explicit_check(&p, net, &point);
+    let explicit = match p.general {
+        Some(_) => general::agent_check(spec, net, &point, opts.norm),
+        None => explicit_check(&p, net, &point),
+    };
     // When C2 fails at the best transform, find out whether C2 alone could hold (then the
     // delayed couplings, C3, are what no transform can accommodate) or which agent makes
     // C2 fail for every transform.

@@ -119,9 +119,13 @@ pub fn certify_hints(
         return Vec::new();
     };
     let mut out = Vec::new();
+    let designable = super::outside(spec, net).is_none();
     match failing.condition {
         Condition::C1 => out.push(
             "C1 involves no gain, so no gains can help: choose a coupling with psi(0) = 0 (protocol.coupling)".into(),
+        ),
+        Condition::C2 if !designable => out.push(
+            "C2 fails: the agents' own dynamics, the leader gains and the instant gains make C2; the delayed gains do not enter it".into(),
         ),
         Condition::C2 => {
             let free = super::settings(spec).free;
@@ -158,10 +162,12 @@ pub fn certify_hints(
                     format(s, 7, Rounding::Down)
                 ));
             }
-            out.push(format!(
-                "to design the largest delayed gains that certify: {}",
-                design_command(spec, inv, "coupling", &[GainKind::Delayed])
-            ));
+            if designable {
+                out.push(format!(
+                    "to design the largest delayed gains that certify: {}",
+                    design_command(spec, inv, "coupling", &[GainKind::Delayed])
+                ));
+            }
         }
     }
     out

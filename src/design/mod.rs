@@ -65,6 +65,30 @@ pub enum DesignError {
     NotCertified { margin: f64 },
 }
 
+/// Why `spec` is outside what `design` can design, if it is: its convex program models C2
+/// and C3 of the formation models with unit weights and the difference form (the
+/// module's [`model`]); custom dynamics add the Jacobian of f_i, weights scale each link,
+/// and the neighbour form changes the diagonal block, none of which it models. Designing
+/// such a spec anyway would answer a different problem.
+pub fn outside(spec: &Spec, net: &Network) -> Option<String> {
+    let mut what = Vec::new();
+    if spec.agent.custom().is_some() {
+        what.push("custom agent dynamics (the Jacobian of f_i enters C2)");
+    }
+    if net.weights().is_some() {
+        what.push("weighted couplings");
+    }
+    if spec.protocol.coupling_form == crate::spec::CouplingForm::Neighbour {
+        what.push("the neighbour coupling form");
+    }
+    (!what.is_empty()).then(|| {
+        format!(
+            "design designs the gains of the formation models (hand-position, unicycle) with unit weights and the difference form; this spec has {}, which its convex program does not model. Choose gains and check them with `scalecert certify` (its delayed_scale says how far the delayed gains can be scaled)",
+            what.join(" and ")
+        )
+    })
+}
+
 /// The design settings of `spec` (defaults when it has no `[design]` table).
 pub fn settings(spec: &Spec) -> DesignSettings {
     spec.design.clone().unwrap_or_default()
@@ -160,6 +184,9 @@ pub fn design(
     net: &Network,
     objective: Option<DesignObjective>,
 ) -> Result<Design, DesignError> {
+    if let Some(why) = outside(spec, net) {
+        return Err(DesignError::Input(why));
+    }
     let st = settings(spec);
     let objective = objective.unwrap_or(st.objective);
     if objective == DesignObjective::Coupling && !st.free.contains(&GainKind::Delayed) {

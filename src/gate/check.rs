@@ -18,7 +18,7 @@
 
 use super::outcome::{Check, FailureType, Instance, Outcome, Status};
 use crate::certify::{
-    explicit_check, problem, same_sum, Certificate, ExplicitCheck, Problem, Verdict,
+    agent_check, explicit_check, problem, same_sum, Certificate, ExplicitCheck, Problem, Verdict,
 };
 use crate::interval::Interval;
 use crate::network::{Family, Network, Sizing, MAX_CIRCLES};
@@ -133,7 +133,10 @@ fn check_one(
     (sizing, k): (Option<Sizing>, usize),
     opts: &SimOptions,
 ) -> Instance {
-    let explicit = explicit_check(p, net, alpha);
+    let explicit = match p.general {
+        Some(_) => agent_check(spec, net, alpha, cert.norm),
+        None => explicit_check(p, net, alpha),
+    };
     let mut outcomes = vec![
         certificate_outcome(cert, explicit.as_ref(), net.agents()),
         uniform_outcome(cert, explicit.as_ref(), net),

@@ -52,7 +52,7 @@ pub struct Row {
     /// The lowest-numbered agent with this row (`None` for a family class the instance
     /// does not have).
     pub first_agent: Option<usize>,
-    /// Number of agents with this row.
+    /// Number of agents whose rows this one bounds (its own and those it dominates).
     pub agents: usize,
 }
 
@@ -180,10 +180,57 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
         }
     }
     Ok(Rows {
-        rows: out,
+        rows: undominated(out),
         dimension: n,
         form,
     })
+}
+
+/// Whether row `a` bounds row `b` for every transform: the same leader link, D_b and S_b
+/// inside D_a and S_a entry by entry (mu_p is convex, so its sup over a smaller box is
+/// smaller), and `off`, `delayed` at least b's. Then C2_b <= C2_a and C3_b <= C3_a, and b
+/// can be left out of the maxima over agents without changing them.
+fn dominates(a: &Row, b: &Row) -> bool {
+    let inside = |x: &[Interval], y: &[Interval]| {
+        x.len() == y.len() && x.iter().zip(y).all(|(x, y)| x.encloses(*y))
+    };
+    a.leader == b.leader
+        && a.off >= b.off
+        && a.delayed >= b.delayed
+        && inside(&a.self_slopes, &b.self_slopes)
+        && match (&a.dynamics, &b.dynamics) {
+            (Some(da), Some(db)) => inside(da.as_slice(), db.as_slice()),
+            (None, None) => true,
+            _ => false,
+        }
+}
+
+/// The rows no other row dominates ([`dominates`]), in order of their first agents; each
+/// keeps the agents of the rows it dominates in its count. The kept set is usually a handful
+/// of rows (one per leader flag when the weights are positive and psi' >= 0), so this is
+/// O(R K) for R rows and K kept.
+fn undominated(rows: Vec<Row>) -> Vec<Row> {
+    let mut kept: Vec<Row> = Vec::new();
+    for r in rows {
+        if let Some(k) = kept.iter_mut().find(|k| dominates(k, &r)) {
+            k.agents += r.agents;
+            continue;
+        }
+        let mut absorbed = r.agents;
+        kept.retain(|k| {
+            let gone = dominates(&r, k);
+            if gone {
+                absorbed += k.agents;
+            }
+            !gone
+        });
+        kept.push(Row {
+            agents: absorbed,
+            ..r
+        });
+    }
+    kept.sort_by_key(|r| r.first_agent);
+    kept
 }
 
 /// The bits a row is identified by (everything but its agents).

@@ -305,11 +305,19 @@ impl Simulation {
                 s,
                 "  every agent {} the state box of the local certificate{}",
                 if inside { "stayed inside" } else { "LEFT" },
-                if inside { "" } else { ": the certificate does not cover this run" }
+                if inside {
+                    ""
+                } else {
+                    ": the certificate does not cover this run"
+                }
             );
         }
         if let Some(e) = &self.equilibrium {
-            let _ = writeln!(s, "  equilibrium x*: {}", crate::certify::equilibrium_words(e));
+            let _ = writeln!(
+                s,
+                "  equilibrium x*: {}",
+                crate::certify::equilibrium_words(e)
+            );
         }
         match &self.eq5 {
             Ok(b) if b.verdict == Eq5Verdict::Holds && b.tightness == 0.0 => {

@@ -813,7 +813,11 @@ pub fn simulate(
         stayed_in_box: spec.certificate.coupling_box.map(|_| !rec.left_box),
         stayed_in_state_box: rec.state_limit.map(|_| !rec.left_state_box),
         equilibrium: model.equilibrium().cloned(),
-        unit: if spec.agent.custom().is_some() { "" } else { " m" },
+        unit: if spec.agent.custom().is_some() {
+            ""
+        } else {
+            " m"
+        },
         growth,
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,
