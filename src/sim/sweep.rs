@@ -227,12 +227,17 @@ pub fn check_sizes(spec: &Spec, sizing: Sizing, sizes: &[usize]) -> Result<(), S
     let (family, own) = match sizing_of(spec) {
         Ok(f) => f,
         Err(SweepError::NotAFamily(found)) => {
+            let hint = if matches!(spec.topology.kind, crate::spec::TopologyKind::Edges { .. }) {
+                ": an edge list is one network, not a family of sizes; `scalecert check SPEC` simulates it and judges non-amplification along graph distance"
+            } else {
+                ""
+            };
             return Err(SweepError::WrongSizing {
                 flag: sizing.flag(),
                 needs: sizing.topologies(),
                 found,
-                hint: String::new(),
-            })
+                hint: hint.to_string(),
+            });
         }
         Err(e) => return Err(e),
     };
@@ -243,6 +248,23 @@ pub fn check_sizes(spec: &Spec, sizing: Sizing, sizes: &[usize]) -> Result<(), S
             found: written(spec),
             hint: format!("; give {} A..=B", own.flag()),
         });
+    }
+    let own_size = family.size();
+    if let Some(p) = spec.agent.custom().and_then(|c| {
+        c.parameters
+            .iter()
+            .find(|p| matches!(p.values, crate::spec::ParameterValues::PerAgent(_)))
+    }) {
+        if let Some(&size) = sizes.iter().find(|&&k| k != own_size) {
+            return Err(SweepError::BadSize {
+                flag: sizing.flag(),
+                size,
+                why: format!(
+                    "agent.parameters.{} gives one value per agent of this spec's network, so only its own size {own_size} can be simulated; give one number for every agent to run other sizes",
+                    p.name
+                ),
+            });
+        }
     }
     if let Some(&size) = sizes.iter().find(|&&k| k < family.smallest()) {
         let least = family.smallest();
