@@ -20,9 +20,11 @@
 //! ```
 //!
 //! Names are resolved in this order: a function or lattice name followed by `(`, then `x`,
-//! `t` and `pi`, then `x<digits>`, then the parameters; a parameter therefore never shadows
-//! any of these. [`parse`] allows x and t only; [`parse_in`] takes a [`Scope`] with states and
-//! parameters, which [`Expr::bind_params`] replaces by numbers before evaluation.
+//! `t` and `pi`, then `x<digits>` (when the scope has states), then the parameters; a
+//! parameter therefore never shadows any of these. [`parse`] allows a subset of x and t;
+//! [`parse_in`] takes a [`Scope`] with states and parameters, which [`Expr::bind_params`]
+//! replaces by numbers before evaluation. `Display` prints an unbound parameter as
+//! `<param k>` (which does not parse); [`Expr::display_in`] prints it by name.
 //!
 //! Evaluation takes an environment slice indexed by [`Var::slot`]: x, t, x1, x2, ...
 //! ([`Expr::eval_env`], [`Expr::eval_interval_env`], [`Expr::tight_range_env`]); `eval(x, t)`
@@ -56,7 +58,7 @@ pub use compile::Compiled;
 pub use display::Named;
 pub use eval::EvalError;
 pub(crate) use literal::compare_to_literal;
-pub use parse::{parse, parse_in, ParseError, Scope, MAX_DEPTH, MAX_TOKENS};
+pub use parse::{parse, parse_in, ParseError, Scope, MAX_DEPTH, MAX_STATES, MAX_TOKENS};
 pub use range::{tight_range, BoxFunction, Encl, Range, RangeError, Tolerance};
 
 /// A variable of an expression.
@@ -74,8 +76,8 @@ pub enum Var {
 }
 
 impl Var {
-    /// The name in expression syntax: `x`, `t`, `x1`, ...; an unbound parameter has no name
-    /// here (its index is printed as `<param k>`, which does not parse).
+    /// The name in expression syntax: `x`, `t`, `x1`, ...; a parameter's name lives in its
+    /// scope, so here it is `<param k>`, which does not parse (for debugging).
     pub fn name(self) -> std::borrow::Cow<'static, str> {
         match self {
             Var::X => "x".into(),

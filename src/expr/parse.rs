@@ -157,7 +157,7 @@ pub const MAX_STATES: usize = 256;
 pub struct Scope<'a> {
     /// Which of [`Var::X`] and [`Var::T`] are allowed (the `allowed` of [`parse`]).
     pub vars: &'a [Var],
-    /// The states x1..x<states> are allowed (0: none; at most [`MAX_STATES`] are used).
+    /// The states `x1..x<states>` are allowed (0: none; at most [`MAX_STATES`] are used).
     pub states: usize,
     /// Parameter names: `Param(k)` is `params[k]`. Names that are functions, `pi`, `x`,
     /// `t` or `x<digits>` are never reached (those meanings come first); the caller
