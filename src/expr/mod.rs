@@ -47,6 +47,7 @@ mod compile;
 mod deriv;
 mod display;
 mod eval;
+mod lex;
 mod literal;
 mod parse;
 mod range;
