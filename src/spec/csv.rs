@@ -2,45 +2,17 @@
 //! version 2 additions"): `weights = { csv = "w.csv" }` and `parameters = { u = { csv =
 //! "u.csv" } }`.
 //!
-//! # Formats
-//! - MATLAB's `writematrix(W, "w.csv")`: fields separated by `,`, one row per line, numbers
-//!   as MATLAB prints them (`15`, `0.5`, `-3.25`, `1e-05`, `1.5e+02`).
-//! - The European spreadsheet export: fields separated by `;`, where a decimal comma (`0,5`)
-//!   may stand for the decimal point (`0.5` is read too). A file is `;`-separated when its
-//!   first line has a `;`, else `,`-separated; a decimal comma is read only in `;`-separated
-//!   files (`1,5` in a `,`-separated file is two fields, never silently 1.5).
-//! - A number is `[+-] digits [. digits] [(e|E) [+-] digits]` (also `.5` and `5.`), with
-//!   spaces or tabs around it. `NaN`, `Inf` and numbers beyond the doubles are refused.
-//! - Lines end with `\n` or `\r\n`; empty lines (or lines of spaces) are allowed at the end of
-//!   the file only. A UTF-8 byte order mark (spreadsheets write one) is skipped.
-//! - Header: the first line is a header and skipped when every field of it starts with a
-//!   letter, `_` or `"` and none spells `NaN` or `Inf` (writetable's `Var1,Var2,...`, or
-//!   names `x1,x2,...`). Rows are numbered as lines of the file, so with a header the first
-//!   number is in row 2, as a spreadsheet shows it.
-//!
-//! A matrix has `expected` rows of `expected` fields; entry (row i, column j) is w_ij, agent
-//! i hears agent j, 0 = no edge. A column has `expected` lines of one field, or one line of
-//! `expected` fields (a row vector, as writematrix writes one).
-//!
-//! # Numbers as written
-//! Each number comes with its correctly rounded double and the enclosure of the decimal as
-//! written: the point when the decimal is a double, else the double and its neighbour on the
-//! decimal's side (`0.1` gives [pred(fl(0.1)), fl(0.1)]), as the spec's own literals
-//! ([`Decimals`](super::Decimals)). A decimal that is not zero but underflows (`1e-400`) is
-//! kept, with value 0 and enclosure [0, 5e-324].
-//!
-//! # Errors
-//! The first problem in file order, naming the file as written, the 1-based row (line) and
-//! column (field), what was found and what would be valid.
+//! The formats are documented on [`read_matrix`] and [`read_column`]. [`parse_matrix`] and
+//! [`parse_column`] take the file's bytes and do no I/O; `read_*` open the file themselves
+//! because a matrix file is read in blocks (a 200 MB file never sits in memory whole).
 
+mod matrix;
 mod scan;
 
 use std::path::Path;
 
-use rayon::prelude::*;
-
 use crate::interval::Interval;
-use scan::{is_non_finite, parse_field, scan_rows, trim, LineProblem, Run};
+use scan::{is_non_finite, parse_field, trim};
 
 /// A weight matrix as read: the nonzero entries only, sorted by row then column.
 #[derive(Clone, Debug, PartialEq)]
@@ -141,22 +113,53 @@ fn row_count(file: &str, found: usize, agents: usize, header: bool) -> String {
     }
 }
 
-/// Lines per parallel task are cut at about this many bytes.
-const CHUNK: usize = 1 << 20;
-
 /// Reads the N x N weight matrix in the file `path` (`shown`: the path as the spec wrote it,
-/// for messages), N = `expected`. See the [module docs](self) for the formats.
+/// for messages), N = `expected`: its nonzero entries, sorted by row then column.
+///
+/// # Formats
+/// - MATLAB's `writematrix(W, "w.csv")`: fields separated by `,`, one row per line, numbers
+///   as MATLAB prints them (`15`, `0.5`, `-3.25`, `1e-05`, `1.5e+02`).
+/// - The European spreadsheet export: fields separated by `;`, where a decimal comma (`0,5`)
+///   may stand for the decimal point (`0.5` is read too). A file is `;`-separated when its
+///   first line has a `;`, else `,`-separated; a decimal comma is read only in `;`-separated
+///   files (`1,5` in a `,`-separated file is two fields, never silently 1.5).
+/// - A number is `[+-] digits [. digits] [(e|E) [+-] digits]` (also `.5` and `5.`), with
+///   spaces or tabs around it. `NaN`, `Inf` and numbers beyond the doubles are refused.
+/// - Lines end with `\n` or `\r\n`; empty lines (or lines of spaces) are allowed at the end of
+///   the file only. A UTF-8 byte order mark (spreadsheets write one) is skipped.
+/// - Header: the first line is a header and skipped when every field of it starts with a
+///   letter, `_` or `"` and none spells `NaN` or `Inf` (writetable's `Var1,Var2,...`, or
+///   names `x1,x2,...`). Rows are numbered as lines of the file, so with a header the first
+///   number is in row 2, as a spreadsheet shows it.
+///
+/// A matrix has `expected` rows of `expected` fields; entry (row i, column j) is w_ij, agent
+/// i hears agent j, 0 = no edge. A column has `expected` lines of one field, or one line of
+/// `expected` fields (a row vector, as writematrix writes one).
+///
+/// # Numbers as written
+/// Each number comes with its correctly rounded double and the enclosure of the decimal as
+/// written: the point when the decimal is a double, else the double and its neighbour on the
+/// decimal's side (`0.1` gives [pred(fl(0.1)), fl(0.1)]), as the spec's own literals
+/// ([`Decimals`](super::Decimals)). A decimal that is not zero but underflows (`1e-400`) is
+/// kept, with value 0 and enclosure [0, 5e-324].
 ///
 /// # Errors
-/// The file cannot be read, or [`parse_matrix`]'s errors.
+/// The file cannot be read, or [`parse_matrix`]'s errors: the first problem in file order,
+/// naming the file as written, the 1-based row (line) and column (field), what was found and
+/// what would be valid.
 pub fn read_matrix(path: &Path, shown: &str, expected: usize) -> Result<CsvMatrix, CsvError> {
-    let bytes = read(path, shown)?;
-    parse_matrix(&bytes, shown, expected)
+    let file = std::fs::File::open(path).map_err(|source| CsvError::Io {
+        file: shown.to_string(),
+        source,
+    })?;
+    matrix::stream(file, shown, expected)
 }
 
 /// Reads the column of N = `expected` numbers in the file `path` (`shown` as for
 /// [`read_matrix`]), each as its double and the enclosure of its decimal; a zero is
-/// `(0.0, [0, 0])` however written.
+/// `(0.0, [0, 0])` however written. The formats are [`read_matrix`]'s; the numbers are
+/// `expected` lines of one field each, or one line of `expected` fields (a row vector, as
+/// writematrix writes one).
 ///
 /// # Errors
 /// The file cannot be read, or [`parse_column`]'s errors.
@@ -176,93 +179,20 @@ fn read(path: &Path, shown: &str) -> Result<Vec<u8>, CsvError> {
     })
 }
 
-/// [`read_matrix`] of a file's contents: rows are scanned in parallel, the result does not
-/// depend on the number of threads.
+/// [`read_matrix`] of a file's contents (read_matrix reads the file in blocks). Rows are
+/// scanned in parallel; the result does not depend on the number of threads.
 ///
 /// # Errors
 /// The first problem in file order: a field that is not a finite number, a nonzero diagonal
 /// entry, a row without `expected` fields, an empty row, a number of rows other than
 /// `expected`.
 pub fn parse_matrix(bytes: &[u8], shown: &str, expected: usize) -> Result<CsvMatrix, CsvError> {
-    let layout = Layout::of(bytes);
-    let runs: Vec<Run> = chunks(layout.body, CHUNK)
-        .par_iter()
-        .map(|c| scan_rows(c, layout.sep, layout.decimal_comma(), expected))
-        .collect();
-    let file = || shown.to_string();
-    let line = |row: usize| layout.first_line + row;
-    let mut entries = Vec::new();
-    // The first problem, with its 0-based data row.
-    let mut problem: Option<(usize, CsvError)> = None;
-    let mut rows = 0;
-    for run in &runs {
-        if problem.is_none() {
-            for f in &run.entries {
-                let row = rows + f.line;
-                if row == f.col {
-                    let error = CsvError::Field {
-                        file: file(),
-                        row: line(row),
-                        column: f.col + 1,
-                        problem: FieldProblem::Diagonal { agent: row },
-                    };
-                    problem = Some((row, error));
-                    break;
-                }
-                entries.push(Entry {
-                    row,
-                    col: f.col,
-                    value: f.value,
-                    enclosure: f.enclosure,
-                });
-            }
-            if problem.is_none() {
-                problem = run.problem.as_ref().map(|(l, p)| {
-                    let row = rows + l;
-                    let error = match p {
-                        LineProblem::Field { col, problem } => CsvError::Field {
-                            file: file(),
-                            row: line(row),
-                            column: col + 1,
-                            problem: problem.clone(),
-                        },
-                        &LineProblem::Length {
-                            found,
-                            trailing_separator,
-                        } => CsvError::MatrixRow {
-                            file: file(),
-                            row: line(row),
-                            found,
-                            agents: expected,
-                            trailing_separator,
-                        },
-                        LineProblem::Empty => CsvError::EmptyRow {
-                            file: file(),
-                            row: line(row),
-                        },
-                    };
-                    (row, error)
-                });
-            }
-        }
-        rows += run.lines;
-    }
-    let row_count = || CsvError::RowCount {
-        file: file(),
-        found: rows,
-        agents: expected,
-        header: layout.header,
-    };
-    match problem {
-        // A problem in a row past the last agent's is that there are too many rows.
-        Some((row, _)) if row >= expected => Err(row_count()),
-        Some((_, error)) => Err(error),
-        None if rows != expected => Err(row_count()),
-        None => Ok(CsvMatrix {
-            size: expected,
-            entries,
-        }),
-    }
+    let bytes = strip_bom(bytes);
+    let (first, rest) = first_line(bytes);
+    let layout = Layout::detect(first);
+    let mut rows = matrix::Rows::new(layout, expected);
+    rows.scan(if layout.header { rest } else { bytes });
+    rows.finish(shown)
 }
 
 /// [`read_column`] of a file's contents.
@@ -276,19 +206,26 @@ pub fn parse_column(
     shown: &str,
     expected: usize,
 ) -> Result<Vec<(f64, Interval)>, CsvError> {
-    let layout = Layout::of(bytes);
+    let bytes = strip_bom(bytes);
+    let end = bytes
+        .iter()
+        .rposition(|b| !matches!(b, b' ' | b'\t' | b'\r' | b'\n'))
+        .map_or(0, |e| e + 1);
+    let (first, rest) = first_line(&bytes[..end]);
+    let layout = Layout::detect(first);
+    let body = if layout.header { rest } else { &bytes[..end] };
     let file = || shown.to_string();
-    let lines: Vec<&[u8]> = if layout.body.is_empty() {
+    let lines: Vec<&[u8]> = if body.is_empty() {
         Vec::new()
     } else {
-        layout.body.split(|&b| b == b'\n').collect()
+        body.split(|&b| b == b'\n').collect()
     };
     let fields = |line| split(line, layout.sep);
     let number = |raw: &[u8], row: usize, column: usize| {
         let value =
             parse_field(raw, layout.decimal_comma()).map_err(|problem| CsvError::Field {
                 file: file(),
-                row: layout.first_line + row,
+                row: layout.first_line() + row,
                 column,
                 problem,
             })?;
@@ -320,7 +257,7 @@ pub fn parse_column(
         if trim(line).is_empty() {
             return Err(CsvError::EmptyRow {
                 file: file(),
-                row: layout.first_line + row,
+                row: layout.first_line() + row,
             });
         }
         let row_fields = fields(line);
@@ -333,9 +270,11 @@ pub fn parse_column(
             };
             return Err(CsvError::ColumnRow {
                 file: file(),
-                row: layout.first_line + row,
+                row: layout.first_line() + row,
                 found: row_fields.len(),
-                decimal_comma: layout.sep == b',' && row_fields.iter().all(|f| digits(f)),
+                decimal_comma: layout.sep == b','
+                    && row_fields.len() == 2
+                    && row_fields.iter().all(|f| digits(f)),
             });
         }
     }
@@ -350,49 +289,40 @@ pub fn parse_column(
     Ok(values)
 }
 
-/// A file's separator, header and rows of numbers.
-struct Layout<'a> {
-    /// The rows of numbers: after the header, without empty lines at the end.
-    body: &'a [u8],
+/// A file's separator and header, from its first line.
+#[derive(Clone, Copy, Debug)]
+struct Layout {
     sep: u8,
     header: bool,
-    /// The 1-based line of the first row of numbers.
-    first_line: usize,
 }
 
-impl<'a> Layout<'a> {
-    fn of(bytes: &'a [u8]) -> Layout<'a> {
-        let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-        let end = bytes
-            .iter()
-            .rposition(|b| !matches!(b, b' ' | b'\t' | b'\r' | b'\n'))
-            .map_or(0, |e| e + 1);
-        let bytes = &bytes[..end];
-        let (first, rest) = match bytes.iter().position(|&b| b == b'\n') {
-            Some(k) => (&bytes[..k], &bytes[k + 1..]),
-            None => (bytes, &bytes[bytes.len()..]),
-        };
+impl Layout {
+    fn detect(first: &[u8]) -> Layout {
         let sep = if first.contains(&b';') { b';' } else { b',' };
         let header = !trim(first).is_empty() && first.split(|&b| b == sep).all(is_name);
-        if header {
-            Layout {
-                body: rest,
-                sep,
-                header,
-                first_line: 2,
-            }
-        } else {
-            Layout {
-                body: bytes,
-                sep,
-                header,
-                first_line: 1,
-            }
-        }
+        Layout { sep, header }
+    }
+
+    /// The 1-based line of the first row of numbers.
+    fn first_line(&self) -> usize {
+        1 + usize::from(self.header)
     }
 
     fn decimal_comma(&self) -> bool {
         self.sep == b';'
+    }
+}
+
+/// `bytes` without a UTF-8 byte order mark.
+fn strip_bom(bytes: &[u8]) -> &[u8] {
+    bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
+}
+
+/// The first line of `bytes` (without its `\n`) and the rest.
+fn first_line(bytes: &[u8]) -> (&[u8], &[u8]) {
+    match bytes.iter().position(|&b| b == b'\n') {
+        Some(k) => (&bytes[..k], &bytes[k + 1..]),
+        None => (bytes, &bytes[bytes.len()..]),
     }
 }
 
@@ -408,20 +338,4 @@ fn is_name(field: &[u8]) -> bool {
 /// The fields of a line.
 fn split(line: &[u8], sep: u8) -> Vec<&[u8]> {
     line.split(|&b| b == sep).collect()
-}
-
-/// `bytes` cut into runs of whole lines of about `size` bytes each (the last may be shorter).
-fn chunks(bytes: &[u8], size: usize) -> Vec<&[u8]> {
-    let mut out = Vec::with_capacity(bytes.len() / size + 1);
-    let mut start = 0;
-    while start < bytes.len() {
-        let cut = (start + size).min(bytes.len());
-        let end = bytes[cut..]
-            .iter()
-            .position(|&b| b == b'\n')
-            .map_or(bytes.len(), |k| cut + k + 1);
-        out.push(&bytes[start..end]);
-        start = end;
-    }
-    out
 }

@@ -151,22 +151,26 @@ pub(super) enum LineProblem {
     Empty,
 }
 
-/// A run of complete lines, scanned: its nonzero entries up to its first problem, how many
-/// lines it has (all of them, also past the problem) and the problem with its line.
+/// A run of complete lines, scanned: its nonzero entries before its first problem, how many
+/// lines it has (all of them, also past the problem), the problem with its line, and how many
+/// of its last lines are blank (they are rows only if a line with numbers follows).
 #[derive(Debug, Default)]
 pub(super) struct Run {
     pub entries: Vec<Found>,
     pub lines: usize,
     pub problem: Option<(usize, LineProblem)>,
+    pub trailing_blank: usize,
 }
 
-/// Scans `bytes` (whole lines, the last possibly without `\n`, no empty trailing lines) as
-/// matrix rows of `expected` fields separated by `sep`. Fields past the `expected`-th are
-/// counted, not parsed.
+/// Scans `bytes` (whole lines, the last possibly without `\n`) as matrix rows of `expected`
+/// fields separated by `sep`. Fields past the `expected`-th are counted, not parsed. A blank
+/// line (spaces only) is a problem only when a line of numbers follows it in the run.
 pub(super) fn scan_rows(bytes: &[u8], sep: u8, decimal_comma: bool, expected: usize) -> Run {
     let zeros4 = [b'0', sep, b'0', sep, b'0', sep, b'0', sep];
     let n = bytes.len();
     let mut run = Run::default();
+    // The first line of the blank lines just scanned.
+    let mut blank_from = None;
     let mut p = 0;
     while p < n {
         let line = run.lines;
@@ -215,12 +219,27 @@ pub(super) fn scan_rows(bytes: &[u8], sep: u8, decimal_comma: bool, expected: us
         // p is at the line's `\n` (or the end), unless a field problem stopped mid-line.
         p += memchr_newline(&bytes[p..]).map_or(n - p, |k| k + 1);
         run.lines += 1;
-        if let Some(problem) = problem {
-            run.problem = Some((line, problem));
-            run.lines += count_lines(&bytes[p..]);
-            return run;
-        }
+        let problem = match (problem, blank_from) {
+            (Some(LineProblem::Empty), _) => {
+                blank_from.get_or_insert(line);
+                continue;
+            }
+            // Numbers after blank lines: the first blank line is the problem.
+            (_, Some(first_blank)) => {
+                let kept = run.entries.partition_point(|f| f.line < first_blank);
+                run.entries.truncate(kept);
+                (first_blank, LineProblem::Empty)
+            }
+            (Some(problem), None) => (line, problem),
+            (None, None) => continue,
+        };
+        run.problem = Some(problem);
+        let rest = &bytes[p..];
+        run.lines += count_lines(rest);
+        run.trailing_blank = trailing_blank_lines(rest);
+        return run;
     }
+    run.trailing_blank = blank_from.map_or(0, |first| run.lines - first);
     run
 }
 
@@ -233,6 +252,17 @@ fn memchr_newline(bytes: &[u8]) -> Option<usize> {
 fn count_lines(bytes: &[u8]) -> usize {
     let newlines = bytes.iter().filter(|&&b| b == b'\n').count();
     newlines + usize::from(bytes.last().is_some_and(|&b| b != b'\n'))
+}
+
+/// The number of blank lines (spaces only) that end `bytes` (whole lines).
+fn trailing_blank_lines(bytes: &[u8]) -> usize {
+    let blank = |b: &u8| matches!(b, b' ' | b'\t' | b'\r' | b'\n');
+    match bytes.iter().rposition(|b| !blank(b)) {
+        None => count_lines(bytes),
+        Some(last) => {
+            memchr_newline(&bytes[last..]).map_or(0, |k| count_lines(&bytes[last + k + 1..]))
+        }
+    }
 }
 
 #[cfg(test)]
@@ -261,12 +291,22 @@ mod tests {
 
     #[test]
     fn runs_count_every_line_also_past_a_problem() {
-        let run = scan_rows(b"0,1\n0,x\n1,0\n0,0", b',', false, 2);
-        assert_eq!(run.lines, 4);
+        let run = scan_rows(b"0,1\n0,x\n1,0\n0,0\n \n\n", b',', false, 2);
+        assert_eq!((run.lines, run.trailing_blank), (6, 2));
         assert_eq!(run.entries.len(), 1);
         assert!(matches!(
             run.problem,
             Some((1, LineProblem::Field { col: 1, .. }))
         ));
+    }
+
+    #[test]
+    fn blank_lines_are_a_problem_only_before_numbers() {
+        let run = scan_rows(b"0,1\n\r\n \n", b',', false, 2);
+        assert!(run.problem.is_none());
+        assert_eq!((run.lines, run.trailing_blank), (3, 2));
+        let run = scan_rows(b"0,1\n\r\n \n1,0\n2,0", b',', false, 2);
+        assert!(matches!(run.problem, Some((1, LineProblem::Empty))));
+        assert_eq!((run.lines, run.entries.len()), (5, 1));
     }
 }
