@@ -47,7 +47,8 @@ enum Attempt {
     Verified {
         error: f64,
     },
-    /// max_i c_i >= 1: no radius this large or larger can succeed.
+    /// max_i c_i >= 1 for every preconditioner: larger radii are not tried, since for an
+    /// enclosure that grows with the box they cannot succeed.
     NotContracting {
         norm: f64,
     },

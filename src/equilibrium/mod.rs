@@ -35,14 +35,21 @@ pub use sparse::SparseRows;
 use crate::interval::Interval;
 use newton::NewtonFailure;
 
-/// Above this many unknowns the default preconditioner is the inverse diagonal instead of the
-/// dense J(x~)^-1. The dense Y costs m^2 doubles (32 MB at m = 2000) and the product Y J(X)
-/// m nnz(J) interval operations (about 10^7 for a network with a few links per agent at
-/// m = 2000, a fraction of a second); both grow quadratically, so beyond this the cheap
-/// diagonal preconditioner is used.
+/// Above this many unknowns the preconditioner is the inverse diagonal instead of the dense
+/// J(x~)^-1. The dense Y costs m^2 doubles (32 MB at m = 2000), m sparse solves to form it and
+/// m nnz(J) interval operations per radius tried for Y J(X): the 2000-neuron Hopfield chain
+/// (3 entries per row) takes about 0.9 s in a debug build, 0.18 s at m = 1000, and the cost
+/// grows quadratically in m for such sparse networks, so beyond 2000 only the O(nnz) diagonal
+/// preconditioner is used.
 pub const DENSE_LIMIT: usize = 2000;
 
 /// F: R^m -> R^m with a sparse Jacobian.
+///
+/// The enclosures must hold for F and its Jacobian on the *whole* box: where F is not defined
+/// (or not continuously differentiable) on part of it, return [`Undefined`] rather than an
+/// enclosure of the restriction to the domain (as `Interval::sqrt` gives for a box reaching
+/// below 0). Krawczyk's theorem needs F to be C^1 on the box; an enclosure of the restriction
+/// would be no proof about F.
 pub trait System {
     fn dim(&self) -> usize;
     /// F(x) in floating point.
