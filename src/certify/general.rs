@@ -100,11 +100,6 @@ pub fn agent_check(
         .iter()
         .map(|row| net.class_of(row.first_agent.unwrap_or(0)))
         .collect();
-    let first: Vec<usize> = r
-        .rows
-        .iter()
-        .map(|row| row.first_agent.unwrap_or(0))
-        .collect();
     let slopes =
         crate::jacobian::coupling_slopes(&spec.protocol.coupling, spec.coupling_box_upper())
             .ok()?;
@@ -117,7 +112,23 @@ pub fn agent_check(
         tau_max: spec.tau_max_upper(),
         general: Some(Arc::new(General { rows: r, desired })),
     };
-    let ev = super::evaluate(&p, alpha, super::Mode::Upper).ok()?;
+    rows_check(&p, net, alpha)
+}
+
+/// [`agent_check`] of a problem whose rows are already the agents' own.
+pub(super) fn rows_check(
+    p: &Problem,
+    net: &Network,
+    alpha: &[crate::interval::Interval],
+) -> Option<super::ExplicitCheck> {
+    let g = p.general.as_ref()?;
+    let first: Vec<usize> = g
+        .rows
+        .rows
+        .iter()
+        .map(|row| row.first_agent.unwrap_or(0))
+        .collect();
+    let ev = super::evaluate(p, alpha, super::Mode::Upper).ok()?;
     let (c2, c3) = (ev.c2_max(), ev.c3_max());
     Some(super::ExplicitCheck {
         agents: net.agents(),

@@ -162,8 +162,10 @@ pub fn certify(
     let point: Vec<Interval> = alpha.iter().map(|&a| Interval::point(a)).collect();
     let rigorous = evaluate(&p, &point, Mode::Upper);
     let approx = evaluate(&p, &point, Mode::Approx).ok();
+    // A general network's rows are its agents' own unless they are a family's classes.
     let explicit = match p.general {
-        Some(_) => general::agent_check(spec, net, &point, opts.norm),
+        Some(_) if uniform => general::agent_check(spec, net, &point, opts.norm),
+        Some(_) => general::rows_check(&p, net, &point),
         None => explicit_check(&p, net, &point),
     };
     // When C2 fails at the best transform, find out whether C2 alone could hold (then the

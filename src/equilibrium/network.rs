@@ -331,7 +331,7 @@ impl System for NetworkSystem<'_> {
                         .map_err(|e| undefined("the slope of psi", e))?;
                     let d = self.gain.1 * self.weights[s].1 * sl;
                     entries.push((j * n + k, d));
-                    own = own - d;
+                    own -= d;
                 }
                 if self.form == CouplingForm::Difference {
                     entries.push((i * n + k, own));

@@ -41,7 +41,9 @@ use crate::spec::{CouplingForm, Spec};
 pub struct Row {
     /// l_i = 1.
     pub leader: bool,
-    /// D_i, n x n; `None` when f_i does not depend on x_i (hand-position agents).
+    /// D_i, n x n, enclosures of the Jacobian's entries (for q = 0 a diagonal entry may be
+    /// its sup alone: see `jacobian`); `None` when f_i does not depend on x_i
+    /// (hand-position agents).
     pub dynamics: Option<IMat>,
     /// S_i per component (difference form); empty for the neighbour form.
     pub self_slopes: Vec<Interval>,
@@ -118,7 +120,7 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
                     Some(d) => d.clone(),
                     None => {
                         let fs = c.dynamics_of(i, &spec.decimals);
-                        let d = jacobian(&fs, &dom, i, c.state_box)?;
+                        let d = jacobian(&fs, &dom, i, c.state_box, spec.protocol.layers)?;
                         jacobians.insert(key, d.clone());
                         d
                     }
@@ -132,8 +134,13 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
             CouplingForm::Neighbour => Vec::new(),
         };
         let mut off = 0.0;
-        for s in offsets[i]..offsets[i + 1] {
-            let j = cols[s] as usize;
+        for (s, &j) in cols
+            .iter()
+            .enumerate()
+            .take(offsets[i + 1])
+            .skip(offsets[i])
+        {
+            let j = j as usize;
             let w = weights.map_or(Interval::ONE, |w| {
                 spec.decimals.enclose(
                     &format!("topology.weights[{}]", w.spec_index[s]),
@@ -155,7 +162,7 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
                 let s_jk = slopes.over(arg)?;
                 worst = worst.max(s_jk.mag());
                 if let Some(slot) = self_slopes.get_mut(k) {
-                    *slot = *slot + w * s_jk;
+                    *slot += w * s_jk;
                 }
             }
             off = add_up(off, mul_up(w.mag(), worst));
@@ -252,11 +259,19 @@ fn row_key(r: &Row) -> Vec<u64> {
 }
 
 /// D_i: tight enclosures of d f_k / d x_l over the state domain and t >= 0.
+///
+/// Without layers (q = 0, T_i = I) A_bar_ii is D_i minus nonnegative-slope and leader terms,
+/// and mu_p (p in {1, 2, inf}) is nondecreasing in each diagonal entry (for p = 2, adding a
+/// nonnegative diagonal matrix raises the largest eigenvalue of the symmetric part), so the
+/// sup over the states takes every diagonal entry at its sup: a diagonal entry needs only an
+/// upper bound (x' = -x - x^3 has d f/d x = -1 - 3 x^2 in [-inf, -1], taken as -1). With
+/// layers T mixes the entries, and every entry must be bounded.
 fn jacobian(
     fs: &[Expr],
     dom: &[Interval],
     agent: usize,
     state_box: Option<f64>,
+    layers: usize,
 ) -> Result<IMat, JacobianError> {
     let n = fs.len();
     let mut env = vec![Interval::ZERO; 2 + n];
@@ -282,6 +297,9 @@ fn jacobian(
             };
             match entry.tight_range_env(&env, Tolerance::default()) {
                 Ok(r) if r.enclosure.is_finite() => d.set(k, l, r.enclosure),
+                Ok(r) if k == l && layers == 0 && r.enclosure.hi().is_finite() => {
+                    d.set(k, l, Interval::point(r.enclosure.hi()));
+                }
                 Ok(r) => return Err(failed(r.enclosure.to_string())),
                 Err(e) => return Err(failed(format!("not known: {e}"))),
             }
@@ -369,6 +387,9 @@ pub fn class_rows(
     let mut link = Vec::with_capacity(n);
     for d in &dom {
         let arg = match form {
+            // The difference of two states each anywhere in the domain (interval
+            // subtraction of independent values, not 0).
+            #[allow(clippy::eq_op)]
             CouplingForm::Difference => *d - *d,
             CouplingForm::Neighbour => *d,
         };

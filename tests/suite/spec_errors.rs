@@ -55,7 +55,7 @@ fn unknown_field_suggests_the_nearest_name_and_lists_the_valid_ones() {
     );
     assert_eq!(
         d[1].hint.as_deref(),
-        Some("valid fields: layers, delay, leader_gains, delayed_gains, instant_gains, coupling")
+        Some("valid fields: layers, delay, leader_gains, delayed_gains, instant_gains, coupling, coupling_form")
     );
 }
 

@@ -43,7 +43,7 @@ fn unknown_override_key_is_named_with_a_suggestion() {
     );
     let expected = "error: --set protocol.dealy=0.5: unknown field `dealy` in [protocol]; did you mean `delay`?\n \
         --> --set:1:10 (protocol.dealy)\n  |\n1 | protocol.dealy=0.5\n  |          ^^^^^\n  \
-        = help: valid fields: layers, delay, leader_gains, delayed_gains, instant_gains, coupling\n";
+        = help: valid fields: layers, delay, leader_gains, delayed_gains, instant_gains, coupling, coupling_form\n";
     assert_eq!(diags.render("test.toml", &src), expected);
 }
 
