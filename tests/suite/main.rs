@@ -26,6 +26,7 @@ mod design;
 mod design_hints;
 mod determinism;
 mod fuzz_regressions;
+mod general_certify;
 mod general_spec;
 mod interval_exact;
 mod interval_overflow;
