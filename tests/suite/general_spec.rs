@@ -111,7 +111,11 @@ impl Case {
         let d = &diags[0];
         assert_eq!(d.message, message);
         assert_eq!(d.field, field, "field of `{message}`");
-        assert_eq!((d.line, d.column), (line, column), "position of `{message}`");
+        assert_eq!(
+            (d.line, d.column),
+            (line, column),
+            "position of `{message}`"
+        );
         let err = self.cli();
         assert!(err.contains(&format!("error: {message}")), "{err}");
         assert!(
@@ -153,11 +157,7 @@ fn an_unknown_model_suggests_custom() {
 
 #[test]
 fn dynamics_must_have_one_expression_per_component() {
-    let src = edit(
-        BASE,
-        "dynamics",
-        Some("dynamics = [\"-c*x1 + u\", \"x1\"]"),
-    );
+    let src = edit(BASE, "dynamics", Some("dynamics = [\"-c*x1 + u\", \"x1\"]"));
     Case::new(&src, &[]).check(
         "agent.dynamics",
         13,
