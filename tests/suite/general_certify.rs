@@ -13,9 +13,10 @@
 //!   to ~1e-15 of the norm; the library's verified bounds add a shift of about 1e-14 of the
 //!   norm and the decimal inputs' enclosures ~1e-16. Safe side checked to 1e-13 relative
 //!   (the reference's own error, a hundred times over), agreement to 1e-11 relative.
-//! - lambda_hat is the root of a function with slope 1 + sigma_under tau e^{tau lambda}
-//!   >= 1, so its error is at most that of sigma_bar - sigma_under e^{tau lambda}: the
-//!   brief's 1e-9 relative covers any reasonable root-finding tolerance.
+//! - lambda_hat is the root of g(lambda) = lambda - sigma_bar + sigma_under e^{tau lambda},
+//!   whose slope is at least 1, so an error of g of size e moves the root by at most e:
+//!   with sigma_bar, sigma_under exact to ulps, the reported lower bound must lie within
+//!   1e-9 relative (the certifier's lower root is a bracketing bound, not a last-ulp root).
 
 use crate::util::{certified, load};
 use nalgebra::{DMatrix, SymmetricEigen};
