@@ -380,6 +380,7 @@ pub fn class_rows(
             &dom,
             0,
             c.state_box,
+            spec.protocol.layers,
         )?),
         None => None,
     };
