@@ -5,6 +5,7 @@
 use super::analysis::Analysis;
 use super::context::{final_text, norm_sub, peak, plain, simulated};
 use super::document::{Drawn, Skipped};
+use super::general::{units, with_unit};
 use super::numbers::Quantity;
 use crate::network::Sizing;
 use crate::sim::{Amplification, Sweep};
@@ -109,10 +110,11 @@ fn along(a: &Analysis) -> &'static str {
 
 /// The figures in report order: the picture of the network (one of the first three, by
 /// topology), then the results.
-pub const FIGURE_ORDER: [&str; 9] = [
+pub const FIGURE_ORDER: [&str; 10] = [
     "formation",
     "string",
     "layout",
+    "adjacency",
     "per-circle",
     "per-distance",
     "deviations",
@@ -166,8 +168,10 @@ pub fn figure_entries(a: &Analysis, drawn: &[Drawn], skipped: &[Skipped]) -> Vec
 
 fn describe(a: &Analysis, id: &str) -> (String, String, String) {
     let n = a.net.agents();
+    let u = units(&a.spec);
     match id {
         "formation" | "layout" => network_figure(a, id),
+        "adjacency" => adjacency_figure(a),
         "string" => string_figure(a),
         "per-distance" => per_distance(a),
         "per-circle" => {
@@ -210,20 +214,24 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
             (
                 "Maximum deviation on each circle".into(),
                 format!(
-                    "Largest hand-position deviation on each circle over the simulations with \
-                     {} (log scale), from {} m on circle 1 to {} m on circle {}. \
+                    "Largest {}deviation on each circle over the simulations with \
+                     {} (log scale), from {} on circle 1 to {} on circle {}. \
                      {verdict} Compare Fig. 3 of the seed paper.",
+                    if u.length.is_empty() {
+                        ""
+                    } else {
+                        "hand-position "
+                    },
                     sw.map(|s| sweep_sizes_text(a, s)).unwrap_or_default(),
-                    first,
-                    last,
+                    with_unit(&first, u.length),
+                    with_unit(&last, u.length),
                     vals.len()
                 ),
                 format!(
                     "Line plot on a log scale of the maximum deviation against the circle \
-                     index 1 to {}, falling from {} to {} metres.",
+                     index 1 to {}, falling from {}.",
                     vals.len(),
-                    first,
-                    last
+                    with_unit(&format!("{first} to {last}"), u.words),
                 ),
             )
         }
@@ -252,11 +260,12 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                     "|xᵢ(t) − xᵢ*(t)| of all {n} {} on a linear axis (top, while the \
                      deviations exceed 1% of the peak) and on a log axis down to the \
                      integrator's resolution (bottom), {coloured}, the disturbed {} \
-                     in black. Peak {} m on {} {who}; {last} m at t = {} s.{}",
+                     in black. Peak {} on {} {who}; {} at t = {} s.{}",
                     w.many,
                     w.one,
-                    simulated(p),
+                    with_unit(&simulated(p), u.length),
                     w.one,
+                    with_unit(&last, u.length),
                     plain(a.sim.horizon),
                     if circles {
                         " Compare Fig. 4 of the seed paper."
@@ -265,10 +274,11 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                     }
                 ),
                 format!(
-                    "Two stacked time plots of the deviation of each {}: a peak of {} metres, \
-                     {last} metres at the end of the {} second run.",
+                    "Two stacked time plots of the deviation of each {}: a peak of {}, \
+                     {} at the end of the {} second run.",
                     w.one,
-                    simulated(p),
+                    with_unit(&simulated(p), u.words),
+                    with_unit(&last, u.words),
                     plain(a.sim.horizon)
                 ),
             )
@@ -385,7 +395,8 @@ fn network_figure(a: &Analysis, id: &str) -> (String, String, String) {
         .map(|d| format!(", {d} ringed"))
         .unwrap_or_default();
     let v = &a.spec.simulation.leader_velocity;
-    if v.len() == 2 {
+    let custom = a.spec.agent.custom().is_some();
+    if v.len() == 2 && !custom {
         let speed = v.iter().map(|x| x * x).sum::<f64>().sqrt();
         let trajectory = format!(
             "the leader's reference trajectory over the {} s horizon (speed {} m/s)",
@@ -434,17 +445,105 @@ fn network_figure(a: &Analysis, id: &str) -> (String, String, String) {
         .into(),
         format!(
             "The {n} {} of the {} as the family lays them out in the plane{}, with the links \
-             each {} listens to{ringed}. The states are {dim}-dimensional (n = {dim}), so the \
-             drawing shows who hears whom, not where the {} are, and has no axes.",
+             each {} listens to{ringed}. {}, so the drawing shows who hears whom, not where \
+             the {} are, and has no axes.",
             w.many,
             topology_words(a),
             if circles { ", coloured by circle" } else { "" },
             w.one,
+            if custom {
+                format!(
+                    "The states are those of the custom dynamics ({dim}-dimensional), not \
+                     positions"
+                )
+            } else {
+                format!("The states are {dim}-dimensional (n = {dim})")
+            },
             w.many
         ),
         format!(
             "Drawing of the network of {n} {} as dots with grey links between neighbours.",
             w.many
+        ),
+    )
+}
+
+/// The weight (or adjacency) matrix of an explicit graph.
+fn adjacency_figure(a: &Analysis) -> (String, String, String) {
+    use crate::spec::LeaderLinks;
+    let w = noun(a);
+    let n = a.net.agents();
+    let links = a.net.graph().edges();
+    let weights = a.net.weights().map(|w| w.values.as_slice());
+    let (lo, hi) = weights
+        .unwrap_or(&[1.0])
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+            (l.min(x), h.max(x))
+        });
+    let negative = lo < 0.0;
+    let (title, colours) = match weights {
+        None => (
+            "Adjacency matrix of the network",
+            "Every link has weight 1 (one colour).".to_string(),
+        ),
+        Some(_) if lo == hi => (
+            "Weight matrix of the network",
+            format!(
+                "Every link has the weight w_ij = {} (one colour).",
+                plain(lo)
+            ),
+        ),
+        Some(_) if negative => (
+            "Weight matrix of the network",
+            format!(
+                "The colour is the weight w_ij on the scale of the colour bar, from {} to {}: \
+                 blue for positive weights, red for negative ones, darker for larger |w_ij|.",
+                plain(lo),
+                plain(hi)
+            ),
+        ),
+        Some(_) => (
+            "Weight matrix of the network",
+            format!(
+                "The colour is the weight w_ij on the scale of the colour bar, from {} to {}, \
+                 darker for larger weights.",
+                plain(lo),
+                plain(hi)
+            ),
+        ),
+    };
+    let leader = match &a.spec.topology.leader {
+        LeaderLinks::All => format!("every {} hears it", w.one),
+        LeaderLinks::None => format!("no {} hears it", w.one),
+        LeaderLinks::Agents(v) if v.len() == 1 => format!("only {} {} hears it", w.one, v[0]),
+        LeaderLinks::Agents(v) => format!("{} {} hear it", w.many, listed(v)),
+    };
+    let marked = disturbed_words(a)
+        .map(|d| {
+            format!(
+                " A triangle above the matrix marks the column of {d}: the {} in it hear the \
+                 disturbance first.",
+                w.many
+            )
+        })
+        .unwrap_or_default();
+    let cells = match super::figures::adjacency_label_step(n) {
+        1 => " Every row and column is labelled.".to_string(),
+        step => format!(" The axes label every {step}th {}.", w.one),
+    };
+    (
+        title.into(),
+        format!(
+            "The {n} × {n} matrix of the {links} links: row i is the listening {}, column j the \
+             {} it hears; a filled cell is a link (w_ij ≠ 0), a blank one none, and the \
+             diagonal (grey line) is empty. {colours} The virtual leader is not in the matrix: \
+             {leader}.{marked}{cells}",
+            w.one, w.one
+        ),
+        format!(
+            "Heat map of the {n} by {n} matrix with one coloured cell per link, row i listening \
+             to column j."
         ),
     )
 }
@@ -511,6 +610,7 @@ fn string_figure(a: &Analysis) -> (String, String, String) {
 /// simulation's when there is no sweep.
 fn per_distance(a: &Analysis) -> (String, String, String) {
     let w = noun(a);
+    let u = units(&a.spec);
     let sw = a.sweep.as_ref().unwrap_or(&a.single);
     let (vals, res) = (&sw.per_distance_max, &sw.per_distance_resolution);
     let value = |d: usize| match (vals.get(d), res.get(d)) {
@@ -625,13 +725,18 @@ fn per_distance(a: &Analysis) -> (String, String, String) {
         format!(
             "Largest deviation |xᵢ − xᵢ*| of the {} at each graph distance from the \
              disturbance (hops along the flow of information: {} is one hop from each {} it \
-             hears) {over} (log scale), from {first} m at distance 0 to {last} m at distance \
+             hears) {over} (log scale), from {} at distance 0 to {} at distance \
              {far}.{detail} {verdict}",
-            w.many, w.a_one, w.one
+            w.many,
+            w.a_one,
+            w.one,
+            with_unit(&first, u.length),
+            with_unit(&last, u.length),
         ),
         format!(
             "Line plot on a log scale of the maximum deviation against the distance 0 to {far} \
-             from the disturbance, from {first} to {last} metres{lines_alt}: {short}."
+             from the disturbance, from {}{lines_alt}: {short}.",
+            with_unit(&format!("{first} to {last}"), u.words),
         ),
     )
 }

@@ -88,7 +88,7 @@ fn verdict(a: &Analysis) -> Value {
                     ", but the polynomial disturbance is not rejected"
                 }
             ),
-            certified_detail(c),
+            format!("{}{}", certified_detail(c), local_detail(c)),
         ),
         Verdict::NotCertified { failing } => (
             "not-certified",
@@ -127,10 +127,26 @@ fn certified_detail(c: &crate::certify::Certificate) -> String {
             "The polynomial part of the disturbances (degree {m} < q = {q}) is rejected and the \
              residual part is not amplified: the bound (5) holds with {constants}."
         ),
+        _ if q == 0 => format!(
+            "With no integral layers (q = 0) no polynomial disturbance is rejected; residual \
+             disturbances are not amplified: the bound (5) holds with {constants}."
+        ),
         _ => format!(
             "Polynomial disturbances of degree < {q} are rejected and residual ones are not \
              amplified: the bound (5) holds with {constants}."
         ),
+    }
+}
+
+/// The caveat of a certificate over a state box: it holds while every agent stays inside.
+fn local_detail(c: &crate::certify::Certificate) -> String {
+    match c.general.as_ref().and_then(|g| g.state_box) {
+        Some(b) => format!(
+            " The certificate is local: it holds while every agent stays within the state box \
+             (every component of x_i − x_i* in [−{0}, {0}]).",
+            plain(b)
+        ),
+        None => String::new(),
     }
 }
 
@@ -145,10 +161,19 @@ fn vector(v: &[f64]) -> String {
 /// What the paper leaves open and this report assumes: the geometry and links of the
 /// family (with the tie-break rule of the circles), the leader, the agent model, the initial
 /// history and the disturbances.
-fn assumptions(a: &Analysis) -> Vec<String> {
+fn assumptions(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Vec<String> {
     use crate::spec::{AgentModel, LeaderLinks, TopologyKind};
     let spec = &a.spec;
     let d = plain(spec.topology.spacing);
+    let custom = spec.agent.custom();
+    // Custom states are no positions: the spacing only places the agents in the figures.
+    let apart = |on: &str| {
+        if custom.is_some() {
+            String::new()
+        } else {
+            format!(" {d} m apart on {on}")
+        }
+    };
     let mut out = vec![match &spec.topology.kind {
         TopologyKind::Circles { circles } => {
             let inner = a.net.agents().saturating_sub(4);
@@ -162,27 +187,59 @@ fn assumptions(a: &Analysis) -> Vec<String> {
             )
         }
         TopologyKind::Ring { agents } => format!(
-            "A ring of {agents} agents {d} m apart on a circle; each hears the agents before \
-             and after it."
+            "A ring of {agents} agents{}; each hears the agents before and after it.",
+            apart("a circle")
         ),
         TopologyKind::Path { agents } if spec.dimension == 1 => format!(
             "A platoon: a path of {agents} vehicles {d} m apart on a line, each vehicle's state \
              its position along it (n = 1); each hears the vehicles before and after it."
         ),
         TopologyKind::Path { agents } => format!(
-            "A path of {agents} agents {d} m apart on a line; each hears the agents before and \
-             after it."
+            "A path of {agents} agents{}; each hears the agents before and after it.",
+            apart("a line")
         ),
+        TopologyKind::Grid { rows, cols } if custom.is_some() => {
+            format!("A {rows} × {cols} grid; each agent hears its 4-neighbours.")
+        }
         TopologyKind::Grid { rows, cols } => {
             format!("A {rows} × {cols} grid {d} m apart; each agent hears its 4-neighbours.")
         }
-        TopologyKind::Edges { agents, edges } => format!(
-            "{agents} agents with the spec's {} links (agent i hears agent j for each edge \
-             [i, j]); the desired positions of the figures are points {d} m apart on a circle.",
-            edges.len()
-        ),
+        TopologyKind::Edges { agents, .. } => {
+            let positions = if custom.is_some() {
+                String::new()
+            } else {
+                format!("; the desired positions are points {d} m apart on a circle")
+            };
+            let matrix = figures
+                .iter()
+                .find(|f| f.id == "adjacency" && f.skipped.is_empty())
+                .map(|f| format!("; Fig. {} draws them as a matrix", f.number))
+                .unwrap_or_default();
+            format!(
+                "{agents} agents with {} links (agent i hears agent j for each edge [i, j]{matrix}){positions}.",
+                a.net.graph().edges(),
+            )
+        }
     }];
+    if let Some(w) = super::general::weights_words(a, &prov.spec_source, &prov.command) {
+        out.push(w);
+    }
+    let broadcasts = if custom.is_some() {
+        ", which broadcasts each agent's desired state x_i* (the leader term −a_k l_i (x_i − x_i*))"
+    } else {
+        ""
+    };
     out.push(match &spec.topology.leader {
+        LeaderLinks::All if custom.is_some() => {
+            format!("Every agent hears the virtual leader{broadcasts}.")
+        }
+        LeaderLinks::Agents(v) if custom.is_some() => format!(
+            "Agents {} hear the virtual leader{broadcasts}.",
+            v.iter()
+                .map(|i| i.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
         LeaderLinks::All => "Every agent hears the virtual leader.".to_string(),
         LeaderLinks::None => "No agent hears the virtual leader.".to_string(),
         LeaderLinks::Agents(v) => format!(
@@ -200,7 +257,9 @@ fn assumptions(a: &Analysis) -> Vec<String> {
         ));
     }
     out.push(match &spec.agent {
-        AgentModel::Custom(c) => custom_words(spec, c),
+        AgentModel::Custom(c) => {
+            super::general::dynamics_words(a, c, &prov.spec_source, &prov.command)
+        }
         AgentModel::HandPosition => {
             "Each agent is the hand-position model x_i' = v_l + u_i + d_i (the seed's eq. (10))."
                 .to_string()
@@ -210,7 +269,33 @@ fn assumptions(a: &Analysis) -> Vec<String> {
             plain(*hand_offset)
         ),
     });
-    out.push(if spec.simulation.offsets.is_empty() {
+    if let Some(c) = custom {
+        out.push(super::general::desired_words(a, c));
+        if let Some(b) = super::general::state_box_words(a) {
+            out.push(b);
+        }
+    }
+    let layers = if spec.protocol.layers > 0 {
+        " with every integral layer at r = 0"
+    } else {
+        ""
+    };
+    out.push(if custom.is_some() {
+        if spec.simulation.offsets.is_empty() {
+            format!("The history on [−τ_max, 0] is the desired solution x* (zero initial error){layers}.")
+        } else {
+            format!(
+                "The history on [−τ_max, 0] is the desired solution x*{layers}, except the \
+                 initial errors the spec gives for agents {}.",
+                spec.simulation
+                    .offsets
+                    .iter()
+                    .map(|(i, _)| i.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
+    } else if spec.simulation.offsets.is_empty() {
         "The history on [−τ_max, 0] is the desired formation (zero initial error) with every \
          integral layer at r = 0."
             .to_string()
@@ -285,12 +370,22 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         json!({ "key": "gamma", "html": "γ", "typst": "gamma", "value": opt(c.gamma, up),
                 "unit": "s", "kind": "upper bound", "note": "gain from the residual disturbance to the deviation" }),
     ];
+    // A general network's rows are agents' own (their dynamics, weights and slopes), each
+    // named by its first agent and standing for the agents whose rows it bounds.
+    let agent_rows = c.general.is_some() && !c.uniform_in_n;
     let classes: Vec<Value> = c
         .classes
         .iter()
         .map(|k| {
+            let label = match k.first_agent {
+                Some(i) if agent_rows => format!(
+                    "like agent {i} ({})",
+                    class_label(k.class.hears_leader, k.class.in_degree)
+                ),
+                _ => class_label(k.class.hears_leader, k.class.in_degree),
+            };
             json!({
-                "label": class_label(k.class.hears_leader, k.class.in_degree),
+                "label": label,
                 "agents": k.agents,
                 "first_agent": k.first_agent.map(|i| i.to_string()).unwrap_or_else(|| "—".into()),
                 "c2": up(k.c2),
@@ -357,8 +452,10 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
             "c3_agent": e.c3_worst_agent,
             "certified": e.certified,
             "consistent": e.consistent,
+            "general": c.general.is_some(),
         })
     });
+    let units = super::general::units(&a.spec);
     let (who, p) = peak(a);
     let bound = match &a.sim.eq5 {
         Ok(b) => json!({ "applicable": true, "holds": b.holds, "verdict": b.verdict.as_str(),
@@ -380,6 +477,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "rejected": a.sim.rejected_steps,
         "rhs": a.sim.rhs_evaluations,
         "bound": bound,
+        "state_box": super::general::state_box_fact(a),
         "per_circle": a.sim.max_deviation_per_circle.as_ref().map(|v| v.iter().map(|x| simulated(*x)).collect::<Vec<_>>()),
     });
     let sweep = a.sweep.as_ref().map(|s| {
@@ -414,9 +512,13 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
             "tau": plain(c.tau_max),
             "coupling": c.coupling,
             "slopes": format!("[{}, {}]", down(c.slopes.0), up(c.slopes.1)),
-            "domain": match c.coupling_box {
-                Some(b) => format!("|argument| ≤ {} (local certificate)", plain(b)),
-                None => "all states (global certificate)".into(),
+            "domain": match (c.coupling_box, c.general.as_ref().and_then(|g| g.state_box)) {
+                (Some(b), _) => format!("|argument| ≤ {} (local certificate)", plain(b)),
+                (None, Some(b)) => format!(
+                    "all arguments; the Jacobians of f_i over the state box |x_i − x_i*| ≤ {} in every component (local certificate)",
+                    plain(b)
+                ),
+                (None, None) => "all states (global certificate)".into(),
             },
             "uniform": c.uniform_in_n,
             "max_in_degree": c.max_in_degree,
@@ -426,6 +528,8 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "rows": rows,
         "conditions": conditions,
         "classes": classes,
+        "agent_rows": agent_rows,
+        "units": { "length": units.length, "rate": units.rate },
         "explicit": explicit,
         "simulation": sim,
         "sweep": sweep,
@@ -433,7 +537,7 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "delay": delay,
         "figures": figures,
         "decimals": super::numbers::DECIMALS,
-        "assumptions": assumptions(a),
+        "assumptions": assumptions(a, prov, figures),
         "design_unused": a.spec.design.is_some(),
         "digest": digest(&prov.spec_source),
         "spec_path": prov.spec_path,
@@ -441,43 +545,4 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "command": prov.command,
         "versions": versions,
     })
-}
-
-/// The sentence on custom agents: their dynamics, parameters and desired solution.
-fn custom_words(spec: &crate::spec::Spec, c: &crate::spec::CustomAgent) -> String {
-    let names: Vec<&str> = c.parameters.iter().map(|p| p.name.as_str()).collect();
-    let f: Vec<String> = c
-        .dynamics
-        .iter()
-        .map(|e| e.display_in(&names).to_string())
-        .collect();
-    let params: Vec<String> = c
-        .parameters
-        .iter()
-        .map(|p| match &p.values {
-            crate::spec::ParameterValues::Every(v) => format!("{} = {}", p.name, plain(*v)),
-            crate::spec::ParameterValues::PerAgent(_) => format!("{} per agent", p.name),
-        })
-        .collect();
-    let desired = match c.desired {
-        crate::spec::Desired::Zero => "Deviations are measured from x* = 0.",
-        crate::spec::Desired::Equilibrium => {
-            "Deviations are measured from the network's equilibrium x*, computed by Newton's method and verified by an interval Krawczyk test."
-        }
-    };
-    let form = match spec.protocol.coupling_form {
-        crate::spec::CouplingForm::Difference => "",
-        crate::spec::CouplingForm::Neighbour => {
-            " The coupling acts on the neighbours' states, psi(x_j)."
-        }
-    };
-    let with = if params.is_empty() {
-        String::new()
-    } else {
-        format!(" with {}", params.join(", "))
-    };
-    format!(
-        "Each agent follows x_i' = f_i(x_i, t) + u_i + d_i, f_i = ({}){with}.{form} {desired}",
-        f.join(", ")
-    )
 }

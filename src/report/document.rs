@@ -56,15 +56,25 @@ type Draw<'a> = Box<dyn Fn(Width) -> Result<Figure, FigureError> + Sync + 'a>;
 
 /// The id of the report's first figure, the picture of the network: `formation` for the
 /// seed's circles (the seed's Fig. 2), `string` for a path (a string diagram: in a row the
-/// positions say nothing a diagram of who hears whom does not), `layout` for every other
-/// topology.
+/// positions say nothing a diagram of who hears whom does not), `adjacency` for an explicit
+/// graph whose agents have no positions to show (custom states, or n != 2: a drawing of
+/// agents placed on a circle with chords between them says less than the matrix), `layout`
+/// for every other topology.
 pub fn network_figure_id(a: &Analysis) -> &'static str {
     use crate::spec::TopologyKind as K;
     match a.spec.topology.kind {
         K::Circles { .. } => "formation",
         K::Path { .. } => "string",
+        K::Edges { .. } if reference(a).is_none() => "adjacency",
         _ => "layout",
     }
+}
+
+/// The leader's velocity and the horizon when the agents' states are positions in the plane
+/// (hand-position and unicycle formations of dimension 2), for the layout's trajectory.
+fn reference(a: &Analysis) -> Option<(&[f64], f64)> {
+    let v = a.spec.simulation.leader_velocity.as_slice();
+    (a.spec.agent.custom().is_none() && v.len() == 2).then_some((v, a.spec.simulation.horizon))
 }
 
 /// Draw every figure the analysis supports, in report order.
@@ -74,30 +84,56 @@ pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderEr
     let mut jobs: Vec<(&'static str, Option<Draw<'_>>, String)> = Vec::new();
     let noun = context::noun(a).one;
     let disturbed_ref = &disturbed;
-    let reference = (
-        a.spec.simulation.leader_velocity.as_slice(),
-        a.spec.simulation.horizon,
+    let reference = reference(a);
+    let unit = super::general::units(&a.spec).length;
+    // Without planar positions the layout draws the graph alone (no leader, trajectory or
+    // axes): custom states are not positions.
+    let layout = (
+        "layout",
+        Some(
+            Box::new(move |w| figures::layout_figure(&a.net, reference, disturbed_ref, w))
+                as Draw<'_>,
+        ),
+        String::new(),
     );
-    jobs.push(match network_figure_id(a) {
-        "string" => (
+    let adjacency = (
+        "adjacency",
+        Some(Box::new(move |w| figures::adjacency_figure(&a.net, disturbed_ref, w)) as Draw<'_>),
+        String::new(),
+    );
+    match network_figure_id(a) {
+        "string" => jobs.push((
             "string",
             Some(Box::new(move |w| {
                 figures::string_figure(&a.net, disturbed_ref, noun, w)
             })),
             String::new(),
-        ),
-        id => (
-            id,
+        )),
+        "adjacency" => jobs.push(adjacency),
+        "formation" => jobs.push((
+            "formation",
             Some(Box::new(move |w| {
-                figures::layout_figure(&a.net, Some(reference), disturbed_ref, w)
+                figures::layout_figure(&a.net, reference, disturbed_ref, w)
             })),
             String::new(),
-        ),
-    });
+        )),
+        _ => {
+            jobs.push(layout);
+            // The positions of an explicit formation, and its links as a matrix.
+            if matches!(
+                a.spec.topology.kind,
+                crate::spec::TopologyKind::Edges { .. }
+            ) {
+                jobs.push(adjacency);
+            }
+        }
+    }
     match &a.sweep {
         Some(sw) if sw.circle_verdict.is_some() => jobs.push((
             "per-circle",
-            Some(Box::new(move |w| figures::per_circle_figure(sw, w))),
+            Some(Box::new(move |w| {
+                figures::per_circle_figure_in(sw, unit, w)
+            })),
             String::new(),
         )),
         _ => jobs.push((
@@ -122,7 +158,7 @@ pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderEr
         jobs.push((
             "per-distance",
             Some(Box::new(move |w| {
-                figures::per_distance_figure(along, key_title, w)
+                figures::per_distance_figure_in(along, key_title, unit, w)
             })),
             String::new(),
         ));

@@ -8,6 +8,7 @@ pub mod context;
 pub mod delay;
 pub mod document;
 pub mod figures;
+pub mod general;
 pub mod html;
 pub mod landscape;
 pub mod latex;

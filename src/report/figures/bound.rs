@@ -20,6 +20,8 @@ struct Data {
     resolution: Vec<(f64, f64)>,
     worst: (f64, f64, f64),
     norm: &'static str,
+    /// The deviations' unit (`m`, or empty for custom states).
+    unit: &'static str,
     t_end: f64,
     y: (f64, f64),
 }
@@ -91,6 +93,7 @@ pub fn bound_figure(sim: &Simulation, width: Width) -> Result<Figure, FigureErro
         resolution,
         worst: check.worst,
         norm: b.norm.as_str(),
+        unit: sim.unit.trim(),
         t_end: tr.times.last().copied().unwrap_or(1.0),
         y,
     };
@@ -130,9 +133,9 @@ where
         .map_err(draw_err)?;
     super::print_lines(&mut chart.configure_mesh(), s)
         .x_desc("t (s)")
-        .y_desc(format!(
-            "max\u{1d62} |x\u{1d62} − x\u{1d62}*|{} (m)",
-            subscript(&norm)
+        .y_desc(super::with_axis_unit(
+            &format!("max\u{1d62} |x\u{1d62} − x\u{1d62}*|{}", subscript(&norm)),
+            &d.unit,
         ))
         .label_style(font(super::TEXT_PT))
         .axis_desc_style(font(super::TEXT_PT))

@@ -187,7 +187,7 @@ pub fn deviations_coloured(
         s: f64,
         series: &[(usize, Vec<(f64, f64)>)],
         (colouring, far, beyond): (Colouring<'_>, usize, bool),
-        disturbed: &[usize],
+        (disturbed, unit): (&[usize], &str),
         floor: &[f64],
         (t_end, t_linear, top_max, log_min): (f64, f64, f64, f64),
     ) -> Result<(), FigureError>
@@ -199,7 +199,7 @@ pub fn deviations_coloured(
         let lead = [(super::Mark::Line(BLACK, 1.0), "disturbed".to_string())];
         let (title, key) = colouring.key(far, beyond);
         super::legend_key(&top, s, &lead, title, &key)?;
-        let (unit, unit_name) = super::length_unit(top_max);
+        let (scale, scale_name) = super::deviation_scale(top_max, unit);
         let panels = body.split_evenly((2, 1));
         // Outer circles (far agents) first, so the inner, larger deviations stay visible on
         // top.
@@ -215,7 +215,7 @@ pub fn deviations_coloured(
         let line = |i: usize| ShapeStyle::from(&colour_of(i)).stroke_width(super::stroke(0.6, s));
         // Top: linear, every agent, in a unit that keeps the ticks plain decimals.
         {
-            let ymax = top_max.max(1e-12) / unit * 1.08;
+            let ymax = top_max.max(1e-12) / scale * 1.08;
             let mut chart = ChartBuilder::on(&panels[0])
                 .margin_top((4.0 * s) as u32)
                 .margin_bottom((4.0 * s) as u32)
@@ -224,7 +224,7 @@ pub fn deviations_coloured(
                 .build_cartesian_2d(0.0..t_linear, 0.0..ymax)
                 .map_err(draw_err)?;
             super::print_lines(&mut chart.configure_mesh(), s)
-                .y_desc(format!("deviation ({unit_name})"))
+                .y_desc(super::with_axis_unit("deviation", &scale_name))
                 .label_style(font(super::TEXT_PT))
                 .axis_desc_style(font(super::TEXT_PT))
                 .y_labels(4)
@@ -236,7 +236,7 @@ pub fn deviations_coloured(
                 let scaled: Vec<(f64, f64)> = pts
                     .iter()
                     .filter(|p| p.0 <= t_linear)
-                    .map(|&(t, d)| (t, d / unit))
+                    .map(|&(t, d)| (t, d / scale))
                     .collect();
                 let kept = super::visible_points(&scaled, |p| chart.backend_coord(p), s);
                 chart
@@ -259,7 +259,7 @@ pub fn deviations_coloured(
             .map_err(draw_err)?;
         super::print_lines(&mut chart.configure_mesh(), s)
             .x_desc("t (s)")
-            .y_desc("deviation (m)")
+            .y_desc(super::with_axis_unit("deviation", unit))
             .label_style(font(super::TEXT_PT))
             .axis_desc_style(font(super::TEXT_PT))
             .x_label_formatter(&|x| format!("{x:.0}"))
@@ -293,11 +293,13 @@ pub fn deviations_coloured(
         Ok(())
     }
     let size = width.points(0.9);
+    // Metres for the formations, no unit for custom states.
+    let unit = sim.unit.trim();
     let ranges = (t_end, t_linear, top_max, resolved_min);
     let paint = (colouring, far, beyond);
     render(
         size,
-        &|r, s| plot(r, s, &series, paint, disturbed, &floor, ranges),
-        &|r, s| plot(r, s, &series, paint, disturbed, &floor, ranges),
+        &|r, s| plot(r, s, &series, paint, (disturbed, unit), &floor, ranges),
+        &|r, s| plot(r, s, &series, paint, (disturbed, unit), &floor, ranges),
     )
 }

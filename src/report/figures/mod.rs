@@ -4,6 +4,7 @@
 //! code renders both outputs; the PNG is the SVG's geometry scaled by 300/72. Output bytes
 //! depend only on the data (no timestamps).
 
+mod adjacency;
 mod bound;
 mod delay;
 mod deviations;
@@ -13,13 +14,14 @@ mod per_circle;
 mod per_distance;
 mod string;
 
+pub use adjacency::{adjacency_figure, adjacency_label_step};
 pub use bound::bound_figure;
 pub use delay::delay_figure;
 pub use deviations::{deviations_coloured, deviations_figure, Colouring};
 pub use formation::{formation_figure, layout_figure};
 pub use landscape::landscape_figure;
-pub use per_circle::per_circle_figure;
-pub use per_distance::{per_distance_figure, shown_runs, MAX_LINES};
+pub use per_circle::{per_circle_figure, per_circle_figure_in};
+pub use per_distance::{per_distance_figure, per_distance_figure_in, shown_runs, MAX_LINES};
 pub use string::{shows_every_agent, string_figure};
 
 use plotters::chart::MeshStyle;
@@ -332,6 +334,38 @@ pub(crate) fn length_unit(max: f64) -> (f64, &'static str) {
         (1e-3, "mm")
     } else {
         (1e-6, "µm")
+    }
+}
+
+/// The scale of a linear deviation axis for values up to `max` in `unit` that keeps tick
+/// labels plain decimals: (value per tick unit, its name). In metres [`length_unit`]; for a
+/// state without a unit a power of ten named `×10⁻³` (or none at 1).
+pub(crate) fn deviation_scale(max: f64, unit: &str) -> (f64, String) {
+    if unit == "m" {
+        let (scale, name) = length_unit(max);
+        return (scale, name.to_string());
+    }
+    let (scale, power) = if max >= 0.1 || max.is_nan() || max <= 0.0 {
+        (1.0, "")
+    } else if max >= 1e-4 {
+        (1e-3, "×10⁻³")
+    } else {
+        (1e-6, "×10⁻⁶")
+    };
+    let name = match (unit, power) {
+        (u, "") => u.to_string(),
+        ("", p) => p.to_string(),
+        (u, p) => format!("{p} {u}"),
+    };
+    (scale, name)
+}
+
+/// An axis title with its unit in parentheses, `deviation (m)`, or alone without a unit.
+pub(crate) fn with_axis_unit(title: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        title.to_string()
+    } else {
+        format!("{title} ({unit})")
     }
 }
 

@@ -8,6 +8,18 @@ use plotters::prelude::*;
 /// The seed's Fig. 3: the largest deviation on each circle over all simulations of a sweep,
 /// log scale.
 pub fn per_circle_figure(sweep: &Sweep, width: Width) -> Result<Figure, FigureError> {
+    per_circle_figure_in(sweep, "m", width)
+}
+
+/// [`per_circle_figure`] with the deviations in `unit` (`m`, or empty for custom states).
+///
+/// # Errors
+/// As [`per_circle_figure`].
+pub fn per_circle_figure_in(
+    sweep: &Sweep,
+    unit: &str,
+    width: Width,
+) -> Result<Figure, FigureError> {
     // A maximum within 1% of its integration allowance is not resolved: it is drawn as an
     // open marker at the upper end v + a of what the run can say, joined to the resolved
     // ones by no line.
@@ -43,7 +55,7 @@ pub fn per_circle_figure(sweep: &Sweep, width: Width) -> Result<Figure, FigureEr
         s: f64,
         ys: &[(f64, f64)],
         above: &[(f64, f64)],
-        range: (f64, f64, f64),
+        (range, unit): ((f64, f64, f64), &str),
     ) -> Result<(), FigureError>
     where
         DB::ErrorType: 'static,
@@ -69,7 +81,7 @@ pub fn per_circle_figure(sweep: &Sweep, width: Width) -> Result<Figure, FigureEr
             .map_err(draw_err)?;
         super::print_lines(&mut chart.configure_mesh(), s)
             .x_desc("circle")
-            .y_desc("max deviation (m)")
+            .y_desc(super::with_axis_unit("max deviation", unit))
             .label_style(font(super::TEXT_PT))
             .axis_desc_style(font(super::TEXT_PT))
             .x_labels(range.2 as usize)
@@ -101,7 +113,9 @@ pub fn per_circle_figure(sweep: &Sweep, width: Width) -> Result<Figure, FigureEr
     }
     let size = width.points(0.7);
     let range = (lo, hi, kmax);
-    render(size, &|r, s| plot(r, s, &ys, &above, range), &|r, s| {
-        plot(r, s, &ys, &above, range)
-    })
+    render(
+        size,
+        &|r, s| plot(r, s, &ys, &above, (range, unit)),
+        &|r, s| plot(r, s, &ys, &above, (range, unit)),
+    )
 }

@@ -50,6 +50,8 @@ struct Data<'a> {
     lines: Vec<Line>,
     /// The legend's title for the lines: what the family's size counts.
     key_title: &'a str,
+    /// The deviations' unit (`m`, or empty for custom states).
+    unit: &'a str,
     far: usize,
     y: (f64, f64),
 }
@@ -69,6 +71,20 @@ struct Data<'a> {
 pub fn per_distance_figure(
     sweep: &Sweep,
     key_title: &str,
+    width: Width,
+) -> Result<Figure, FigureError> {
+    per_distance_figure_in(sweep, key_title, "m", width)
+}
+
+/// [`per_distance_figure`] with the deviations in `unit` (`m`, or empty for states without a
+/// unit, as custom agents have).
+///
+/// # Errors
+/// As [`per_distance_figure`].
+pub fn per_distance_figure_in(
+    sweep: &Sweep,
+    key_title: &str,
+    unit: &str,
     width: Width,
 ) -> Result<Figure, FigureError> {
     let per = &sweep.per_distance_max;
@@ -122,6 +138,7 @@ pub fn per_distance_figure(
         above,
         lines,
         key_title,
+        unit,
         far: per.len().saturating_sub(1),
         y: (lo / 2.0, hi * 2.0),
     };
@@ -192,7 +209,7 @@ where
     let ticks = if data.far <= 12 { data.far + 1 } else { 8 };
     super::print_lines(&mut chart.configure_mesh(), s)
         .x_desc("distance from the disturbance (hops)")
-        .y_desc("max deviation (m)")
+        .y_desc(super::with_axis_unit("max deviation", data.unit))
         .label_style(font(super::TEXT_PT))
         .axis_desc_style(font(super::TEXT_PT))
         .x_labels(ticks)
