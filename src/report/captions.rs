@@ -487,7 +487,7 @@ fn adjacency_figure(a: &Analysis) -> (String, String, String) {
             "Adjacency matrix of the network",
             "Every link has weight 1 (one colour).".to_string(),
         ),
-        Some(_) if lo == hi => (
+        Some(_) if hi <= lo => (
             "Weight matrix of the network",
             format!(
                 "Every link has the weight w_ij = {} (one colour).",

@@ -192,7 +192,7 @@ pub fn weights_words(a: &Analysis, source: &str, command: &str) -> Option<String
         ),
         None => "given per edge in topology.weights, in the order of the edges".to_string(),
     };
-    let range = if lo == hi {
+    let range = if hi <= lo {
         format!("every weight {}", plain(lo))
     } else {
         format!("weights from {} to {}", plain(lo), plain(hi))

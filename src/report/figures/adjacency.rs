@@ -83,7 +83,7 @@ pub fn adjacency_label_step(agents: usize) -> usize {
 /// About four round values over [lo, hi] (steps of 1, 2, 2.5 or 5 times a power of ten).
 fn bar_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = hi - lo;
-    if !(span > 0.0) {
+    if span.is_nan() || span <= 0.0 {
         return vec![lo];
     }
     let raw = span / 4.0;
@@ -153,7 +153,7 @@ pub fn adjacency_figure(
             (l.min(c.2), h.max(c.2))
         });
     let top = lo.abs().max(hi.abs());
-    let (bar, single) = if cells.is_empty() || lo == hi {
+    let (bar, single) = if cells.is_empty() || hi <= lo {
         (None, cells.first().map(|c| c.2))
     } else if lo < 0.0 && hi > 0.0 {
         (Some((-top, top)), None)

@@ -135,7 +135,7 @@ where
         .x_desc("t (s)")
         .y_desc(super::with_axis_unit(
             &format!("max\u{1d62} |x\u{1d62} − x\u{1d62}*|{}", subscript(&norm)),
-            &d.unit,
+            d.unit,
         ))
         .label_style(font(super::TEXT_PT))
         .axis_desc_style(font(super::TEXT_PT))
