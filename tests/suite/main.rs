@@ -46,6 +46,7 @@ mod platoon;
 mod report;
 mod report_families;
 mod report_figures;
+mod report_general;
 mod sim_allowance;
 mod sim_growth;
 mod sim_memory;
