@@ -37,8 +37,10 @@ pub enum JacobianError {
         domain: String,
         enclosure: String,
     },
-    #[error("the Jacobian entry {entry} = {expression} of agent {agent}'s dynamics is unbounded or undefined on {domain} (enclosure {enclosure}); the certificate needs it bounded: set agent.state_box to certify locally")]
+    #[error("agent.dynamics[{component}]: the Jacobian entry {entry} = {expression} of agent {agent}'s dynamics is unbounded or undefined on {domain} (enclosure {enclosure}); the certificate needs it bounded: set agent.state_box to certify locally")]
     Dynamics {
+        /// The index of the expression in `agent.dynamics`.
+        component: usize,
         entry: String,
         expression: String,
         agent: usize,

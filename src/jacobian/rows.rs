@@ -286,6 +286,7 @@ fn jacobian(
             }
             let entry = f.derivative(v);
             let failed = |enclosure: String| JacobianError::Dynamics {
+                component: k,
                 entry: format!("d f_{}/d x{}", k + 1, l + 1),
                 expression: entry.to_string(),
                 agent,
