@@ -263,7 +263,7 @@ impl System for NetworkSystem<'_> {
                         .1
                         .eval_interval(self.arg_interval(x, i, j, k), Interval::ZERO)
                         .map_err(|e| undefined("the coupling psi", e))?;
-                    sum = sum + self.weights[s].1 * p;
+                    sum += self.weights[s].1 * p;
                 }
                 let f = g.f[k]
                     .eval_interval_env(&env)
