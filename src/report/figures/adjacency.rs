@@ -124,7 +124,7 @@ struct Scene<'a> {
 /// disturbed agent's column (the agents that hear the disturbance first). When every link has
 /// the same weight the legend names it instead of a bar. The cells are filled rectangles at
 /// any N; the axes label every agent while the labels fit the cells, else every
-/// [`label_step`]-th; up to 40 agents a light grid separates the cells.
+/// `label_step`-th; up to 40 agents a light grid separates the cells.
 ///
 /// # Errors
 /// [`FigureError::Data`] for a network without agents.
