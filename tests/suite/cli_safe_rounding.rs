@@ -111,7 +111,11 @@ fn check_run(args: &[&str]) -> usize {
     // The class table: C2_i and C3_i are upper bounds, one row per class in JSON order.
     let table: Vec<&str> = text
         .lines()
-        .filter(|l| l.trim_start().starts_with("in-degree "))
+        .filter(|l| {
+            let l = l.trim_start();
+            // A family's classes, or a general network's rows (named by an agent).
+            l.starts_with("in-degree ") || l.starts_with("like agent ")
+        })
         .collect();
     let classes = v["classes"].as_array().expect("classes");
     assert_eq!(table.len(), classes.len(), "{args:?}: one row per class");

@@ -27,6 +27,7 @@ mod design_hints;
 mod determinism;
 mod fuzz_regressions;
 mod general_certify;
+mod general_cli;
 mod general_spec;
 mod interval_exact;
 mod interval_overflow;
