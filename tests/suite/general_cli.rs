@@ -42,7 +42,7 @@ fn a_ring_of_cubic_agents_is_certified_for_every_n_in_closed_form() {
     let su = v["sigma_under"].as_f64().unwrap();
     // Exact inputs (1, 0.2 is a decimal: its enclosure moves sigma_under by an ulp or two).
     assert!(sb <= 1.0 && sb > 1.0 - 1e-12, "sigma_bar {sb}");
-    assert!(su >= 0.8 && su < 0.8 + 1e-12, "sigma_under {su}");
+    assert!((0.8..0.8 + 1e-12).contains(&su), "sigma_under {su}");
     let lambda = v["lambda_hat"].as_f64().unwrap();
     let exact = rate(1.0, 0.8, 0.5);
     assert!(
