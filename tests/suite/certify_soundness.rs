@@ -127,6 +127,7 @@ fn setup(c: &Case) -> (Model, Problem) {
             })
             .collect(),
         tau_max: 0.3,
+        general: None,
     };
     let _ = c.q;
     (model, problem)
