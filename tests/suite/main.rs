@@ -26,6 +26,7 @@ mod design;
 mod design_hints;
 mod determinism;
 mod fuzz_regressions;
+mod general_sim;
 mod interval_exact;
 mod interval_overflow;
 mod measure_bounds;
