@@ -8,8 +8,8 @@
 //! # The closed loops, in deviations e_i = x_i - x_i*
 //!
 //! * `hopfield-chain.toml`, `hopfield-chain-growing.toml` (n = 1, q = 0, neighbour form,
-//!   no leader, a_0 = b_0 = 0, c_0 = 1): x_i' = -c x_i + sum_j w_ij tanh(x_j(t - tau)) + u
-//!   + d_i, neuron i hearing i - 1 and i - 2 with w = 15. The equilibrium solves
+//!   no leader, a_0 = b_0 = 0, c_0 = 1): neuron i hears i - 1 and i - 2 with w = 15, and
+//!   x_i' = -c x_i + sum_j w_ij tanh(x_j(t - tau)) + u + d_i. The equilibrium solves
 //!   c x_i* = u + sum_j w_ij tanh(x_j*); the chain is lower triangular, so the test computes
 //!   x* by forward substitution, neuron by neuron, and in deviations
 //!   e_i' = -c e_i + sum_j w_ij (tanh(x_j* + e_j(t - tau)) - tanh(x_j*)) + d_i.
@@ -19,8 +19,9 @@
 //!   componentwise tanh. Every agent rests at the same x*, FitzHugh-Nagumo's one equilibrium:
 //!   w = (v + a)/b and v - v^3/3 - (v + a)/b + I = 0, solved by Newton on the cubic.
 //! * `weighted.toml` (hand-position, n = 2, q = 2, the seed's gains and tanh(0.1 x)), the
-//!   weights read here from `examples/weighted-w.csv`: e_i' = -a_0 e_i + c_0 S_i(t - tau)
-//!   + r_{i,1} + d_i, r_{i,1}' = -a_1 e_i + c_1 S_i(t - tau) + r_{i,2},
+//!   weights read here from `examples/weighted-w.csv`:
+//!   e_i' = -a_0 e_i + c_0 S_i(t - tau) + r_{i,1} + d_i,
+//!   r_{i,1}' = -a_1 e_i + c_1 S_i(t - tau) + r_{i,2},
 //!   r_{i,2}' = -a_2 e_i + c_2 S_i(t - tau), S_i = sum_j w_ij tanh(0.1 (e_j - e_i)).
 //!
 //! History: every agent at x_i* (no offsets in these specs) and every layer at zero, so
