@@ -234,6 +234,11 @@ fn edges(ctx: &mut Ctx<'_>, table: &Table, at: &Node) -> Option<(TopologyKind, O
     };
     if let Some((node, m)) = &matrix {
         if table.get("edges").is_none() {
+            // The edges are the nonzero entries row by row; so are the weights' fields.
+            for (k, e) in m.entries.iter().enumerate() {
+                ctx.decimals
+                    .record(&format!("topology.weights[{k}]"), e.enclosure);
+            }
             let kind = TopologyKind::Edges {
                 agents: m.size,
                 edges: m.entries.iter().map(|e| (e.row, e.col)).collect(),

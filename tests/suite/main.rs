@@ -28,6 +28,7 @@ mod determinism;
 mod fuzz_regressions;
 mod general_certify;
 mod general_cli;
+mod general_sim;
 mod general_spec;
 mod interval_exact;
 mod interval_overflow;
