@@ -205,6 +205,7 @@ pub fn equilibrium_json(e: &crate::equilibrium::Equilibrium) -> Value {
         "radius": finite(e.radius),
         "error": finite(e.error),
         "newton_steps": e.newton_steps,
+        "fixed_point_sweeps": e.fixed_point_sweeps,
         "failure": e.failure,
     })
 }

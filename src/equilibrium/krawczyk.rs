@@ -60,6 +60,9 @@ enum Attempt {
     Undefined(String),
 }
 
+/// Above this many unknowns the inverse diagonal is tried before J(x~)^-1 is formed.
+const DIAGONAL_FIRST: usize = 200;
+
 /// Verifies the Newton point `x`; `last_step` is the size of the last Newton step.
 ///
 /// # Panics
@@ -85,10 +88,36 @@ pub(super) fn verify(
     let mut fx = vec![Interval::ZERO; m];
     sys.eval_interval(&point, &mut fx)
         .map_err(|u| format!("F cannot be enclosed at x: {}", u.message))?;
+    // The inverse diagonal first: O(nnz) per radius, and it proves every diagonally dominant
+    // Jacobian (contracting networks). Only when it fails is J(x~)^-1 formed, whose cost
+    // (m solves, then m nnz interval products per radius) dominates large dense networks.
+    // Small systems keep the dense Y first: it is cheap there and gives the tightest error.
+    if let Ok(d) = inverse_diagonal(&j).map_err(|_| ()).and_then(|d| {
+        if m > DIAGONAL_FIRST {
+            Ok(d)
+        } else {
+            Err(())
+        }
+    }) {
+        if let Ok(proof) = prove(sys, x, last_step, settings, vec![Candidate::new(d, &fx)]) {
+            return Ok(proof);
+        }
+    }
     let candidates: Vec<Candidate> = preconditioners(&j, settings.dense_limit)?
         .into_iter()
         .map(|y| Candidate::new(y, &fx))
         .collect();
+    prove(sys, x, last_step, settings, candidates)
+}
+
+/// Epsilon-inflation with `candidates`, then the requested radius if any.
+fn prove(
+    sys: &impl System,
+    x: &[f64],
+    last_step: f64,
+    settings: &Settings,
+    candidates: Vec<Candidate>,
+) -> Result<Proof, String> {
     let yf_norm = candidates[0]
         .yf
         .iter()

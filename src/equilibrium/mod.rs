@@ -60,6 +60,14 @@ pub trait System {
     fn jacobian(&self, x: &[f64]) -> SparseRows<f64>;
     /// Rigorous enclosure of the Jacobian over the box, same sparsity pattern (or a superset).
     fn jacobian_enclosure(&self, x: &[Interval]) -> Result<SparseRows<Interval>, Undefined>;
+    /// The Jacobian's diagonal at a point (the fixed-point start's sweeps); by default taken
+    /// from [`System::jacobian`], which a system with many entries per row should avoid.
+    fn diagonal(&self, x: &[f64], out: &mut [f64]) {
+        let j = self.jacobian(x);
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = j.get(i, i).copied().unwrap_or(0.0);
+        }
+    }
 }
 
 /// F or its Jacobian is not defined everywhere on a box (a logarithm of a negative number, a
@@ -84,8 +92,10 @@ pub struct Equilibrium {
     /// Existence: the zero lies within this inf-distance of x (the Krawczyk image's radius,
     /// rounded up), error < radius; infinity when not verified.
     pub error: f64,
-    /// Newton steps taken.
+    /// Newton steps taken (after the fixed-point start).
     pub newton_steps: usize,
+    /// Sweeps of the fixed-point start x <- x - F(x) / diag J(x) taken before Newton.
+    pub fixed_point_sweeps: usize,
     /// max_i |F_i(x)| in floating point (for information; the proof uses the enclosure).
     pub residual: f64,
     /// Why not verified, in words a user understands; `None` when verified.
@@ -139,7 +149,9 @@ pub fn solve(sys: &impl System, start: &[f64], settings: &Settings) -> Equilibri
         settings.inflation_growth > 1.0,
         "equilibrium::solve: inflation_growth must be above 1"
     );
-    let run = newton::newton(sys, start, settings.max_newton_steps);
+    let (from, sweeps, converged) =
+        newton::fixed_point_start(sys, start, newton::FIXED_POINT_SWEEPS);
+    let run = converged.unwrap_or_else(|| newton::newton(sys, &from, settings.max_newton_steps));
     let residual = newton::inf_norm(&run.f);
     let unverified = |failure: String| Equilibrium {
         x: run.x.clone(),
@@ -147,6 +159,7 @@ pub fn solve(sys: &impl System, start: &[f64], settings: &Settings) -> Equilibri
         radius: 0.0,
         error: f64::INFINITY,
         newton_steps: run.steps,
+        fixed_point_sweeps: sweeps,
         residual,
         failure: Some(failure),
     };
@@ -164,6 +177,7 @@ pub fn solve(sys: &impl System, start: &[f64], settings: &Settings) -> Equilibri
             radius: proof.radius,
             error: proof.error,
             newton_steps: run.steps,
+            fixed_point_sweeps: sweeps,
             residual,
             failure: None,
         },

@@ -28,6 +28,25 @@ pub struct DesiredSolution {
 }
 
 impl DesiredSolution {
+    /// The solution a computed equilibrium defines: x, and x +- its error when verified.
+    pub fn from_equilibrium(eq: Equilibrium) -> DesiredSolution {
+        let enclosure =
+            eq.x.iter()
+                .map(|&x| {
+                    if eq.verified {
+                        Interval::point(x) + Interval::symmetric(eq.error)
+                    } else {
+                        Interval::point(x)
+                    }
+                })
+                .collect();
+        DesiredSolution {
+            x: eq.x.clone(),
+            enclosure,
+            equilibrium: Some(eq),
+        }
+    }
+
     /// Why nothing can be certified on top of it: the equilibrium is not verified.
     pub fn failure(&self) -> Option<String> {
         let e = self.equilibrium.as_ref()?;
@@ -70,21 +89,7 @@ pub fn desired(spec: &Spec, net: &Network) -> Option<DesiredSolution> {
                 })
                 .filter(|e| e.verified)
                 .unwrap_or_else(|| solve(&sys, &start, &Settings::default()));
-            let enclosure =
-                eq.x.iter()
-                    .map(|&x| {
-                        if eq.verified {
-                            Interval::new(x, x) + Interval::symmetric(eq.error)
-                        } else {
-                            Interval::point(x)
-                        }
-                    })
-                    .collect();
-            Some(DesiredSolution {
-                x: eq.x.clone(),
-                enclosure,
-                equilibrium: Some(eq),
-            })
+            Some(DesiredSolution::from_equilibrium(eq))
         }
     }
 }
@@ -272,6 +277,27 @@ impl System for NetworkSystem<'_> {
             }
         }
         Ok(())
+    }
+
+    fn diagonal(&self, x: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        for i in 0..self.net.agents() {
+            let g = &self.groups[self.group_of[i]];
+            let env = env_of(0.0, &x[i * n..(i + 1) * n]);
+            for k in 0..n {
+                let mut d = g.jacobian[k * n + k]
+                    .as_ref()
+                    .map_or(0.0, |(_, c)| c.eval_env(&env));
+                if self.form == CouplingForm::Difference {
+                    for (s, j) in self.links(i) {
+                        d -= self.gain.0
+                            * self.weights[s].0
+                            * self.slope.0.eval(self.arg(x, i, j, k), 0.0);
+                    }
+                }
+                out[i * n + k] = d;
+            }
+        }
     }
 
     fn jacobian(&self, x: &[f64]) -> SparseRows<f64> {

@@ -44,6 +44,63 @@ pub(super) enum NewtonFailure {
     Stopped(String),
 }
 
+/// Jacobi sweeps before Newton: the most taken.
+pub(super) const FIXED_POINT_SWEEPS: usize = 200;
+
+/// The fixed-point start: x <- x - F(x) / diag J(x), while each sweep shrinks the residual.
+/// For a diagonally dominant Jacobian (a contracting Hopfield network, for instance) this
+/// converges linearly at O(nnz) per sweep and needs no factorisation; when it converges to
+/// rounding level Newton is not needed at all. Returns the point reached, the sweeps taken
+/// and, when converged, the run to verify.
+pub(super) fn fixed_point_start(
+    sys: &impl System,
+    start: &[f64],
+    sweeps: usize,
+) -> (Vec<f64>, usize, Option<NewtonRun>) {
+    let m = start.len();
+    let mut x = start.to_vec();
+    if x.iter().any(|v| !v.is_finite()) {
+        return (x, 0, None);
+    }
+    let mut f = vec![0.0; m];
+    sys.eval(&x, &mut f);
+    let mut fnorm = inf_norm(&f);
+    if !fnorm.is_finite() {
+        return (x, 0, None);
+    }
+    let mut trial_x = vec![0.0; m];
+    let mut trial_f = vec![0.0; m];
+    let mut diag = vec![0.0; m];
+    for sweep in 0..sweeps {
+        if fnorm == 0.0 {
+            return (x.clone(), sweep, Some(run(x, f, 0, 0.0, None)));
+        }
+        sys.diagonal(&x, &mut diag);
+        let mut dnorm = 0.0f64;
+        for i in 0..m {
+            let di = -f[i] / diag[i];
+            if !di.is_finite() {
+                return (x, sweep, None);
+            }
+            dnorm = dnorm.max(di.abs());
+            trial_x[i] = x[i] + di;
+        }
+        if dnorm <= ROUNDING_STEPS * f64::EPSILON * inf_norm(&x) {
+            return (x.clone(), sweep, Some(run(x, f, 0, dnorm, None)));
+        }
+        sys.eval(&trial_x, &mut trial_f);
+        let tnorm = inf_norm(&trial_f);
+        // Keep only sweeps that decrease the residual; else Newton takes over.
+        if !(tnorm.is_finite() && tnorm < fnorm) {
+            return (x, sweep, None);
+        }
+        std::mem::swap(&mut x, &mut trial_x);
+        std::mem::swap(&mut f, &mut trial_f);
+        fnorm = tnorm;
+    }
+    (x, sweeps, None)
+}
+
 /// Runs damped Newton from `start` for at most `max_steps` steps.
 pub(super) fn newton(sys: &impl System, start: &[f64], max_steps: usize) -> NewtonRun {
     let m = start.len();

@@ -683,7 +683,14 @@ pub fn simulate(
     opts: &SimOptions,
     cancel: Option<&AtomicBool>,
 ) -> Result<Simulation, RunError> {
-    let model = ClosedLoop::new(spec, net, &opts.model)?;
+    // The certificate's equilibrium, when it is this network's (same number of agents: a
+    // family's instance of another size has its own).
+    let known = cert
+        .general
+        .as_ref()
+        .and_then(|g| g.equilibrium.as_ref())
+        .filter(|_| cert.agents == net.agents());
+    let model = ClosedLoop::around(spec, net, &opts.model, known)?;
     let n = spec.dimension;
     let offsets = spec
         .simulation

@@ -245,21 +245,23 @@ fn nearby_roots_a_box_holding_both_is_refused() {
 
 #[test]
 fn double_root_is_not_verified() {
-    // x^2 = 0: Newton from 1 halves x each step (linear convergence) and the Jacobian 2x is
-    // singular at the root; no box around x~ = 2^-50 can verify.
+    // x^2 = 0: the fixed-point start and then Newton from 1 halve x each step (linear
+    // convergence: in one dimension both are x - x^2 / 2x) and the Jacobian 2x is singular
+    // at the root; no box around x~ = 2^-250 (200 sweeps, 50 Newton steps) can verify.
     let sys = square();
     let e = solve(&sys, &[1.0], &Settings::default());
     assert!(!e.verified);
     let msg = e.failure.expect("a reason");
     assert!(
         msg.starts_with(
-            "Newton did not converge in 50 steps (last step 8.88e-16, residual 7.89e-31)"
+            "Newton did not converge in 50 steps (last step 5.53e-76, residual 3.05e-151)"
         ),
         "{msg}"
     );
     assert!(msg.contains("; the Krawczyk test failed: "), "{msg}");
     assert_eq!(e.newton_steps, 50);
-    assert_eq!(e.x, vec![2f64.powi(-50)]);
+    assert_eq!(e.fixed_point_sweeps, 200);
+    assert_eq!(e.x, vec![2f64.powi(-250)]);
 }
 
 #[test]

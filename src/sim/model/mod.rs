@@ -168,6 +168,20 @@ impl ClosedLoop {
         network: &Network,
         options: &ModelOptions,
     ) -> Result<ClosedLoop, ModelError> {
+        ClosedLoop::around(spec, network, options, None)
+    }
+
+    /// [`ClosedLoop::new`] around an equilibrium already computed for this network (a
+    /// certificate's), instead of computing it again.
+    ///
+    /// # Errors
+    /// As [`ClosedLoop::new`].
+    pub fn around(
+        spec: &Spec,
+        network: &Network,
+        options: &ModelOptions,
+        equilibrium: Option<&crate::equilibrium::Equilibrium>,
+    ) -> Result<ClosedLoop, ModelError> {
         let n = spec.dimension;
         let agents = network.agents();
         let p = &spec.protocol;
@@ -211,7 +225,10 @@ impl ClosedLoop {
             Kind::HandPosition | Kind::General => n * (q + 1),
             Kind::Unicycle { .. } => 3 + 2 * q,
         };
-        let solution = crate::equilibrium::desired(spec, network);
+        let known = equilibrium
+            .filter(|e| spec.agent.custom().is_some() && e.x.len() == n * agents)
+            .map(|e| crate::equilibrium::DesiredSolution::from_equilibrium(e.clone()));
+        let solution = known.or_else(|| crate::equilibrium::desired(spec, network));
         let desired = match &solution {
             Some(s) => s.x.clone(),
             None => network
