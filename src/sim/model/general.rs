@@ -76,20 +76,28 @@ impl ClosedLoop {
             for c in 0..n {
                 let ei = y[base + c];
                 let zi = z[i * n + c];
-                let (mut sum, mut sum_tau) = (0.0, 0.0);
-                for s in links.clone() {
-                    let j = cols[s] as usize;
-                    let w = g.weights.as_ref().map_or(1.0, |w| w[s]);
-                    match g.form {
-                        CouplingForm::Neighbour => {
+                let (sum, sum_tau) = match g.form {
+                    CouplingForm::Neighbour => {
+                        let js = &cols[links.clone()];
+                        let ws = g.weights.as_deref().map(|w| &w[links.clone()]);
+                        (
                             if gains.any_instant {
-                                sum += w * now_psi[j * n + c];
-                            }
+                                weighted_sum(js, ws, now_psi, n, c)
+                            } else {
+                                0.0
+                            },
                             if gains.any_delayed {
-                                sum_tau += w * delayed_psi[j * n + c];
-                            }
-                        }
-                        CouplingForm::Difference => {
+                                weighted_sum(js, ws, delayed_psi, n, c)
+                            } else {
+                                0.0
+                            },
+                        )
+                    }
+                    CouplingForm::Difference => {
+                        let (mut sum, mut sum_tau) = (0.0, 0.0);
+                        for s in links.clone() {
+                            let j = cols[s] as usize;
+                            let w = g.weights.as_ref().map_or(1.0, |w| w[s]);
                             let offset = g.x_star[j * n + c] - g.x_star[i * n + c];
                             if gains.any_instant {
                                 sum += w * psi.eval(offset + (y[j * block + c] - ei));
@@ -98,8 +106,9 @@ impl ClosedLoop {
                                 sum_tau += w * psi.eval(offset + (z[j * n + c] - zi));
                             }
                         }
+                        (sum, sum_tau)
                     }
-                }
+                };
                 let lead = if self.leader[i] { -ei } else { 0.0 };
                 for k in 0..=q {
                     let h = gains.leader[k] * lead
@@ -118,5 +127,18 @@ impl ClosedLoop {
                 }
             }
         }
+    }
+}
+
+/// sum_s w_s v[j_s n + c] over the links in their order (every w_s = 1 without weights; the
+/// same additions in the same order as a loop, so the same bits).
+#[inline]
+fn weighted_sum(js: &[u32], ws: Option<&[f64]>, v: &[f64], n: usize, c: usize) -> f64 {
+    match ws {
+        Some(w) => js
+            .iter()
+            .zip(w)
+            .fold(0.0, |acc, (&j, &w)| acc + w * v[j as usize * n + c]),
+        None => js.iter().fold(0.0, |acc, &j| acc + v[j as usize * n + c]),
     }
 }
