@@ -223,25 +223,42 @@ pub fn desired_words(a: &Analysis, c: &CustomAgent) -> String {
                 return "Deviations are measured from the network's equilibrium x*.".to_string();
             };
             let at = equilibrium_values(&e.x, a.spec.dimension);
+            let how = computed_by(e);
             if e.verified {
                 format!(
                     "Deviations are measured from the network's equilibrium x* (desired = \
-                     \"equilibrium\"), computed by Newton's method ({} steps) and verified by \
+                     \"equilibrium\"), computed by {how} and verified by \
                      the Krawczyk test: exactly one equilibrium lies within {} (inf-norm) of \
                      the computed x*, and it lies within {} of it. {at}",
-                    e.newton_steps,
                     format(e.radius, 3, Rounding::Down),
                     format(e.error, 2, Rounding::Up),
                 )
             } else {
                 format!(
-                    "The network's equilibrium x* was computed by Newton's method but NOT \
+                    "The network's equilibrium x* was computed by {how} but NOT \
                      verified ({}): nothing is certified on top of it, and the deviations are \
                      measured from the computed point. {at}",
                     e.failure.as_deref().unwrap_or("the Krawczyk test failed")
                 )
             }
         }
+    }
+}
+
+/// How the equilibrium was found: the fixed-point sweeps and Newton steps it took.
+fn computed_by(e: &crate::equilibrium::Equilibrium) -> String {
+    let plural = |k: usize, one: &str| format!("{k} {one}{}", if k == 1 { "" } else { "s" });
+    match (e.fixed_point_sweeps, e.newton_steps) {
+        (s, 0) => format!(
+            "fixed-point sweeps x ← x − F(x)/diag J(x) ({})",
+            plural(s, "sweep")
+        ),
+        (0, n) => format!("Newton's method ({})", plural(n, "step")),
+        (s, n) => format!(
+            "fixed-point sweeps ({}) and then Newton's method ({})",
+            plural(s, "sweep"),
+            plural(n, "step")
+        ),
     }
 }
 

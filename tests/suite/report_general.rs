@@ -174,9 +174,15 @@ fn the_equilibrium_sentence_carries_the_numbers_of_the_run() {
     let radius = eq["radius"].as_f64().expect("a radius");
     let error = eq["error"].as_f64().expect("an error");
     let steps = eq["newton_steps"].as_u64().expect("steps");
-    assert!(page.contains(&format!(
-        "computed by Newton's method ({steps} steps) and verified by the Krawczyk test"
-    )));
+    let sweeps = eq["fixed_point_sweeps"].as_u64().expect("sweeps");
+    // The FHN ring takes one fixed-point sweep, then Newton.
+    assert_eq!(sweeps, 1, "{eq}");
+    assert!(
+        page.contains(&format!(
+            "computed by fixed-point sweeps (1 sweep) and then Newton's method ({steps} steps) and verified by the Krawczyk test"
+        )),
+        "{page}"
+    );
     // The radius printed is a lower bound of the proven one within 3 digits, the error an
     // upper bound within 2: both on their safe side.
     let r = number_after(&page, "exactly one equilibrium lies within ");
