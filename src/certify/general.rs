@@ -37,6 +37,17 @@ pub(super) fn problem(
     net: &Network,
     norm: Norm,
 ) -> Result<(Problem, bool), CertifyError> {
+    build(spec, net, norm, true)
+}
+
+/// The problem with the family's class rows when `classes` and the family applies, else
+/// with the agents' own rows; and whether it holds for every N.
+fn build(
+    spec: &Spec,
+    net: &Network,
+    norm: Norm,
+    classes: bool,
+) -> Result<(Problem, bool), CertifyError> {
     let custom = spec.agent.custom();
     let desired = desired(spec, net);
     let domain = StateDomain {
@@ -45,7 +56,7 @@ pub(super) fn problem(
     };
     let uniform_rows = custom.is_some_and(|c| c.uniform_parameters() && c.desired == Desired::Zero)
         && net.weights().is_none();
-    let family = family_classes(&spec.topology).filter(|_| uniform_rows);
+    let family = family_classes(&spec.topology).filter(|_| classes && uniform_rows);
     let (rows, classes, uniform) = match family {
         Some(set) => {
             let classes: Vec<AgentClass> = set.into_iter().collect();
@@ -88,30 +99,7 @@ pub fn agent_check(
     alpha: &[crate::interval::Interval],
     norm: Norm,
 ) -> Option<super::ExplicitCheck> {
-    let custom = spec.agent.custom();
-    let desired = desired(spec, net);
-    let domain = StateDomain {
-        x_star: desired.as_ref().map(|d| d.enclosure.as_slice()),
-        state_box: custom.and_then(|c| c.state_box),
-    };
-    let r = rows(spec, net, &domain).ok()?;
-    let classes = r
-        .rows
-        .iter()
-        .map(|row| net.class_of(row.first_agent.unwrap_or(0)))
-        .collect();
-    let slopes =
-        crate::jacobian::coupling_slopes(&spec.protocol.coupling, spec.coupling_box_upper())
-            .ok()?;
-    let p = Problem {
-        gains: super::gains_of(spec),
-        norm,
-        slopes,
-        dimension: spec.dimension,
-        classes,
-        tau_max: spec.tau_max_upper(),
-        general: Some(Arc::new(General { rows: r, desired })),
-    };
+    let (p, _) = build(spec, net, norm, false).ok()?;
     rows_check(&p, net, alpha)
 }
 

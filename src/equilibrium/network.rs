@@ -143,24 +143,10 @@ impl<'a> NetworkSystem<'a> {
                 .collect(),
             None => vec![(1.0, Interval::ONE); cols.len()],
         };
-        let mut keys: Vec<Vec<u64>> = Vec::new();
-        let mut groups = Vec::new();
-        let mut group_of = Vec::with_capacity(net.agents());
-        let mut index: std::collections::HashMap<Vec<u64>, usize> = Default::default();
-        for i in 0..net.agents() {
-            let values = custom.parameter_values(i, &spec.decimals);
-            let key: Vec<u64> = values
-                .iter()
-                .flat_map(|v| {
-                    [
-                        v.value.to_bits(),
-                        v.enclosure.lo().to_bits(),
-                        v.enclosure.hi().to_bits(),
-                    ]
-                })
-                .collect();
-            let g = *index.entry(key.clone()).or_insert_with(|| {
-                keys.push(key);
+        let (group_of, first) = custom.groups(net.agents(), &spec.decimals);
+        let groups = first
+            .iter()
+            .map(|&i| {
                 let f = custom.dynamics_of(i, &spec.decimals);
                 let compiled = f.iter().map(Expr::compile).collect();
                 let jacobian = f
@@ -176,15 +162,13 @@ impl<'a> NetworkSystem<'a> {
                         })
                     })
                     .collect();
-                groups.push(Group {
+                Group {
                     f,
                     compiled,
                     jacobian,
-                });
-                groups.len() - 1
-            });
-            group_of.push(g);
-        }
+                }
+            })
+            .collect();
         NetworkSystem {
             net,
             n,

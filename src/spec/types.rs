@@ -146,6 +146,33 @@ impl CustomAgent {
             .collect()
     }
 
+    /// Agents with the same parameter values (as written) share their dynamics: for each of
+    /// the `agents`, its group, and for each group its first agent.
+    pub fn groups(&self, agents: usize, decimals: &super::Decimals) -> (Vec<usize>, Vec<usize>) {
+        let mut index: std::collections::HashMap<Vec<u64>, usize> = Default::default();
+        let mut first = Vec::new();
+        let group_of = (0..agents)
+            .map(|i| {
+                let key: Vec<u64> = self
+                    .parameter_values(i, decimals)
+                    .iter()
+                    .flat_map(|v| {
+                        [
+                            v.value.to_bits(),
+                            v.enclosure.lo().to_bits(),
+                            v.enclosure.hi().to_bits(),
+                        ]
+                    })
+                    .collect();
+                *index.entry(key).or_insert_with(|| {
+                    first.push(i);
+                    first.len() - 1
+                })
+            })
+            .collect();
+        (group_of, first)
+    }
+
     /// Whether every agent has the same parameters (no per-agent lists).
     pub fn uniform_parameters(&self) -> bool {
         self.parameters

@@ -567,29 +567,22 @@ fn general_parts(
     solution: &Option<crate::equilibrium::DesiredSolution>,
 ) -> general::General {
     let n = spec.dimension;
-    let mut group_of = Vec::with_capacity(network.agents());
-    let dynamics = spec.agent.custom().map(|c| {
-        let mut index: std::collections::HashMap<Vec<u64>, usize> = Default::default();
-        let mut groups: Vec<Vec<Compiled>> = Vec::new();
-        for i in 0..network.agents() {
-            let key: Vec<u64> = c
-                .parameters
+    let (group_of, dynamics) = match spec.agent.custom() {
+        Some(c) => {
+            let (group_of, first) = c.groups(network.agents(), &spec.decimals);
+            let programs = first
                 .iter()
-                .map(|p| p.values.of(i).to_bits())
-                .collect();
-            let g = *index.entry(key).or_insert_with(|| {
-                groups.push(
+                .map(|&i| {
                     c.dynamics_of(i, &spec.decimals)
                         .iter()
                         .map(crate::expr::Expr::compile)
-                        .collect(),
-                );
-                groups.len() - 1
-            });
-            group_of.push(g);
+                        .collect()
+                })
+                .collect();
+            (group_of, Some(programs))
         }
-        groups
-    });
+        None => (Vec::new(), None),
+    };
     general::General {
         form: spec.protocol.coupling_form,
         dynamics,
