@@ -110,6 +110,31 @@ pub(super) fn verify(
     prove(sys, x, last_step, settings, candidates)
 }
 
+/// Tries to prove uniqueness over larger boxes than the smallest radius that verifies:
+/// radii from max(10 r, 1e-6 max(1, |x|_inf)) up, ten times larger each, while the test
+/// passes; at most [`WIDENINGS`]. The zero is the same in every verified box (they are
+/// nested), so the error stays the smallest found.
+fn widened(sys: &impl System, x: &[f64], candidates: &[Candidate], t: Proof) -> Proof {
+    let mut best = t;
+    let mut r = (10.0 * best.radius).max(1e-6 * inf_norm(x).max(1.0));
+    for _ in 0..WIDENINGS {
+        match attempt(sys, x, candidates, r) {
+            Attempt::Verified { error } => {
+                best = Proof {
+                    radius: r,
+                    error: best.error.min(error),
+                };
+            }
+            _ => break,
+        }
+        r *= 10.0;
+    }
+    best
+}
+
+/// Largest number of widenings of the uniqueness radius.
+const WIDENINGS: usize = 8;
+
 /// Epsilon-inflation with `candidates`, then the requested radius if any.
 fn prove(
     sys: &impl System,
@@ -130,7 +155,7 @@ fn prove(
         .max(f64::MIN_POSITIVE);
     let tight = inflate(sys, x, &candidates, r0, settings);
     let Some(r) = settings.radius else {
-        return tight;
+        return tight.map(|t| widened(sys, x, &candidates, t));
     };
     if !(r > 0.0 && r.is_finite()) {
         return Err(format!(
