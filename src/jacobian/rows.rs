@@ -120,7 +120,7 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
                     Some(d) => d.clone(),
                     None => {
                         let fs = c.dynamics_of(i, &spec.decimals);
-                        let d = jacobian(&fs, &dom, i, c.state_box, spec.protocol.layers)?;
+                        let d = dynamics_jacobian(&fs, &dom, i, c.state_box, spec.protocol.layers)?;
                         jacobians.insert(key, d.clone());
                         d
                     }
@@ -266,7 +266,10 @@ fn row_key(r: &Row) -> Vec<u64> {
 /// sup over the states takes every diagonal entry at its sup: a diagonal entry needs only an
 /// upper bound (x' = -x - x^3 has d f/d x = -1 - 3 x^2 in [-inf, -1], taken as -1). With
 /// layers T mixes the entries, and every entry must be bounded.
-fn jacobian(
+///
+/// # Errors
+/// [`JacobianError::Dynamics`] naming the first entry that is not bounded where it must be.
+pub fn dynamics_jacobian(
     fs: &[Expr],
     dom: &[Interval],
     agent: usize,
@@ -376,7 +379,7 @@ pub fn class_rows(
     let mut slopes = SlopeCache::new(&spec.protocol.coupling, spec.coupling_box_upper());
     let dom: Vec<Interval> = (0..n).map(|k| domain.of(0, n, k)).collect();
     let dynamics = match spec.agent.custom() {
-        Some(c) => Some(jacobian(
+        Some(c) => Some(dynamics_jacobian(
             &c.dynamics_of(0, &spec.decimals),
             &dom,
             0,

@@ -212,6 +212,9 @@ pub(crate) fn check_with(
     layers: usize,
     agents: usize,
 ) {
+    if agent.state_box.is_none() {
+        unbounded_jacobian(ctx, agent, table, layers, agents);
+    }
     let at = table.get("desired").unwrap_or(node);
     match agent.desired {
         Desired::Equilibrium => {
@@ -272,4 +275,46 @@ fn nonzero_at_origin(
         }
     }
     None
+}
+
+/// Without a state box the Jacobian of f_i is enclosed over all of R^n, whatever x*: an entry
+/// unbounded there (the certifier's rule, [`crate::jacobian::dynamics_jacobian`]) is bad
+/// input, reported at its expression. One check per set of parameter values.
+fn unbounded_jacobian(
+    ctx: &mut Ctx<'_>,
+    agent: &CustomAgent,
+    table: &Table,
+    layers: usize,
+    agents: usize,
+) {
+    let n = agent.dynamics.len();
+    let (_, first) = agent.groups(agents, &ctx.decimals);
+    let everywhere = vec![crate::interval::Interval::ENTIRE; n];
+    for i in first {
+        let fs = agent.dynamics_of(i, &ctx.decimals);
+        if let Err(crate::jacobian::JacobianError::Dynamics {
+            component,
+            entry,
+            expression,
+            agent,
+            enclosure,
+            ..
+        }) = crate::jacobian::dynamics_jacobian(&fs, &everywhere, i, None, layers)
+        {
+            let field = format!("agent.dynamics[{component}]");
+            let at = match table.get("dynamics").map(|d| &d.value) {
+                Some(Value::Array(items)) => items.get(component),
+                _ => None,
+            };
+            let Some(at) = at.or_else(|| table.get("dynamics")) else {
+                return;
+            };
+            let msg = format!(
+                "the Jacobian entry {entry} = {expression} of agent {agent}'s dynamics is unbounded or undefined on all of R^n (enclosure {enclosure}); the certificate needs it bounded"
+            );
+            let hint = "set agent.state_box to certify locally, where it is bounded".to_string();
+            ctx.error(&field, at, msg, Some(hint));
+            return;
+        }
+    }
 }

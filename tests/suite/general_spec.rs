@@ -401,3 +401,31 @@ fn a_jacobian_unbounded_over_r_n_is_refused_naming_its_entry() {
     );
     assert_ne!(out.status.code(), Some(3));
 }
+
+/// Without a state box the Jacobian is enclosed over all of R^n, whatever x*: the spec
+/// itself refuses an unbounded entry, at its expression's line and column.
+#[test]
+fn an_unbounded_jacobian_is_reported_at_its_expression() {
+    let src = edits(&[
+        ("dimension", Some("dimension = 2")),
+        (
+            "dynamics",
+            Some("dynamics = [\"x2\", \"mu*(1-x1^2)*x2 - x1\"]"),
+        ),
+        ("parameters", Some("parameters = { mu = 1.0 }")),
+        ("desired", Some("desired = \"zero\"")),
+    ]);
+    let d = spec::parse(&src, "bad.toml", &[]).expect_err("refused");
+    assert_eq!(d.0.len(), 1, "{d:?}");
+    let diag = &d.0[0];
+    assert_eq!(diag.field, "agent.dynamics[1]");
+    assert_eq!((diag.line, diag.column), (13, 19));
+    assert_eq!(
+        diag.message,
+        "the Jacobian entry d f_2/d x1 = -(2*x1)*x2 - 1 of agent 0's dynamics is unbounded or undefined on all of R^n (enclosure [-inf, inf]); the certificate needs it bounded"
+    );
+    assert_eq!(
+        diag.hint.as_deref(),
+        Some("set agent.state_box to certify locally, where it is bounded")
+    );
+}
