@@ -255,16 +255,8 @@ fn nonzero_at_origin(
     let n = agent.dynamics.len();
     let mut env = vec![crate::interval::Interval::ZERO; 2 + n];
     env[1] = crate::interval::Interval::new(0.0, f64::INFINITY);
-    let mut seen: std::collections::BTreeSet<Vec<u64>> = std::collections::BTreeSet::new();
-    for i in 0..agents {
-        let key: Vec<u64> = agent
-            .parameters
-            .iter()
-            .map(|p| p.values.of(i).to_bits())
-            .collect();
-        if !seen.insert(key) {
-            continue;
-        }
+    let (_, first) = agent.groups(agents, decimals);
+    for i in first {
         for (k, f) in agent.dynamics_of(i, decimals).iter().enumerate() {
             let range = f.tight_range_env(&env, crate::expr::Tolerance::default());
             match range {
