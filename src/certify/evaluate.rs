@@ -213,9 +213,9 @@ pub fn evaluate_with(
                 value: mode.add(diagonal, off),
             });
             c3.push(C3Row {
-                diagonal: mode.mul(gamma_c, row.delayed - row.off),
+                diagonal: mode.mul(gamma_c, row.self_bound()),
                 per_link: mode.mul(gamma_c, row.off),
-                value: mode.mul(gamma_c, row.delayed),
+                value: mode.mul(gamma_c, row.delayed()),
             });
         }
     }

@@ -134,14 +134,9 @@ impl<'a> NetworkSystem<'a> {
         let psi = &spec.protocol.coupling;
         let slope = psi.derivative(Var::X);
         let (_, cols) = net.graph().raw_parts();
-        let weights = match net.weights() {
-            Some(w) => (0..cols.len())
-                .map(|s| {
-                    let field = format!("topology.weights[{}]", w.spec_index[s]);
-                    (w.values[s], spec.decimals.enclose(&field, w.values[s]))
-                })
-                .collect(),
-            None => vec![(1.0, Interval::ONE); cols.len()],
+        let weights = match (net.weights(), crate::jacobian::weight_enclosures(spec, net)) {
+            (Some(w), Some(e)) => w.values.iter().copied().zip(e).collect(),
+            _ => vec![(1.0, Interval::ONE); cols.len()],
         };
         let (group_of, first) = custom.groups(net.agents(), &spec.decimals);
         let groups = first

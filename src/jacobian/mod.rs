@@ -20,7 +20,7 @@
 
 mod rows;
 
-pub use rows::{class_rows, dynamics_jacobian, rows, Row, Rows, StateDomain};
+pub use rows::{class_rows, dynamics_jacobian, rows, weight_enclosures, Row, Rows, StateDomain};
 
 use crate::expr::{Expr, Tolerance, Var};
 use crate::interval::Interval;

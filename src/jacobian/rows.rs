@@ -49,13 +49,23 @@ pub struct Row {
     pub self_slopes: Vec<Interval>,
     /// Upper bound of sum_{j != i} |w_ij| max_k |s_ijk|.
     pub off: f64,
-    /// Upper bound of max_k |S_ik| + `off`.
-    pub delayed: f64,
     /// The lowest-numbered agent with this row (`None` for a family class the instance
     /// does not have).
     pub first_agent: Option<usize>,
     /// Number of agents whose rows this one bounds (its own and those it dominates).
     pub agents: usize,
+}
+
+impl Row {
+    /// max_k |S_ik|, the slope factor of B_bar_ii (0 for the neighbour form), rounded up.
+    pub fn self_bound(&self) -> f64 {
+        self.self_slopes.iter().map(|s| s.mag()).fold(0.0, f64::max)
+    }
+
+    /// Upper bound of max_k |S_ik| + `off`: C3's slope factor.
+    pub fn delayed(&self) -> f64 {
+        add_up(self.self_bound(), self.off)
+    }
 }
 
 /// The distinct rows of a network, in order of their first agent.
@@ -64,8 +74,6 @@ pub struct Rows {
     pub rows: Vec<Row>,
     /// n.
     pub dimension: usize,
-    /// Whether every row's D_i and S_i are points or absent (then no vertex enumeration).
-    pub form: CouplingForm,
 }
 
 /// The domain of the states the certificate covers, per agent and component: x_i* plus the
@@ -98,7 +106,7 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
     let coupling = coupling_domain(spec.coupling_box_upper());
     let custom = spec.agent.custom();
     let (offsets, cols) = net.graph().raw_parts();
-    let weights = net.weights();
+    let weights = weight_enclosures(spec, net);
     let mut slopes = SlopeCache::new(psi, spec.coupling_box_upper());
     let mut jacobians: HashMap<Vec<u64>, IMat> = HashMap::new();
     let mut by_key: BTreeMap<Vec<u64>, usize> = BTreeMap::new();
@@ -141,12 +149,7 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
             .skip(offsets[i])
         {
             let j = j as usize;
-            let w = weights.map_or(Interval::ONE, |w| {
-                spec.decimals.enclose(
-                    &format!("topology.weights[{}]", w.spec_index[s]),
-                    w.values[s],
-                )
-            });
+            let w = weights.as_ref().map_or(Interval::ONE, |w| w[s]);
             let mut worst = 0.0f64;
             for k in 0..n {
                 let arg = match form {
@@ -167,13 +170,11 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
             }
             off = add_up(off, mul_up(w.mag(), worst));
         }
-        let self_mag = self_slopes.iter().map(|s| s.mag()).fold(0.0, f64::max);
         let row = Row {
             leader: net.hears_leader(i),
             dynamics,
             self_slopes,
             off,
-            delayed: add_up(self_mag, off),
             first_agent: Some(i),
             agents: 1,
         };
@@ -189,7 +190,6 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
     Ok(Rows {
         rows: undominated(out),
         dimension: n,
-        form,
     })
 }
 
@@ -203,7 +203,7 @@ fn dominates(a: &Row, b: &Row) -> bool {
     };
     a.leader == b.leader
         && a.off >= b.off
-        && a.delayed >= b.delayed
+        && a.delayed() >= b.delayed()
         && inside(&a.self_slopes, &b.self_slopes)
         && match (&a.dynamics, &b.dynamics) {
             (Some(da), Some(db)) => inside(da.as_slice(), db.as_slice()),
@@ -240,9 +240,21 @@ fn undominated(rows: Vec<Row>) -> Vec<Row> {
     kept
 }
 
+/// The weights w_ij as written, per stored edge (`Csr` order); `None` for unit weights.
+pub fn weight_enclosures(spec: &Spec, net: &Network) -> Option<Vec<Interval>> {
+    let w = net.weights()?;
+    Some(
+        w.values
+            .iter()
+            .zip(&w.spec_index)
+            .map(|(&v, &k)| spec.decimals.enclose(&format!("topology.weights[{k}]"), v))
+            .collect(),
+    )
+}
+
 /// The bits a row is identified by (everything but its agents).
 fn row_key(r: &Row) -> Vec<u64> {
-    let mut key = vec![u64::from(r.leader), r.off.to_bits(), r.delayed.to_bits()];
+    let mut key = vec![u64::from(r.leader), r.off.to_bits()];
     if let Some(d) = &r.dynamics {
         key.extend(
             d.as_slice()
@@ -411,22 +423,16 @@ pub fn class_rows(
                 CouplingForm::Neighbour => Vec::new(),
             };
             let off = mul_up(c.in_degree as f64, worst);
-            let self_mag = self_slopes.iter().map(|s| s.mag()).fold(0.0, f64::max);
             let info = instance.get(c);
             Row {
                 leader: c.hears_leader,
                 dynamics: dynamics.clone(),
                 self_slopes,
                 off,
-                delayed: add_up(self_mag, off),
                 first_agent: info.map(|i| i.first_agent),
                 agents: info.map_or(0, |i| i.count),
             }
         })
         .collect();
-    Ok(Rows {
-        rows,
-        dimension: n,
-        form,
-    })
+    Ok(Rows { rows, dimension: n })
 }
