@@ -207,6 +207,10 @@ fn nearby_roots_verify_only_in_a_small_box() {
     let e = solve(&sys, &[0.5], &Settings::default());
     assert_verified(&e);
     assert_encloses(&e, &[1e-3], 1e-19);
+    // The uniqueness radius is widened while the test passes, but can never reach the other
+    // root at distance 2e-3; ||I - YJ|| = r / x* < 1 allows up to r = 1e-3, so the widening
+    // from 1e-6 by factors of 10 stops at 1e-4 (to rounding of the products).
+    assert!((9.9e-5..1.01e-4).contains(&e.radius), "{e:?}");
     // Radius 5e-4: the box [5e-4, 1.5e-3] holds one root, and ||I - YJ|| = r / x* = 0.5.
     let small = Settings {
         radius: Some(5e-4),
