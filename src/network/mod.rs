@@ -17,7 +17,9 @@ pub use distance::{distances_from, max_per_distance};
 pub use families::circles_ties;
 pub use sizing::{Sizing, MAX_CIRCLES, MAX_FAMILY_AGENTS, MAX_SIDE};
 
-use crate::spec::{LeaderLinks, Topology, TopologyKind};
+use std::collections::HashMap;
+
+use crate::spec::{Delay, LeaderLinks, LinkDelays, Topology, TopologyKind};
 
 /// Largest number of agents [`Network::build`] accepts. At 3 edges per agent a network costs
 /// roughly 50 bytes per agent (graph, positions, circle index), so this cap keeps one network
@@ -53,6 +55,14 @@ pub enum NetworkError {
     Weights {
         /// Number of weights given.
         weights: usize,
+        /// Number of edges.
+        edges: usize,
+    },
+    /// Link delays that are not one per edge of this network (the spec's for another size).
+    #[error("{links} link delays for a network with {edges} edges; topology.delays gives one delay per link of the network it was written for")]
+    Delays {
+        /// Number of links given.
+        links: usize,
         /// Number of edges.
         edges: usize,
     },
@@ -143,6 +153,82 @@ pub struct Network {
     circle: Option<Vec<u32>>,
     family: Option<Family>,
     weights: Option<Weights>,
+    delays: Option<Delays>,
+}
+
+/// The links' delays tau_ij of a network with `topology.delays`, in the order of the graph's
+/// storage (entry s belongs to the s-th stored in-neighbour, as for [`Weights`]), as indices
+/// into the distinct delays: a ring of N agents may have 2N links but one delay per link,
+/// or a handful shared by all.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Delays {
+    /// The distinct delays: the constants ascending, then the time-varying ones in the
+    /// order of their first link (two links share one when they write the same tau(t) and
+    /// bound).
+    pub distinct: Vec<Delay>,
+    /// The index into `distinct` of each stored edge's delay.
+    pub of_slot: Vec<u32>,
+    /// The index k of the stored edge in the spec's links (`topology.delays[k]`).
+    pub spec_index: Vec<usize>,
+}
+
+impl Delays {
+    /// Orders the links' delays as `graph` stores its edges; `None` when the links are not
+    /// exactly the graph's edges.
+    fn arrange(graph: &Csr, links: &LinkDelays) -> Option<Delays> {
+        let (offsets, cols) = graph.raw_parts();
+        if links.links.len() != cols.len() {
+            return None;
+        }
+        // The distinct delays, constants by their bits.
+        let mut constants: Vec<f64> = links
+            .delays
+            .iter()
+            .filter_map(|d| match d {
+                Delay::Constant(v) => Some(*v),
+                Delay::Varying { .. } => None,
+            })
+            .collect();
+        constants.sort_by(f64::total_cmp);
+        constants.dedup_by(|a, b| a.to_bits() == b.to_bits());
+        let mut distinct: Vec<Delay> = constants.iter().map(|&v| Delay::Constant(v)).collect();
+        let mut varying: HashMap<(String, u64), u32> = HashMap::new();
+        let mut class = Vec::with_capacity(links.delays.len());
+        for d in &links.delays {
+            let c = match d {
+                Delay::Constant(v) => constants.partition_point(|c| c.total_cmp(v).is_lt()),
+                Delay::Varying { expr, max } => {
+                    let next = distinct.len();
+                    let c = *varying
+                        .entry((expr.to_string(), max.to_bits()))
+                        .or_insert(next as u32);
+                    if c as usize == next {
+                        distinct.push(d.clone());
+                    }
+                    c as usize
+                }
+            };
+            class.push(u32::try_from(c).ok()?);
+        }
+        let mut of_slot = vec![u32::MAX; cols.len()];
+        let mut spec_index = vec![0; cols.len()];
+        for (k, &(i, j)) in links.links.iter().enumerate() {
+            let row = cols.get(*offsets.get(i)?..*offsets.get(i + 1)?)?;
+            let p = row.binary_search(&u32::try_from(j).ok()?).ok()?;
+            of_slot[offsets[i] + p] = class[k];
+            spec_index[offsets[i] + p] = k;
+        }
+        of_slot.iter().all(|&c| c != u32::MAX).then_some(Delays {
+            distinct,
+            of_slot,
+            spec_index,
+        })
+    }
+
+    /// tau_max, the largest bound of the distinct delays.
+    pub fn max(&self) -> f64 {
+        self.distinct.iter().map(Delay::max).fold(0.0, f64::max)
+    }
 }
 
 /// The weights w_ij of a weighted network, in the order of the graph's storage: entry s
@@ -224,8 +310,18 @@ impl Network {
                 })
             }
         };
+        let delays = match &t.delays {
+            Some(d) => Some(
+                Delays::arrange(&layout.graph, d).ok_or(NetworkError::Delays {
+                    links: d.links.len(),
+                    edges: layout.graph.edges(),
+                })?,
+            ),
+            None => None,
+        };
         Ok(Network {
             weights,
+            delays,
             graph: layout.graph,
             leader,
             leader_count,
@@ -278,6 +374,11 @@ impl Network {
     /// The weights w_ij, `None` when every weight is 1.
     pub fn weights(&self) -> Option<&Weights> {
         self.weights.as_ref()
+    }
+
+    /// The links' delays, `None` when every link has `protocol.delay`.
+    pub fn delays(&self) -> Option<&Delays> {
+        self.delays.as_ref()
     }
 
     /// max_i |N_i|.

@@ -726,7 +726,7 @@ pub fn simulate(
         cert,
         spec.protocol.layers,
         n,
-        spec.protocol.delay.max(),
+        spec.tau_max(),
         opts.horizon,
         offsets,
         &dist,

@@ -266,6 +266,18 @@ pub fn check_sizes(spec: &Spec, sizing: Sizing, sizes: &[usize]) -> Result<(), S
             });
         }
     }
+    if let Some(d) = &spec.topology.delays {
+        if let Some(&size) = sizes.iter().find(|&&k| k != own_size) {
+            let source = d.file.as_deref().unwrap_or("topology.delays");
+            return Err(SweepError::BadSize {
+                flag: sizing.flag(),
+                size,
+                why: format!(
+                    "{source} gives one delay per link of this spec's network, so only its own size {own_size} can be simulated; give protocol.delay alone to run other sizes"
+                ),
+            });
+        }
+    }
     if let Some(&size) = sizes.iter().find(|&&k| k < family.smallest()) {
         let least = family.smallest();
         return Err(SweepError::BadSize {

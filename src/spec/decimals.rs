@@ -52,6 +52,16 @@ impl Decimals {
             self.0.insert(field.to_string(), enclosure);
         }
     }
+
+    /// Forgets the enclosure of `field`.
+    pub(super) fn remove(&mut self, field: &str) {
+        self.0.remove(field);
+    }
+
+    /// Forgets the enclosures of every field whose path starts with `prefix`.
+    pub(super) fn remove_prefix(&mut self, prefix: &str) {
+        self.0.retain(|k, _| !k.starts_with(prefix));
+    }
 }
 
 /// The tightest interval of doubles holding the number a TOML float literal denotes;

@@ -169,8 +169,14 @@ pub(crate) fn check_coupling(
 /// Checks that tau(t) is defined and stays in [0, max] for all t >= 0, by a tight enclosure
 /// over t in [0, inf] (branch and bound, `Expr::tight_range`), up to [`DELAY_SLACK`]. Returns the rigorous tau_max to store: the larger
 /// of `max` and the enclosure's upper end.
-pub(crate) fn check_delay(ctx: &mut Ctx<'_>, tau: &Written, node: &Node, max: f64) -> Option<f64> {
-    let field = "protocol.delay.expr";
+pub(crate) fn check_delay(
+    ctx: &mut Ctx<'_>,
+    delay_field: &str,
+    tau: &Written,
+    node: &Node,
+    max: f64,
+) -> Option<f64> {
+    let field = &format!("{delay_field}.expr");
     let text = &tau.text;
     let times = Interval::new(0.0, f64::INFINITY);
     let slack = DELAY_SLACK * max.max(1.0);
@@ -201,7 +207,7 @@ pub(crate) fn check_delay(ctx: &mut Ctx<'_>, tau: &Written, node: &Node, max: f6
                 show(enc)
             );
             let hint = if enc.lo() >= -slack && enc.is_finite() {
-                format!("raise protocol.delay.max to at least {}", num(enc.hi()))
+                format!("raise {delay_field}.max to at least {}", num(enc.hi()))
             } else {
                 "a delay must be >= 0 and bounded; write tau(t) so that its interval enclosure shows it".to_string()
             };

@@ -18,6 +18,7 @@
 mod csv;
 mod custom;
 mod decimals;
+mod delays;
 mod diag;
 mod disturbance;
 mod domains;
@@ -193,7 +194,12 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
         "[topology] with kind = \"circles\" | \"ring\" | \"path\" | \"grid\" | \"edges\"",
     )
     .and_then(|n| topology::read(ctx, n));
-    let agents = topology.as_ref().map(|(_, a)| *a);
+    let agents = topology.as_ref().map(|(_, a, _)| *a);
+    // With delays per link, protocol.delay is only the default and may be omitted.
+    let link_delays = top.get("topology").is_some_and(|n| match &n.value {
+        Value::Table(t) => t.get("delays").is_some(),
+        _ => false,
+    });
     let agent = settings::agent(ctx, top.get("agent"), dimension, agents);
     let protocol = required_table(
         ctx,
@@ -202,25 +208,44 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
         "protocol",
         "[protocol] with delay, leader_gains and delayed_gains",
     )
-    .and_then(|n| protocol::read(ctx, n));
+    .and_then(|n| protocol::read(ctx, n, link_delays));
     let layers = protocol.as_ref().map(|p| p.protocol.layers);
     let disturbances = match top.get("disturbance") {
         Some(n) => disturbance::read(ctx, n, dimension, agents),
         None => Some(Vec::new()),
     };
-    let certificate = settings::certificate(ctx, top.get("certificate"), layers);
+    let certificate = settings::certificate(ctx, top.get("certificate"), layers, agents);
     let simulation = settings::simulation(ctx, top.get("simulation"), dimension, agents);
     let report = settings::report(ctx, top.get("report"));
     let design = match top.get("design") {
         Some(n) => settings::design(ctx, n).map(Some),
         None => Some(None),
     };
-    if let (Some(p), Some(sim)) = (&protocol, &simulation) {
-        let delay = top.get("protocol").and_then(|n| match &n.value {
-            Value::Table(t) => t.get("delay"),
-            _ => None,
-        });
-        let tau_max = p.protocol.delay.max();
+    let mut protocol = protocol;
+    let mut topology = topology;
+    if let (Some(p), Some((t, _, pending))) = (&mut protocol, &mut topology) {
+        if let Some(pending) = pending.take() {
+            match delays::complete(ctx, pending, &mut p.protocol, p.delay_given) {
+                Some(d) => t.delays = d,
+                None => protocol = None,
+            }
+        }
+    }
+    if let (Some(p), Some((t, _, _)), Some(sim)) = (&protocol, &topology, &simulation) {
+        let table_field = |table: &str, field: &str| {
+            top.get(table).and_then(|n| match &n.value {
+                Value::Table(t) => t.get(field),
+                _ => None,
+            })
+        };
+        let delay = match t.delays {
+            Some(_) => table_field("topology", "delays"),
+            None => table_field("protocol", "delay"),
+        };
+        let tau_max = match &t.delays {
+            Some(d) => d.delays.iter().map(Delay::max).fold(0.0, f64::max),
+            None => p.protocol.delay.max(),
+        };
         settings::check_horizon(ctx, top.get("simulation"), delay, sim.horizon, tau_max);
     }
     if let (Some(p), Some(c)) = (&protocol, &certificate) {
@@ -241,7 +266,7 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
         );
     }
 
-    let (topology, _) = topology?;
+    let (topology, _, _) = topology?;
     Some(Spec {
         name: name?,
         dimension: dimension?,

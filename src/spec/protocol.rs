@@ -26,11 +26,16 @@ const DELAY_HINT: &str = "a delay is a number of seconds >= 0, or { expr = \"...
 /// The protocol and, for the later slope check, the coupling as written and its node.
 pub(crate) struct Read<'n> {
     pub protocol: Protocol,
+    /// Whether `delay` was written (it may be omitted with `topology.delays`).
+    pub delay_given: bool,
     pub coupling: Option<(Written, &'n Node)>,
 }
 
 /// Reads `[protocol]` (`node` is the table).
-pub(crate) fn read<'n>(ctx: &mut Ctx<'_>, node: &'n Node) -> Option<Read<'n>> {
+///
+/// `link_delays`: the topology gives delays per link, so `delay` may be omitted; the
+/// protocol then holds `None` until the links' delays are known.
+pub(crate) fn read<'n>(ctx: &mut Ctx<'_>, node: &'n Node, link_delays: bool) -> Option<Read<'n>> {
     let table = ctx.table("protocol", node, "a table ([protocol])")?;
     ctx.check_fields("protocol", LABEL, table, FIELDS);
 
@@ -51,9 +56,13 @@ pub(crate) fn read<'n>(ctx: &mut Ctx<'_>, node: &'n Node) -> Option<Read<'n>> {
         }),
         None => Some(DEFAULT_LAYERS),
     };
-    let delay = match ctx.require("protocol", LABEL, table, node, "delay", DELAY_HINT) {
-        Some(n) => delay(ctx, n),
-        None => None,
+    // With a delay on every link (`topology.delays`), protocol.delay is only their default.
+    let delay = match table.get("delay") {
+        Some(n) => delay(ctx, "protocol.delay", n).map(Some),
+        None if link_delays => Some(None),
+        None => ctx
+            .require("protocol", LABEL, table, node, "delay", DELAY_HINT)
+            .and(None),
     };
     let leader_gains = gains(ctx, table, node, "leader_gains", 'a', layers, true);
     let delayed_gains = gains(ctx, table, node, "delayed_gains", 'c', layers, true);
@@ -74,10 +83,13 @@ pub(crate) fn read<'n>(ctx: &mut Ctx<'_>, node: &'n Node) -> Option<Read<'n>> {
         None => Some(CouplingForm::Difference),
     };
     let (coupling, coupling_node) = coupling?;
+    let delay = delay?;
     Some(Read {
+        delay_given: delay.is_some(),
         protocol: Protocol {
             layers: layers?,
-            delay: delay?,
+            // Without protocol.delay, set to the links' tau_max once they are read.
+            delay: delay.unwrap_or(Delay::Constant(0.0)),
             leader_gains: leader_gains?,
             delayed_gains: delayed_gains?,
             instant_gains: instant_gains?,
@@ -106,54 +118,49 @@ fn default_coupling(ctx: &mut Ctx<'_>, at: &Node) -> Option<Written> {
     }
 }
 
-/// `delay = 0.33` or `delay = { expr = "...", max = ... }`.
-fn delay(ctx: &mut Ctx<'_>, node: &Node) -> Option<Delay> {
+/// `delay = 0.33` or `delay = { expr = "...", max = ... }` at `field` (`protocol.delay`, or
+/// a link's `topology.delays[k]`).
+pub(crate) fn delay(ctx: &mut Ctx<'_>, field: &str, node: &Node) -> Option<Delay> {
     match &node.value {
         Value::Int(_) | Value::Float(_) => {
-            let v = ctx.number_where(
-                "protocol.delay",
-                node,
-                ">= 0",
-                |v| v >= 0.0,
-                Some(DELAY_HINT.into()),
-            )?;
+            let v = ctx.number_where(field, node, ">= 0", |v| v >= 0.0, Some(DELAY_HINT.into()))?;
             Some(Delay::Constant(v))
         }
         Value::Table(t) => {
-            let label = "in protocol.delay";
-            ctx.check_fields("protocol.delay", label, t, &["expr", "max"]);
+            let label = format!("in {field}");
+            ctx.check_fields(field, &label, t, &["expr", "max"]);
             let expr_node = ctx.require(
-                "protocol.delay",
-                label,
+                field,
+                &label,
                 t,
                 node,
                 "expr",
                 "expr = \"tau(t)\", an expression in t",
             );
             let max_node = ctx.require(
-                "protocol.delay",
-                label,
+                field,
+                &label,
                 t,
                 node,
                 "max",
                 "max = tau_max, a bound on tau(t) for t >= 0",
             );
-            let tau =
-                expr_node.and_then(|n| expression::read(ctx, "protocol.delay.expr", n, &[Var::T]));
+            let expr_field = format!("{field}.expr");
+            let tau = expr_node.and_then(|n| expression::read(ctx, &expr_field, n, &[Var::T]));
             let max = max_node.and_then(|n| {
-                ctx.number_where("protocol.delay.max", n, ">= 0", |v| v >= 0.0, None)
+                ctx.number_where(&format!("{field}.max"), n, ">= 0", |v| v >= 0.0, None)
             });
             let (tau, max, expr_node) = (tau?, max?, expr_node?);
-            let max = expression::check_delay(ctx, &tau, expr_node, max)?;
+            let max = expression::check_delay(ctx, field, &tau, expr_node, max)?;
             Some(Delay::Varying {
                 expr: tau.expr,
                 max,
             })
         }
         _ => {
-            let msg = "protocol.delay must be a number of seconds or a table { expr, max }";
+            let msg = format!("{field} must be a number of seconds or a table {{ expr, max }}");
             ctx.error(
-                "protocol.delay",
+                field,
                 node,
                 format!("{msg}, found {}", node.value.type_name()),
                 Some(DELAY_HINT.into()),

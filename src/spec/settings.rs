@@ -5,7 +5,8 @@ use super::reader::Ctx;
 use super::tree::{Node, Value};
 use super::types::{
     AgentModel, CertificateSettings, DesignObjective, DesignSettings, FigureFont, GainKind, Norm,
-    Objective, ReportSettings, SimulationSettings, TransformChoice, DEFAULT_HAND_OFFSET,
+    NormWeights, Objective, ReportSettings, SimulationSettings, TransformChoice,
+    DEFAULT_HAND_OFFSET,
 };
 
 /// `[agent]`; absent means hand-position. N (`agents`) sizes per-agent parameters.
@@ -90,13 +91,14 @@ pub(crate) fn certificate(
     ctx: &mut Ctx<'_>,
     node: Option<&Node>,
     layers: Option<usize>,
+    agents: Option<usize>,
 ) -> Option<CertificateSettings> {
     let defaults = CertificateSettings::default();
     let Some(node) = node else {
         return Some(defaults);
     };
     let table = ctx.table("certificate", node, "a table ([certificate])")?;
-    let fields = ["norm", "transform", "objective", "coupling_box"];
+    let fields = ["norm", "transform", "objective", "coupling_box", "weights"];
     ctx.check_fields("certificate", "in [certificate]", table, &fields);
     let norm = table
         .get("norm")
@@ -122,12 +124,84 @@ pub(crate) fn certificate(
             .map(Some),
         None => Some(defaults.coupling_box),
     };
+    let weights = match table.get("weights") {
+        Some(n) => norm_weights(ctx, n, agents),
+        None => Some(defaults.weights),
+    };
     Some(CertificateSettings {
         norm: norm?,
         transform: transform?,
         objective: objective?,
         coupling_box: coupling_box?,
+        weights: weights?,
     })
+}
+
+const WEIGHTS_EXPECTED: &str =
+    "\"uniform\", \"auto\", a list of N numbers eta_i > 0, or { csv = \"eta.csv\" }";
+
+/// `weights = "uniform" | "auto" | [eta_0, ..., eta_{N-1}] | { csv = "eta.csv" }`.
+fn norm_weights(ctx: &mut Ctx<'_>, node: &Node, agents: Option<usize>) -> Option<NormWeights> {
+    let field = "certificate.weights";
+    let values = match &node.value {
+        Value::Str(_) => {
+            let auto = ctx.choice(field, node, &[("uniform", false), ("auto", true)])?;
+            return Some(if auto {
+                NormWeights::Auto
+            } else {
+                NormWeights::Uniform
+            });
+        }
+        Value::Array(items) => {
+            let n = agents?;
+            if items.len() != n {
+                let msg = format!(
+                    "{field} has {} entries but the network has {n} agents; give one eta_i > 0 per agent",
+                    items.len()
+                );
+                ctx.error(field, node, msg, None);
+                return None;
+            }
+            let mut values = Vec::with_capacity(n);
+            for (i, item) in items.iter().enumerate() {
+                let v = ctx.number_where(
+                    &format!("{field}[{i}]"),
+                    item,
+                    "> 0",
+                    |v| v > 0.0,
+                    Some("eta_i scales agent i's norm: a positive number".to_string()),
+                );
+                values.push(v);
+            }
+            values.into_iter().collect::<Option<Vec<f64>>>()?
+        }
+        Value::Table(_) => {
+            let (path, shown) = ctx.csv_file(field, node)?;
+            let n = agents?;
+            let column = match super::csv::read_column(&path, &shown, n) {
+                Ok(c) => c,
+                Err(e) => {
+                    let hint = format!("a column of {n} numbers eta_i > 0, one per agent");
+                    ctx.error(field, node, e.to_string(), Some(hint));
+                    return None;
+                }
+            };
+            if let Some((i, (v, _))) = column.iter().enumerate().find(|(_, (v, _))| *v <= 0.0) {
+                let msg = format!("{shown}, row {}: eta_{i} = {v} must be > 0", i + 1);
+                ctx.error(field, node, msg, None);
+                return None;
+            }
+            for (i, (_, enclosure)) in column.iter().enumerate() {
+                ctx.decimals.record(&format!("{field}[{i}]"), *enclosure);
+            }
+            column.into_iter().map(|(v, _)| v).collect()
+        }
+        _ => {
+            ctx.wrong_type(field, node, WEIGHTS_EXPECTED);
+            return None;
+        }
+    };
+    Some(NormWeights::Given(values))
 }
 
 fn norm(ctx: &mut Ctx<'_>, node: &Node) -> Option<Norm> {

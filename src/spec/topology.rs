@@ -12,17 +12,25 @@ use super::types::{LeaderLinks, Topology, TopologyKind};
 pub const MAX_AGENTS: usize = 50_000_000;
 
 const ALL_FIELDS: &[&str] = &[
-    "kind", "circles", "agents", "rows", "cols", "edges", "weights", "spacing", "leader",
+    "kind", "circles", "agents", "rows", "cols", "edges", "weights", "delays", "spacing", "leader",
 ];
 
 const KINDS: &[(&str, &[&str])] = &[
-    ("circles", &["kind", "circles", "spacing", "leader"]),
-    ("ring", &["kind", "agents", "spacing", "leader"]),
-    ("path", &["kind", "agents", "spacing", "leader"]),
-    ("grid", &["kind", "rows", "cols", "spacing", "leader"]),
+    (
+        "circles",
+        &["kind", "circles", "spacing", "leader", "delays"],
+    ),
+    ("ring", &["kind", "agents", "spacing", "leader", "delays"]),
+    ("path", &["kind", "agents", "spacing", "leader", "delays"]),
+    (
+        "grid",
+        &["kind", "rows", "cols", "spacing", "leader", "delays"],
+    ),
     (
         "edges",
-        &["kind", "agents", "edges", "weights", "spacing", "leader"],
+        &[
+            "kind", "agents", "edges", "weights", "delays", "spacing", "leader",
+        ],
     ),
 ];
 
@@ -31,8 +39,13 @@ const KIND_HINT: &str = "kind = \"circles\" | \"ring\" | \"path\" | \"grid\" | \
 /// Default `spacing`, metres.
 pub const DEFAULT_SPACING: f64 = 1.0;
 
-/// Reads `[topology]` (`node` is the table). Returns the topology and its agent count.
-pub(crate) fn read(ctx: &mut Ctx<'_>, node: &Node) -> Option<(Topology, usize)> {
+/// What [`read`] returns: the topology, its agent count, and the links' delays when
+/// `topology.delays` is given (completed once `protocol.delay` is known).
+pub(crate) type Read<'n> = (Topology, usize, Option<super::delays::Pending<'n>>);
+
+/// Reads `[topology]` (`node` is the table). Returns the topology (without its links'
+/// delays), its agent count and the pending delays.
+pub(crate) fn read<'n>(ctx: &mut Ctx<'_>, node: &'n Node) -> Option<Read<'n>> {
     let table = ctx.table("topology", node, "a table ([topology])")?;
     ctx.check_fields("topology", "in [topology]", table, ALL_FIELDS);
 
@@ -69,15 +82,48 @@ pub(crate) fn read(ctx: &mut Ctx<'_>, node: &Node) -> Option<(Topology, usize)> 
         (None, _) => Some(LeaderLinks::All),
         (Some(n), agents) => leader(ctx, n, agents),
     };
+    let (kind, spacing, agents) = (kind?, spacing?, agents?);
+    let delays = match table.get("delays") {
+        Some(n) => {
+            let links = links(&kind, spacing)?;
+            let explicit = matches!(kind, TopologyKind::Edges { .. });
+            Some(super::delays::read(ctx, n, links, agents, explicit)?)
+        }
+        None => None,
+    };
     Some((
         Topology {
-            kind: kind?,
-            spacing: spacing?,
+            kind,
+            spacing,
             leader: leader?,
             weights,
+            delays: None,
         },
-        agents?,
+        agents,
+        delays,
     ))
+}
+
+/// The links (i hears j) of a topology: the listed edges in their order, a family's row by
+/// row.
+fn links(kind: &TopologyKind, spacing: f64) -> Option<Vec<(usize, usize)>> {
+    if let TopologyKind::Edges { edges, .. } = kind {
+        return Some(edges.clone());
+    }
+    let topology = Topology {
+        kind: kind.clone(),
+        spacing,
+        leader: LeaderLinks::None,
+        weights: None,
+        delays: None,
+    };
+    let net = crate::network::Network::build(&topology).ok()?;
+    let graph = net.graph();
+    Some(
+        (0..graph.agents())
+            .flat_map(|i| graph.neighbours(i).iter().map(move |&j| (i, j as usize)))
+            .collect(),
+    )
 }
 
 fn kind_name(ctx: &mut Ctx<'_>, node: &Node) -> Option<(&'static str, &'static [&'static str])> {

@@ -26,9 +26,23 @@ pub struct Spec {
 }
 
 impl Spec {
-    /// The smallest double >= tau_max as written (`protocol.delay`, or its `max`): what the
+    /// tau_max, the largest delay: of the links (`topology.delays`), else `protocol.delay`'s.
+    pub fn tau_max(&self) -> f64 {
+        match &self.topology.delays {
+            Some(d) => d.delays.iter().map(Delay::max).fold(0.0, f64::max),
+            None => self.protocol.delay.max(),
+        }
+    }
+
+    /// The smallest double >= tau_max as written (`protocol.delay`, or its `max`; the
+    /// largest over the links with `topology.delays`): what the
     /// rate lambda_hat, decreasing in tau, is computed with.
     pub fn tau_max_upper(&self) -> f64 {
+        if let Some(d) = &self.topology.delays {
+            return d.delays.iter().enumerate().fold(0.0, |acc, (k, tau)| {
+                acc.max(self.decimals.upper(&d.field(k), tau.max()))
+            });
+        }
         let field = match self.protocol.delay {
             Delay::Constant(_) => "protocol.delay",
             Delay::Varying { .. } => "protocol.delay.max",
@@ -82,6 +96,32 @@ pub struct Topology {
     /// w_ij, one per edge of [`TopologyKind::Edges`] in its order; `None`: every weight 1.
     /// The numbers as written are enclosed by `Spec::decimals` under `topology.weights[k]`.
     pub weights: Option<Vec<f64>>,
+    /// tau_ij, one per edge of the network (`topology.delays`); `None`: every link has
+    /// `protocol.delay`. Never all equal constants: those are the single delay.
+    pub delays: Option<LinkDelays>,
+}
+
+/// A delay per communication link: link k is `links[k] = (i, j)`, agent i hearing agent j,
+/// with delay `delays[k]`. Every edge of the network is listed once: for explicit edges in
+/// the order of `topology.edges` (or of the weight matrix's nonzeros), for a family row by
+/// row. The numbers as written are enclosed by `Spec::decimals` under `topology.delays[k]`
+/// (a constant) or `topology.delays[k].max`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkDelays {
+    pub links: Vec<(usize, usize)>,
+    pub delays: Vec<Delay>,
+    /// The CSV file the delays were read from, as the spec wrote its path; `None` inline.
+    pub file: Option<String>,
+}
+
+impl LinkDelays {
+    /// The field of link k's bound tau_max,k as written: `topology.delays[k]` or its `.max`.
+    pub fn field(&self, k: usize) -> String {
+        match self.delays[k] {
+            Delay::Constant(_) => format!("topology.delays[{k}]"),
+            Delay::Varying { .. } => format!("topology.delays[{k}].max"),
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -240,7 +280,7 @@ impl CouplingForm {
 }
 
 /// The communication delay tau(t).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Delay {
     /// tau(t) = value >= 0.
     Constant(f64),
@@ -263,6 +303,8 @@ impl Delay {
 pub struct Protocol {
     /// q, number of integral layers (0..=MAX_LAYERS).
     pub layers: usize,
+    /// tau(t) of every link without its own delay (`topology.delays`); when the spec gives
+    /// every link its own delay and omits `protocol.delay`, the links' tau_max.
     pub delay: Delay,
     /// a_0..a_q
     pub leader_gains: Vec<f64>,
@@ -378,6 +420,33 @@ pub struct CertificateSettings {
     pub objective: Objective,
     /// Certify only where every argument of psi has |.| <= box (a local certificate).
     pub coupling_box: Option<f64>,
+    /// eta of the composite norm max_i |x_i|_p / eta_i.
+    pub weights: NormWeights,
+}
+
+/// The weights eta_i > 0 of the composite norm max_i |T x_i|_p / eta_i (`certificate.weights`).
+/// With eta, C2_i and C3_i weigh the coupling of agent i to agent j by eta_j / eta_i, and the
+/// bound (5) holds in the weighted norm: kappa gains max eta / min eta.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NormWeights {
+    /// eta_i = 1 (the seed's norm).
+    Uniform,
+    /// eta searched to maximise the margin (an explicit network; uniform for a family).
+    Auto,
+    /// eta as given, one per agent; the numbers as written are enclosed by `Spec::decimals`
+    /// under `certificate.weights[i]`.
+    Given(Vec<f64>),
+}
+
+impl NormWeights {
+    /// The word the spec uses: "uniform", "auto" or "given".
+    pub fn name(&self) -> &'static str {
+        match self {
+            NormWeights::Uniform => "uniform",
+            NormWeights::Auto => "auto",
+            NormWeights::Given(_) => "given",
+        }
+    }
 }
 
 impl Default for CertificateSettings {
@@ -387,6 +456,7 @@ impl Default for CertificateSettings {
             transform: TransformChoice::Auto,
             objective: Objective::Gain,
             coupling_box: None,
+            weights: NormWeights::Uniform,
         }
     }
 }

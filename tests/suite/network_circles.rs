@@ -10,6 +10,7 @@ fn circles(k: usize) -> Network {
         spacing: 0.4,
         leader: LeaderLinks::All,
         weights: None,
+        delays: None,
     };
     Network::build(&t).expect("circles build")
 }

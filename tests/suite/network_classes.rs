@@ -13,6 +13,7 @@ fn topo(kind: TopologyKind, leader: LeaderLinks) -> Topology {
         spacing: 1.0,
         leader,
         weights: None,
+        delays: None,
     }
 }
 

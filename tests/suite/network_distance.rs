@@ -11,6 +11,7 @@ fn build(kind: TopologyKind) -> Network {
         spacing: 1.0,
         leader: LeaderLinks::All,
         weights: None,
+        delays: None,
     })
     .expect("valid topology")
 }

@@ -9,6 +9,7 @@ fn topo(kind: TopologyKind) -> Topology {
         spacing: 0.5,
         leader: LeaderLinks::All,
         weights: None,
+        delays: None,
     }
 }
 
