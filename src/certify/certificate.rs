@@ -162,6 +162,55 @@ pub struct Certificate {
     pub headroom: Option<super::headroom::Headroom>,
     /// For a general network: its coupling form, weights, state box and equilibrium.
     pub general: Option<super::general::GeneralSummary>,
+    /// The links' own delays (`topology.delays`), of which tau_max is the largest.
+    pub link_delays: Option<LinkDelaySummary>,
+}
+
+/// What a certificate says of per-link delays: C1-C3 do not involve them; the rate
+/// lambda_hat is computed with the largest, tau_max.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkDelaySummary {
+    /// Number of links.
+    pub links: usize,
+    /// Number of distinct delays among them.
+    pub distinct: usize,
+    /// The smallest constant delay (`None`: every link's delay varies).
+    pub smallest: Option<f64>,
+    /// The largest delay bound as given (tau_max is its rigorous upper bound).
+    pub largest: f64,
+    /// The link (i hears j) whose delay bound is the largest.
+    pub largest_link: (usize, usize),
+    /// Number of links with a time-varying delay.
+    pub time_varying: usize,
+    /// The CSV file they came from, as the spec wrote it.
+    pub file: Option<String>,
+}
+
+impl LinkDelaySummary {
+    fn of(spec: &Spec, net: &Network) -> Option<LinkDelaySummary> {
+        let d = spec.topology.delays.as_ref()?;
+        Some(LinkDelaySummary {
+            links: d.links.len(),
+            distinct: net.delays().map_or(1, |n| n.distinct.len()),
+            smallest: d.smallest_constant(),
+            largest: d.max(),
+            largest_link: d.links[d.largest_link()],
+            time_varying: d.time_varying(),
+            file: d.file.clone(),
+        })
+    }
+
+    fn to_json(&self) -> Value {
+        json!({
+            "links": self.links,
+            "distinct": self.distinct,
+            "smallest": opt(self.smallest),
+            "largest": num(self.largest),
+            "largest_link": [self.largest_link.0, self.largest_link.1],
+            "time_varying": self.time_varying,
+            "file": self.file,
+        })
+    }
 }
 
 impl Certificate {
@@ -331,6 +380,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                 .general
                 .as_ref()
                 .map(|g| super::general::GeneralSummary::of(inp.spec, g)),
+            link_delays: LinkDelaySummary::of(inp.spec, inp.net),
         }
     };
     let verdict = verdict::decide(&Evidence {
@@ -448,6 +498,9 @@ impl Certificate {
         });
         self.headroom.iter().for_each(|h| h.add_json(&mut v));
         self.general.iter().for_each(|g| g.add_json(&mut v));
+        if let Some(d) = &self.link_delays {
+            v["link_delays"] = d.to_json();
+        }
         v
     }
 }

@@ -17,6 +17,23 @@ impl Certificate {
             "  {} agents ({}), q = {} layers, n = {}, tau_max = {} s, norm {}",
             self.agents, self.topology, self.layers, self.dimension, self.tau_max, p
         );
+        if let Some(d) = &self.link_delays {
+            let (i, j) = d.largest_link;
+            let varying = match d.time_varying {
+                0 => String::new(),
+                k => format!(" ({k} time-varying, counted at their bounds)"),
+            };
+            let from = d
+                .smallest
+                .map_or(String::new(), |lo| format!("from {} s ", numfmt::lower(lo)));
+            let _ = writeln!(
+                s,
+                "  link delays: {} links, {} distinct{varying}, {from}up to {} s on agent {i} hearing agent {j}; C1-C3 do not involve them, lambda_hat uses tau_max",
+                d.links,
+                d.distinct,
+                numfmt::upper(d.largest)
+            );
+        }
         let state_box = self.general.as_ref().and_then(|g| g.state_box);
         let domain = match (self.coupling_box, state_box) {
             (Some(b), _) => format!("|argument| <= {b} (local certificate)"),

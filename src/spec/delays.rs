@@ -210,8 +210,7 @@ pub(crate) fn complete(
         return Some(None);
     }
     if !delay_given {
-        let tau_max = delays.delays.iter().map(Delay::max).fold(0.0, f64::max);
-        protocol.delay = Delay::Constant(tau_max);
+        protocol.delay = Delay::Constant(delays.max());
     }
     Some(Some(delays))
 }

@@ -243,7 +243,7 @@ fn read(ctx: &mut Ctx<'_>, root: &Node, origin: &str) -> Option<Spec> {
             None => table_field("protocol", "delay"),
         };
         let tau_max = match &t.delays {
-            Some(d) => d.delays.iter().map(Delay::max).fold(0.0, f64::max),
+            Some(d) => d.max(),
             None => p.protocol.delay.max(),
         };
         settings::check_horizon(ctx, top.get("simulation"), delay, sim.horizon, tau_max);

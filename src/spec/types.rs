@@ -29,7 +29,7 @@ impl Spec {
     /// tau_max, the largest delay: of the links (`topology.delays`), else `protocol.delay`'s.
     pub fn tau_max(&self) -> f64 {
         match &self.topology.delays {
-            Some(d) => d.delays.iter().map(Delay::max).fold(0.0, f64::max),
+            Some(d) => d.max(),
             None => self.protocol.delay.max(),
         }
     }
@@ -115,6 +115,36 @@ pub struct LinkDelays {
 }
 
 impl LinkDelays {
+    /// tau_max, the largest bound of the links' delays.
+    pub fn max(&self) -> f64 {
+        self.delays.iter().map(Delay::max).fold(0.0, f64::max)
+    }
+
+    /// The first link whose delay bound is tau_max.
+    pub fn largest_link(&self) -> usize {
+        let max = self.max();
+        self.delays.iter().position(|d| d.max() >= max).unwrap_or(0)
+    }
+
+    /// The smallest constant delay (`None` when every link's delay varies).
+    pub fn smallest_constant(&self) -> Option<f64> {
+        self.delays
+            .iter()
+            .filter_map(|d| match d {
+                Delay::Constant(v) => Some(*v),
+                Delay::Varying { .. } => None,
+            })
+            .reduce(f64::min)
+    }
+
+    /// Number of links with a time-varying delay.
+    pub fn time_varying(&self) -> usize {
+        self.delays
+            .iter()
+            .filter(|d| matches!(d, Delay::Varying { .. }))
+            .count()
+    }
+
     /// The field of link k's bound tau_max,k as written: `topology.delays[k]` or its `.max`.
     pub fn field(&self, k: usize) -> String {
         match self.delays[k] {

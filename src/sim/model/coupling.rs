@@ -38,13 +38,23 @@ impl Gains {
 }
 
 /// Where the error vectors are: e_i at `now[i * now_stride..][..n]`, e_i(t - tau) at
-/// `delayed[i * delayed_stride..][..n]`.
+/// `delayed[i * delayed_stride..][..n]`; with per-link delays, `delayed` holds the reads
+/// (`links::LinkReads`) and link s takes e_j(t - tau_s) - e_i(t - tau_s) from reads
+/// `from[s]` and `own[s]`.
 #[derive(Clone, Copy)]
 pub(super) struct Errors<'a> {
     pub now: &'a [f64],
     pub now_stride: usize,
     pub delayed: &'a [f64],
     pub delayed_stride: usize,
+    pub links: Option<LinkPlaces<'a>>,
+}
+
+/// The reads of each stored link's two delayed arguments.
+#[derive(Clone, Copy)]
+pub(super) struct LinkPlaces<'a> {
+    pub from: &'a [u32],
+    pub own: &'a [u32],
 }
 
 /// Where an agent's state sits: agent i owns `y[i * block..(i + 1) * block]`, u_i is written
@@ -76,12 +86,12 @@ pub(super) fn couple(
         block,
         first_layer,
     } = layout;
+    let offsets = graph.raw_parts().0;
     for (i, &hears) in leader.iter().enumerate() {
         let nbrs = graph.neighbours(i);
         let base = i * block;
         for c in 0..n {
             let ei = e.now[i * e.now_stride + c];
-            let zi = e.delayed[i * e.delayed_stride + c];
             let mut sum = 0.0;
             if gains.any_instant {
                 for &j in nbrs {
@@ -90,8 +100,20 @@ pub(super) fn couple(
             }
             let mut sum_tau = 0.0;
             if gains.any_delayed {
-                for &j in nbrs {
-                    sum_tau += psi(e.delayed[j as usize * e.delayed_stride + c] - zi);
+                let (d, stride) = (e.delayed, e.delayed_stride);
+                match e.links {
+                    None => {
+                        let zi = d[i * stride + c];
+                        for &j in nbrs {
+                            sum_tau += psi(d[j as usize * stride + c] - zi);
+                        }
+                    }
+                    Some(l) => {
+                        for s in offsets[i]..offsets[i + 1] {
+                            let (rj, ri) = (l.from[s] as usize, l.own[s] as usize);
+                            sum_tau += psi(d[rj * stride + c] - d[ri * stride + c]);
+                        }
+                    }
                 }
             }
             let lead = if hears { -ei } else { 0.0 };

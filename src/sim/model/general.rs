@@ -43,10 +43,13 @@ impl ClosedLoop {
         let gains: &Gains = &self.gains;
         let mut scratch = self.scratch.borrow_mut();
         let agents = self.agents;
-        // Neighbour form: psi(x_j* + e_j) now and delayed, once per agent and component.
+        let links = self.links.as_ref();
+        let reads = links.map_or(agents, |l| l.reads());
+        // Neighbour form: psi(x_j* + e_j) now and delayed, once per agent (per read, with
+        // per-link delays) and component.
         let (now_psi, delayed_psi, env) = {
             let (a, rest) = scratch.split_at_mut(agents * n);
-            let (b, env) = rest.split_at_mut(agents * n);
+            let (b, env) = rest.split_at_mut(reads * n);
             (a, b, env)
         };
         if g.form == CouplingForm::Neighbour {
@@ -56,8 +59,16 @@ impl ClosedLoop {
                     if gains.any_instant {
                         now_psi[j * n + c] = self.psi.eval(x + y[j * block + c]);
                     }
-                    if gains.any_delayed {
+                    if gains.any_delayed && links.is_none() {
                         delayed_psi[j * n + c] = self.psi.eval(x + z[j * n + c]);
+                    }
+                }
+            }
+            if let (Some(l), true) = (links, gains.any_delayed) {
+                for (r, &a) in l.read_agent.iter().enumerate() {
+                    for c in 0..n {
+                        let x = g.x_star[a as usize * n + c];
+                        delayed_psi[r * n + c] = self.psi.eval(x + z[r * n + c]);
                     }
                 }
             }
@@ -65,7 +76,7 @@ impl ClosedLoop {
         let psi: &Psi = &self.psi;
         for i in 0..agents {
             let base = i * block;
-            let links = offsets[i]..offsets[i + 1];
+            let slots = offsets[i]..offsets[i + 1];
             if g.dynamics.is_some() {
                 env[0] = 0.0;
                 env[1] = t;
@@ -75,27 +86,28 @@ impl ClosedLoop {
             }
             for c in 0..n {
                 let ei = y[base + c];
-                let zi = z[i * n + c];
                 let (sum, sum_tau) = match g.form {
                     CouplingForm::Neighbour => {
-                        let js = &cols[links.clone()];
-                        let ws = g.weights.as_deref().map(|w| &w[links.clone()]);
+                        let js = &cols[slots.clone()];
+                        let ws = g.weights.as_deref().map(|w| &w[slots.clone()]);
                         (
                             if gains.any_instant {
                                 weighted_sum(js, ws, now_psi, n, c)
                             } else {
                                 0.0
                             },
-                            if gains.any_delayed {
-                                weighted_sum(js, ws, delayed_psi, n, c)
-                            } else {
-                                0.0
+                            match (gains.any_delayed, links) {
+                                (false, _) => 0.0,
+                                (true, None) => weighted_sum(js, ws, delayed_psi, n, c),
+                                (true, Some(l)) => {
+                                    weighted_sum(&l.from[slots.clone()], ws, delayed_psi, n, c)
+                                }
                             },
                         )
                     }
                     CouplingForm::Difference => {
                         let (mut sum, mut sum_tau) = (0.0, 0.0);
-                        for s in links.clone() {
+                        for s in slots.clone() {
                             let j = cols[s] as usize;
                             let w = g.weights.as_ref().map_or(1.0, |w| w[s]);
                             let offset = g.x_star[j * n + c] - g.x_star[i * n + c];
@@ -103,7 +115,15 @@ impl ClosedLoop {
                                 sum += w * psi.eval(offset + (y[j * block + c] - ei));
                             }
                             if gains.any_delayed {
-                                sum_tau += w * psi.eval(offset + (z[j * n + c] - zi));
+                                // e_j - e_i at t - tau: the shared delay, or link s's own.
+                                let (zj, zi) = match links {
+                                    None => (z[j * n + c], z[i * n + c]),
+                                    Some(l) => (
+                                        z[l.from[s] as usize * n + c],
+                                        z[l.own[s] as usize * n + c],
+                                    ),
+                                };
+                                sum_tau += w * psi.eval(offset + (zj - zi));
                             }
                         }
                         (sum, sum_tau)

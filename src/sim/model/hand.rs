@@ -1,7 +1,7 @@
 //! The hand-position model in error coordinates: e_i' = u_i + d_i (f_i = v_l cancels against
 //! x_i*' = v_l), r_{i,k}' as in the protocol.
 
-use super::coupling::{couple, Errors, Layout};
+use super::coupling::{couple, Errors, Layout, LinkPlaces};
 use super::psi::Psi;
 use super::ClosedLoop;
 
@@ -14,6 +14,7 @@ impl ClosedLoop {
             now_stride: self.block,
             delayed: z,
             delayed_stride: self.n,
+            links: self.link_places(),
         };
         let layout = Layout {
             n: self.n,
@@ -22,6 +23,14 @@ impl ClosedLoop {
             first_layer: self.n,
         };
         self.couple_with(errors, layout, y, dy);
+    }
+
+    /// Where each link's delayed arguments are, with per-link delays.
+    pub(super) fn link_places(&self) -> Option<LinkPlaces<'_>> {
+        self.links.as_ref().map(|l| LinkPlaces {
+            from: &l.from,
+            own: &l.own,
+        })
     }
 
     /// Runs the coupling pass with psi monomorphised for its specialised form.

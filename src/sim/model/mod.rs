@@ -32,6 +32,7 @@ mod coupling;
 mod disturbance;
 mod general;
 mod hand;
+mod links;
 mod psi;
 mod unicycle;
 
@@ -44,7 +45,7 @@ use psi::Psi;
 use super::DdeSystem;
 use crate::expr::Compiled;
 use crate::network::{Csr, Network};
-use crate::spec::{AgentModel, Delay, Spec};
+use crate::spec::{AgentModel, Spec};
 
 /// Which parts of the disturbances the model applies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -145,8 +146,13 @@ pub struct ClosedLoop {
     offsets: Vec<(usize, Vec<f64>)>,
     disturbances: Disturbances,
     delayed: Vec<usize>,
-    /// Unicycle: [hand errors now (2N) | delayed hand errors (2N) | cos, sin of theta (2N)].
-    /// General: [psi now (nN) | psi delayed (nN) | the environment of f_i (2 + n)].
+    /// Per-link delays: the reads of each distinct delay and each link's place among them
+    /// (`None`: one delay, every link reads y_D(t - tau(t))).
+    links: Option<links::LinkReads>,
+    /// Unicycle: [hand errors now (2N) | delayed hand errors (2R) | cos, sin of theta (2N)
+    /// | with per-link delays, tau_k(t) per distinct delay].
+    /// General: [psi now (nN) | psi delayed (nR) | the environment of f_i (2 + n)], R the
+    /// number of delayed reads (N with one delay).
     scratch: RefCell<Vec<f64>>,
     /// The parts of a general closed loop.
     general: Option<general::General>,
@@ -246,17 +252,17 @@ impl ClosedLoop {
         let delayed = (0..agents)
             .flat_map(|i| i * block..i * block + width)
             .collect();
-        let delay = match &p.delay {
-            Delay::Constant(v) => DelayFn::Constant(*v),
-            Delay::Varying { expr, max } => DelayFn::Varying {
-                tau: expr.compile(),
-                max: *max,
-            },
-        };
+        let delay = DelayFn::of(&p.delay);
+        let (offsets, cols) = network.graph().raw_parts();
+        let links = network
+            .delays()
+            .map(|d| links::LinkReads::new(d, offsets, cols, p.coupling_form));
+        let reads = links.as_ref().map_or(agents, links::LinkReads::reads);
+        let distinct = links.as_ref().map_or(0, |l| l.taus.len());
         let scratch = match kind {
             Kind::HandPosition => Vec::new(),
-            Kind::Unicycle { .. } => vec![0.0; 6 * agents],
-            Kind::General => vec![0.0; 2 * n * agents + 2 + n],
+            Kind::Unicycle { .. } => vec![0.0; 4 * agents + 2 * reads + distinct],
+            Kind::General => vec![0.0; n * agents + n * reads + 2 + n],
         };
         let mut offsets = spec.simulation.offsets.clone();
         offsets.sort_by_key(|(i, _)| *i);
@@ -280,6 +286,7 @@ impl ClosedLoop {
                 options.polynomial,
             ),
             delayed,
+            links,
             scratch: RefCell::new(scratch),
             general,
             solution,
@@ -434,6 +441,14 @@ impl ClosedLoop {
         }
     }
 
+    /// Length of z: the delayed components once (one delay), or per read.
+    fn delayed_values(&self) -> usize {
+        match &self.links {
+            None => self.delayed.len(),
+            Some(l) => l.reads() * self.delayed.len() / self.agents,
+        }
+    }
+
     /// Offset of r_{i,1} inside an agent's block.
     fn first_layer(&self) -> usize {
         match self.kind {
@@ -454,12 +469,15 @@ impl ClosedLoop {
 }
 
 impl ClosedLoop {
-    /// tau(t), in [0, tau_max]: the closed loop has one delay.
+    /// tau(t), in [0, tau_max], of the links without their own delay (every link without
+    /// `topology.delays`).
     pub fn delay(&self, t: f64) -> f64 {
-        match &self.delay {
-            DelayFn::Constant(v) => *v,
-            DelayFn::Varying { tau, max } => tau.eval(0.0, t).clamp(0.0, *max),
-        }
+        self.delay.at(t)
+    }
+
+    /// Number of distinct link delays with `topology.delays` (1 without).
+    pub fn distinct_delays(&self) -> usize {
+        self.links.as_ref().map_or(1, |l| l.taus.len())
     }
 }
 
@@ -472,19 +490,33 @@ impl DdeSystem for ClosedLoop {
         &self.delayed
     }
 
+    fn delay_count(&self) -> usize {
+        self.distinct_delays()
+    }
+
     fn delays(&self, t: f64, out: &mut [f64]) {
-        out[0] = self.delay(t);
+        match &self.links {
+            None => out[0] = self.delay(t),
+            Some(l) => {
+                for (o, tau) in out.iter_mut().zip(&l.taus) {
+                    *o = tau.at(t);
+                }
+            }
+        }
     }
 
     fn max_delay(&self) -> f64 {
-        match &self.delay {
-            DelayFn::Constant(v) => *v,
-            DelayFn::Varying { max, .. } => *max,
+        match &self.links {
+            None => self.delay.max(),
+            Some(l) => l.max_delay(),
         }
     }
 
     fn constant_delay(&self) -> bool {
-        matches!(self.delay, DelayFn::Constant(_))
+        match &self.links {
+            None => matches!(self.delay, DelayFn::Constant(_)),
+            Some(l) => l.constant(),
+        }
     }
 
     fn rhs(&self, t: f64, y: &[f64], z: &[f64], dy: &mut [f64]) {
@@ -492,8 +524,8 @@ impl DdeSystem for ClosedLoop {
         assert_eq!(dy.len(), self.dim(), "rhs: dy must have dim() entries");
         assert_eq!(
             z.len(),
-            self.delayed.len(),
-            "rhs: z must have delayed_components().len() entries"
+            self.delayed_values(),
+            "rhs: z must hold the delayed values the system reads"
         );
         match self.kind {
             Kind::HandPosition => self.hand_rhs(y, z, dy),

@@ -24,10 +24,11 @@ impl ClosedLoop {
     /// (negated) exactly in real arithmetic.
     pub(super) fn unicycle_rhs(&self, t: f64, l: f64, y: &[f64], z: &[f64], dy: &mut [f64]) {
         let agents = self.agents;
+        let reads = self.links.as_ref().map_or(agents, |r| r.reads());
         let mut scratch = self.scratch.borrow_mut();
         let (now, rest) = scratch.split_at_mut(2 * agents);
-        let (delayed, trig) = rest.split_at_mut(2 * agents);
-        let past = t - self.delay(t);
+        let (delayed, rest) = rest.split_at_mut(2 * reads);
+        let (trig, taus) = rest.split_at_mut(2 * agents);
         for i in 0..agents {
             let s = &y[i * self.block..][..3];
             let (sin, cos) = core_math::sincos(s[2]);
@@ -36,15 +37,35 @@ impl ClosedLoop {
             let star = self.desired_pair(t, i);
             now[2 * i] = s[0] + l * cos - star[0];
             now[2 * i + 1] = s[1] + l * sin - star[1];
-            let e = self.hand_error(past, i, &z[3 * i..3 * i + 3]);
-            delayed[2 * i] = e[0];
-            delayed[2 * i + 1] = e[1];
+        }
+        match &self.links {
+            None => {
+                let past = t - self.delay(t);
+                for i in 0..agents {
+                    let e = self.hand_error(past, i, &z[3 * i..3 * i + 3]);
+                    delayed[2 * i] = e[0];
+                    delayed[2 * i + 1] = e[1];
+                }
+            }
+            // Read r is agent read_agent[r] at t - tau_k(t), k its delay.
+            Some(links) => {
+                for (tau, f) in taus.iter_mut().zip(&links.taus) {
+                    *tau = f.at(t);
+                }
+                for (r, (&a, &k)) in links.read_agent.iter().zip(&links.read_delay).enumerate() {
+                    let past = t - taus[k as usize];
+                    let e = self.hand_error(past, a as usize, &z[3 * r..3 * r + 3]);
+                    delayed[2 * r] = e[0];
+                    delayed[2 * r + 1] = e[1];
+                }
+            }
         }
         let errors = Errors {
             now,
             now_stride: 2,
             delayed,
             delayed_stride: 2,
+            links: self.link_places(),
         };
         let layout = Layout {
             n: 2,
