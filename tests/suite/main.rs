@@ -18,6 +18,7 @@ mod cli_safe_rounding;
 mod cli_simulate;
 mod cli_typed_args;
 mod csv;
+mod dc_grid;
 mod dde_behaviour;
 mod dde_closed_forms;
 mod dde_multi_delay;
