@@ -56,6 +56,7 @@ mod sim_growth;
 mod sim_memory;
 mod sim_seed;
 mod slope_couplings;
+mod spec_delays;
 mod spec_errors;
 mod spec_overrides;
 mod spec_seed;
