@@ -41,5 +41,54 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(simulate_benches, benches);
+/// A ring of 1,000 agents (examples/ring.toml) whose 2,000 links each have their own delay
+/// (0.05 + 0.25 k / 2001 for link k, row by row, from a CSV matrix), over 40 s.
+fn link_delays(c: &mut Criterion) {
+    let agents = 1000;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut csv = String::new();
+    let mut k = 0usize;
+    for i in 0..agents {
+        let row: Vec<String> = (0..agents)
+            .map(|j| {
+                if j == (i + 1) % agents || j == (i + agents - 1) % agents {
+                    k += 1;
+                    format!("{}", 0.05 + 0.25 * k as f64 / (2 * agents + 1) as f64)
+                } else {
+                    "0".to_string()
+                }
+            })
+            .collect();
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    std::fs::write(dir.path().join("tau.csv"), csv).expect("write csv");
+    let src = std::fs::read_to_string("examples/ring.toml")
+        .expect("example exists")
+        .replace("spacing = 0.5", "spacing = 0.5\ndelays = { csv = \"tau.csv\" }");
+    let path = dir.path().join("ring.toml");
+    std::fs::write(&path, &src).expect("write spec");
+    let ov: Vec<Override> = ["topology.agents=1000", "simulation.horizon=40"]
+        .iter()
+        .map(|s| s.parse().expect("override"))
+        .collect();
+    let spec = spec::parse(&src, path.to_str().expect("utf-8"), &ov).expect("parses");
+    let net = Network::build(&spec.topology).expect("builds");
+    let distinct = net.delays().expect("link delays").distinct.len();
+    let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).expect("certifies");
+    let opts = SimOptions::from_spec(&spec);
+    let s = simulate(&spec, &net, &cert, &opts, None).expect("runs");
+    eprintln!(
+        "ring of {agents} with {distinct} distinct link delays: {} steps, {} rejected, {} rhs evaluations, history peak {} bytes",
+        s.steps, s.rejected_steps, s.rhs_evaluations, s.history_peak_bytes
+    );
+    let mut g = c.benchmark_group("link delays");
+    g.sample_size(10);
+    g.bench_function("ring of 1000, 2000 distinct delays, horizon 40", |b| {
+        b.iter(|| simulate(black_box(&spec), &net, &cert, &opts, None).expect("runs"))
+    });
+    g.finish();
+}
+
+criterion_group!(simulate_benches, benches, link_delays);
 criterion_main!(simulate_benches);
