@@ -97,14 +97,17 @@ impl History {
         }
     }
 
-    /// y_D(s) for s > t0 (or s = t0 approached from the right): the step containing s,
-    /// extrapolation of the last step beyond it, the Taylor start before any step.
-    pub fn eval(&self, s: f64, out: &mut [f64]) {
+    /// y_D[p](s) for the positions p in `positions` (into the delayed components) and s > t0
+    /// (or s = t0 approached from the right), into `out`: the step containing s (one binary
+    /// search, whatever the number of positions), extrapolation of the last step beyond it,
+    /// the Taylor start before any step.
+    pub fn eval_at(&self, s: f64, positions: &[u32], out: &mut [f64]) {
         let n_d = self.n_d;
         if self.segments.is_empty() {
             let ds = s - self.t0;
-            for ((o, v), d) in out.iter_mut().zip(&self.start_value).zip(&self.start_slope) {
-                *o = v + ds * d;
+            for (o, &p) in out.iter_mut().zip(positions) {
+                let p = p as usize;
+                *o = self.start_value[p] + ds * self.start_slope[p];
             }
             return;
         }
@@ -117,7 +120,8 @@ impl History {
         let (r2, rest) = rest.split_at(n_d);
         let (r3, rest) = rest.split_at(n_d);
         let (r4, r5) = rest.split_at(n_d);
-        for (j, o) in out[..n_d].iter_mut().enumerate() {
+        for (o, &p) in out.iter_mut().zip(positions) {
+            let j = p as usize;
             *o = dense_eval(theta, [r1[j], r2[j], r3[j], r4[j], r5[j]]);
         }
     }

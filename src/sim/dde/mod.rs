@@ -55,6 +55,7 @@ mod controller;
 mod driver;
 mod error;
 mod history;
+mod reads;
 mod settings;
 mod step;
 mod system;
@@ -62,6 +63,7 @@ mod tableau;
 mod view;
 
 pub use driver::{integrate, Observer};
+pub use reads::DelayedReads;
 pub use error::SimError;
 pub use settings::{longest_horizon, time_resolution, DdeSettings, Stats, DELAY_SPAN};
 pub use step::Integrator;

@@ -6,7 +6,8 @@ use super::history::History;
 use super::settings::{longest_horizon, time_resolution, DELAY_SPAN};
 use super::tableau::{dense_coefficients, A, C, E};
 use super::DdeSystem;
-use super::{DdeSettings, SimError, Stats, StepView};
+use super::{DdeSettings, DelayedReads, SimError, Stats, StepView};
+use std::borrow::Cow;
 
 /// From which side a stage reads the delayed value when s = t - tau(t) falls on t0, where
 /// phi may jump (phi(t0-) != phi(t0) = y(t0)).
@@ -25,6 +26,8 @@ enum Side {
 struct Rhs<'a, S: ?Sized> {
     sys: &'a S,
     delayed: &'a [usize],
+    /// What is read at each delay: the system's lists, or all of y_D at every delay.
+    reads: Cow<'a, DelayedReads>,
     history: History,
     t0: f64,
     tau_max: f64,
@@ -32,8 +35,8 @@ struct Rhs<'a, S: ?Sized> {
     snap: f64,
     /// tau_1(t), ..., tau_m(t) at the stage being evaluated.
     taus: Vec<f64>,
-    /// phi(s), all components, and z = (y_D(t - tau_1(t)), ..., y_D(t - tau_m(t))), m blocks
-    /// of `delayed.len()` values.
+    /// phi(s), all components, and z: for each k, the components delay k reads at
+    /// t - tau_k(t).
     full: Vec<f64>,
     z: Vec<f64>,
     evaluations: usize,
@@ -45,7 +48,6 @@ struct Rhs<'a, S: ?Sized> {
 impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
     fn eval(&mut self, t: f64, y: &[f64], side: Side, dy: &mut [f64]) -> Result<(), SimError> {
         self.sys.delays(t, &mut self.taus);
-        let n_d = self.delayed.len();
         for (k, &tau) in self.taus.iter().enumerate() {
             if !(tau >= 0.0 && tau <= self.tau_max + 1e-12 * self.tau_max.max(1.0)) {
                 let name = if self.taus.len() == 1 {
@@ -58,11 +60,12 @@ impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
                     self.tau_max
                 )));
             }
-            let block = &mut self.z[k * n_d..(k + 1) * n_d];
+            let positions = self.reads.reads(k);
+            let block = &mut self.z[self.reads.range(k)];
             if tau <= 0.0 {
                 // A vanishing delay reads the stage's own state: exact, no extrapolation.
-                for (z, &i) in block.iter_mut().zip(self.delayed) {
-                    *z = y[i];
+                for (z, &p) in block.iter_mut().zip(positions) {
+                    *z = y[self.delayed[p as usize]];
                 }
                 continue;
             }
@@ -76,12 +79,12 @@ impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
             }
             if s <= self.t0 {
                 self.sys.history(s, &mut self.full);
-                for (z, &i) in block.iter_mut().zip(self.delayed) {
-                    *z = self.full[i];
+                for (z, &p) in block.iter_mut().zip(positions) {
+                    *z = self.full[self.delayed[p as usize]];
                 }
             } else {
                 self.overlap |= s > self.step_start;
-                self.history.eval(s, block);
+                self.history.eval_at(s, positions, block);
             }
         }
         self.sys.rhs(t, y, &self.z, dy);
@@ -131,7 +134,11 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
         let dim = sys.dim();
         let delayed = sys.delayed_components();
         let m = sys.delay_count();
-        check_system(dim, delayed, m, sys.max_delay())?;
+        check_system(dim, delayed, m, sys.max_delay(), sys.delayed_reads())?;
+        let reads = match sys.delayed_reads() {
+            Some(reads) => Cow::Borrowed(reads),
+            None => Cow::Owned(DelayedReads::all(delayed.len(), m)),
+        };
         let t0 = settings.t0;
         let snap = time_resolution(settings.t0, settings.t_end);
         let tau_max = sys.max_delay();
@@ -157,7 +164,8 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             snap,
             taus: vec![0.0; m],
             full: vec![0.0; dim],
-            z: vec![0.0; m * delayed.len()],
+            z: vec![0.0; reads.len()],
+            reads,
             evaluations: 0,
             step_start: t0,
             overlap: false,
@@ -461,12 +469,14 @@ fn fill_segment(
 }
 
 /// The system's shape: dim > 0, delayed components ascending, distinct and < dim, at least
-/// one delay, tau_max finite and >= 0.
+/// one delay, tau_max finite and >= 0, read lists (when given) for `delay_count` delays over
+/// the delayed components.
 fn check_system(
     dim: usize,
     delayed: &[usize],
     delay_count: usize,
     tau_max: f64,
+    reads: Option<&DelayedReads>,
 ) -> Result<(), SimError> {
     if dim == 0 {
         return Err(SimError::Settings("the system has dimension 0".to_string()));
@@ -492,6 +502,21 @@ fn check_system(
         return Err(SimError::Settings(format!(
             "max_delay = {tau_max} must be finite and non-negative"
         )));
+    }
+    if let Some(reads) = reads {
+        if reads.delay_count() != delay_count {
+            return Err(SimError::Settings(format!(
+                "delayed_reads has lists for {} delays, but delay_count is {delay_count}",
+                reads.delay_count()
+            )));
+        }
+        if reads.components() != delayed.len() {
+            return Err(SimError::Settings(format!(
+                "delayed_reads indexes {} delayed components, but delayed_components lists {}",
+                reads.components(),
+                delayed.len()
+            )));
+        }
     }
     Ok(())
 }

@@ -1,5 +1,7 @@
 //! The interface between the delay-differential integrator and the models it integrates.
 
+use super::DelayedReads;
+
 /// A system of delay differential equations with m >= 1, possibly time-varying, delays:
 ///
 /// ```text
@@ -29,9 +31,16 @@ pub trait DdeSystem {
     /// tau_1(t), ..., tau_m(t) into `out` (length `delay_count()`), each in
     /// [0, max_delay()].
     fn delays(&self, t: f64, out: &mut [f64]);
-    /// dy = f(t, y, z) with z the concatenation of `delay_count()` blocks of length
-    /// `delayed_components().len()`, block k being y_D(t - tau_k(t)) (for one delay,
-    /// z = y_D(t - tau(t))).
+    /// What f reads at each delay, when not all of y_D: for each k, the positions into
+    /// `delayed_components()` of the components read at t - tau_k(t). `None` (the default)
+    /// reads all of y_D at every delay.
+    fn delayed_reads(&self) -> Option<&DelayedReads> {
+        None
+    }
+    /// dy = f(t, y, z). Without read lists, z is the concatenation of `delay_count()` blocks
+    /// of length `delayed_components().len()`, block k being y_D(t - tau_k(t)) (for one
+    /// delay, z = y_D(t - tau(t))). With read lists, z is the concatenation over k of
+    /// y_D[p](t - tau_k(t)) for the positions p of `delayed_reads().reads(k)`.
     fn rhs(&self, t: f64, y: &[f64], z: &[f64], dy: &mut [f64]);
     /// The initial function phi(t) for t in [t0 - tau_max, t0] (all `dim()` components).
     fn history(&self, t: f64, y: &mut [f64]);
