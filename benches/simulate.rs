@@ -65,7 +65,10 @@ fn link_delays(c: &mut Criterion) {
     std::fs::write(dir.path().join("tau.csv"), csv).expect("write csv");
     let src = std::fs::read_to_string("examples/ring.toml")
         .expect("example exists")
-        .replace("spacing = 0.5", "spacing = 0.5\ndelays = { csv = \"tau.csv\" }");
+        .replace(
+            "spacing = 0.5",
+            "spacing = 0.5\ndelays = { csv = \"tau.csv\" }",
+        );
     let path = dir.path().join("ring.toml");
     std::fs::write(&path, &src).expect("write spec");
     let ov: Vec<Override> = ["topology.agents=1000", "simulation.horizon=40"]

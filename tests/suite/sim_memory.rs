@@ -61,7 +61,10 @@ fn link_delay_history_bytes(agents: usize, horizon: f64) -> (usize, usize, f64) 
     std::fs::write(dir.path().join("tau.csv"), csv).expect("write csv");
     let src = std::fs::read_to_string("examples/ring.toml")
         .unwrap()
-        .replace("spacing = 0.5", "spacing = 0.5\ndelays = { csv = \"tau.csv\" }");
+        .replace(
+            "spacing = 0.5",
+            "spacing = 0.5\ndelays = { csv = \"tau.csv\" }",
+        );
     let path = dir.path().join("ring.toml");
     std::fs::write(&path, &src).expect("write spec");
     let ov: Vec<Override> = [
@@ -73,7 +76,10 @@ fn link_delay_history_bytes(agents: usize, horizon: f64) -> (usize, usize, f64) 
     .collect();
     let spec = spec::parse(&src, path.to_str().unwrap(), &ov).unwrap();
     let net = Network::build(&spec.topology).unwrap();
-    assert_eq!(net.delays().expect("link delays").distinct.len(), 2 * agents);
+    assert_eq!(
+        net.delays().expect("link delays").distinct.len(),
+        2 * agents
+    );
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).unwrap();
     let sim = simulate(&spec, &net, &cert, &SimOptions::from_spec(&spec), None).unwrap();
     (sim.history_peak_bytes, sim.steps, spec.tau_max())

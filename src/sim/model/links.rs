@@ -11,14 +11,16 @@ use crate::network::Delays;
 use crate::spec::{CouplingForm, Delay};
 
 use super::DelayFn;
+use crate::sim::dde::DelayedReads;
 
 /// The reads of the distinct delays and the links' places among them.
 #[derive(Clone, Debug)]
 pub(super) struct LinkReads {
     /// tau_k(t), one per distinct delay.
     pub taus: Vec<DelayFn>,
-    /// Reads of delay k: `read_offsets[k]..read_offsets[k + 1]`.
-    pub read_offsets: Vec<usize>,
+    /// What the integrator reads at each delay: the `width` delayed components of each
+    /// read's agent.
+    pub lists: DelayedReads,
     /// The agent of each read.
     pub read_agent: Vec<u32>,
     /// Per stored link s (CSR order): the read of x_j(t - tau_s).
@@ -32,8 +34,14 @@ pub(super) struct LinkReads {
 
 impl LinkReads {
     /// The reads of the links' `delays` on the graph with row offsets `offsets` and
-    /// in-neighbours `cols`.
-    pub fn new(delays: &Delays, offsets: &[usize], cols: &[u32], form: CouplingForm) -> LinkReads {
+    /// in-neighbours `cols`, for agents with `width` delayed components each.
+    pub fn new(
+        delays: &Delays,
+        offsets: &[usize],
+        cols: &[u32],
+        form: CouplingForm,
+        width: usize,
+    ) -> LinkReads {
         let d = delays.distinct.len();
         // (delay, agent) pairs needed, deduplicated and ordered delay by delay.
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(2 * cols.len());
@@ -73,9 +81,20 @@ impl LinkReads {
                 }
             }
         }
+        let positions = pairs
+            .iter()
+            .flat_map(|&(_, a)| (0..width).map(move |c| (a as usize * width + c) as u32))
+            .collect();
+        let agents = offsets.len() - 1;
+        let lists = DelayedReads::new(
+            agents * width,
+            read_offsets.iter().map(|&o| o * width).collect(),
+            positions,
+        )
+        .expect("internal: the reads are ascending per delay and within the agents");
         LinkReads {
             taus: delays.distinct.iter().map(DelayFn::of).collect(),
-            read_offsets,
+            lists,
             read_agent: pairs.iter().map(|&(_, a)| a).collect(),
             read_delay: pairs.iter().map(|&(k, _)| k).collect(),
             from,

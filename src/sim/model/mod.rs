@@ -256,7 +256,7 @@ impl ClosedLoop {
         let (offsets, cols) = network.graph().raw_parts();
         let links = network
             .delays()
-            .map(|d| links::LinkReads::new(d, offsets, cols, p.coupling_form));
+            .map(|d| links::LinkReads::new(d, offsets, cols, p.coupling_form, width));
         let reads = links.as_ref().map_or(agents, links::LinkReads::reads);
         let distinct = links.as_ref().map_or(0, |l| l.taus.len());
         let scratch = match kind {
@@ -488,6 +488,10 @@ impl DdeSystem for ClosedLoop {
 
     fn delayed_components(&self) -> &[usize] {
         &self.delayed
+    }
+
+    fn delayed_reads(&self) -> Option<&crate::sim::dde::DelayedReads> {
+        self.links.as_ref().map(|l| &l.lists)
     }
 
     fn delay_count(&self) -> usize {
