@@ -55,6 +55,7 @@ mod controller;
 mod driver;
 mod error;
 mod history;
+mod reads;
 mod settings;
 mod step;
 mod system;
@@ -63,6 +64,7 @@ mod view;
 
 pub use driver::{integrate, Observer};
 pub use error::SimError;
+pub use reads::DelayedReads;
 pub use settings::{longest_horizon, time_resolution, DdeSettings, Stats, DELAY_SPAN};
 pub use step::Integrator;
 pub use system::DdeSystem;
