@@ -46,9 +46,9 @@ impl LinkReads {
         // (delay, agent) pairs needed, deduplicated and ordered delay by delay.
         let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(2 * cols.len());
         for i in 0..offsets.len() - 1 {
-            for s in offsets[i]..offsets[i + 1] {
-                let k = delays.of_slot[s];
-                pairs.push((k, cols[s]));
+            let slots = offsets[i]..offsets[i + 1];
+            for (&k, &j) in delays.of_slot[slots.clone()].iter().zip(&cols[slots]) {
+                pairs.push((k, j));
                 if form == CouplingForm::Difference {
                     pairs.push((k, i as u32));
                 }
@@ -73,9 +73,9 @@ impl LinkReads {
         let mut from = Vec::with_capacity(cols.len());
         let mut own = Vec::new();
         for i in 0..offsets.len() - 1 {
-            for s in offsets[i]..offsets[i + 1] {
-                let k = delays.of_slot[s];
-                from.push(read_of(k, cols[s]));
+            let slots = offsets[i]..offsets[i + 1];
+            for (&k, &j) in delays.of_slot[slots.clone()].iter().zip(&cols[slots]) {
+                from.push(read_of(k, j));
                 if form == CouplingForm::Difference {
                     own.push(read_of(k, i as u32));
                 }
