@@ -2,8 +2,9 @@
 //! the figures), the sweep over the sizes of the spec's family (circles, ring, path or square
 //! grid), the certificate landscape over the transform and the delay trade-off.
 
-use super::delay::{self, DelayTradeoff};
+use super::delay::{self, DelayTradeoff, SpecDelay};
 use super::landscape::{self, Landscape};
+use super::link_delays::{link_delay_facts, LinkDelayFacts};
 use crate::certify::{certify, Certificate, CertifyOptions};
 use crate::network::{Family, Network};
 use crate::sim::{self, Simulation, Sweep, SweepRun};
@@ -50,6 +51,20 @@ pub struct Analysis {
     pub single: Sweep,
     pub landscape: Option<Landscape>,
     pub delay: Option<DelayTradeoff>,
+    /// The links' own delays (`topology.delays`); `None` when every link has
+    /// `protocol.delay`.
+    pub link_delays: Option<LinkDelayFacts>,
+}
+
+impl Analysis {
+    /// What the spec's delay is: one on every link, or the links' own, of which the
+    /// certificate's tau_max is the largest.
+    pub fn spec_delay(&self) -> SpecDelay {
+        match self.link_delays {
+            Some(_) => SpecDelay::LargestLink,
+            None => SpecDelay::Single,
+        }
+    }
 }
 
 /// Stages reported to a progress display.
@@ -123,6 +138,7 @@ pub fn analyse(spec: Spec, progress: &dyn Fn(usize)) -> Result<Analysis, Analysi
     let landscape = landscape::landscape(&spec, &net, &cert)
         .map_err(|e| AnalysisError::Internal(e.to_string()))?;
     let delay = delay::delay_tradeoff(&cert).ok();
+    let link_delays = link_delay_facts(&spec, &net);
     Ok(Analysis {
         spec,
         net,
@@ -134,6 +150,7 @@ pub fn analyse(spec: Spec, progress: &dyn Fn(usize)) -> Result<Analysis, Analysi
         single,
         landscape,
         delay,
+        link_delays,
     })
 }
 

@@ -109,12 +109,14 @@ fn along(a: &Analysis) -> &'static str {
 }
 
 /// The figures in report order: the picture of the network (one of the first three, by
-/// topology), then the results.
-pub const FIGURE_ORDER: [&str; 10] = [
+/// topology, and the matrix of an explicit formation), the links' own delays when they have
+/// them, then the results.
+pub const FIGURE_ORDER: [&str; 11] = [
     "formation",
     "string",
     "layout",
     "adjacency",
+    "link-delays",
     "per-circle",
     "per-distance",
     "deviations",
@@ -172,6 +174,7 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
     match id {
         "formation" | "layout" => network_figure(a, id),
         "adjacency" => adjacency_figure(a),
+        "link-delays" => link_delays_figure(a),
         "string" => string_figure(a),
         "per-distance" => per_distance(a),
         "per-circle" => {
@@ -346,14 +349,23 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
             match &a.delay {
                 Some(d) => format!(
                     "The convergence rate λ̂ of the bound (5) against the delay bound τ_max \
-                     (seed Remark 5). {}",
-                    d.caption()
+                     (seed Remark 5). {}{}",
+                    d.caption_for(a.spec_delay()),
+                    a.link_delays
+                        .as_ref()
+                        .map(|l| format!(" It is the delay of {}.", l.attaining_words()))
+                        .unwrap_or_default()
                 ),
                 None => String::new(),
             },
-            "Convergence rate against the delay on a logarithmic delay axis, flat for short \
-             delays and falling for long ones, with the spec's delay marked."
-                .into(),
+            format!(
+                "Convergence rate against the delay on a logarithmic delay axis, flat for short \
+                 delays and falling for long ones, with the spec's {} marked.",
+                match a.spec_delay() {
+                    crate::report::delay::SpecDelay::Single => "delay",
+                    crate::report::delay::SpecDelay::LargestLink => "largest link delay",
+                }
+            ),
         ),
         _ => (id.to_string(), String::new(), String::new()),
     }
@@ -546,6 +558,69 @@ fn adjacency_figure(a: &Analysis) -> (String, String, String) {
              to column j."
         ),
     )
+}
+
+/// The links' own delays: one bar per link, or their cumulative count.
+fn link_delays_figure(a: &Analysis) -> (String, String, String) {
+    let Some(f) = &a.link_delays else {
+        return Default::default();
+    };
+    let links = f.links.len();
+    let plain = |x| Quantity::LinkDelay.text(x);
+    let tau_max = plain(f.largest);
+    let rate = format!(
+        "the largest, τ_max = {tau_max} s, is the delay of {}: the rate λ̂ of the bound (5) \
+         is computed with it (dashed line), while C1–C3 do not involve the delays.",
+        f.attaining_words()
+    );
+    let varying = |open: &str| match f.varying {
+        0 => String::new(),
+        1 => {
+            let k = f.links.iter().position(|l| l.expr.is_some()).unwrap_or(0);
+            let l = &f.links[k];
+            format!(
+                " The {open} is the time-varying delay τ_ij(t) = {} of link {}, drawn at its \
+                 bound {} s.",
+                l.expr.as_deref().unwrap_or_default(),
+                l.name(),
+                plain(l.bound)
+            )
+        }
+        k => format!(" The {open}s are the {k} time-varying delays, each drawn at its bound."),
+    };
+    if f.few() {
+        (
+            "Delay of each link".into(),
+            format!(
+                "The delay τ_ij of each of the {links} links, one bar per link labelled i ← j \
+                 (agent i hears agent j), from the largest down, with its value in seconds at \
+                 its end; in red, {rate}{} Table 4 lists the links in the order of the spec.",
+                varying("open bar")
+            ),
+            format!(
+                "Horizontal bar chart of the {links} link delays, from {tau_max} down to {} \
+                 seconds, the largest in red.",
+                plain(f.smallest)
+            ),
+        )
+    } else {
+        (
+            "Delays of the links".into(),
+            format!(
+                "How many of the {links} links have a delay τ_ij of at most τ, against τ: a \
+                 step at each link's delay, {} distinct delays from {} s to {tau_max} s. The \
+                 dot marks where the count reaches all links: {rate}{}",
+                f.distinct,
+                plain(f.smallest),
+                varying("open circle")
+            ),
+            format!(
+                "Step plot of the number of links against the delay, rising from {} to \
+                 {tau_max} seconds, where a red dot marks the largest.",
+                plain(f.smallest)
+            ),
+        )
+    }
 }
 
 /// The string diagram of a path.

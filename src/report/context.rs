@@ -4,6 +4,7 @@
 
 use super::analysis::Analysis;
 pub use super::captions::{figure_entries, noun, FigureEntry, Noun};
+use super::delay::SpecDelay;
 use super::document::Provenance;
 use super::numbers::Quantity;
 use crate::certify::{SearchClaim, Verdict};
@@ -224,6 +225,13 @@ fn assumptions(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Vec<
     if let Some(w) = super::general::weights_words(a, &prov.spec_source, &prov.command) {
         out.push(w);
     }
+    if let Some(l) = &a.link_delays {
+        let figure = figures
+            .iter()
+            .find(|f| f.id == "link-delays" && f.skipped.is_empty())
+            .map(|f| f.number);
+        out.push(l.words(figure));
+    }
     let broadcasts = if custom.is_some() {
         ", which broadcasts each agent's desired state x_i* (the leader term −a_k l_i (x_i − x_i*))"
     } else {
@@ -364,7 +372,10 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         json!({ "key": "margin", "html": "σ̄ − σ̲", "typst": "overline(sigma) - underline(sigma)", "value": down(c.margin),
                 "unit": "1/s", "kind": "lower bound", "note": "certified when positive" }),
         json!({ "key": "lambda_hat", "html": "λ̂", "typst": "hat(lambda)", "value": opt(c.lambda_hat, down),
-                "unit": "1/s", "kind": "lower bound", "note": "convergence rate of (5) at the spec's delay bound" }),
+                "unit": "1/s", "kind": "lower bound", "note": match a.spec_delay() {
+                    SpecDelay::Single => "convergence rate of (5) at the spec's delay bound",
+                    SpecDelay::LargestLink => "convergence rate of (5) at τ_max, the largest link delay",
+                } }),
         json!({ "key": "kappa", "html": "κ", "typst": "kappa", "value": up(c.kappa),
                 "unit": "", "kind": "upper bound", "note": "condition number of the transform T" }),
         json!({ "key": "gamma", "html": "γ", "typst": "gamma", "value": opt(c.gamma, up),
@@ -493,7 +504,26 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
     });
     let delay = json!({
         "tau": plain(c.tau_max),
-        "largest": if c.certified() { "unbounded: C1–C3 do not involve the delay" } else { "none: not certified" },
+        "largest": match (c.certified(), a.spec_delay()) {
+            (false, _) => "none: not certified",
+            (true, SpecDelay::Single) => "unbounded: C1–C3 do not involve the delay",
+            (true, SpecDelay::LargestLink) => "unbounded: C1–C3 do not involve the link delays",
+        },
+    });
+    // The links one by one, when they are few enough to list (Table 4).
+    let link_table = a.link_delays.as_ref().filter(|l| l.few()).map(|l| {
+        l.links
+            .iter()
+            .enumerate()
+            .map(|(k, d)| {
+                json!({
+                    "link": d.name(),
+                    "value": Quantity::LinkDelay.text(d.bound),
+                    "expr": d.expr.clone().unwrap_or_default(),
+                    "largest": l.attains(k),
+                })
+            })
+            .collect::<Vec<_>>()
     });
     let versions = super::versions::list()
         .iter()
@@ -535,6 +565,8 @@ pub fn build(a: &Analysis, prov: &Provenance, figures: &[FigureEntry]) -> Value 
         "sweep": sweep,
         "no_sweep": a.no_sweep,
         "delay": delay,
+        "link_table": link_table,
+        "link_varying": a.link_delays.as_ref().is_some_and(|l| l.varying > 0),
         "figures": figures,
         "decimals": super::numbers::DECIMALS,
         "assumptions": assumptions(a, prov, figures),

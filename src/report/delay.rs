@@ -49,22 +49,48 @@ pub struct DelayTradeoff {
 #[error("the formation is not certified (sigma_bar <= sigma_under), so there is no convergence rate lambda_hat to trade against the delay")]
 pub struct NotCertified;
 
+/// What the spec's delay is on the trade-off: one delay on every link, or the links' own
+/// delays (`topology.delays`), of which the trade-off's tau_max is the largest.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpecDelay {
+    /// Every link has `protocol.delay`: the spec's tau.
+    Single,
+    /// The links differ: tau_max is the largest link delay.
+    LargestLink,
+}
+
 impl DelayTradeoff {
-    /// A caption for the figure, with the numbers.
+    /// A caption for the figure, with the numbers, of a spec with one delay.
     pub fn caption(&self) -> String {
+        self.caption_for(SpecDelay::Single)
+    }
+
+    /// A caption for the figure, with the numbers, naming the spec's delay as `spec` is.
+    pub fn caption_for(&self, spec: SpecDelay) -> String {
         use super::numbers::Quantity;
         let (up, down) = (|x| Quantity::Upper.text(x), |x| Quantity::Lower.text(x));
+        let tau = Quantity::Input.text(self.tau_spec);
+        let (sym, lead, involve, at_spec) = match spec {
+            SpecDelay::Single => ("τ", "", "τ", format!("the spec's τ = {tau} s")),
+            SpecDelay::LargestLink => (
+                "τ_max",
+                "The links have delays of their own; λ̂ depends on them only through the \
+                 largest, τ_max, on the horizontal axis. ",
+                "the delays",
+                format!("the spec's largest link delay τ_max = {tau} s"),
+            ),
+        };
         let half = match self.tau_half {
-            Some(t) => format!("; it halves at τ = {} s", Quantity::Time.text(t)),
+            Some(t) => format!("; it halves at {sym} = {} s", Quantity::Time.text(t)),
             None => String::new(),
         };
         format!(
-            "The certificate holds for every delay: C1–C3 do not involve τ, so γ = {} for all τ. \
-             The rate λ̂ falls from σ̄ − σ̲ = {} 1/s at τ = 0 to {} 1/s at the spec's τ = {} s{half}.",
+            "{lead}The certificate holds for every delay: C1–C3 do not involve {involve}, so \
+             γ = {} for all {sym}. The rate λ̂ falls from σ̄ − σ̲ = {} 1/s at {sym} = 0 to {} 1/s \
+             at {at_spec}{half}.",
             up(self.gamma),
             down(self.lambda_zero),
             down(self.lambda_spec),
-            Quantity::Input.text(self.tau_spec)
         )
     }
 }

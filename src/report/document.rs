@@ -128,6 +128,15 @@ pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderEr
             }
         }
     }
+    // The links' own delays, next to the picture of the network; a report without them has
+    // no such figure (not even a skipped one), so it stays as it was.
+    if let Some(links) = &a.link_delays {
+        jobs.push((
+            "link-delays",
+            Some(Box::new(move |w| figures::link_delays_figure(links, w))),
+            String::new(),
+        ));
+    }
     match &a.sweep {
         Some(sw) if sw.circle_verdict.is_some() => jobs.push((
             "per-circle",
@@ -195,7 +204,9 @@ pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderEr
     match &a.delay {
         Some(d) => jobs.push((
             "delay",
-            Some(Box::new(move |w| figures::delay_figure(d, w))),
+            Some(Box::new(move |w| {
+                figures::delay_figure_of(d, a.spec_delay(), w)
+            })),
             String::new(),
         )),
         None => jobs.push((

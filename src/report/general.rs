@@ -161,15 +161,21 @@ fn coupling_words(spec: &Spec) -> String {
         ""
     };
     let psi = &spec.protocol.coupling;
+    // Each link's own delay, or the one delay of every link.
+    let tau = if spec.topology.delays.is_some() {
+        "τ_ij(t)"
+    } else {
+        "τ(t)"
+    };
     match spec.protocol.coupling_form {
         CouplingForm::Neighbour => format!(
             "The coupling acts on the neighbours' states (coupling_form = \"neighbour\"): agent \
-             i receives c_k Σ_j {w}ψ(x_j) evaluated at t − τ(t) and b_k Σ_j {w}ψ(x_j) without \
+             i receives c_k Σ_j {w}ψ(x_j) evaluated at t − {tau} and b_k Σ_j {w}ψ(x_j) without \
              delay, ψ(x) = {psi}."
         ),
         CouplingForm::Difference => format!(
             "The coupling acts on the differences to the neighbours' states: agent i receives \
-             c_k Σ_j {w}ψ(x_j − x_i) evaluated at t − τ(t) and b_k Σ_j {w}ψ(x_j − x_i) without \
+             c_k Σ_j {w}ψ(x_j − x_i) evaluated at t − {tau} and b_k Σ_j {w}ψ(x_j − x_i) without \
              delay, ψ(x) = {psi}."
         ),
     }

@@ -12,6 +12,7 @@ pub mod general;
 pub mod html;
 pub mod landscape;
 pub mod latex;
+pub mod link_delays;
 pub mod numbers;
 pub mod pdf;
 pub mod prose;
@@ -19,7 +20,7 @@ pub mod typeset;
 pub mod versions;
 
 pub use analysis::{analyse, Analysis, AnalysisError, STAGES};
-pub use delay::{delay_tradeoff, DelayTradeoff, NotCertified};
+pub use delay::{delay_tradeoff, DelayTradeoff, NotCertified, SpecDelay};
 pub use document::{render, OutputFile, Provenance, RenderError};
 pub use figures::{
     bound_figure, delay_figure, deviations_figure, formation_figure, landscape_figure,

@@ -34,6 +34,10 @@ pub enum Quantity {
     /// A spec input (the delay, the horizon, a velocity): as written, the shortest decimal
     /// that reads back as the same double.
     Input,
+    /// A link's own delay tau_ij, or the bound of a time-varying one, as written to 15
+    /// significant digits, nearest: a bound is raised by the few ulps its enclosure over
+    /// t >= 0 needs (0.15 becomes 0.15000000000000002), which the spec did not write.
+    LinkDelay,
 }
 
 impl Quantity {
@@ -47,6 +51,7 @@ impl Quantity {
             Quantity::SimulatedBound => format(x, 2, Rounding::Up),
             Quantity::Time => format(x, 4, Rounding::Nearest),
             Quantity::Input => std::format!("{x}").replace('-', "−"),
+            Quantity::LinkDelay => format(x, 15, Rounding::Nearest),
         }
     }
 
@@ -147,8 +152,12 @@ mod tests {
         assert_eq!(Quantity::Lower.ascii(1.003e-6), "1e-6");
         assert_eq!(Quantity::Upper.ascii(5.0321456e6), "5.03215e6");
         assert_eq!(Quantity::Upper.text(f64::INFINITY), "∞");
-        // A spec input prints as written.
+        // A spec input prints as written; a link delay too, without the ulps of its
+        // enclosure.
         assert_eq!(Quantity::Input.text(0.33), "0.33");
+        assert_eq!(Quantity::LinkDelay.text(0.15000000000000002), "0.15");
+        assert_eq!(Quantity::LinkDelay.text(0.299873), "0.299873");
+        assert_eq!(Quantity::LinkDelay.text(0.043), "0.043");
         assert_eq!(Quantity::Input.ascii(-0.1), "-0.1");
     }
 

@@ -17,7 +17,7 @@ const UNITS: &[&str] = &["s", "m", "mm", "1/s", "m/s", "s⁻¹", "m/s²"];
 const COUNTS: &[&str] = &["circles", "agents", "robots", "vehicles", "sizes"];
 
 /// Relations and operators that stay on the line of both their operands.
-const RELATIONS: &[&str] = &["=", "<", ">", "≤", "≥", "≈", "∈", "×", "−", "+"];
+const RELATIONS: &[&str] = &["=", "<", ">", "≤", "≥", "≈", "∈", "×", "−", "+", "←"];
 
 /// Words a number that follows belongs to ("Fig. 2", "circle 10", "agent 0", "vehicle 3",
 /// "distance 4").

@@ -2,13 +2,12 @@
 
 use super::{
     colour, draw_err, draw_mark, draw_rich, legend_row, render, stroke, tick_label, Figure,
-    FigureError, Mark, Width,
+    FigureError, Mark, Width, HIGHLIGHT as SPEC,
 };
-use crate::report::delay::{DelayTradeoff, NotCertified};
+use crate::report::delay::{DelayTradeoff, NotCertified, SpecDelay};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-const SPEC: RGBColor = RGBColor(214, 39, 40);
 const GUIDE: RGBColor = RGBColor(130, 130, 130);
 
 impl From<NotCertified> for FigureError {
@@ -24,32 +23,53 @@ impl From<NotCertified> for FigureError {
 /// # Errors
 /// [`FigureError::Data`] when the trade-off holds no positive delays.
 pub fn delay_figure(d: &DelayTradeoff, width: Width) -> Result<Figure, FigureError> {
+    delay_figure_of(d, SpecDelay::Single, width)
+}
+
+/// [`delay_figure`] with the spec's delay named as `spec` is: `τ` for one delay on every
+/// link; for links with delays of their own, the largest, tau_max, on the axis and in the
+/// legend.
+///
+/// # Errors
+/// As [`delay_figure`].
+pub fn delay_figure_of(
+    d: &DelayTradeoff,
+    spec: SpecDelay,
+    width: Width,
+) -> Result<Figure, FigureError> {
     if d.taus.is_empty() || d.taus.len() != d.lambda_hat.len() || d.taus[0] <= 0.0 {
         return Err(FigureError::Data(
             "the delay trade-off needs positive delays and one lambda_hat per delay".into(),
         ));
     }
     let size = width.points(0.62);
-    render(size, &|r, s| plot(r, s, d), &|r, s| plot(r, s, d))
+    render(size, &|r, s| plot(r, s, d, spec), &|r, s| {
+        plot(r, s, d, spec)
+    })
 }
 
 fn plot<DB: DrawingBackend + super::Typeface>(
     root: &DrawingArea<DB, Shift>,
     s: f64,
     d: &DelayTradeoff,
+    spec: SpecDelay,
 ) -> Result<(), FigureError>
 where
     DB::ErrorType: 'static,
 {
     let font = |pt: f64| super::font::<DB>(pt, s);
+    let (symbol, axis) = match spec {
+        SpecDelay::Single => ("τ", "delay τ (s)"),
+        SpecDelay::LargestLink => ("τ_{max}", "largest link delay (s)"),
+    };
     let (top, body) = super::legend_and_body(root, s);
     let mut items = vec![
-        (Mark::Line(colour(0), 1.0), "λ\u{302}(τ)".to_string()),
+        (Mark::Line(colour(0), 1.0), format!("λ\u{302}({symbol})")),
         (Mark::Dashed(GUIDE, 0.8), "σ\u{304} − σ\u{332}".to_string()),
         (
             Mark::Dot(SPEC),
             format!(
-                "τ = {} s",
+                "{symbol} = {} s",
                 crate::report::numbers::Quantity::Input.text(d.tau_spec)
             ),
         ),
@@ -66,7 +86,7 @@ where
         .build_cartesian_2d((tau.0..tau.1).log_scale(), 0.0..ymax)
         .map_err(draw_err)?;
     super::print_lines(&mut chart.configure_mesh(), s)
-        .x_desc("delay τ (s)")
+        .x_desc(axis)
         .y_desc("convergence rate (1/s)")
         .label_style(font(super::TEXT_PT))
         .axis_desc_style(font(super::TEXT_PT))

@@ -10,16 +10,18 @@ mod delay;
 mod deviations;
 mod formation;
 mod landscape;
+mod link_delays;
 mod per_circle;
 mod per_distance;
 mod string;
 
 pub use adjacency::{adjacency_figure, adjacency_label_step};
 pub use bound::bound_figure;
-pub use delay::delay_figure;
+pub use delay::{delay_figure, delay_figure_of};
 pub use deviations::{deviations_coloured, deviations_figure, Colouring};
 pub use formation::{formation_figure, layout_figure};
 pub use landscape::landscape_figure;
+pub use link_delays::link_delays_figure;
 pub use per_circle::{per_circle_figure, per_circle_figure_in};
 pub use per_distance::{per_distance_figure, per_distance_figure_in, shown_runs, MAX_LINES};
 pub use string::{shows_every_agent, string_figure};
@@ -176,6 +178,10 @@ const PALETTE: [(u8, u8, u8); 10] = [
     (188, 189, 34),
     (23, 190, 207),
 ];
+
+/// The red of what the reader should find first: the spec's delay on the trade-off, the
+/// link delay that sets tau_max.
+pub(crate) const HIGHLIGHT: RGBColor = RGBColor(214, 39, 40);
 
 pub(crate) fn colour(k: usize) -> RGBColor {
     let (r, g, b) = PALETTE[k % PALETTE.len()];
@@ -475,6 +481,8 @@ pub(crate) enum Mark {
     Ring(RGBColor),
     /// A filled square with a thin grey border (an area colour, visible even when light).
     Swatch(RGBColor),
+    /// An open square, white inside, with a border of this colour (an open bar).
+    Outline(RGBColor),
     /// A thin line with a filled head on the right (a link, pointing at the listener).
     Arrow(RGBColor),
 }
@@ -547,6 +555,7 @@ where
             ))
             .map_err(draw_err)
         }
+        Mark::Outline(c) => draw_open_box(area, [(x - h, y - h), (x + h, y + h)], c, s),
         Mark::Arrow(c) => {
             let head = ((1.2 * f64::from(h)).round() as i32).max(1);
             area.draw(&PathElement::new(
@@ -573,6 +582,29 @@ where
             ))
             .map_err(draw_err),
     }
+}
+
+/// A white box with corners `a` and `b` (backend units) and a 0.8 pt border of `colour`
+/// (an open bar). The border is a closed path: plotters' SVG backend writes a rectangle's
+/// outline without its stroke width, a hairline in print.
+pub(crate) fn draw_open_box<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    [a, b]: [(i32, i32); 2],
+    colour: RGBColor,
+    s: f64,
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    area.draw(&Rectangle::new([a, b], WHITE.filled()))
+        .map_err(draw_err)?;
+    // Once more along the first side, so that the path's ends meet in a join, not two caps.
+    let corners = vec![a, (b.0, a.1), b, (a.0, b.1), a, (b.0, a.1)];
+    area.draw(&PathElement::new(
+        corners,
+        ShapeStyle::from(&colour).stroke_width(stroke(0.8, s)),
+    ))
+    .map_err(draw_err)
 }
 
 /// A one-line legend across the top strip `area`: mark, label, mark, label, ... at 8 pt,
@@ -650,7 +682,8 @@ pub(crate) fn tick_label(v: f64) -> String {
 /// pixels. The renderer places glyphs by advance only, so combining marks would float: a
 /// base letter followed by U+0304 (macron) gets a line above it, by U+0332 (low line) a line
 /// below it, by U+0302 (circumflex) a hat, all drawn as strokes (sigma_bar, sigma_under and
-/// lambda_hat as the paper writes them).
+/// lambda_hat as the paper writes them). `_{max}` is a subscript, at 70% of the size and
+/// lowered (`τ_{max}`): the fonts' own subscript letters are too small to read at 8 pt.
 pub(crate) fn draw_rich<DB: DrawingBackend + Typeface>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
@@ -700,7 +733,23 @@ where
     while k < chars.len() {
         let c = chars[k];
         let mark = chars.get(k + 1).copied();
-        if matches!(mark, Some('\u{304}' | '\u{332}' | '\u{302}')) {
+        let close = (c == '_' && mark == Some('{'))
+            .then(|| chars[k..].iter().position(|&c| c == '}'))
+            .flatten();
+        if let Some(close) = close {
+            flush(&mut run, &mut x)?;
+            let sub: String = chars[k + 2..k + close].iter().collect();
+            let small = TextStyle {
+                font: anchored.font.resize(0.7 * anchored.font.get_size()),
+                ..anchored.clone()
+            };
+            let (w, _) = area.estimate_text_size(&sub, &small).map_err(draw_err)?;
+            let drop = (0.3 * f64::from(em)) as i32;
+            area.draw(&Text::new(sub, (x, y + drop), small))
+                .map_err(draw_err)?;
+            x += w as i32;
+            k += close + 1;
+        } else if matches!(mark, Some('\u{304}' | '\u{332}' | '\u{302}')) {
             flush(&mut run, &mut x)?;
             let base = c.to_string();
             let (w, _) = area.estimate_text_size(&base, style).map_err(draw_err)?;
