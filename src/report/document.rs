@@ -1,5 +1,5 @@
 //! The report's files: figures at both widths in SVG, PNG and PDF, the HTML page, the PDF
-//! report, the LaTeX table and the JSON results, all as bytes in memory (the caller writes
+//! report, the LaTeX tables and the JSON results, all as bytes in memory (the caller writes
 //! them atomically).
 
 use super::analysis::Analysis;
@@ -296,6 +296,12 @@ pub fn render(a: &Analysis, prov: &Provenance) -> Result<Vec<OutputFile>, Render
         path: "certificate.tex".into(),
         bytes: super::latex::certificate_table(&a.cert).into_bytes(),
     });
+    if let Some(l) = a.link_delays.as_ref().filter(|l| l.few()) {
+        files.push(OutputFile {
+            path: "link-delays.tex".into(),
+            bytes: super::latex::link_delays_table(&a.spec.name, l).into_bytes(),
+        });
+    }
     let mut json = serde_json::to_string_pretty(&a.cert.to_json())?;
     json.push('\n');
     files.push(OutputFile {

@@ -1,6 +1,8 @@
 //! `certificate.tex`: the certificate as a booktabs table for papers (`\usepackage{booktabs}`),
-//! with the bounds rounded to their safe side like every other rendering.
+//! with the bounds rounded to their safe side like every other rendering; `link-delays.tex`,
+//! the links' own delays, when the report lists them.
 
+use super::link_delays::LinkDelayFacts;
 use super::numbers::Quantity;
 use crate::certify::Certificate;
 use std::fmt::Write as _;
@@ -97,6 +99,53 @@ pub fn certificate_table(c: &Certificate) -> String {
         s,
         "    \\multicolumn{{3}}{{@{{}}l@{{}}}}{{Transform $\\alpha = ({alphas})$}} \\\\"
     );
+    let _ = writeln!(s, "    \\bottomrule");
+    let _ = writeln!(s, "  \\end{{tabular}}");
+    let _ = writeln!(s, "\\end{{table}}");
+    s
+}
+
+/// `link-delays.tex`: the links' own delays as a booktabs table (Table 4 of the report), one
+/// row per link in the spec's order, tau_max in bold; a time-varying delay as its
+/// expression with its bound.
+pub fn link_delays_table(name: &str, f: &LinkDelayFacts) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "% scalecert {}: link delays of \"{}\"",
+        env!("CARGO_PKG_VERSION"),
+        escape(name)
+    );
+    let _ = writeln!(s, "% needs \\usepackage{{booktabs}}");
+    let _ = writeln!(s, "\\begin{{table}}[t]");
+    let _ = writeln!(s, "  \\centering");
+    let _ = writeln!(
+        s,
+        "  \\caption{{Link delays: agent $i$ hears agent $j$ with delay $\\tau_{{ij}}$; in bold the largest, $\\tau_{{\\max}} = {}$\\,s, with which $\\hat\\lambda$ is computed.}}",
+        Quantity::LinkDelay.ascii(f.largest)
+    );
+    let _ = writeln!(s, "  \\label{{tab:scalecert-link-delays}}");
+    let _ = writeln!(s, "  \\begin{{tabular}}{{@{{}}lr@{{}}}}");
+    let _ = writeln!(s, "    \\toprule");
+    let _ = writeln!(s, "    Link $i \\leftarrow j$ & $\\tau_{{ij}}$ (s) \\\\");
+    let _ = writeln!(s, "    \\midrule");
+    for (k, l) in f.links.iter().enumerate() {
+        let bound = Quantity::LinkDelay.ascii(l.bound);
+        let value = match &l.expr {
+            Some(e) => format!("\\texttt{{{}}} $\\le {bound}$", escape(e)),
+            None => format!("${bound}$"),
+        };
+        let value = if f.attains(k) {
+            format!("\\boldmath\\textbf{{{value}}}")
+        } else {
+            value
+        };
+        let _ = writeln!(
+            s,
+            "    ${} \\leftarrow {}$ & {value} \\\\",
+            l.listener, l.heard
+        );
+    }
     let _ = writeln!(s, "    \\bottomrule");
     let _ = writeln!(s, "  \\end{{tabular}}");
     let _ = writeln!(s, "\\end{{table}}");
