@@ -585,8 +585,9 @@ where
 }
 
 /// A white box with corners `a` and `b` (backend units) and a 0.8 pt border of `colour`
-/// (an open bar). The border is a closed path: plotters' SVG backend writes a rectangle's
-/// outline without its stroke width, a hairline in print.
+/// inside it (an open bar). The border is four filled strips: plotters' SVG backend writes a
+/// rectangle's outline without its stroke width (a hairline in print), and its bitmap backend
+/// erases a path's segment drawn twice.
 pub(crate) fn draw_open_box<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     [a, b]: [(i32, i32); 2],
@@ -596,15 +597,24 @@ pub(crate) fn draw_open_box<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    area.draw(&Rectangle::new([a, b], WHITE.filled()))
+    let (l, r) = (a.0.min(b.0), a.0.max(b.0));
+    let (t, u) = (a.1.min(b.1), a.1.max(b.1));
+    area.draw(&Rectangle::new([(l, t), (r, u)], WHITE.filled()))
         .map_err(draw_err)?;
-    // Once more along the first side, so that the path's ends meet in a join, not two caps.
-    let corners = vec![a, (b.0, a.1), b, (a.0, b.1), a, (b.0, a.1)];
-    area.draw(&PathElement::new(
-        corners,
-        ShapeStyle::from(&colour).stroke_width(stroke(0.8, s)),
-    ))
-    .map_err(draw_err)
+    let w = (stroke(0.8, s) as i32)
+        .min((r - l) / 2)
+        .min((u - t) / 2)
+        .max(1);
+    for strip in [
+        [(l, t), (r, t + w)],
+        [(l, u - w), (r, u)],
+        [(l, t), (l + w, u)],
+        [(r - w, t), (r, u)],
+    ] {
+        area.draw(&Rectangle::new(strip, colour.filled()))
+            .map_err(draw_err)?;
+    }
+    Ok(())
 }
 
 /// A one-line legend across the top strip `area`: mark, label, mark, label, ... at 8 pt,
