@@ -353,7 +353,10 @@ fn describe(a: &Analysis, id: &str) -> (String, String, String) {
                     d.caption_for(a.spec_delay()),
                     a.link_delays
                         .as_ref()
-                        .map(|l| format!(" It is the delay of {}.", l.attaining_words()))
+                        .map(|l| format!(
+                            " The spec's τ_max is the delay of {}.",
+                            l.attaining_words()
+                        ))
                         .unwrap_or_default()
                 ),
                 None => String::new(),
@@ -568,11 +571,12 @@ fn link_delays_figure(a: &Analysis) -> (String, String, String) {
     let links = f.links.len();
     let plain = |x| Quantity::LinkDelay.text(x);
     let tau_max = plain(f.largest);
-    let rate = format!(
-        "the largest, τ_max = {tau_max} s, is the delay of {}: the rate λ̂ of the bound (5) \
-         is computed with it (dashed line), while C1–C3 do not involve the delays.",
+    let largest = format!(
+        "the largest, τ_max = {tau_max} s, the delay of {}",
         f.attaining_words()
     );
+    let rate = "The rate λ̂ of the bound (5) is computed with τ_max (dashed line); C1–C3 do not \
+                involve the delays.";
     let varying = |open: &str| match f.varying {
         0 => String::new(),
         1 => {
@@ -594,7 +598,8 @@ fn link_delays_figure(a: &Analysis) -> (String, String, String) {
             format!(
                 "The delay τ_ij of each of the {links} links, one bar per link labelled i ← j \
                  (agent i hears agent j), from the largest down, with its value in seconds at \
-                 its end; in red, {rate}{} Table 4 lists the links in the order of the spec.",
+                 its end. In red {largest}. {rate}{} Table 4 lists the links in the order of \
+                 the spec.",
                 varying("open bar")
             ),
             format!(
@@ -609,7 +614,7 @@ fn link_delays_figure(a: &Analysis) -> (String, String, String) {
             format!(
                 "How many of the {links} links have a delay τ_ij of at most τ, against τ: a \
                  step at each link's delay, {} distinct delays from {} s to {tau_max} s. The \
-                 dot marks where the count reaches all links: {rate}{}",
+                 dot marks {largest}, where the count reaches all links. {rate}{}",
                 f.distinct,
                 plain(f.smallest),
                 varying("open circle")

@@ -66,15 +66,21 @@ impl LinkDelayFacts {
         self.attaining.binary_search(&k).is_ok()
     }
 
-    /// The link that attains tau_max in words: `link 1 ← 2 (agent 1 hears agent 2)`, or
-    /// `3 links, the first link 1 ← 2 (agent 1 hears agent 2)` when several share it.
+    /// The link that attains tau_max in words: `link 1 ← 2 (agent 1 hears agent 2)` (with
+    /// `; the bound of its time-varying delay` for one), or `3 links, the first link 1 ← 2
+    /// (agent 1 hears agent 2)` when several share it.
     pub fn attaining_words(&self) -> String {
         let Some(&k) = self.attaining.first() else {
             return String::new();
         };
         let l = &self.links[k];
+        let varying = if l.expr.is_some() {
+            "; the bound of its time-varying delay"
+        } else {
+            ""
+        };
         let one = format!(
-            "link {} (agent {} hears agent {})",
+            "link {} (agent {} hears agent {}{varying})",
             l.name(),
             l.listener,
             l.heard

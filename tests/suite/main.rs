@@ -48,6 +48,7 @@ mod no_panic;
 mod numfmt_exact;
 mod platoon;
 mod report;
+mod report_delays;
 mod report_families;
 mod report_figures;
 mod report_general;

@@ -260,13 +260,14 @@ where
             ShapeStyle::from(&colour(0)).stroke_width(stroke(1.0, s)),
         ))
         .map_err(draw_err)?;
+    tau_max_line(root, s, &chart, f.largest, (0.0, n * 1.08))?;
+    let at = chart.backend_coord(&(f.largest, n));
+    draw_mark(root, Mark::Dot(HIGHLIGHT), at, 4.5, s)?;
+    // Over the dot: a time-varying link at tau_max shows as such.
     for (k, _) in sorted.iter().enumerate().filter(|(_, l)| l.1) {
         let at = chart.backend_coord(&(sorted[k].0, (k + 1) as f64));
         draw_mark(root, Mark::Ring(colour(0)), at, 4.0, s)?;
     }
-    tau_max_line(root, s, &chart, f.largest, (0.0, n * 1.08))?;
-    let at = chart.backend_coord(&(f.largest, n));
-    draw_mark(root, Mark::Dot(HIGHLIGHT), at, 4.5, s)?;
     // Left of the dot, above the curve, which reaches n only at tau_max.
     let label = format!("link {}", attaining_label(f));
     let red = TextStyle::from(super::font::<DB>(TEXT_PT, s)).color(&HIGHLIGHT);
