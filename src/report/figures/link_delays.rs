@@ -11,6 +11,7 @@ use super::{
 };
 use crate::report::link_delays::{LinkDelay, LinkDelayFacts};
 use crate::report::numbers::Quantity;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -45,17 +46,16 @@ pub fn link_delays_figure(f: &LinkDelayFacts, width: Width) -> Result<Figure, Fi
     if f.links.is_empty() {
         return Err(FigureError::Data("the network has no links".into()));
     }
-    if f.few() {
+    // Bars: as tall as their rows need; the count: the proportions of the other plots.
+    let aspect = if f.few() {
         let (w, _) = width.points(1.0);
-        let h = FRAME + ROW * f.links.len() as f64;
-        let size = width.points(h / f64::from(w));
-        render(size, &|r, s| bars(r, s, f), &|r, s| bars(r, s, f))
+        (FRAME + ROW * f.links.len() as f64) / f64::from(w)
     } else {
-        let size = width.points(0.62);
-        render(size, &|r, s| cumulative(r, s, f), &|r, s| {
-            cumulative(r, s, f)
-        })
-    }
+        0.62
+    };
+    render(width.points(aspect), &|r, s| plot(r, s, f), &|r, s| {
+        plot(r, s, f)
+    })
 }
 
 /// A bar's value: `0.043`, or `≤ 0.15` for the bound of a time-varying delay.
@@ -65,6 +65,38 @@ fn value_label(link: &LinkDelay) -> String {
         None => Quantity::LinkDelay.text(link.bound),
     }
 }
+
+/// The legend strip and, below it, the bars (few links) or the cumulative count.
+fn plot<DB: DrawingBackend + super::Typeface>(
+    root: &DrawingArea<DB, Shift>,
+    s: f64,
+    f: &LinkDelayFacts,
+) -> Result<(), FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let (top, body) = super::legend_and_body(root, s);
+    legend_row(&top, s, 0.0, &legend_items(f, f.few()))?;
+    let on = Canvas {
+        root,
+        body: &body,
+        s,
+    };
+    if f.few() {
+        bars(on, f)
+    } else {
+        cumulative(on, f)
+    }
+}
+
+/// Where a form draws: the whole figure, its plot area below the legend, the scale.
+struct Canvas<'a, DB: DrawingBackend> {
+    root: &'a DrawingArea<DB, Shift>,
+    body: &'a DrawingArea<DB, Shift>,
+    s: f64,
+}
+
+type Drawn = Result<(), FigureError>;
 
 /// The legend: the bars' kinds (constant, time-varying) or, for the cumulative count, the
 /// time-varying links' circles when there are any; then tau_max.
@@ -92,17 +124,12 @@ fn legend_items(f: &LinkDelayFacts, bars: bool) -> Vec<(Mark, String)> {
 
 /// One bar per link, the largest on top, labelled `i ← j` on the left and with its delay at
 /// its end; the links at tau_max in red, time-varying ones open.
-fn bars<DB: DrawingBackend + super::Typeface>(
-    root: &DrawingArea<DB, Shift>,
-    s: f64,
-    f: &LinkDelayFacts,
-) -> Result<(), FigureError>
+fn bars<DB: DrawingBackend + super::Typeface>(on: Canvas<'_, DB>, f: &LinkDelayFacts) -> Drawn
 where
     DB::ErrorType: 'static,
 {
+    let Canvas { root, body, s } = on;
     let font = TextStyle::from(super::font::<DB>(TEXT_PT, s));
-    let (top, body) = super::legend_and_body(root, s);
-    legend_row(&top, s, 0.0, &legend_items(f, true))?;
     // Largest first, ties in the spec's order.
     let mut order: Vec<usize> = (0..f.links.len()).collect();
     order.sort_by(|&a, &b| {
@@ -135,22 +162,16 @@ where
             xmax = xmax.max(f.links[k].bound * across / room);
         }
     }
-    let mut chart = ChartBuilder::on(&body)
-        .margin_top((6.0 * s) as u32)
-        .x_label_area_size((24.0 * s) as u32)
-        .y_label_area_size(widest + (8.0 * s) as u32)
-        .build_cartesian_2d(0.0..xmax, -0.5..rows - 0.5)
-        .map_err(draw_err)?;
-    super::print_lines(&mut chart.configure_mesh(), s)
-        .disable_y_mesh()
-        .x_desc("link delay (s)")
-        .label_style(font.clone())
-        .axis_desc_style(font.clone())
-        .x_labels(6)
-        .x_label_formatter(&|x| tick_label(*x))
-        .y_labels(0)
-        .draw()
-        .map_err(draw_err)?;
+    let chart = axes(
+        body,
+        s,
+        &font,
+        xmax,
+        -0.5..rows - 0.5,
+        Rows::Bars {
+            label_area: widest + (8.0 * s) as u32,
+        },
+    )?;
     let left = font.pos(Pos::new(HPos::Right, VPos::Center));
     for (row, &k) in order.iter().enumerate() {
         let link = &f.links[k];
@@ -177,6 +198,58 @@ where
         draw_rich(root, &values[row], (b.0 + (4.0 * s) as i32, yc), &value, s)?;
     }
     tau_max_line(root, s, &chart, f.largest, (-0.5, rows - 0.5))
+}
+
+/// The vertical axis of a form: the bars' rows (no labels or grid: each bar carries its
+/// link's label, in `label_area` backend units left of the axis) or the count of links.
+enum Rows {
+    Bars { label_area: u32 },
+    Count,
+}
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The chart of either form on `body`: the delay in seconds from 0 to `xmax` across, `y`
+/// up as `rows` says, with the figures' grid and axis lines at 8 pt.
+fn axes<'a, DB: DrawingBackend + 'a>(
+    body: &'a DrawingArea<DB, Shift>,
+    s: f64,
+    font: &TextStyle<'_>,
+    xmax: f64,
+    y: std::ops::Range<f64>,
+    rows: Rows,
+) -> Result<Chart<'a, DB>, FigureError>
+where
+    DB::ErrorType: 'static,
+{
+    let (area, x_desc) = match rows {
+        Rows::Bars { label_area } => (label_area, "link delay (s)"),
+        Rows::Count => ((40.0 * s) as u32, "delay τ (s)"),
+    };
+    let mut chart = ChartBuilder::on(body)
+        .margin_top((6.0 * s) as u32)
+        .x_label_area_size((24.0 * s) as u32)
+        .y_label_area_size(area)
+        .build_cartesian_2d(0.0..xmax, y)
+        .map_err(draw_err)?;
+    let x_label = |x: &f64| tick_label(*x);
+    let count = |y: &f64| format!("{y:.0}");
+    let mut mesh = chart.configure_mesh();
+    super::print_lines(&mut mesh, s)
+        .x_desc(x_desc)
+        .label_style(font.clone())
+        .axis_desc_style(font.clone())
+        .x_labels(6)
+        .x_label_formatter(&x_label);
+    match rows {
+        Rows::Bars { .. } => mesh.disable_y_mesh().y_labels(0),
+        Rows::Count => mesh
+            .y_desc("links with delay ≤ τ")
+            .y_labels(5)
+            .y_label_formatter(&count),
+    };
+    mesh.draw().map_err(draw_err)?;
+    Ok(chart)
 }
 
 /// The dashed red line at tau_max across the plot, from `y.0` to `y.1` (data).
@@ -210,17 +283,12 @@ where
 /// The number of links with tau_ij <= tau against tau, a step for each link, tau_max marked
 /// by the dashed line and a dot with the link that attains it; time-varying links as open
 /// circles at their bound.
-fn cumulative<DB: DrawingBackend + super::Typeface>(
-    root: &DrawingArea<DB, Shift>,
-    s: f64,
-    f: &LinkDelayFacts,
-) -> Result<(), FigureError>
+fn cumulative<DB: DrawingBackend + super::Typeface>(on: Canvas<'_, DB>, f: &LinkDelayFacts) -> Drawn
 where
     DB::ErrorType: 'static,
 {
+    let Canvas { root, body, s } = on;
     let font = TextStyle::from(super::font::<DB>(TEXT_PT, s));
-    let (top, body) = super::legend_and_body(root, s);
-    legend_row(&top, s, 0.0, &legend_items(f, false))?;
     let mut sorted: Vec<(f64, bool)> = f
         .links
         .iter()
@@ -229,23 +297,7 @@ where
     sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
     let n = sorted.len() as f64;
     let xmax = f.largest * 1.08;
-    let mut chart = ChartBuilder::on(&body)
-        .margin_top((6.0 * s) as u32)
-        .x_label_area_size((24.0 * s) as u32)
-        .y_label_area_size((40.0 * s) as u32)
-        .build_cartesian_2d(0.0..xmax, 0.0..n * 1.08)
-        .map_err(draw_err)?;
-    super::print_lines(&mut chart.configure_mesh(), s)
-        .x_desc("delay τ (s)")
-        .y_desc("links with delay ≤ τ")
-        .label_style(font.clone())
-        .axis_desc_style(font.clone())
-        .x_labels(6)
-        .x_label_formatter(&|x| tick_label(*x))
-        .y_labels(5)
-        .y_label_formatter(&|y| format!("{y:.0}"))
-        .draw()
-        .map_err(draw_err)?;
+    let mut chart = axes(body, s, &font, xmax, 0.0..n * 1.08, Rows::Count)?;
     let mut steps = Vec::with_capacity(2 * sorted.len() + 2);
     steps.push((0.0, 0.0));
     for (k, &(b, _)) in sorted.iter().enumerate() {
