@@ -125,7 +125,17 @@ pub fn analyse(spec: Spec, progress: &dyn Fn(usize)) -> Result<Analysis, Analysi
         .map_err(|e| AnalysisError::Internal(e.to_string()))?;
     let single = sim::conclude(None, vec![SweepRun::new(&spec, &net, &sim)]);
     progress(2);
-    let (sweep, no_sweep, family_sizes) = match sweep_sizes(&spec.topology.kind) {
+    // A family whose delays or parameters are written per link or agent of its own network
+    // has no other sizes to run.
+    let runnable = sweep_sizes(&spec.topology.kind).and_then(|(sizes, all)| {
+        let (_, sizing) = sim::sizing_of(&spec).map_err(|e| e.to_string())?;
+        match sim::check_sizes(&spec, sizing, &sizes) {
+            Ok(()) => Ok((sizes, all)),
+            Err(sim::SweepError::BadSize { why, .. }) => Err(why),
+            Err(e) => Err(e.to_string()),
+        }
+    });
+    let (sweep, no_sweep, family_sizes) = match runnable {
         Ok((sizes, all)) => {
             let plain = sim::SimOptions::from_spec(&spec);
             let sw = sim::sweep(&spec, &cert, &sizes, &plain, &|| {})
