@@ -5,8 +5,8 @@ use std::collections::VecDeque;
 
 use super::tableau::dense_eval;
 
-/// One accepted step [t_start, t_end] of y_D: coefficients r_1..r_5 stored as five blocks of
-/// `n_d` values each.
+/// One accepted step [t_start, t_end] of y_D: coefficients r_1..r_5 interleaved by component,
+/// `[r_1, ..., r_5]` of component j at [5 j, 5 j + 5), so a read touches one run of 40 bytes.
 struct Segment {
     t_start: f64,
     t_end: f64,
@@ -56,7 +56,7 @@ impl History {
     }
 
     /// Appends the step [t_start, t_end] and returns its coefficient buffer (5 n_d values,
-    /// block r_j at [(j-1) n_d, j n_d)) for the caller to fill.
+    /// r_1..r_5 of delayed component j at [5 j, 5 j + 5)) for the caller to fill.
     pub fn push(&mut self, t_start: f64, t_end: f64) -> &mut [f64] {
         let mut seg = match self.spare.pop() {
             Some(seg) => seg,
@@ -102,7 +102,6 @@ impl History {
     /// search, whatever the number of positions), extrapolation of the last step beyond it,
     /// the Taylor start before any step.
     pub fn eval_at(&self, s: f64, positions: &[u32], out: &mut [f64]) {
-        let n_d = self.n_d;
         if self.segments.is_empty() {
             let ds = s - self.t0;
             for (o, &p) in out.iter_mut().zip(positions) {
@@ -115,14 +114,10 @@ impl History {
         let idx = self.segments.partition_point(|seg| seg.t_end < s);
         let seg = &self.segments[idx.min(self.segments.len() - 1)];
         let theta = (s - seg.t_start) / (seg.t_end - seg.t_start);
-        let c = &seg.coeffs;
-        let (r1, rest) = c.split_at(n_d);
-        let (r2, rest) = rest.split_at(n_d);
-        let (r3, rest) = rest.split_at(n_d);
-        let (r4, r5) = rest.split_at(n_d);
         for (o, &p) in out.iter_mut().zip(positions) {
-            let j = p as usize;
-            *o = dense_eval(theta, [r1[j], r2[j], r3[j], r4[j], r5[j]]);
+            let j = 5 * p as usize;
+            let r = &seg.coeffs[j..j + 5];
+            *o = dense_eval(theta, [r[0], r[1], r[2], r[3], r[4]]);
         }
     }
 

@@ -63,8 +63,8 @@ mod tableau;
 mod view;
 
 pub use driver::{integrate, Observer};
-pub use reads::DelayedReads;
 pub use error::SimError;
+pub use reads::DelayedReads;
 pub use settings::{longest_horizon, time_resolution, DdeSettings, Stats, DELAY_SPAN};
 pub use step::Integrator;
 pub use system::DdeSystem;

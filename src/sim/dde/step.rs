@@ -1,6 +1,6 @@
 //! One Dormand-Prince step with its retries: the [`Integrator`].
 
-use super::breakpoints::breakpoints;
+use super::breakpoints::{breakpoints, Resolution};
 use super::controller::{error_norm, initial_step, Controller};
 use super::history::History;
 use super::settings::{longest_horizon, time_resolution, DELAY_SPAN};
@@ -78,10 +78,7 @@ impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
                 }
             }
             if s <= self.t0 {
-                self.sys.history(s, &mut self.full);
-                for (z, &p) in block.iter_mut().zip(positions) {
-                    *z = self.full[self.delayed[p as usize]];
-                }
+                self.sys.history_reads(s, positions, &mut self.full, block);
             } else {
                 self.overlap |= s > self.step_start;
                 self.history.eval_at(s, positions, block);
@@ -112,6 +109,9 @@ pub struct Integrator<'a, S: DdeSystem + ?Sized> {
     k: [Vec<f64>; 7],
     controller: Controller,
     breakpoints: Vec<f64>,
+    /// Many delays: a step lands only on the last breakpoint within its reach, crossing
+    /// the ones before it (module docs of `breakpoints`).
+    thin: bool,
     next_breakpoint: usize,
     /// Smallest step that still advances t: a few ulps of the time scale.
     min_step: f64,
@@ -196,7 +196,15 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
                 )?
             }
         };
-        let breakpoints = breakpoints(sys, t0, settings.t_end - snap);
+        // Whether y_D jumps at t0 (phi(t0-) against phi(t0), in the error weights): the
+        // order of the jumps the breakpoints carry.
+        rhs.sys.history(t0 - snap, &mut rhs.full);
+        let jump_at_t0 = delayed
+            .iter()
+            .any(|&i| (rhs.full[i] - y[i]).abs() > settings.atol + settings.rtol * y[i].abs());
+        let resolution = Resolution::new(tau_max, settings.rtol, snap, jump_at_t0);
+        let breakpoints = breakpoints(sys, t0, settings.t_end - snap, &resolution);
+        let (thin, breakpoints) = (breakpoints.many, breakpoints.points);
         let mut c0 = vec![0.0; dim];
         let origin = sys.tolerance_origin(t0, &mut c0).then(|| [c0.clone(), c0]);
         Ok(Integrator {
@@ -213,6 +221,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             k,
             controller: Controller::new(),
             breakpoints,
+            thin,
             next_breakpoint: 0,
             min_step: snap,
             stepped: false,
@@ -316,7 +325,13 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
     /// Returns (h, t + h, whether t + h is a breakpoint).
     fn limit_step(&self, h: f64) -> (f64, f64, bool) {
         let h = h.min(self.settings.h_max);
-        let (target, is_breakpoint) = match self.breakpoints.get(self.next_breakpoint) {
+        let mut next = self.next_breakpoint;
+        if self.thin {
+            let ahead = &self.breakpoints[next.min(self.breakpoints.len())..];
+            let within = ahead.partition_point(|&bp| bp <= self.t + h);
+            next += within.saturating_sub(1);
+        }
+        let (target, is_breakpoint) = match self.breakpoints.get(next) {
             Some(&bp) => (bp, true),
             None => (self.settings.t_end, false),
         };
@@ -447,7 +462,8 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
 }
 
 /// The dense-output coefficients of the delayed components of a step of size h from y_start
-/// to y_end with stages k, into a history buffer (five blocks of n_d values).
+/// to y_end with stages k, into a history buffer (r_1..r_5 of delayed component j at
+/// [5 j, 5 j + 5)).
 fn fill_segment(
     coeffs: &mut [f64],
     delayed: &[usize],
@@ -456,15 +472,11 @@ fn fill_segment(
     y_end: &[f64],
     k: &[Vec<f64>; 7],
 ) {
-    let n_d = delayed.len();
-    for (j, &i) in delayed.iter().enumerate() {
+    for (r, &i) in coeffs.chunks_exact_mut(5).zip(delayed) {
         let ki = [
             k[0][i], k[1][i], k[2][i], k[3][i], k[4][i], k[5][i], k[6][i],
         ];
-        let r = dense_coefficients(h, y_start[i], y_end[i], ki);
-        for (m, rm) in r.into_iter().enumerate() {
-            coeffs[m * n_d + j] = rm;
-        }
+        r.copy_from_slice(&dense_coefficients(h, y_start[i], y_end[i], ki));
     }
 }
 

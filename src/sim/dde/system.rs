@@ -31,6 +31,14 @@ pub trait DdeSystem {
     /// tau_1(t), ..., tau_m(t) into `out` (length `delay_count()`), each in
     /// [0, max_delay()].
     fn delays(&self, t: f64, out: &mut [f64]);
+    /// tau_k(t) alone (k from 0), for the breakpoint search, which follows one delay at a
+    /// time; `scratch` has `delay_count()` entries. The default evaluates all of them with
+    /// [`DdeSystem::delays`] and picks k, O(m); a system with many time-varying delays
+    /// overrides it with an O(1) evaluation.
+    fn delay(&self, k: usize, t: f64, scratch: &mut [f64]) -> f64 {
+        self.delays(t, scratch);
+        scratch[k]
+    }
     /// What f reads at each delay, when not all of y_D: for each k, the positions into
     /// `delayed_components()` of the components read at t - tau_k(t). `None` (the default)
     /// reads all of y_D at every delay.
@@ -44,6 +52,17 @@ pub trait DdeSystem {
     fn rhs(&self, t: f64, y: &[f64], z: &[f64], dy: &mut [f64]);
     /// The initial function phi(t) for t in [t0 - tau_max, t0] (all `dim()` components).
     fn history(&self, t: f64, y: &mut [f64]);
+    /// phi(t) of the delayed components at `positions` (into `delayed_components()`), into
+    /// `out`: what a delay with read lists reads before t0. The default evaluates all of
+    /// phi(t) with [`DdeSystem::history`] into `scratch` (`dim()` entries) and picks, O(dim)
+    /// per delay; a system with many delays overrides it with O(positions.len()).
+    fn history_reads(&self, t: f64, positions: &[u32], scratch: &mut [f64], out: &mut [f64]) {
+        self.history(t, scratch);
+        let delayed = self.delayed_components();
+        for (o, &p) in out.iter_mut().zip(positions) {
+            *o = scratch[delayed[p as usize]];
+        }
+    }
     /// The origin c(t) of the error coordinates the step-size control measures against: the
     /// weight of component i is atol + rtol max(|y_i - c_i(t)|, |y_new_i - c_i(t_new)|). A
     /// component that tracks a known, large, moving reference (an absolute position next to
