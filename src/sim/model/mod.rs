@@ -494,6 +494,39 @@ impl DdeSystem for ClosedLoop {
         self.links.as_ref().map(|l| &l.lists)
     }
 
+    fn delay(&self, k: usize, t: f64, _scratch: &mut [f64]) -> f64 {
+        match &self.links {
+            None => self.delay(t),
+            Some(l) => l.taus[k].at(t),
+        }
+    }
+
+    /// phi at the listed delayed components, each from its agent's history alone: O(reads),
+    /// the same values as [`DdeSystem::history`].
+    fn history_reads(&self, t: f64, positions: &[u32], _scratch: &mut [f64], out: &mut [f64]) {
+        let width = self.delayed.len() / self.agents;
+        for (o, &p) in out.iter_mut().zip(positions) {
+            let (i, c) = (p as usize / width, p as usize % width);
+            let offset = self
+                .offsets
+                .binary_search_by_key(&i, |(a, _)| *a)
+                .ok()
+                .map(|k| &self.offsets[k].1);
+            *o = match self.kind {
+                Kind::HandPosition | Kind::General => offset.map_or(0.0, |v| v[c]),
+                Kind::Unicycle { hand_offset } => {
+                    let star = self.desired_pair(t, i);
+                    let shift = offset.map_or(0.0, |v| v.get(c).copied().unwrap_or(0.0));
+                    match c {
+                        0 => star[0] - hand_offset + shift,
+                        1 => star[1] + shift,
+                        _ => 0.0,
+                    }
+                }
+            };
+        }
+    }
+
     fn delay_count(&self) -> usize {
         self.distinct_delays()
     }

@@ -90,7 +90,7 @@ impl ClosedLoop {
     }
 
     /// eta_i*(t) for the plane.
-    fn desired_pair(&self, t: f64, i: usize) -> [f64; 2] {
+    pub(super) fn desired_pair(&self, t: f64, i: usize) -> [f64; 2] {
         let mut star = [0.0; 2];
         self.desired(t, i, &mut star);
         star
