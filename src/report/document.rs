@@ -1,5 +1,5 @@
 //! The report's files: figures at both widths in SVG, PNG and PDF, the HTML page, the PDF
-//! report, the LaTeX table and the JSON results, all as bytes in memory (the caller writes
+//! report, the LaTeX tables and the JSON results, all as bytes in memory (the caller writes
 //! them atomically).
 
 use super::analysis::Analysis;
@@ -128,6 +128,15 @@ pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderEr
             }
         }
     }
+    // The links' own delays, next to the picture of the network; a report without them has
+    // no such figure (not even a skipped one), so it stays as it was.
+    if let Some(links) = &a.link_delays {
+        jobs.push((
+            "link-delays",
+            Some(Box::new(move |w| figures::link_delays_figure(links, w))),
+            String::new(),
+        ));
+    }
     match &a.sweep {
         Some(sw) if sw.circle_verdict.is_some() => jobs.push((
             "per-circle",
@@ -195,7 +204,9 @@ pub fn draw_figures(a: &Analysis) -> Result<(Vec<Drawn>, Vec<Skipped>), RenderEr
     match &a.delay {
         Some(d) => jobs.push((
             "delay",
-            Some(Box::new(move |w| figures::delay_figure(d, w))),
+            Some(Box::new(move |w| {
+                figures::delay_figure_of(d, a.spec_delay(), w)
+            })),
             String::new(),
         )),
         None => jobs.push((
@@ -285,6 +296,12 @@ pub fn render(a: &Analysis, prov: &Provenance) -> Result<Vec<OutputFile>, Render
         path: "certificate.tex".into(),
         bytes: super::latex::certificate_table(&a.cert).into_bytes(),
     });
+    if let Some(l) = a.link_delays.as_ref().filter(|l| l.few()) {
+        files.push(OutputFile {
+            path: "link-delays.tex".into(),
+            bytes: super::latex::link_delays_table(&a.spec.name, l).into_bytes(),
+        });
+    }
     let mut json = serde_json::to_string_pretty(&a.cert.to_json())?;
     json.push('\n');
     files.push(OutputFile {
