@@ -76,7 +76,7 @@ impl Ring {
     /// (i, j) of link e: agent i hears agent j.
     fn link(agents: usize, e: usize) -> (usize, usize) {
         let i = e / 2;
-        let j = if e % 2 == 0 {
+        let j = if e.is_multiple_of(2) {
             (i + agents - 1) % agents
         } else {
             (i + 1) % agents
