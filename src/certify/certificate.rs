@@ -162,6 +162,9 @@ pub struct Certificate {
     pub headroom: Option<super::headroom::Headroom>,
     /// For a general network: its coupling form, weights, state box and equilibrium.
     pub general: Option<super::general::GeneralSummary>,
+    /// The eta of the composite norm, when the spec asked for one (`certificate.weights`
+    /// given or `"auto"`); `None` for the seed's norm, eta_i = 1.
+    pub eta: Option<super::eta::EtaSummary>,
 }
 
 impl Certificate {
@@ -187,6 +190,7 @@ pub(super) struct Inputs<'a> {
     /// C2 fails at the best transform, but some transform makes C2 alone hold: the delayed
     /// couplings (C3) are what fails.
     pub c2_fixable: bool,
+    pub eta: Option<super::eta::EtaSummary>,
 }
 
 fn topology_text(spec: &Spec) -> String {
@@ -331,6 +335,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                 .general
                 .as_ref()
                 .map(|g| super::general::GeneralSummary::of(inp.spec, g)),
+            eta: inp.eta.clone(),
         }
     };
     let verdict = verdict::decide(&Evidence {
@@ -448,6 +453,9 @@ impl Certificate {
         });
         self.headroom.iter().for_each(|h| h.add_json(&mut v));
         self.general.iter().for_each(|g| g.add_json(&mut v));
+        if let Some(e) = &self.eta {
+            v["weights"] = e.to_json();
+        }
         v
     }
 }

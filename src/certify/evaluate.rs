@@ -14,7 +14,9 @@
 //! * `C3_i = sum_j ||T B_bar_ij T^-1|| = gamma_c (|S_i| + sum_j |s_j|) <= 2 d gamma_c max|s|`,
 //!   attained when all slopes sit at the larger magnitude.
 //!
-//! Both are exact sups over all states (up to the rounding of the chosen mode).
+//! Both are exact sups over all states (up to the rounding of the chosen mode). A general
+//! network's rows carry their own off-diagonal sums, weighed by a per-agent eta when there
+//! is one ([`crate::jacobian::AgentRows::rows`]).
 
 use super::transform::{t_inverse, t_inverse_first_row, t_matrix, t_times};
 use crate::interval::{add_down, add_up, max_nan, mul_down, mul_up, Interval};
@@ -95,6 +97,13 @@ pub struct Problem {
     pub general: Option<std::sync::Arc<super::general::General>>,
 }
 
+impl Problem {
+    /// The per-agent eta the rows are weighed with (`None`: eta_i = 1).
+    pub fn eta(&self) -> Option<&super::eta::Eta> {
+        self.general.as_ref()?.eta.as_ref()
+    }
+}
+
 /// C2 of one class split as the paper's row of Lemma 1: the diagonal term mu_p(T A_ii T^-1)
 /// and the off-diagonal norms, `high` of them at the larger slope and `low` at the other.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -123,7 +132,8 @@ pub struct Evaluation {
     /// Index into `Problem::classes` of the largest C2_i.
     pub c2_worst: usize,
     pub c3_worst: usize,
-    /// kappa = ||T||_p ||T^-1||_p
+    /// kappa = ||T||_p ||T^-1||_p, times max eta / min eta for a per-agent eta (see
+    /// [`super::eta`]).
     pub kappa: f64,
 }
 
@@ -169,20 +179,15 @@ pub fn evaluate_with(
 ) -> Result<Evaluation, MeasureError> {
     let t = t_matrix(alpha);
     let ti = t_inverse(alpha);
-    let row1 = t_inverse_first_row(alpha);
-    let row1_norm = mode.vec_norm(&row1, p.norm.dual());
-    let beta = mode.mul(
-        mode.vec_norm(&t_times(alpha, &instant_column(&p.gains)), p.norm),
-        row1_norm,
-    );
-    let gamma_c = mode.mul(
-        mode.vec_norm(&t_times(alpha, &delayed_column(&p.gains)), p.norm),
-        row1_norm,
-    );
-    let kappa = if with_kappa {
-        mode.mul(mode.norm(&t, p.norm)?, mode.norm(&ti, p.norm)?)
-    } else {
-        f64::NAN
+    let (beta, gamma_c) = link_factors(p, alpha, mode);
+    // With a per-agent eta the bound (5) in the plain norm gains max eta / min eta.
+    let kappa = match (with_kappa, p.eta()) {
+        (false, _) => f64::NAN,
+        (true, None) => mode.mul(mode.norm(&t, p.norm)?, mode.norm(&ti, p.norm)?),
+        (true, Some(eta)) => mode.mul(
+            mode.mul(mode.norm(&t, p.norm)?, mode.norm(&ti, p.norm)?),
+            eta.spread_in(mode),
+        ),
     };
     let (s_lo, s_hi) = (p.slopes.lo(), p.slopes.hi());
     let smag = p.slopes.mag();
@@ -272,6 +277,22 @@ pub fn evaluate_with(
     finish(mode, c2, c3, kappa)
 }
 
+/// beta = |T b|_p |e_0^T T^-1|_p* and gamma_c = |T c|_p |e_0^T T^-1|_p*, the norms of the
+/// rank-one instant and delayed link blocks per unit slope, over the transform box `alpha`.
+pub(super) fn link_factors(p: &Problem, alpha: &[Interval], mode: Mode) -> (f64, f64) {
+    let row1 = t_inverse_first_row(alpha);
+    let row1_norm = mode.vec_norm(&row1, p.norm.dual());
+    let beta = mode.mul(
+        mode.vec_norm(&t_times(alpha, &instant_column(&p.gains)), p.norm),
+        row1_norm,
+    );
+    let gamma_c = mode.mul(
+        mode.vec_norm(&t_times(alpha, &delayed_column(&p.gains)), p.norm),
+        row1_norm,
+    );
+    (beta, gamma_c)
+}
+
 /// The evaluation of the rows C2 and C3 computed.
 fn finish(
     mode: Mode,
@@ -312,7 +333,7 @@ const MAX_VERTEX_ENTRIES: usize = 10;
 /// most [`MAX_VERTEX_ENTRIES`] uncertain entries. Without D_i the matrix is block diagonal
 /// over the n components (a permutation, an isometry of every p-norm), so mu_p is the max
 /// over components of the scalar (q+1) x (q+1) blocks of [`a_ii`].
-fn general_mu(
+pub(super) fn general_mu(
     p: &Problem,
     row: &crate::jacobian::Row,
     n: usize,

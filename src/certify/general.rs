@@ -7,9 +7,10 @@ use std::sync::Arc;
 
 use serde_json::{json, Value};
 
+use super::eta::Eta;
 use super::{CertifyError, Problem};
 use crate::equilibrium::{desired, DesiredSolution};
-use crate::jacobian::{rows, Rows, StateDomain};
+use crate::jacobian::{agent_rows, rows, AgentRows, Rows, StateDomain};
 use crate::network::{family_classes, AgentClass, Network};
 use crate::spec::{CouplingForm, Desired, Norm, Spec};
 
@@ -20,6 +21,12 @@ pub struct General {
     pub rows: Rows,
     /// x* for custom agents (`None` for the formation models).
     pub desired: Option<DesiredSolution>,
+    /// Every agent's row and link factors, kept when the rows are weighed with a per-agent
+    /// eta (given or searched), so that another eta weighs them without enclosing the
+    /// Jacobians again ([`reweighted`]); `None` for uniform eta.
+    pub agents: Option<Arc<AgentRows>>,
+    /// eta of the composite norm (`None`: eta_i = 1).
+    pub eta: Option<Eta>,
 }
 
 /// Whether a spec needs the general certificate: custom agents, weights or the neighbour form.
@@ -37,16 +44,32 @@ pub(super) fn problem(
     net: &Network,
     norm: Norm,
 ) -> Result<(Problem, bool), CertifyError> {
-    build(spec, net, norm, true)
+    build(spec, net, norm, RowSource::Uniform { classes: true })
 }
 
-/// The problem with the family's class rows when `classes` and the family applies, else
-/// with the agents' own rows; and whether it holds for every N.
+/// Whether custom agents have rows that depend on their class alone: the same parameters,
+/// x* = 0 and no weights w_ij (a family has none).
+pub(super) fn family_rows(spec: &Spec) -> bool {
+    spec.agent
+        .custom()
+        .is_some_and(|c| c.uniform_parameters() && c.desired == Desired::Zero)
+        && spec.topology.weights.is_none()
+}
+
+/// How the rows of a general network are built.
+enum RowSource {
+    /// The family's class rows when `classes` and the family applies, else the agents' own.
+    Uniform { classes: bool },
+    /// The agents' own rows weighed with eta (`None`: eta = 1, kept re-weighable).
+    PerAgent(Option<Eta>),
+}
+
+/// The problem of a general network built as `how` says, and whether it holds for every N.
 fn build(
     spec: &Spec,
     net: &Network,
     norm: Norm,
-    classes: bool,
+    how: RowSource,
 ) -> Result<(Problem, bool), CertifyError> {
     let custom = spec.agent.custom();
     let desired = desired(spec, net);
@@ -54,23 +77,27 @@ fn build(
         x_star: desired.as_ref().map(|d| d.enclosure.as_slice()),
         state_box: custom.and_then(|c| c.state_box),
     };
-    let uniform_rows = custom.is_some_and(|c| c.uniform_parameters() && c.desired == Desired::Zero)
-        && net.weights().is_none();
-    let family = family_classes(&spec.topology).filter(|_| classes && uniform_rows);
-    let (rows, classes, uniform) = match family {
-        Some(set) => {
+    let family = match how {
+        RowSource::Uniform { classes } => family_classes(&spec.topology)
+            .filter(|_| classes && family_rows(spec) && net.weights().is_none()),
+        RowSource::PerAgent(_) => None,
+    };
+    let (rows, classes, uniform, agents, eta) = match (family, how) {
+        (Some(set), _) => {
             let classes: Vec<AgentClass> = set.into_iter().collect();
             let r = crate::jacobian::class_rows(spec, net, &domain, &classes)?;
-            (r, classes, true)
+            (r, classes, true, None, None)
         }
-        None => {
+        (None, RowSource::Uniform { .. }) => {
             let r = rows(spec, net, &domain)?;
-            let classes = r
-                .rows
-                .iter()
-                .map(|row| net.class_of(row.first_agent.unwrap_or(0)))
-                .collect();
-            (r, classes, false)
+            let classes = classes_of(&r, net);
+            (r, classes, false, None, None)
+        }
+        (None, RowSource::PerAgent(eta)) => {
+            let all = agent_rows(spec, net, &domain)?;
+            let r = all.rows(eta.as_ref().map(|e| e.enclosures.as_slice()));
+            let classes = classes_of(&r, net);
+            (r, classes, false, Some(Arc::new(all)), eta)
         }
     };
     let slopes =
@@ -83,10 +110,52 @@ fn build(
             dimension: spec.dimension,
             classes,
             tau_max: spec.tau_max_upper(),
-            general: Some(Arc::new(General { rows, desired })),
+            general: Some(Arc::new(General {
+                rows,
+                desired,
+                agents,
+                eta,
+            })),
         },
         uniform,
     ))
+}
+
+/// The class of each row's first agent: the problem's classes of agents' own rows.
+fn classes_of(rows: &Rows, net: &Network) -> Vec<AgentClass> {
+    rows.rows
+        .iter()
+        .map(|row| net.class_of(row.first_agent.unwrap_or(0)))
+        .collect()
+}
+
+/// The problem of `spec` on `net` through the agents' own rows weighed with eta (`None`:
+/// eta = 1, the start of the `"auto"` search); it holds for this network only.
+pub(super) fn per_agent_problem(
+    spec: &Spec,
+    net: &Network,
+    norm: Norm,
+    eta: Option<Eta>,
+) -> Result<(Problem, bool), CertifyError> {
+    build(spec, net, norm, RowSource::PerAgent(eta))
+}
+
+/// `p` (a per-agent problem of [`per_agent_problem`] on `net`) with its rows weighed by
+/// `eta` instead; `None` when `p` does not keep its agents' rows.
+pub(super) fn reweighted(p: &Problem, net: &Network, eta: Eta) -> Option<Problem> {
+    let g = p.general.as_ref()?;
+    let agents = g.agents.as_ref()?;
+    let rows = agents.rows(Some(&eta.enclosures));
+    Some(Problem {
+        classes: classes_of(&rows, net),
+        general: Some(Arc::new(General {
+            rows,
+            desired: g.desired.clone(),
+            agents: Some(Arc::clone(agents)),
+            eta: Some(eta),
+        })),
+        ..p.clone()
+    })
 }
 
 /// The per-agent check of a general network at the transform `alpha`: its own rows, agent
@@ -99,12 +168,12 @@ pub fn agent_check(
     alpha: &[crate::interval::Interval],
     norm: Norm,
 ) -> Option<super::ExplicitCheck> {
-    let (p, _) = build(spec, net, norm, false).ok()?;
+    let (p, _) = build(spec, net, norm, RowSource::Uniform { classes: false }).ok()?;
     rows_check(&p, net, alpha)
 }
 
 /// [`agent_check`] of a problem whose rows are already the agents' own.
-pub(super) fn rows_check(
+pub fn rows_check(
     p: &Problem,
     net: &Network,
     alpha: &[crate::interval::Interval],

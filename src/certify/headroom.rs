@@ -26,11 +26,12 @@
 //! With a fixed transform the ratio is bracketed directly by the rigorous upper and lower
 //! bounds of C2 and C3 at that transform. The claim "within 1e-6 relative" is relative to the
 //! transform box of the search (or to the fixed transform): a transform outside the box may
-//! allow more.
+//! allow more. With a per-agent eta (`certificate.weights`) everything is at the
+//! certificate's eta, given or searched: another eta may allow more.
 
 use super::evaluate::{evaluate, positive, Mode, Problem};
 use super::search::{search, SearchSettings};
-use super::{c2_only, problem, Certificate, CertifyError, CertifyOptions, C1};
+use super::{c2_only, certificate_problem, Certificate, CertifyError, CertifyOptions, C1};
 use crate::interval::{add_up, div_down, div_up, mul_down, mul_up, sub_down, sub_up, Interval};
 use crate::network::Network;
 use crate::numfmt::{self, Rounding};
@@ -236,7 +237,7 @@ pub fn headroom(
 ) -> Result<Headroom, CertifyError> {
     let start = &cert.transform[..];
     let searchable = cert.search.as_ref().is_none_or(|s| s.complete);
-    let (p, _) = problem(spec, net, opts.norm)?;
+    let p = certificate_problem(spec, net, cert)?;
     let q = p.gains.layers();
     let scope = match (&opts.transform, q) {
         (TransformChoice::Fixed(_), _) | (TransformChoice::Auto, 0) => Scope::Fixed,

@@ -9,6 +9,7 @@
 
 mod centred;
 mod certificate;
+pub mod eta;
 mod evaluate;
 mod explicit;
 mod general;
@@ -25,7 +26,9 @@ pub use certificate::{
 };
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
-pub use general::{agent_check, equilibrium_json, equilibrium_words, is_general, General};
+pub use general::{
+    agent_check, equilibrium_json, equilibrium_words, is_general, rows_check, General,
+};
 pub use rate::{lambda_approx, lambda_lower, lambda_upper};
 pub use search::{score, score_lower, search, Score, SearchOutcome, SearchSettings};
 pub use transform::{t_inverse, t_matrix};
@@ -65,6 +68,10 @@ pub enum CertifyError {
     Slopes(#[from] JacobianError),
     #[error("certificate.transform has {given} values but the protocol has {layers} layers; give {layers} alphas")]
     TransformLength { given: usize, layers: usize },
+    #[error("certificate.weights has {given} values but the network has {agents} agents; give one eta_i > 0 per agent (a per-agent eta certifies the spec's own network only)")]
+    EtaLength { given: usize, agents: usize },
+    #[error("certificate.weights[{index}] = {value} must be > 0")]
+    EtaNotPositive { index: usize, value: f64 },
 }
 
 /// The classes a certificate covers: the family's (every N) or the instance's own.
@@ -93,6 +100,11 @@ pub fn gains_of(spec: &Spec) -> Gains {
 
 /// Build the problem C2/C3 depend on, and whether it holds for every number of agents.
 pub fn problem(spec: &Spec, net: &Network, norm: Norm) -> Result<(Problem, bool), CertifyError> {
+    match eta::plan(spec, net)? {
+        eta::Plan::Given(e) => return general::per_agent_problem(spec, net, norm, Some(e)),
+        eta::Plan::Auto => return general::per_agent_problem(spec, net, norm, None),
+        eta::Plan::Uniform { .. } => {}
+    }
     if general::is_general(spec, net) {
         return general::problem(spec, net, norm);
     }
@@ -139,24 +151,14 @@ pub fn certify(
     opts: &CertifyOptions,
 ) -> Result<Certificate, CertifyError> {
     let (p, uniform) = problem(spec, net, opts.norm)?;
-    let q = p.gains.layers();
-    let (alpha, outcome) = match &opts.transform {
-        TransformChoice::Fixed(a) => {
-            if a.len() != q {
-                return Err(CertifyError::TransformLength {
-                    given: a.len(),
-                    layers: q,
-                });
-            }
-            (a.clone(), None)
+    let (p, alpha, outcome, eta) = match eta::plan(spec, net)? {
+        eta::Plan::Auto => {
+            let c = eta::rounds::search_eta(p, net, opts)?;
+            (c.problem, c.alpha, c.search, Some(c.summary))
         }
-        // q = 0: T_i = I, there is nothing to search (and so nothing to prove optimal).
-        TransformChoice::Auto if q == 0 => (vec![], None),
-        TransformChoice::Auto => {
-            let mut s = opts.search.clone();
-            s.objective = opts.objective;
-            let o = search(&p, &s);
-            (o.alpha.clone(), Some(o))
+        plan => {
+            let (alpha, outcome) = transform_for(&p, opts)?;
+            (p, alpha, outcome, eta::EtaSummary::of(&plan))
         }
     };
     let point: Vec<Interval> = alpha.iter().map(|&a| Interval::point(a)).collect();
@@ -202,7 +204,60 @@ pub fn certify(
         opts,
         culprit,
         c2_fixable,
+        eta,
     }))
+}
+
+/// The transform of a certificate of `p`: the fixed one, none (q = 0), or the search's.
+///
+/// # Errors
+/// [`CertifyError::TransformLength`] for a fixed transform of the wrong length.
+pub(crate) fn transform_for(
+    p: &Problem,
+    opts: &CertifyOptions,
+) -> Result<(Vec<f64>, Option<SearchOutcome>), CertifyError> {
+    let q = p.gains.layers();
+    Ok(match &opts.transform {
+        TransformChoice::Fixed(a) => {
+            if a.len() != q {
+                return Err(CertifyError::TransformLength {
+                    given: a.len(),
+                    layers: q,
+                });
+            }
+            (a.clone(), None)
+        }
+        // q = 0: T_i = I, there is nothing to search (and so nothing to prove optimal).
+        TransformChoice::Auto if q == 0 => (vec![], None),
+        TransformChoice::Auto => {
+            let mut s = opts.search.clone();
+            s.objective = opts.objective;
+            let o = search(p, &s);
+            (o.alpha.clone(), Some(o))
+        }
+    })
+}
+
+/// The problem `cert` was computed on: [`problem`] with the certificate's eta (a searched
+/// eta is not in the spec).
+///
+/// # Errors
+/// As [`problem`].
+pub fn certificate_problem(
+    spec: &Spec,
+    net: &Network,
+    cert: &Certificate,
+) -> Result<Problem, CertifyError> {
+    let (p, _) = problem(spec, net, cert.norm)?;
+    let searched = cert
+        .eta
+        .as_ref()
+        .filter(|s| s.auto.is_some())
+        .and_then(|s| s.eta.clone());
+    Ok(match searched {
+        Some(e) => general::reweighted(&p, net, e).unwrap_or(p),
+        None => p,
+    })
 }
 
 /// The problem with zero delayed gains (C3 = 0) over `classes`: its margin is sigma_bar.

@@ -74,6 +74,9 @@ impl Certificate {
         if let Some(g) = &self.general {
             s.push_str(&g.render());
         }
+        if let Some(e) = &self.eta {
+            s.push_str(&e.render());
+        }
         let _ = writeln!(s);
         let _ = writeln!(
             s,
@@ -133,11 +136,15 @@ impl Certificate {
             self.lambda_hat,
             "convergence rate, lower bound",
         );
+        let weighted = self.eta.as_ref().filter(|e| !e.uniform);
         row(
             &mut s,
             "kappa",
             Some(self.kappa),
-            "||T||_G ||T^-1||_G, upper bound",
+            match weighted {
+                Some(_) => "||T||_G ||T^-1||_G max eta / min eta, upper bound",
+                None => "||T||_G ||T^-1||_G, upper bound",
+            },
         );
         row(
             &mut s,
@@ -170,9 +177,10 @@ impl Certificate {
                     (None, Some(_)) => " (local: while every agent stays within the state box)",
                     (None, None) => "",
                 };
+                let norm = self.eta.as_ref().map(|e| e.verdict_clause()).unwrap_or_default();
                 let _ = writeln!(
                     s,
-                    "CERTIFIED {scope}{local}: C1-C3 hold with sigma_bar > sigma_under."
+                    "CERTIFIED {scope}{local}: C1-C3 hold with sigma_bar > sigma_under{norm}."
                 );
             }
             Verdict::NotCertified { failing } => {

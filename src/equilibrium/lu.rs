@@ -16,14 +16,14 @@ use faer::Mat;
 pub(super) const DENSE_LU_MAX: usize = 64;
 
 /// A factorised square matrix J = P L U.
-pub(super) enum Lu {
+pub(crate) enum Lu {
     Dense(PartialPivLu<f64>),
     Sparse(SparseLu<usize, f64>),
 }
 
 /// Why a matrix could not be factorised or solved with.
 #[derive(Clone, Debug, PartialEq)]
-pub(super) enum Singular {
+pub(crate) enum Singular {
     /// The sparsity pattern alone makes the matrix singular (e.g. an empty column).
     Structural,
     /// A pivot was zero, or the solution overflowed: numerically singular.
@@ -35,7 +35,7 @@ impl Lu {
     ///
     /// # Panics
     /// If `j` is not square.
-    pub(super) fn factor(j: &SparseRows<f64>) -> Result<Lu, Singular> {
+    pub(crate) fn factor(j: &SparseRows<f64>) -> Result<Lu, Singular> {
         let m = j.nrows();
         assert_eq!(m, j.ncols(), "Lu::factor: the Jacobian must be square");
         if m <= DENSE_LU_MAX {
@@ -60,7 +60,7 @@ impl Lu {
     }
 
     /// Solves J x = b in place (`b` becomes x).
-    pub(super) fn solve_in_place(&self, b: &mut [f64]) -> Result<(), Singular> {
+    pub(crate) fn solve_in_place(&self, b: &mut [f64]) -> Result<(), Singular> {
         let mut rhs = Mat::<f64>::from_fn(b.len(), 1, |i, _| b[i]);
         match self {
             Lu::Dense(lu) => lu.solve_in_place(&mut rhs),

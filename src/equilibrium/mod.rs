@@ -30,6 +30,7 @@ mod lu;
 mod newton;
 mod sparse;
 
+pub(crate) use lu::Lu;
 pub use sparse::SparseRows;
 
 use crate::interval::Interval;

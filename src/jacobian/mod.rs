@@ -20,7 +20,10 @@
 
 mod rows;
 
-pub use rows::{class_rows, dynamics_jacobian, rows, weight_enclosures, Row, Rows, StateDomain};
+pub use rows::{
+    agent_rows, class_rows, dynamics_jacobian, rows, weight_enclosures, AgentRows, Row, Rows,
+    StateDomain,
+};
 
 use crate::expr::{Expr, Tolerance, Var};
 use crate::interval::Interval;

@@ -25,12 +25,17 @@
 //! vertex (see the certifier's evaluation). The slopes of the diagonal block and of the
 //! off-diagonal blocks are taken at their worst separately: an upper bound, exact when the
 //! worst slopes agree.
+//!
+//! With the weights eta of the composite norm max_i |T x_i|_p / eta_i (`certificate.weights`)
+//! the norm of block (i, j) is weighed by eta_j / eta_i, so `off` becomes an upper bound of
+//! sum_{j != i} (eta_j / eta_i) a_ij with the link factors a_ij = |w_ij| max_k |s_ijk|
+//! ([`AgentRows`] keeps them to weigh with any eta); the diagonal terms do not change.
 
 use std::collections::{BTreeMap, HashMap};
 
 use super::{coupling_domain, slope_range, JacobianError, SlopeError};
 use crate::expr::{Expr, Tolerance, Var};
-use crate::interval::{add_up, mul_up, Interval};
+use crate::interval::{add_up, div_up, mul_up, Interval};
 use crate::measure::IMat;
 use crate::network::Network;
 use crate::spec::{CouplingForm, Spec};
@@ -47,7 +52,8 @@ pub struct Row {
     pub dynamics: Option<IMat>,
     /// S_i per component (difference form); empty for the neighbour form.
     pub self_slopes: Vec<Interval>,
-    /// Upper bound of sum_{j != i} |w_ij| max_k |s_ijk|.
+    /// Upper bound of sum_{j != i} (eta_j / eta_i) |w_ij| max_k |s_ijk| (eta_j / eta_i = 1
+    /// for the uniform eta).
     pub off: f64,
     /// The lowest-numbered agent with this row (`None` for a family class the instance
     /// does not have).
@@ -65,6 +71,25 @@ impl Row {
     /// Upper bound of max_k |S_ik| + `off`: C3's slope factor.
     pub fn delayed(&self) -> f64 {
         add_up(self.self_bound(), self.off)
+    }
+
+    /// The bits of what the row's diagonal terms depend on (its leader link, D_i and S_i):
+    /// rows with equal base keys differ in `off` alone, whatever eta.
+    pub fn base_key(&self) -> Vec<u64> {
+        let mut key = vec![u64::from(self.leader)];
+        if let Some(d) = &self.dynamics {
+            key.extend(
+                d.as_slice()
+                    .iter()
+                    .flat_map(|x| [x.lo().to_bits(), x.hi().to_bits()]),
+            );
+        }
+        key.extend(
+            self.self_slopes
+                .iter()
+                .flat_map(|x| [x.lo().to_bits(), x.hi().to_bits()]),
+        );
+        key
     }
 }
 
@@ -94,12 +119,25 @@ impl StateDomain<'_> {
     }
 }
 
-/// The rows of `spec` on `net` around the desired solution.
+/// The rows of `spec` on `net` around the desired solution (eta uniform).
+///
+/// # Errors
+/// As [`agent_rows`].
+pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows, JacobianError> {
+    Ok(agent_rows(spec, net, domain)?.rows(None))
+}
+
+/// Every agent's row of `spec` on `net` with the link factors a_ij = |w_ij| max_k |s_ijk| it
+/// sums, before agents with equal rows are merged: what [`AgentRows::rows`] weighs with eta.
 ///
 /// # Errors
 /// A Jacobian entry of f_i or a slope of psi that is unbounded (or undefined) on the domain
 /// it must be bounded on, naming the entry and the agent.
-pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows, JacobianError> {
+pub fn agent_rows(
+    spec: &Spec,
+    net: &Network,
+    domain: &StateDomain<'_>,
+) -> Result<AgentRows, JacobianError> {
     let n = spec.dimension;
     let form = spec.protocol.coupling_form;
     let psi = &spec.protocol.coupling;
@@ -109,8 +147,8 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
     let weights = weight_enclosures(spec, net);
     let mut slopes = SlopeCache::new(psi, spec.coupling_box_upper());
     let mut jacobians: HashMap<Vec<u64>, IMat> = HashMap::new();
-    let mut by_key: BTreeMap<Vec<u64>, usize> = BTreeMap::new();
-    let mut out: Vec<Row> = Vec::new();
+    let mut out: Vec<Row> = Vec::with_capacity(net.agents());
+    let mut links: Vec<f64> = Vec::with_capacity(cols.len());
     for i in 0..net.agents() {
         let dynamics = match custom {
             Some(c) => {
@@ -168,29 +206,96 @@ pub fn rows(spec: &Spec, net: &Network, domain: &StateDomain<'_>) -> Result<Rows
                     *slot += w * s_jk;
                 }
             }
-            off = add_up(off, mul_up(w.mag(), worst));
+            let link = mul_up(w.mag(), worst);
+            links.push(link);
+            off = add_up(off, link);
         }
-        let row = Row {
+        out.push(Row {
             leader: net.hears_leader(i),
             dynamics,
             self_slopes,
             off,
             first_agent: Some(i),
             agents: 1,
-        };
-        let key = row_key(&row);
-        match by_key.get(&key) {
-            Some(&r) => out[r].agents += 1,
-            None => {
-                by_key.insert(key, out.len());
-                out.push(row);
-            }
-        }
+        });
     }
-    Ok(Rows {
-        rows: undominated(out),
+    Ok(AgentRows {
+        rows: out,
+        links,
+        offsets: offsets.to_vec(),
+        cols: cols.to_vec(),
         dimension: n,
     })
+}
+
+/// Every agent's row and the link factors it sums (from [`agent_rows`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AgentRows {
+    /// Row i is agent i's (`agents` = 1), `off` its unweighted sum of `links`.
+    pub rows: Vec<Row>,
+    /// a_ij = |w_ij| max_k |s_ijk|, rounded up, per stored link in the graph's CSR order.
+    pub links: Vec<f64>,
+    /// The graph's CSR row offsets: agent i's links are `offsets[i]..offsets[i + 1]`.
+    pub offsets: Vec<usize>,
+    /// The agent j each link hears.
+    pub cols: Vec<u32>,
+    /// n.
+    pub dimension: usize,
+}
+
+impl AgentRows {
+    /// The distinct undominated rows, with `off` weighed by eta: for agent i an upper bound
+    /// of sum_{j != i} (eta_j / eta_i) a_ij, from the eta enclosures with outward rounding
+    /// (sum_j a_ij sup eta_j rounded up, over inf eta_i rounded down). `None`: eta uniform,
+    /// `off` the plain sum.
+    ///
+    /// # Panics
+    /// If `eta` does not have one entry per agent, or an entry is not positive (the caller
+    /// checks the spec's eta).
+    pub fn rows(&self, eta: Option<&[Interval]>) -> Rows {
+        if let Some(eta) = eta {
+            assert_eq!(eta.len(), self.rows.len(), "one eta_i per agent");
+            assert!(eta.iter().all(|e| e.lo() > 0.0), "eta_i > 0");
+        }
+        let mut by_key: BTreeMap<Vec<u64>, usize> = BTreeMap::new();
+        let mut out: Vec<Row> = Vec::new();
+        for (i, row) in self.rows.iter().enumerate() {
+            let off = match eta {
+                None => row.off,
+                Some(eta) => self.weighted_off(i, eta),
+            };
+            let row = Row { off, ..row.clone() };
+            let key = row_key(&row);
+            match by_key.get(&key) {
+                Some(&r) => out[r].agents += 1,
+                None => {
+                    by_key.insert(key, out.len());
+                    out.push(row);
+                }
+            }
+        }
+        Rows {
+            rows: undominated(out),
+            dimension: self.dimension,
+        }
+    }
+
+    /// Agent i's links as (j, a_ij).
+    pub fn links_of(&self, i: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let range = self.offsets[i]..self.offsets[i + 1];
+        self.cols[range.clone()]
+            .iter()
+            .zip(&self.links[range])
+            .map(|(&j, &a)| (j as usize, a))
+    }
+
+    /// An upper bound of sum_{j != i} (eta_j / eta_i) a_ij.
+    fn weighted_off(&self, i: usize, eta: &[Interval]) -> f64 {
+        let sum = self
+            .links_of(i)
+            .fold(0.0, |s, (j, a)| add_up(s, mul_up(a, eta[j].hi())));
+        div_up(sum, eta[i].lo())
+    }
 }
 
 /// Whether row `a` bounds row `b` for every transform: the same leader link, D_b and S_b
@@ -254,19 +359,8 @@ pub fn weight_enclosures(spec: &Spec, net: &Network) -> Option<Vec<Interval>> {
 
 /// The bits a row is identified by (everything but its agents).
 fn row_key(r: &Row) -> Vec<u64> {
-    let mut key = vec![u64::from(r.leader), r.off.to_bits()];
-    if let Some(d) = &r.dynamics {
-        key.extend(
-            d.as_slice()
-                .iter()
-                .flat_map(|x| [x.lo().to_bits(), x.hi().to_bits()]),
-        );
-    }
-    key.extend(
-        r.self_slopes
-            .iter()
-            .flat_map(|x| [x.lo().to_bits(), x.hi().to_bits()]),
-    );
+    let mut key = vec![r.off.to_bits()];
+    key.extend(r.base_key());
     key
 }
 
