@@ -207,8 +207,9 @@ pub fn evaluate_with(
     let mut c2 = Vec::with_capacity(p.classes.len());
     let mut c3 = Vec::with_capacity(p.classes.len());
     if let Some(g) = &p.general {
+        let mut scalars = ScalarMu::default();
         for row in &g.rows.rows {
-            let diagonal = general_mu(p, row, g.rows.dimension, &t, &ti, mode)?;
+            let diagonal = general_mu(p, row, g.rows.dimension, (&t, &ti), mode, &mut scalars)?;
             let off = mode.mul(beta, row.off);
             c2.push(C2Row {
                 diagonal,
@@ -337,13 +338,19 @@ pub(super) fn general_mu(
     p: &Problem,
     row: &crate::jacobian::Row,
     n: usize,
-    t: &IMat,
-    ti: &IMat,
+    (t, ti): (&IMat, &IMat),
     mode: Mode,
+    scalars: &mut ScalarMu,
 ) -> Result<f64, MeasureError> {
-    let scalar = |s: Interval| -> Result<f64, MeasureError> {
+    let mut scalar = |s: Interval| -> Result<f64, MeasureError> {
+        let key = (row.leader, s.lo().to_bits(), s.hi().to_bits());
+        if let Some(&v) = scalars.0.get(&key) {
+            return Ok(v);
+        }
         let m = &(t * &a_ii(&p.gains, row.leader, s)) * ti;
-        mode.mu(&m, p.norm)
+        let v = mode.mu(&m, p.norm)?;
+        scalars.0.insert(key, v);
+        Ok(v)
     };
     let Some(d) = &row.dynamics else {
         let mut worst = f64::NEG_INFINITY;
@@ -415,6 +422,12 @@ pub(super) fn general_mu(
     }
     Ok(worst)
 }
+
+/// mu_p(T A_bar_ii(s) T^-1) of the scalar blocks of rows without dynamics, by leader link and
+/// slope sum s, for one transform and mode: rows of a weighted network share many
+/// of their vertices (every S_ik.lo = 0, equal components).
+#[derive(Default)]
+pub(super) struct ScalarMu(std::collections::HashMap<(bool, u64, u64), f64>);
 
 /// M (x) I_n.
 fn kron_identity(m: &IMat, n: usize) -> IMat {

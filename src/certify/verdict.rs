@@ -131,6 +131,12 @@ pub(super) fn decide(e: &Evidence<'_>) -> Verdict {
             }
         }
     };
+    // With a per-agent eta every link's norm is weighed by eta_j / eta_i.
+    let ratio = if e.problem.eta().is_some() {
+        "(eta_j / eta_i) "
+    } else {
+        ""
+    };
     if let C1::Undecided { at_most } = e.c1 {
         Verdict::Inconclusive {
             reason: format!(
@@ -171,7 +177,7 @@ pub(super) fn decide(e: &Evidence<'_>) -> Verdict {
                 class: Some(cl),
                 amount: value,
                 message: format!(
-                    "C2 fails at {}: mu_{}(T_i A_bar_ii T_i^-1) + sum_j ||T_i A_bar_ij T_j^-1|| = {} >= 0, so no sigma_bar > 0 exists (exceeds by {}){why}",
+                    "C2 fails at {}: mu_{}(T_i A_bar_ii T_i^-1) + sum_j {ratio}||T_i A_bar_ij T_j^-1|| = {} >= 0, so no sigma_bar > 0 exists (exceeds by {}){why}",
                     agent_text(agent, &cl), e.problem.norm.as_str(), table_upper(value), table_upper(value)
                 ),
             },
@@ -192,7 +198,7 @@ pub(super) fn decide(e: &Evidence<'_>) -> Verdict {
                     class: Some(cl),
                     amount: ev.sigma_under() - ev.sigma_bar(),
                     message: format!(
-                        "C3 fails at {}: sum_j ||T_i B_bar_ij T_j^-1||_{} = {} >= sigma_bar = {} (exceeds by {}){}",
+                        "C3 fails at {}: sum_j {ratio}||T_i B_bar_ij T_j^-1||_{} = {} >= sigma_bar = {} (exceeds by {}){}",
                         agent_text(agent, &cl),
                         e.problem.norm.as_str(),
                         table_upper(ev.sigma_under()),

@@ -68,8 +68,9 @@ pub enum DesignError {
 /// Why `spec` is outside what `design` can design, if it is: its convex program models C2
 /// and C3 of the formation models with unit weights and the difference form (the
 /// module's [`model`]); custom dynamics add the Jacobian of f_i, weights scale each link,
-/// and the neighbour form changes the diagonal block, none of which it models. Designing
-/// such a spec anyway would answer a different problem.
+/// the neighbour form changes the diagonal block, and a per-agent eta
+/// (`certificate.weights`) weighs every link by eta_j / eta_i, none of which it models.
+/// Designing such a spec anyway would answer a different problem.
 pub fn outside(spec: &Spec, net: &Network) -> Option<String> {
     let mut what = Vec::new();
     if spec.agent.custom().is_some() {
@@ -80,6 +81,9 @@ pub fn outside(spec: &Spec, net: &Network) -> Option<String> {
     }
     if spec.protocol.coupling_form == crate::spec::CouplingForm::Neighbour {
         what.push("the neighbour coupling form");
+    }
+    if crate::certify::eta::per_agent(spec) {
+        what.push("certificate.weights, a per-agent eta of the composite norm (C2 and C3 weigh each link by eta_j / eta_i)");
     }
     (!what.is_empty()).then(|| {
         format!(

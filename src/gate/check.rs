@@ -18,7 +18,8 @@
 
 use super::outcome::{Check, FailureType, Instance, Outcome, Status};
 use crate::certify::{
-    agent_check, explicit_check, problem, same_sum, Certificate, ExplicitCheck, Problem, Verdict,
+    agent_check, certificate_problem, explicit_check, rows_check, same_sum, Certificate,
+    ExplicitCheck, Problem, Verdict,
 };
 use crate::interval::Interval;
 use crate::network::{Family, Network, Sizing, MAX_CIRCLES};
@@ -43,6 +44,8 @@ pub enum CheckError {
         "topology.circles = {0}: check covers at most {MAX_CIRCLES} circles; give --circles A..=B"
     )]
     TooMany(usize),
+    #[error("certificate.weights weighs the agents with a per-agent eta, so the certificate holds for the spec's own network only and {0} would check sizes it does not cover; drop {0}, or set certificate.weights = \"uniform\" to check a range")]
+    EtaSizes(&'static str),
 }
 
 /// The instances a check or a sweep covers: sizes of a family, or the spec's own network
@@ -67,15 +70,26 @@ impl Scope {
 /// The instances to check: `requested` (a flag's sizing and sizes), or without one: circles
 /// 1..=topology.circles for the circles family, the spec's own size for the other families,
 /// the spec's own network for explicit edges or a grid that is not square.
+///
+/// A per-agent eta (`certificate.weights`) certifies the spec's own network only: its check
+/// covers that one size, and a requested sizing is refused.
 pub fn instances(
     spec: &Spec,
     requested: Option<(Sizing, Vec<usize>)>,
 ) -> Result<Scope, CheckError> {
+    let own_only = crate::certify::eta::per_agent(spec);
     if let Some((sizing, sizes)) = requested {
+        if own_only {
+            return Err(CheckError::EtaSizes(sizing.flag()));
+        }
         return Ok(Scope::of(spec, sizing, sizes)?);
     }
     let family = Family::of(&spec.topology.kind);
     Ok(match family.and_then(|f| f.sizing().map(|z| (f, z))) {
+        Some((f, sizing)) if own_only => Scope {
+            sizing: Some(sizing),
+            sizes: vec![f.size()],
+        },
         Some((Family::Circles { circles }, sizing)) if circles <= MAX_CIRCLES => Scope {
             sizing: Some(sizing),
             sizes: (1..=circles).collect(),
@@ -106,7 +120,7 @@ pub fn check_instances(
 ) -> Result<Vec<Instance>, CheckError> {
     // The problem (slopes, gains, the family's classes) and the transform are the same for
     // every instance; only the graph changes.
-    let (p, _) = problem(spec, net, cert.norm).map_err(|e| CheckError::Instance(e.to_string()))?;
+    let p = certificate_problem(spec, net, cert).map_err(|e| CheckError::Instance(e.to_string()))?;
     let alpha: Vec<Interval> = cert.transform.iter().map(|&a| Interval::point(a)).collect();
     sizes
         .par_iter()
@@ -133,7 +147,9 @@ fn check_one(
     (sizing, k): (Option<Sizing>, usize),
     opts: &SimOptions,
 ) -> Instance {
-    let explicit = match p.general {
+    let explicit = match &p.general {
+        // Rows weighed by a per-agent eta: the certificate's own, on its own network.
+        Some(g) if g.agents.is_some() => rows_check(p, net, alpha),
         Some(_) => agent_check(spec, net, alpha, cert.norm),
         None => explicit_check(p, net, alpha),
     };

@@ -47,7 +47,7 @@
 
 use std::collections::HashMap;
 
-use super::super::evaluate::{general_mu, link_factors, Mode, Problem};
+use super::super::evaluate::{general_mu, link_factors, Mode, Problem, ScalarMu};
 use super::super::transform::{t_inverse, t_matrix};
 use super::MAX_SPREAD;
 use crate::equilibrium::{Lu, SparseRows};
@@ -108,13 +108,21 @@ impl<'a> Terms<'a> {
         let (beta, gamma) = link_factors(p, &iv, Mode::Approx);
         // m_i depends on the row's diagonal data alone: once per distinct base.
         let mut known: HashMap<Vec<u64>, f64> = HashMap::new();
+        let mut scalars = ScalarMu::default();
         let mut m = Vec::with_capacity(agents.rows.len());
         for row in &agents.rows {
             let key = row.base_key();
             let v = match known.get(&key) {
                 Some(&v) => v,
                 None => {
-                    let v = general_mu(p, row, agents.dimension, &t, &ti, Mode::Approx)?;
+                    let v = general_mu(
+                        p,
+                        row,
+                        agents.dimension,
+                        (&t, &ti),
+                        Mode::Approx,
+                        &mut scalars,
+                    )?;
                     known.insert(key, v);
                     v
                 }
