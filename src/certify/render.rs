@@ -177,7 +177,11 @@ impl Certificate {
                     (None, Some(_)) => " (local: while every agent stays within the state box)",
                     (None, None) => "",
                 };
-                let norm = self.eta.as_ref().map(|e| e.verdict_clause()).unwrap_or_default();
+                let norm = self
+                    .eta
+                    .as_ref()
+                    .map(|e| e.verdict_clause())
+                    .unwrap_or_default();
                 let _ = writeln!(
                     s,
                     "CERTIFIED {scope}{local}: C1-C3 hold with sigma_bar > sigma_under{norm}."

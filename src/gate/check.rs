@@ -120,7 +120,8 @@ pub fn check_instances(
 ) -> Result<Vec<Instance>, CheckError> {
     // The problem (slopes, gains, the family's classes) and the transform are the same for
     // every instance; only the graph changes.
-    let p = certificate_problem(spec, net, cert).map_err(|e| CheckError::Instance(e.to_string()))?;
+    let p =
+        certificate_problem(spec, net, cert).map_err(|e| CheckError::Instance(e.to_string()))?;
     let alpha: Vec<Interval> = cert.transform.iter().map(|&a| Interval::point(a)).collect();
     sizes
         .par_iter()

@@ -4,6 +4,7 @@
 mod util;
 
 mod certify_claims;
+mod certify_eta;
 mod certify_explicit;
 mod certify_headroom;
 mod certify_limit;

@@ -66,7 +66,11 @@ impl Eta {
     pub fn spread(&self) -> Interval {
         let fold = |f: fn(Interval) -> f64, max: bool| {
             self.enclosures.iter().map(|&e| f(e)).fold(
-                if max { f64::NEG_INFINITY } else { f64::INFINITY },
+                if max {
+                    f64::NEG_INFINITY
+                } else {
+                    f64::INFINITY
+                },
                 |a, b| if max { a.max(b) } else { a.min(b) },
             )
         };
@@ -82,7 +86,11 @@ impl Eta {
             Mode::Upper => self.spread().hi(),
             Mode::Lower => self.spread().lo(),
             Mode::Approx => {
-                let max = self.values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let max = self
+                    .values
+                    .iter()
+                    .copied()
+                    .fold(f64::NEG_INFINITY, f64::max);
                 let min = self.values.iter().copied().fold(f64::INFINITY, f64::min);
                 max / min
             }

@@ -148,7 +148,12 @@ impl<'a> Terms<'a> {
         let mut t1 = f64::NEG_INFINITY;
         let mut s = 0.0f64;
         for (i, &e) in eta.iter().enumerate() {
-            let r: f64 = self.agents.links_of(i).map(|(j, a)| a * eta[j]).sum::<f64>() / e;
+            let r: f64 = self
+                .agents
+                .links_of(i)
+                .map(|(j, a)| a * eta[j])
+                .sum::<f64>()
+                / e;
             t1 = t1.max(self.m[i] + self.beta * r);
             s = s.max(self.gamma * (self.d[i] + r));
         }
@@ -263,7 +268,8 @@ impl<'a> Terms<'a> {
         }
         if self.beta == 0.0 {
             let (s, eta) = Self::bisect(s_lo, (uniform.1, ones), |s| {
-                self.witness(f64::INFINITY, s).map(|e| (self.values(&e).1, e))
+                self.witness(f64::INFINITY, s)
+                    .map(|e| (self.values(&e).1, e))
             });
             return Some((uniform.0, s, eta));
         }
