@@ -23,7 +23,7 @@ pub struct General {
     pub desired: Option<DesiredSolution>,
     /// Every agent's row and link factors, kept when the rows are weighed with a per-agent
     /// eta (given or searched), so that another eta weighs them without enclosing the
-    /// Jacobians again ([`reweighted`]); `None` for uniform eta.
+    /// Jacobians again (`reweighted`); `None` for uniform eta.
     pub agents: Option<Arc<AgentRows>>,
     /// eta of the composite norm (`None`: eta_i = 1).
     pub eta: Option<Eta>,

@@ -1,9 +1,11 @@
-//! LU factorisations of a point Jacobian, the only place this module touches faer.
+//! LU factorisations of a sparse point matrix: the Jacobians of the equilibrium solver and the
+//! certifier's eta system (I - diag(c)^-1 A) eta = 1; the only place the crate touches faer's LU.
 //!
 //! Small matrices (m <= [`DENSE_LU_MAX`]) are factorised densely with partial pivoting; larger
 //! ones with faer's sparse LU (partial pivoting, fill-reducing ordering), whose cost follows the
 //! fill of the factors rather than m^3. Neither is part of the proof: the Krawczyk test accepts
-//! any preconditioner, so a poor factorisation can only make the test fail, never pass wrongly.
+//! any preconditioner, so a poor factorisation can only make the test fail, never pass wrongly;
+//! an eta from a poor solve is checked by the certifier's rigorous evaluation like any other.
 
 use super::sparse::SparseRows;
 use faer::linalg::solvers::{PartialPivLu, Solve};

@@ -20,8 +20,8 @@
 //! own rows ([`crate::jacobian::AgentRows`]), never the family's classes. `"auto"` searches eta
 //! ([`rounds`], [`optimal`]); on a family certified for every N it means uniform.
 
-pub(super) mod optimal;
-pub(super) mod rounds;
+pub mod optimal;
+pub mod rounds;
 
 use serde_json::{json, Value};
 
@@ -98,7 +98,7 @@ impl Eta {
     }
 
     /// Whether every eta_i is 1.
-    fn is_uniform(&self) -> bool {
+    pub(super) fn is_uniform(&self) -> bool {
         self.enclosures.iter().all(|e| *e == Interval::ONE)
     }
 }
@@ -159,7 +159,11 @@ pub(super) fn plan(spec: &Spec, net: &Network) -> Result<Plan, CertifyError> {
                 });
             }
             let eta = Eta::given(spec, values);
-            if let Some(i) = eta.enclosures.iter().position(|e| !(e.lo() > 0.0)) {
+            if let Some(i) = eta
+                .enclosures
+                .iter()
+                .position(|e| e.lo().is_nan() || e.lo() <= 0.0)
+            {
                 return Err(CertifyError::EtaNotPositive {
                     index: i,
                     value: values[i],

@@ -20,7 +20,7 @@
 //! M eta < eta for some eta > 0 holds iff the spectral radius rho(M) < 1
 //! (Collatz-Wielandt): then eta = (I - M)^-1 1 = sum_k M^k 1 >= 1 has M eta = eta - 1 < eta,
 //! and conversely a positive solution of (I - M) eta = 1 has M eta < eta. So one sparse LU
-//! solve (the equilibrium solver's, [`crate::equilibrium::Lu`]) decides a target and yields
+//! solve (the equilibrium solver's LU, `crate::equilibrium::Lu`) decides a target and yields
 //! its witness eta; the witness is accepted only when its own C2 and C3, recomputed, meet the
 //! targets (so a floating-point solve near rho = 1 cannot pass an infeasible target).
 //!
@@ -329,7 +329,7 @@ impl<'a> Terms<'a> {
         let delta = total_uniform - (t1 + s);
         let margin_uniform = -total_uniform;
         let margin_sup = -(t1 + s);
-        if !(delta > REL_TOL * total_uniform.abs().max(1.0)) {
+        if delta.is_nan() || delta <= REL_TOL * total_uniform.abs().max(1.0) {
             return Some(Step {
                 margin_sup: margin_sup.max(margin_uniform),
                 margin_uniform,

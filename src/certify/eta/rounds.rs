@@ -153,7 +153,7 @@ pub(in crate::certify) fn search_eta(
             best.margin_sup = Some(sup);
             best.optimised_at = Some(at.clone());
         }
-        if eta.values.iter().all(|&e| e == 1.0) {
+        if eta.is_uniform() {
             break;
         }
         let (alpha, search) = transform_for(&p, opts)?;
