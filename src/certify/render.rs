@@ -136,7 +136,7 @@ impl Certificate {
             self.lambda_hat,
             "convergence rate, lower bound",
         );
-        let weighted = self.eta.as_ref().filter(|e| !e.uniform);
+        let weighted = self.eta.as_ref().and_then(|e| e.weighted_spread());
         row(
             &mut s,
             "kappa",

@@ -153,7 +153,9 @@ pub(in crate::certify) fn search_eta(
             best.margin_sup = Some(sup);
             best.optimised_at = Some(at.clone());
         }
-        if eta.is_uniform() {
+        // eta = 1, or the eta of the best round again (its transform did not move): the
+        // search would repeat itself.
+        if eta.is_uniform() || (rounds > 0 && eta == best.eta) {
             break;
         }
         let (alpha, search) = transform_for(&p, opts)?;

@@ -11,7 +11,13 @@ pub fn scalecert() -> Command {
 
 /// Runs the binary with `args`, expects exit `code`, returns (stdout, stderr).
 pub fn run(args: &[&str], code: i32) -> (String, String) {
+    run_in(&super::repo(), args, code)
+}
+
+/// [`run`] in the directory `dir` (where the spec files of a test lie).
+pub fn run_in(dir: &std::path::Path, args: &[&str], code: i32) -> (String, String) {
     let out = scalecert()
+        .current_dir(dir)
         .args(args)
         .assert()
         .code(code)
