@@ -29,7 +29,9 @@ pub struct General {
     pub eta: Option<Eta>,
 }
 
-/// Whether a spec needs the general certificate: custom agents, weights or the neighbour form.
+/// Whether a spec's model is general: custom agents, weights or the neighbour form (what the
+/// simulator's general model serves too). A per-agent eta also makes the certificate take the
+/// agents' own rows, whatever the model ([`super::eta::per_agent`]).
 pub fn is_general(spec: &Spec, net: &Network) -> bool {
     spec.agent.custom().is_some()
         || net.weights().is_some()

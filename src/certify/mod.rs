@@ -5,7 +5,9 @@
 //! -max_i [mu_p(T_i A_bar_ii T_i^-1) + sum_{j != i} ||T_i A_bar_ij T_j^-1||_p] over all states
 //! (or over the coupling box), `sigma_under` a rigorous upper bound of
 //! max_i sum_j ||T_i B_bar_ij T_j^-1||_p, and the verdict is `Certified` only when
-//! sigma_bar > sigma_under >= 0 holds for these bounds and C1 holds exactly.
+//! sigma_bar > sigma_under >= 0 holds for these bounds and C1 holds exactly. With a per-agent
+//! eta (`certificate.weights`, [`eta`]) every link's norm is weighed by eta_j / eta_i and
+//! kappa by max eta / min eta, both rounded up.
 
 mod centred;
 mod certificate;

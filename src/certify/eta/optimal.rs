@@ -34,7 +34,8 @@
 //! values at eta = 1, t1(s) <= t1_1 makes every C3 constraint slack, so t1(s) + s increases.
 //! Without instant gains (beta = 0) C2 does not depend on eta and one bisection over s
 //! remains; without delayed gains (gamma_c = 0) one over t1. Bisection and golden section run
-//! to 1e-10 relative.
+//! to 1e-9 relative; each bisection starts from the brackets the earlier ones proved (t1 is
+//! nonincreasing in s).
 //!
 //! **Backing off.** The infimum lies on the boundary rho(M) = 1 (or, on a reducible graph such
 //! as a directed chain, it is approached only as eta_i / eta_j grows without bound), where the
@@ -63,7 +64,7 @@ pub const BACKOFF: [f64; 13] = [
 ];
 
 /// Relative tolerance of the bisections and the golden-section search.
-const REL_TOL: f64 = 1e-10;
+const REL_TOL: f64 = 1e-9;
 
 /// Most halvings of a bisection (and steps of the golden section).
 const MAX_STEPS: usize = 200;
@@ -77,6 +78,15 @@ pub struct Step {
     pub margin_uniform: f64,
     /// Witnesses backed off by [`BACKOFF`] (each normalised to min eta = 1), best margin first.
     pub candidates: Vec<Vec<f64>>,
+}
+
+/// One evaluated C3 target s of the golden-section search: t1(s), the infeasible end `lo` of
+/// its bisection and the witness at (t1, s).
+struct Known {
+    s: f64,
+    lo: f64,
+    t1: f64,
+    eta: Vec<f64>,
 }
 
 /// The per-agent terms at one transform: C2_i = m_i + beta r_i, C3_i = gamma (d_i + r_i).
@@ -222,12 +232,13 @@ impl<'a> Terms<'a> {
     }
 
     /// The smallest feasible value of a target in [lo, hi] by bisection, `test(x)` giving the
-    /// achieved value and the witness of target x when feasible; `start` is feasible at hi.
+    /// achieved value and the witness of target x when feasible; `start` is feasible at hi, lo
+    /// is infeasible (or a lower bound). Returns the feasible end and the infeasible one.
     fn bisect(
         lo: f64,
         start: (f64, Vec<f64>),
         test: impl Fn(f64) -> Option<(f64, Vec<f64>)>,
-    ) -> (f64, Vec<f64>) {
+    ) -> ((f64, Vec<f64>), f64) {
         let (mut lo, mut best) = (lo, start);
         for _ in 0..MAX_STEPS {
             let hi = best.0;
@@ -240,21 +251,44 @@ impl<'a> Terms<'a> {
                 None => lo = mid,
             }
         }
-        best
+        (best, lo)
     }
 
-    /// t1(s), the least feasible C2 target with C3 target s, and its witness; `None` when
-    /// no eta meets s.
-    fn t1_at(&self, s: f64) -> Option<(f64, Vec<f64>)> {
-        let eta = self.witness(f64::INFINITY, s)?;
-        let start = (self.values(&eta).0, eta);
+    /// t1(s), the least feasible C2 target with C3 target s, with its witness and the
+    /// infeasible end of its bisection; `None` when no eta meets s. `known` are earlier
+    /// results (s_k, lo_k, t1_k, witness_k): t1 is nonincreasing in s, so a witness of an
+    /// s_k <= s is feasible at (t1_k, s) and an infeasible (lo_k, s_k) with s_k >= s stays
+    /// infeasible at s, which narrows the bracket (a warm start).
+    fn t1_at(&self, s: f64, known: &[Known]) -> Option<Known> {
+        let lo = known
+            .iter()
+            .filter(|k| k.s >= s)
+            .map(|k| k.lo)
+            .fold(self.m.iter().copied().fold(f64::NEG_INFINITY, f64::max), f64::max);
+        let warm = known
+            .iter()
+            .filter(|k| k.s <= s)
+            .min_by(|a, b| a.t1.total_cmp(&b.t1))
+            .map(|k| (k.t1, k.eta.clone()));
+        let start = match warm {
+            Some(w) => w,
+            None => {
+                let eta = self.witness(f64::INFINITY, s)?;
+                (self.values(&eta).0, eta)
+            }
+        };
         if self.beta == 0.0 {
-            return Some(start);
+            return Some(Known {
+                s,
+                lo: start.0,
+                t1: start.0,
+                eta: start.1,
+            });
         }
-        let lo = self.m.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        Some(Self::bisect(lo, start, |t1| {
+        let ((t1, eta), lo) = Self::bisect(lo.min(start.0), start, |t1| {
             self.witness(t1, s).map(|e| (self.values(&e).0, e))
-        }))
+        });
+        Some(Known { s, lo, t1, eta })
     }
 
     /// The minimum of t1 + s: (t1*, s*, witness).
@@ -263,11 +297,11 @@ impl<'a> Terms<'a> {
         let d_max = self.d.iter().copied().fold(0.0, f64::max);
         let s_lo = self.gamma * d_max;
         if self.gamma == 0.0 {
-            let (t1, eta) = self.t1_at(0.0)?;
-            return Some((t1, 0.0, eta));
+            let k = self.t1_at(0.0, &[])?;
+            return Some((k.t1, 0.0, k.eta));
         }
         if self.beta == 0.0 {
-            let (s, eta) = Self::bisect(s_lo, (uniform.1, ones), |s| {
+            let ((s, eta), _) = Self::bisect(s_lo, (uniform.1, ones), |s| {
                 self.witness(f64::INFINITY, s)
                     .map(|e| (self.values(&e).1, e))
             });
@@ -277,14 +311,13 @@ impl<'a> Terms<'a> {
         let s_hi = uniform
             .1
             .max(self.gamma * (d_max + (uniform.0 - m_min) / self.beta));
-        let f = |s: f64| self.t1_at(s).map(|(t1, eta)| (t1 + s, t1, eta));
-        let mut best: Option<(f64, f64, f64, Vec<f64>)> = None;
-        let mut keep = |s: f64, v: Option<(f64, f64, Vec<f64>)>| -> f64 {
-            match v {
-                Some((total, t1, eta)) => {
-                    if best.as_ref().is_none_or(|b| total < b.0) {
-                        best = Some((total, t1, s, eta));
-                    }
+        let mut known: Vec<Known> = Vec::new();
+        // t1(s) + s at s (+inf where no eta meets s), keeping every result for warm starts.
+        let mut f = |s: f64| -> f64 {
+            match self.t1_at(s, &known) {
+                Some(k) => {
+                    let total = k.t1 + s;
+                    known.push(k);
                     total
                 }
                 None => f64::INFINITY,
@@ -292,11 +325,11 @@ impl<'a> Terms<'a> {
         };
         let ratio = 0.5 * (5f64.sqrt() - 1.0);
         let (mut a, mut b) = (s_lo, s_hi);
+        f(s_hi);
         let mut x1 = b - ratio * (b - a);
         let mut x2 = a + ratio * (b - a);
-        let mut f1 = keep(x1, f(x1));
-        let mut f2 = keep(x2, f(x2));
-        keep(s_hi, f(s_hi));
+        let mut f1 = f(x1);
+        let mut f2 = f(x2);
         for _ in 0..MAX_STEPS {
             if b - a <= REL_TOL * b.abs().max(1e-300) {
                 break;
@@ -306,16 +339,19 @@ impl<'a> Terms<'a> {
                 x2 = x1;
                 f2 = f1;
                 x1 = b - ratio * (b - a);
-                f1 = keep(x1, f(x1));
+                f1 = f(x1);
             } else {
                 a = x1;
                 x1 = x2;
                 f1 = f2;
                 x2 = a + ratio * (b - a);
-                f2 = keep(x2, f(x2));
+                f2 = f(x2);
             }
         }
-        best.map(|(_, t1, s, eta)| (t1, s, eta))
+        known
+            .into_iter()
+            .min_by(|p, q| (p.t1 + p.s).total_cmp(&(q.t1 + q.s)))
+            .map(|k| (k.t1, k.s, k.eta))
     }
 
     fn optimise(&self) -> Option<Step> {

@@ -145,6 +145,11 @@ pub(in crate::certify) fn search_eta(
     let mut rounds = 0;
     for _ in 0..MAX_ROUNDS {
         let at = best.alpha.clone();
+        // The step is deterministic: at the transform it already ran at (a fixed transform,
+        // q = 0, or a search that did not move) it would give the same eta again.
+        if rounds > 0 && best.optimised_at.as_deref() == Some(&at[..]) {
+            break;
+        }
         let Some((eta, p, sup)) = best_eta_at(&p0, net, &at, opts) else {
             break;
         };
@@ -153,9 +158,7 @@ pub(in crate::certify) fn search_eta(
             best.margin_sup = Some(sup);
             best.optimised_at = Some(at.clone());
         }
-        // eta = 1, or the eta of the best round again (its transform did not move): the
-        // search would repeat itself.
-        if eta.is_uniform() || (rounds > 0 && eta == best.eta) {
+        if eta.is_uniform() {
             break;
         }
         let (alpha, search) = transform_for(&p, opts)?;
