@@ -260,11 +260,10 @@ impl<'a> Terms<'a> {
     /// s_k <= s is feasible at (t1_k, s) and an infeasible (lo_k, s_k) with s_k >= s stays
     /// infeasible at s, which narrows the bracket (a warm start).
     fn t1_at(&self, s: f64, known: &[Known]) -> Option<Known> {
-        let lo = known
-            .iter()
-            .filter(|k| k.s >= s)
-            .map(|k| k.lo)
-            .fold(self.m.iter().copied().fold(f64::NEG_INFINITY, f64::max), f64::max);
+        let lo = known.iter().filter(|k| k.s >= s).map(|k| k.lo).fold(
+            self.m.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            f64::max,
+        );
         let warm = known
             .iter()
             .filter(|k| k.s <= s)
