@@ -23,7 +23,7 @@ pub struct General {
     pub desired: Option<DesiredSolution>,
     /// Every agent's row and link factors, kept when the rows are weighed with a per-agent
     /// eta (given or searched), so that another eta weighs them without enclosing the
-    /// Jacobians again (`reweighted`); `None` for uniform eta.
+    /// Jacobians again (`with_eta`); `None` for uniform eta.
     pub agents: Option<Arc<AgentRows>>,
     /// eta of the composite norm (`None`: eta_i = 1).
     pub eta: Option<Eta>,
@@ -144,7 +144,7 @@ pub(super) fn per_agent_problem(
 
 /// `p` (a per-agent problem of [`per_agent_problem`] on `net`) with its rows weighed by
 /// `eta` instead; `None` when `p` does not keep its agents' rows.
-pub(super) fn reweighted(p: &Problem, net: &Network, eta: Eta) -> Option<Problem> {
+pub(super) fn with_eta(p: &Problem, net: &Network, eta: Eta) -> Option<Problem> {
     let g = p.general.as_ref()?;
     let agents = g.agents.as_ref()?;
     let rows = agents.rows(Some(&eta.enclosures));

@@ -257,7 +257,7 @@ pub fn certificate_problem(
         .filter(|s| s.auto.is_some())
         .and_then(|s| s.eta.clone());
     Ok(match searched {
-        Some(e) => general::reweighted(&p, net, e).unwrap_or(p),
+        Some(e) => general::with_eta(&p, net, e).unwrap_or(p),
         None => p,
     })
 }

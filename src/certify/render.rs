@@ -136,12 +136,12 @@ impl Certificate {
             self.lambda_hat,
             "convergence rate, lower bound",
         );
-        let weighted = self.eta.as_ref().and_then(|e| e.weighted_spread());
+        let spread = self.eta.as_ref().and_then(|e| e.eta_spread());
         row(
             &mut s,
             "kappa",
             Some(self.kappa),
-            match weighted {
+            match spread {
                 Some(_) => "||T||_G ||T^-1||_G max eta / min eta, upper bound",
                 None => "||T||_G ||T^-1||_G, upper bound",
             },

@@ -262,7 +262,7 @@ impl AgentRows {
         for (i, row) in self.rows.iter().enumerate() {
             let off = match eta {
                 None => row.off,
-                Some(eta) => self.weighted_off(i, eta),
+                Some(eta) => self.off_with_eta(i, eta),
             };
             let row = Row { off, ..row.clone() };
             let key = row_key(&row);
@@ -290,7 +290,7 @@ impl AgentRows {
     }
 
     /// An upper bound of sum_{j != i} (eta_j / eta_i) a_ij.
-    fn weighted_off(&self, i: usize, eta: &[Interval]) -> f64 {
+    fn off_with_eta(&self, i: usize, eta: &[Interval]) -> f64 {
         let sum = self
             .links_of(i)
             .fold(0.0, |s, (j, a)| add_up(s, mul_up(a, eta[j].hi())));

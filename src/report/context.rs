@@ -146,7 +146,7 @@ fn certified_detail(c: &crate::certify::Certificate) -> String {
 /// The caveat of a certificate in a weighted norm (a per-agent eta with max eta / min eta > 1):
 /// kappa carries the spread, and the plain norm may grow by up to it.
 fn eta_detail(c: &crate::certify::Certificate) -> String {
-    match c.eta.as_ref().and_then(|e| e.weighted_spread()) {
+    match c.eta.as_ref().and_then(|e| e.eta_spread()) {
         Some(spread) => format!(
             " The certificate is in the weighted norm max_i |T x_i| / η_i (certificate.weights,              max η / min η ≤ {}): κ includes that spread, and in the plain norm a deviation may              grow by up to it along the network, so this is not non-amplification in the plain              norm.",
             up(spread)

@@ -238,7 +238,7 @@ impl EtaSummary {
 
     /// The spread max eta / min eta (an upper bound) when the certificate's norm is weighted,
     /// `None` when it is the plain one (every eta_i equal).
-    pub fn weighted_spread(&self) -> Option<f64> {
+    pub fn eta_spread(&self) -> Option<f64> {
         (!self.uniform && self.spread > 1.0).then_some(self.spread)
     }
 
@@ -288,7 +288,7 @@ impl EtaSummary {
                 a.rounds
             ));
         }
-        if self.weighted_spread().is_some() {
+        if self.eta_spread().is_some() {
             s.push_str(&format!(
                 "  the conditions weigh link i <- j by eta_j / eta_i: the certificate bounds max_i |T x_i|_p / eta_i; in the plain norm a deviation may grow by up to {spread} (the spread) along the network, which kappa and gamma include\n"
             ));
@@ -298,7 +298,7 @@ impl EtaSummary {
 
     /// The clause the verdict line adds (empty for the plain norm).
     pub fn verdict_clause(&self) -> String {
-        if self.weighted_spread().is_none() {
+        if self.eta_spread().is_none() {
             return String::new();
         }
         format!(

@@ -11,7 +11,7 @@
 //! complete for its own eta, so the certificate's search claims hold for the eta it reports.
 
 use super::super::evaluate::{evaluate, evaluate_with, Mode, Problem};
-use super::super::general::reweighted;
+use super::super::general::with_eta;
 use super::super::search::{score, score_lower, SearchOutcome};
 use super::super::{transform_for, CertifyError, CertifyOptions};
 use super::optimal::step;
@@ -104,7 +104,7 @@ fn best_eta_at(
     let ones = Eta::computed(vec![1.0; net.agents()]);
     let mut best: Option<(crate::certify::Score, Eta, Problem)> = None;
     for eta in std::iter::once(ones).chain(found.candidates.into_iter().map(Eta::computed)) {
-        let Some(p) = reweighted(p0, net, eta.clone()) else {
+        let Some(p) = with_eta(p0, net, eta.clone()) else {
             continue;
         };
         let with_kappa = opts.objective == crate::spec::Objective::Gain;
