@@ -164,6 +164,9 @@ pub struct Certificate {
     pub general: Option<super::general::GeneralSummary>,
     /// The links' own delays (`topology.delays`), of which tau_max is the largest.
     pub link_delays: Option<LinkDelaySummary>,
+    /// The eta of the composite norm, when the spec asked for one (`certificate.weights`
+    /// given or `"auto"`); `None` for the seed's norm, eta_i = 1.
+    pub eta: Option<super::eta::EtaSummary>,
 }
 
 /// What a certificate says of per-link delays: C1-C3 do not involve them; the rate
@@ -236,6 +239,7 @@ pub(super) struct Inputs<'a> {
     /// C2 fails at the best transform, but some transform makes C2 alone hold: the delayed
     /// couplings (C3) are what fails.
     pub c2_fixable: bool,
+    pub eta: Option<super::eta::EtaSummary>,
 }
 
 fn topology_text(spec: &Spec) -> String {
@@ -381,6 +385,7 @@ pub(super) fn assemble(inp: Inputs<'_>) -> Certificate {
                 .as_ref()
                 .map(|g| super::general::GeneralSummary::of(inp.spec, g)),
             link_delays: LinkDelaySummary::of(inp.spec, inp.net),
+            eta: inp.eta.clone(),
         }
     };
     let verdict = verdict::decide(&Evidence {
@@ -500,6 +505,9 @@ impl Certificate {
         self.general.iter().for_each(|g| g.add_json(&mut v));
         if let Some(d) = &self.link_delays {
             v["link_delays"] = d.to_json();
+        }
+        if let Some(e) = &self.eta {
+            v["weights"] = e.to_json();
         }
         v
     }

@@ -5,10 +5,13 @@
 //! -max_i [mu_p(T_i A_bar_ii T_i^-1) + sum_{j != i} ||T_i A_bar_ij T_j^-1||_p] over all states
 //! (or over the coupling box), `sigma_under` a rigorous upper bound of
 //! max_i sum_j ||T_i B_bar_ij T_j^-1||_p, and the verdict is `Certified` only when
-//! sigma_bar > sigma_under >= 0 holds for these bounds and C1 holds exactly.
+//! sigma_bar > sigma_under >= 0 holds for these bounds and C1 holds exactly. With a per-agent
+//! eta (`certificate.weights`, [`eta`]) every link's norm is weighed by eta_j / eta_i and
+//! kappa by max eta / min eta, both rounded up.
 
 mod centred;
 mod certificate;
+pub mod eta;
 mod evaluate;
 mod explicit;
 mod general;
@@ -25,7 +28,9 @@ pub use certificate::{
 };
 pub use evaluate::{evaluate, evaluate_with, C2Row, C3Row, Evaluation, Mode, Problem};
 pub use explicit::{explicit_check, reduced_matrices, same_sum, ExplicitCheck};
-pub use general::{agent_check, equilibrium_json, equilibrium_words, is_general, General};
+pub use general::{
+    agent_check, equilibrium_json, equilibrium_words, is_general, rows_check, General,
+};
 pub use rate::{lambda_approx, lambda_lower, lambda_upper};
 pub use search::{score, score_lower, search, Score, SearchOutcome, SearchSettings};
 pub use transform::{t_inverse, t_matrix};
@@ -65,6 +70,10 @@ pub enum CertifyError {
     Slopes(#[from] JacobianError),
     #[error("certificate.transform has {given} values but the protocol has {layers} layers; give {layers} alphas")]
     TransformLength { given: usize, layers: usize },
+    #[error("certificate.weights has {given} values but the network has {agents} agents; give one eta_i > 0 per agent (a per-agent eta certifies the spec's own network only)")]
+    EtaLength { given: usize, agents: usize },
+    #[error("certificate.weights[{index}] = {value} must be > 0")]
+    EtaNotPositive { index: usize, value: f64 },
 }
 
 /// The classes a certificate covers: the family's (every N) or the instance's own.
@@ -93,6 +102,11 @@ pub fn gains_of(spec: &Spec) -> Gains {
 
 /// Build the problem C2/C3 depend on, and whether it holds for every number of agents.
 pub fn problem(spec: &Spec, net: &Network, norm: Norm) -> Result<(Problem, bool), CertifyError> {
+    match eta::plan(spec, net)? {
+        eta::Plan::Given(e) => return general::per_agent_problem(spec, net, norm, Some(e)),
+        eta::Plan::Auto => return general::per_agent_problem(spec, net, norm, None),
+        eta::Plan::Uniform { .. } => {}
+    }
     if general::is_general(spec, net) {
         return general::problem(spec, net, norm);
     }
@@ -139,24 +153,14 @@ pub fn certify(
     opts: &CertifyOptions,
 ) -> Result<Certificate, CertifyError> {
     let (p, uniform) = problem(spec, net, opts.norm)?;
-    let q = p.gains.layers();
-    let (alpha, outcome) = match &opts.transform {
-        TransformChoice::Fixed(a) => {
-            if a.len() != q {
-                return Err(CertifyError::TransformLength {
-                    given: a.len(),
-                    layers: q,
-                });
-            }
-            (a.clone(), None)
+    let (p, alpha, outcome, eta) = match eta::plan(spec, net)? {
+        eta::Plan::Auto => {
+            let c = eta::rounds::search_eta(p, net, opts)?;
+            (c.problem, c.alpha, c.search, Some(c.summary))
         }
-        // q = 0: T_i = I, there is nothing to search (and so nothing to prove optimal).
-        TransformChoice::Auto if q == 0 => (vec![], None),
-        TransformChoice::Auto => {
-            let mut s = opts.search.clone();
-            s.objective = opts.objective;
-            let o = search(&p, &s);
-            (o.alpha.clone(), Some(o))
+        plan => {
+            let (alpha, outcome) = transform_for(&p, opts)?;
+            (p, alpha, outcome, eta::EtaSummary::of(&plan))
         }
     };
     let point: Vec<Interval> = alpha.iter().map(|&a| Interval::point(a)).collect();
@@ -202,7 +206,60 @@ pub fn certify(
         opts,
         culprit,
         c2_fixable,
+        eta,
     }))
+}
+
+/// The transform of a certificate of `p`: the fixed one, none (q = 0), or the search's.
+///
+/// # Errors
+/// [`CertifyError::TransformLength`] for a fixed transform of the wrong length.
+pub(crate) fn transform_for(
+    p: &Problem,
+    opts: &CertifyOptions,
+) -> Result<(Vec<f64>, Option<SearchOutcome>), CertifyError> {
+    let q = p.gains.layers();
+    Ok(match &opts.transform {
+        TransformChoice::Fixed(a) => {
+            if a.len() != q {
+                return Err(CertifyError::TransformLength {
+                    given: a.len(),
+                    layers: q,
+                });
+            }
+            (a.clone(), None)
+        }
+        // q = 0: T_i = I, there is nothing to search (and so nothing to prove optimal).
+        TransformChoice::Auto if q == 0 => (vec![], None),
+        TransformChoice::Auto => {
+            let mut s = opts.search.clone();
+            s.objective = opts.objective;
+            let o = search(p, &s);
+            (o.alpha.clone(), Some(o))
+        }
+    })
+}
+
+/// The problem `cert` was computed on: [`problem`] with the certificate's eta (a searched
+/// eta is not in the spec).
+///
+/// # Errors
+/// As [`problem`].
+pub fn certificate_problem(
+    spec: &Spec,
+    net: &Network,
+    cert: &Certificate,
+) -> Result<Problem, CertifyError> {
+    let (p, _) = problem(spec, net, cert.norm)?;
+    let searched = cert
+        .eta
+        .as_ref()
+        .filter(|s| s.auto.is_some())
+        .and_then(|s| s.eta.clone());
+    Ok(match searched {
+        Some(e) => general::with_eta(&p, net, e).unwrap_or(p),
+        None => p,
+    })
 }
 
 /// The problem with zero delayed gains (C3 = 0) over `classes`: its margin is sigma_bar.

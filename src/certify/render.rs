@@ -91,6 +91,9 @@ impl Certificate {
         if let Some(g) = &self.general {
             s.push_str(&g.render());
         }
+        if let Some(e) = &self.eta {
+            s.push_str(&e.render());
+        }
         let _ = writeln!(s);
         let _ = writeln!(
             s,
@@ -150,11 +153,15 @@ impl Certificate {
             self.lambda_hat,
             "convergence rate, lower bound",
         );
+        let spread = self.eta.as_ref().and_then(|e| e.eta_spread());
         row(
             &mut s,
             "kappa",
             Some(self.kappa),
-            "||T||_G ||T^-1||_G, upper bound",
+            match spread {
+                Some(_) => "||T||_G ||T^-1||_G max eta / min eta, upper bound",
+                None => "||T||_G ||T^-1||_G, upper bound",
+            },
         );
         row(
             &mut s,
@@ -187,9 +194,14 @@ impl Certificate {
                     (None, Some(_)) => " (local: while every agent stays within the state box)",
                     (None, None) => "",
                 };
+                let norm = self
+                    .eta
+                    .as_ref()
+                    .map(|e| e.verdict_clause())
+                    .unwrap_or_default();
                 let _ = writeln!(
                     s,
-                    "CERTIFIED {scope}{local}: C1-C3 hold with sigma_bar > sigma_under."
+                    "CERTIFIED {scope}{local}: C1-C3 hold with sigma_bar > sigma_under{norm}."
                 );
             }
             Verdict::NotCertified { failing } => {
