@@ -32,6 +32,8 @@ struct Ring {
     reads: DelayedReads,
     /// phi, constant in t: p_i = sin(6 pi i / N), v_i = 0.
     initial: Vec<f64>,
+    /// Whether the steps may cross breakpoints (each link's jump is small).
+    cross: bool,
 }
 
 impl Ring {
@@ -63,20 +65,21 @@ impl Ring {
             initial: (0..2 * agents)
                 .map(|c| {
                     let i = (c / 2) as f64;
-                    if c % 2 == 0 {
+                    if c.is_multiple_of(2) {
                         (6.0 * std::f64::consts::PI * i / agents as f64).sin()
                     } else {
                         0.0
                     }
                 })
                 .collect(),
+            cross: true,
         }
     }
 
     /// (i, j) of link e: agent i hears agent j.
     fn link(agents: usize, e: usize) -> (usize, usize) {
         let i = e / 2;
-        let j = if e % 2 == 0 {
+        let j = if e.is_multiple_of(2) {
             (i + agents - 1) % agents
         } else {
             (i + 1) % agents
@@ -106,6 +109,9 @@ impl DdeSystem for Ring {
     }
     fn constant_delay(&self) -> bool {
         true
+    }
+    fn cross_breakpoints(&self) -> bool {
+        self.cross
     }
     fn rhs(&self, _t: f64, y: &[f64], z: &[f64], dy: &mut [f64]) {
         for i in 0..self.agents {

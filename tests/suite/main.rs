@@ -21,6 +21,7 @@ mod csv;
 mod dde_behaviour;
 mod dde_closed_forms;
 mod dde_multi_delay;
+mod dde_per_read;
 mod dde_time_varying;
 mod design;
 mod design_hints;

@@ -97,7 +97,7 @@ impl History {
         }
     }
 
-    /// y_D[p](s) for the positions p in `positions` (into the delayed components) and s > t0
+    /// y_D\[p\](s) for the positions p in `positions` (into the delayed components) and s > t0
     /// (or s = t0 approached from the right), into `out`: the step containing s (one binary
     /// search, whatever the number of positions), extrapolation of the last step beyond it,
     /// the Taylor start before any step.

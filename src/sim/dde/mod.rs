@@ -6,8 +6,14 @@
 //! y'(t) = f(t, y(t), y_D(t - tau_1(t)), ..., y_D(t - tau_m(t)))   t >= t0,   y = phi, t <= t0.
 //! ```
 //!
-//! Each stage reads the history once per delay, into block k of z; with one delay this is
-//! the same work as before (the delays are written into a buffer allocated once).
+//! Each stage reads the history once per delay (one binary search over the held steps),
+//! into the part of z that delay owns; the delays, z and phi's scratch are buffers allocated
+//! once. By default every delay reads all of y_D (z is m blocks of n_d values). A system with
+//! a delay per link gives **per-delay read lists** ([`DelayedReads`], from
+//! [`DdeSystem::delayed_reads`]): delay k reads only the positions it lists, so a stage costs
+//! O(m log S + total reads) instead of O(m n_d); before t0 it reads phi through
+//! [`DdeSystem::history_reads`], and the breakpoint search follows one delay at a time through
+//! [`DdeSystem::delay`]. Without lists the integration is the full lists, bit for bit.
 //!
 //! # Method
 //! - **Step.** The explicit Runge-Kutta pair of Dormand and Prince, order 5 with an embedded
@@ -19,7 +25,8 @@
 //!   0.9, the step may shrink by at most 5x after an accepted step and grow by at most 10x;
 //!   no growth right after a rejection), and Hairer's initial-step heuristic.
 //! - **History.** Only the components y_D listed by `delayed_components` are kept, as the
-//!   dense-output coefficients of each accepted step, in a ring covering [t - tau_max, t];
+//!   dense-output coefficients of each accepted step (r_1..r_5 of a component side by side,
+//!   so a read touches one run of 40 bytes), in a ring covering [t - tau_max, t];
 //!   older steps are dropped and their buffers reused, so memory does not grow with the
 //!   horizon. For s <= t0 the value is phi(s) from [`DdeSystem::history`].
 //!   A delayed value is found by binary search on the steps' start times.
@@ -40,11 +47,22 @@
 //!   xi_{j+1} - tau(xi_{j+1}) = xi_j; each found by bracketing and bisection, the first
 //!   crossing after xi, which is the only one when t - tau_k(t) is increasing, i.e.
 //!   tau_k' < 1). Beyond level 6 the discontinuity is in y^(7), past the method's order.
-//!   Points closer than a few ulps are merged and only the earliest 2000 are kept (with many
-//!   delays the sums number C(m + 6, 6)). Steps are shortened to land exactly on them (or stretched by
-//!   at most 1% when that avoids a sliver step). At a breakpoint the step's last stages read
-//!   the delayed value from the left and the next step starts with a fresh derivative from
-//!   the right, so a jump of phi at t0 (phi(t0) != phi(t0-)) is integrated exactly.
+//!   At most 2000 are kept, **lower levels first** (the level that does not fit keeps its
+//!   earliest points). With D distinct delays and D (D + 3) / 2 <= 2000 (levels 1 and 2 fit)
+//!   the points are exact, merged only within the time resolution; with more, the points of
+//!   level l are merged into the earliest of clusters of width
+//!   R_l = tau_max ((p - 1)! rtol)^(1/(p-1)), p = l + q0 (q0 = 0 when phi jumps at t0, else 1;
+//!   no merging for p = 1): landing d short of a jump J of y^(p) costs the first stage
+//!   b_1 h |J| d^(p-1) / (p-1)!, unseen by the error estimate, at most b_1 rtol |y| for
+//!   d <= R_l when the jumps of a level add up to |y| / tau_max^p; each level is built from
+//!   the clusters of the one below in bounded work, so generation is O(D log D) plus a
+//!   constant amount per level for any D (the rule, its argument and its cost in the
+//!   `breakpoints` module). Steps are shortened to land exactly on them (or stretched by at
+//!   most 1% when that avoids a sliver step; with many delays a system whose delays each carry
+//!   a small jump may let steps cross them, [`DdeSystem::cross_breakpoints`]). At a
+//!   breakpoint the step's last stages read the delayed value from the left and the next
+//!   step starts with a fresh derivative from the right, so a jump of phi at t0
+//!   (phi(t0) != phi(t0-)) is integrated exactly.
 //!
 //! # Structure
 //! [`Integrator`] makes one accepted step per call; [`integrate`] is the driver that owns the

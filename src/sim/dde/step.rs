@@ -109,8 +109,8 @@ pub struct Integrator<'a, S: DdeSystem + ?Sized> {
     k: [Vec<f64>; 7],
     controller: Controller,
     breakpoints: Vec<f64>,
-    /// Many delays: a step lands only on the last breakpoint within its reach, crossing
-    /// the ones before it (module docs of `breakpoints`).
+    /// Many delays and [`DdeSystem::cross_breakpoints`]: a step lands only on the last
+    /// breakpoint within its reach, crossing the ones before it.
     thin: bool,
     next_breakpoint: usize,
     /// Smallest step that still advances t: a few ulps of the time scale.
@@ -204,7 +204,8 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             .any(|&i| (rhs.full[i] - y[i]).abs() > settings.atol + settings.rtol * y[i].abs());
         let resolution = Resolution::new(tau_max, settings.rtol, snap, jump_at_t0);
         let breakpoints = breakpoints(sys, t0, settings.t_end - snap, &resolution);
-        let (thin, breakpoints) = (breakpoints.many, breakpoints.points);
+        let thin = breakpoints.many && sys.cross_breakpoints();
+        let breakpoints = breakpoints.points;
         let mut c0 = vec![0.0; dim];
         let origin = sys.tolerance_origin(t0, &mut c0).then(|| [c0.clone(), c0]);
         Ok(Integrator {

@@ -48,7 +48,7 @@ pub trait DdeSystem {
     /// dy = f(t, y, z). Without read lists, z is the concatenation of `delay_count()` blocks
     /// of length `delayed_components().len()`, block k being y_D(t - tau_k(t)) (for one
     /// delay, z = y_D(t - tau(t))). With read lists, z is the concatenation over k of
-    /// y_D[p](t - tau_k(t)) for the positions p of `delayed_reads().reads(k)`.
+    /// y_D\[p\](t - tau_k(t)) for the positions p of `delayed_reads().reads(k)`.
     fn rhs(&self, t: f64, y: &[f64], z: &[f64], dy: &mut [f64]);
     /// The initial function phi(t) for t in [t0 - tau_max, t0] (all `dim()` components).
     fn history(&self, t: f64, y: &mut [f64]);
@@ -62,6 +62,14 @@ pub trait DdeSystem {
         for (o, &p) in out.iter_mut().zip(positions) {
             *o = scratch[delayed[p as usize]];
         }
+    }
+    /// Whether, with many distinct delays (more than about 60, when the breakpoints are
+    /// merged), a step may cross breakpoints and land only on the last one within its reach,
+    /// instead of landing on each. Right when each delay's jumps are small (a delay per link,
+    /// each link a share of the coupling); the default lands on each, because the error
+    /// estimate sees a crossed jump at only 1/5 to 1/50 of the error it makes.
+    fn cross_breakpoints(&self) -> bool {
+        false
     }
     /// The origin c(t) of the error coordinates the step-size control measures against: the
     /// weight of component i is atol + rtol max(|y_i - c_i(t)|, |y_new_i - c_i(t_new)|). A

@@ -20,15 +20,16 @@
 //!    R_l are merged into the earliest of each cluster (every point of a cluster lies within
 //!    R_l after its first), and a cluster is dropped when a point already kept lies within R_l
 //!    of all its points; the argument for R_l follows.
-//! 4. **No slivers with many delays.** In the merged regime a step is shortened only to the
-//!    last breakpoint within its reach, crossing the ones before it: the steps are those the
-//!    controller picks, each ending on a breakpoint. A crossed jump shows in the error
-//!    estimate (for a kink of f at a fraction theta of the step, at 1/5 to 1/50 of the step's
-//!    error over most theta), while a landing costs a step: with D distinct delays the jumps
-//!    of a level are shared among about D points, each small. Measured on the ring of the
-//!    `dde_reads` bench (2,000 link delays, rtol 1e-6): landing on each of the 2,000 level-1
-//!    points took 2,111 steps, crossing them 115, with the same error against a run at
-//!    rtol 1e-10 (3.4e-10 both).
+//! 4. **Crossing instead of landing, on request.** A system whose delays each carry a small
+//!    jump ([`DdeSystem::cross_breakpoints`]) has its steps, in the merged regime, shortened
+//!    only to the last breakpoint within their reach, crossing the ones before it: the steps
+//!    are those the controller picks, each ending on a breakpoint. Not the default: a crossed
+//!    kink of f at a fraction theta of the step shows in the error estimate at 1/5 to 1/50 of
+//!    the error it makes (over most theta). Measured: on the ring of the `dde_reads` bench
+//!    (2,000 link delays, rtol 1e-6), landing on each of the 2,000 level-1 points took 2,111
+//!    steps, crossing them 115, with the same error against a run at rtol 1e-10 (3.4e-10);
+//!    on u_c' = -a_c u_c(t - tau_c) with 150 delays and a_c tau_c up to 1.2 (rtol 1e-8),
+//!    landing gives the method-of-steps solution to 6e-15, crossing to 9e-7.
 //!
 //! # The merge radius
 //! Landing at r when the discontinuity is at q = r + d, d small against the step h: the
@@ -120,8 +121,8 @@ pub struct Span {
 pub struct Breakpoints {
     /// In (t0, t_end), ascending, at most [`MAX_BREAKPOINTS`].
     pub points: Vec<f64>,
-    /// Whether the delays are many (merged regime): a step then lands only on the last
-    /// breakpoint within its reach (module docs).
+    /// Whether the delays are many (merged regime): a system may then let its steps cross
+    /// breakpoints (module docs).
     pub many: bool,
 }
 
