@@ -6,81 +6,42 @@ use std::ops::ControlFlow;
 
 use scalecert::sim::dde::{integrate, DdeSettings, DdeSystem, DelayedReads, Integrator, StepView};
 
-/// How [`Uncoupled`] lays out z.
+use crate::util::dde::PerRead;
+
+/// How [`uncoupled`] lays out z.
+#[derive(Clone, Copy)]
 enum Layout {
     /// No read lists: every delay reads every component (z[k n + c]).
     Blocks,
     /// Read lists naming every component at every delay: the same z.
-    AllListed(DelayedReads),
+    AllListed,
     /// Delay c reads component c only (z[c]).
-    Own(DelayedReads),
+    Own,
 }
 
-/// u_c' = -a_c u_c(t - tau_c): n scalar equations, each with its own delay.
-struct Uncoupled {
-    a: Vec<f64>,
-    taus: Vec<f64>,
-    delayed: Vec<usize>,
-    layout: Layout,
-    /// phi(t), the same for every component.
-    phi: fn(f64) -> f64,
-}
-
-impl Uncoupled {
-    fn new(a: Vec<f64>, taus: Vec<f64>, phi: fn(f64) -> f64, lists: bool) -> Uncoupled {
-        let n = a.len();
-        let own: Vec<[u32; 1]> = (0..n as u32).map(|c| [c]).collect();
-        Uncoupled {
-            layout: if lists {
-                Layout::Own(DelayedReads::from_lists(n, &own).expect("valid lists"))
-            } else {
-                Layout::Blocks
-            },
-            a,
-            taus,
-            delayed: (0..n).collect(),
-            phi,
-        }
-    }
-}
-
-impl DdeSystem for Uncoupled {
-    fn dim(&self) -> usize {
-        self.a.len()
-    }
-    fn delayed_components(&self) -> &[usize] {
-        &self.delayed
-    }
-    fn delayed_reads(&self) -> Option<&DelayedReads> {
-        match &self.layout {
-            Layout::Blocks => None,
-            Layout::AllListed(reads) | Layout::Own(reads) => Some(reads),
-        }
-    }
-    fn delay_count(&self) -> usize {
-        self.taus.len()
-    }
-    fn delays(&self, _t: f64, out: &mut [f64]) {
-        out.copy_from_slice(&self.taus);
-    }
-    fn max_delay(&self) -> f64 {
-        self.taus.iter().copied().fold(0.0, f64::max)
-    }
-    fn constant_delay(&self) -> bool {
-        true
-    }
-    fn rhs(&self, _t: f64, _y: &[f64], z: &[f64], dy: &mut [f64]) {
-        let n = self.a.len();
-        for (c, d) in dy.iter_mut().enumerate() {
-            let delayed = match self.layout {
-                Layout::Blocks | Layout::AllListed(_) => z[c * n + c],
-                Layout::Own(_) => z[c],
-            };
-            *d = -self.a[c] * delayed;
-        }
-    }
-    fn history(&self, t: f64, y: &mut [f64]) {
-        y.fill((self.phi)(t));
+/// u_c' = -a_c u_c(t - tau_c): n scalar equations, each with its own delay, phi_c = phi.
+fn uncoupled(a: Vec<f64>, taus: Vec<f64>, phi: fn(f64) -> f64, layout: Layout) -> PerRead {
+    let n = a.len();
+    let own: Vec<[u32; 1]> = (0..n as u32).map(|c| [c]).collect();
+    let reads = match layout {
+        Layout::Blocks => None,
+        Layout::AllListed => Some(DelayedReads::all(n, n)),
+        Layout::Own => Some(DelayedReads::from_lists(n, &own).expect("valid lists")),
+    };
+    PerRead {
+        delayed: (0..n).collect(),
+        taus,
+        reads,
+        f: Box::new(move |_, z, dy| {
+            for (c, d) in dy.iter_mut().enumerate() {
+                let delayed = match layout {
+                    Layout::Blocks | Layout::AllListed => z[c * n + c],
+                    Layout::Own => z[c],
+                };
+                *d = -a[c] * delayed;
+            }
+        }),
+        phi: Box::new(move |t, y| y.fill(phi(t))),
     }
 }
 
@@ -110,10 +71,9 @@ fn read_lists_of_every_component_and_of_the_own_one_give_the_block_layout_bit_fo
     // does the same arithmetic, so the integrations agree exactly.
     let a = vec![1.0, 0.5, 2.0, 1.5, 0.25];
     let taus = vec![0.3, 0.17, 0.45, 0.05, 0.3];
-    let blocks = Uncoupled::new(a.clone(), taus.clone(), wave, false);
-    let mut listed = Uncoupled::new(a.clone(), taus.clone(), wave, false);
-    listed.layout = Layout::AllListed(DelayedReads::all(5, 5));
-    let own = Uncoupled::new(a, taus, wave, true);
+    let blocks = uncoupled(a.clone(), taus.clone(), wave, Layout::Blocks);
+    let listed = uncoupled(a.clone(), taus.clone(), wave, Layout::AllListed);
+    let own = uncoupled(a, taus, wave, Layout::Own);
     let settings = DdeSettings::new(0.0, 4.0).with_tolerances(1e-9, 1e-12);
     let reference = step_ends(&blocks, &settings);
     assert!(reference.len() > 50, "{} steps", reference.len());
@@ -157,7 +117,7 @@ fn a_delay_per_component_follows_the_method_of_steps() {
         .enumerate()
         .map(|(c, tau)| (0.3 + 0.9 * ((c as f64 + 0.5) * 0.618).fract()) / tau)
         .collect();
-    let sys = Uncoupled::new(a.clone(), taus.clone(), one, true);
+    let sys = uncoupled(a.clone(), taus.clone(), one, Layout::Own);
     let settings = DdeSettings::new(0.0, 0.9).with_tolerances(1e-8, 1e-10);
     let mut worst: f64 = 0.0;
     let mut checked = 0;
@@ -180,11 +140,38 @@ fn a_delay_per_component_follows_the_method_of_steps() {
 
 /// x_i' = -x_i + 0.8 sum_{j = i +- 1} tanh(x_j - x_i)(t - tau_ij) on a ring of 6 agents,
 /// x_i = sin(i) before 0 (constant in t); link e = 2 i + s (s = 0: j = i - 1, s = 1: j = i + 1)
-/// has delay m_e / 64 with m_e = 5 + e.
-struct LinkRing {
-    delayed: Vec<usize>,
-    taus: Vec<f64>,
-    reads: DelayedReads,
+/// has delay m_e / 64 with m_e = 5 + e, and reads x_i and x_j.
+fn link_ring() -> PerRead {
+    let lists: Vec<Vec<u32>> = (0..2 * AGENTS)
+        .map(|e| {
+            let (i, j) = link(e);
+            let mut l = vec![i as u32, j as u32];
+            l.sort_unstable();
+            l
+        })
+        .collect();
+    PerRead {
+        delayed: (0..AGENTS).collect(),
+        taus: lags().iter().map(|&m| m as f64 / 64.0).collect(),
+        reads: Some(DelayedReads::from_lists(AGENTS, &lists).expect("valid lists")),
+        f: Box::new(|y, z, dy| {
+            for (d, y) in dy.iter_mut().zip(y) {
+                *d = -y;
+            }
+            for e in 0..2 * AGENTS {
+                let (i, j) = link(e);
+                // z holds x_min(i,j) then x_max(i,j) at t - tau_e.
+                let (lo, hi) = (z[2 * e], z[2 * e + 1]);
+                let (xi, xj) = if i < j { (lo, hi) } else { (hi, lo) };
+                dy[i] += coupling(xi, xj);
+            }
+        }),
+        phi: Box::new(|_, y| {
+            for (i, y) in y.iter_mut().enumerate() {
+                *y = (i as f64).sin();
+            }
+        }),
+    }
 }
 
 const AGENTS: usize = 6;
@@ -205,65 +192,6 @@ fn lags() -> Vec<usize> {
 
 fn coupling(xi: f64, xj: f64) -> f64 {
     0.8 * (xj - xi).tanh()
-}
-
-impl LinkRing {
-    fn new() -> LinkRing {
-        let lists: Vec<Vec<u32>> = (0..2 * AGENTS)
-            .map(|e| {
-                let (i, j) = link(e);
-                let mut l = vec![i as u32, j as u32];
-                l.sort_unstable();
-                l
-            })
-            .collect();
-        LinkRing {
-            delayed: (0..AGENTS).collect(),
-            taus: lags().iter().map(|&m| m as f64 / 64.0).collect(),
-            reads: DelayedReads::from_lists(AGENTS, &lists).expect("valid lists"),
-        }
-    }
-}
-
-impl DdeSystem for LinkRing {
-    fn dim(&self) -> usize {
-        AGENTS
-    }
-    fn delayed_components(&self) -> &[usize] {
-        &self.delayed
-    }
-    fn delayed_reads(&self) -> Option<&DelayedReads> {
-        Some(&self.reads)
-    }
-    fn delay_count(&self) -> usize {
-        self.taus.len()
-    }
-    fn delays(&self, _t: f64, out: &mut [f64]) {
-        out.copy_from_slice(&self.taus);
-    }
-    fn max_delay(&self) -> f64 {
-        self.taus.iter().copied().fold(0.0, f64::max)
-    }
-    fn constant_delay(&self) -> bool {
-        true
-    }
-    fn rhs(&self, _t: f64, y: &[f64], z: &[f64], dy: &mut [f64]) {
-        for (d, y) in dy.iter_mut().zip(y) {
-            *d = -y;
-        }
-        for e in 0..2 * AGENTS {
-            let (i, j) = link(e);
-            // z holds x_min(i,j) then x_max(i,j) at t - tau_e.
-            let (lo, hi) = (z[2 * e], z[2 * e + 1]);
-            let (xi, xj) = if i < j { (lo, hi) } else { (hi, lo) };
-            dy[i] += coupling(xi, xj);
-        }
-    }
-    fn history(&self, _t: f64, y: &mut [f64]) {
-        for (i, y) in y.iter_mut().enumerate() {
-            *y = (i as f64).sin();
-        }
-    }
 }
 
 /// Classical RK4 with step 1 / (64 r) on [0, t_end]: every delay is m_e r steps, so the
@@ -323,7 +251,7 @@ fn a_ring_with_a_delay_per_link_agrees_with_a_fixed_step_rk4() {
         .fold(0.0, f64::max);
     assert!(richardson < 1e-10, "RK4 reference error ~{richardson:e}");
     let settings = DdeSettings::new(0.0, t_end).with_tolerances(1e-10, 1e-12);
-    let ends = step_ends(&LinkRing::new(), &settings);
+    let ends = step_ends(&link_ring(), &settings);
     let (t, y) = ends.last().expect("steps");
     assert_eq!(*t, t_end);
     let worst = y
@@ -337,37 +265,18 @@ fn a_ring_with_a_delay_per_link_agrees_with_a_fixed_step_rk4() {
     assert!(worst < 1e-8, "max |x(3) - x_rk4(3)| = {worst:e}");
 }
 
-/// u' = -0.1 u(t - tau_k) summed over m constant delays, the delays given.
-struct ManyConstant {
-    taus: Vec<f64>,
-    jump: bool,
+/// phi = 0 before 0 and 1 from 0: a jump of y at t0.
+fn jump(t: f64) -> f64 {
+    if t < 0.0 {
+        0.0
+    } else {
+        1.0
+    }
 }
 
-impl DdeSystem for ManyConstant {
-    fn dim(&self) -> usize {
-        1
-    }
-    fn delayed_components(&self) -> &[usize] {
-        &[0]
-    }
-    fn delay_count(&self) -> usize {
-        self.taus.len()
-    }
-    fn delays(&self, _t: f64, out: &mut [f64]) {
-        out.copy_from_slice(&self.taus);
-    }
-    fn max_delay(&self) -> f64 {
-        self.taus.iter().copied().fold(0.0, f64::max)
-    }
-    fn constant_delay(&self) -> bool {
-        true
-    }
-    fn rhs(&self, _t: f64, _y: &[f64], z: &[f64], dy: &mut [f64]) {
-        dy[0] = -0.1 * z.iter().sum::<f64>() / z.len() as f64;
-    }
-    fn history(&self, t: f64, y: &mut [f64]) {
-        y[0] = if self.jump && t < 0.0 { 0.0 } else { 1.0 };
-    }
+/// Many delays, one component each (only the delays and phi matter to the breakpoints).
+fn many(taus: &[f64], phi: fn(f64) -> f64) -> PerRead {
+    uncoupled(vec![0.1; taus.len()], taus.to_vec(), phi, Layout::Own)
 }
 
 fn breakpoints_of(sys: &dyn DdeSystem, t_end: f64) -> Vec<f64> {
@@ -402,8 +311,7 @@ fn ten_thousand_constant_delays_give_a_bounded_set_that_keeps_the_earliest_of_ea
         .flat_map(|&s| (0..5).map(move |i| s + i as f64 * 1e-8))
         .collect();
     assert_eq!(taus.len(), 10_000);
-    let sys = ManyConstant { taus, jump: false };
-    let bps = breakpoints_of(&sys, 40.0);
+    let bps = breakpoints_of(&many(&taus, one), 40.0);
     assert_bounded_and_sorted(&bps, 40.0);
     assert_eq!(bps.len(), 2000);
     for (bp, start) in bps.iter().zip(&starts) {
@@ -411,12 +319,10 @@ fn ten_thousand_constant_delays_give_a_bounded_set_that_keeps_the_earliest_of_ea
     }
     // The same delays with phi jumping at 0: level 1 is a jump of y', never merged (its cost
     // does not shrink with the distance), so the budget holds the earliest 2,000 delays.
-    let mut sys = sys;
-    sys.jump = true;
-    let bps = breakpoints_of(&sys, 40.0);
+    let bps = breakpoints_of(&many(&taus, jump), 40.0);
     assert_eq!(bps.len(), 2000);
-    assert_eq!(&bps[..5], &sys.taus[..5]);
-    assert_eq!(bps[1999], sys.taus[1999]);
+    assert_eq!(&bps[..5], &taus[..5]);
+    assert_eq!(bps[1999], taus[1999]);
 }
 
 #[test]
@@ -428,11 +334,7 @@ fn many_constant_delays_reach_higher_levels_when_level_one_merges() {
     let taus: Vec<f64> = (0..400)
         .map(|k| 0.1 + 0.01 * (k / 50) as f64 + 2e-5 * (k % 50) as f64)
         .collect();
-    let sys = ManyConstant {
-        taus: taus.clone(),
-        jump: false,
-    };
-    let bps = breakpoints_of(&sys, 10.0);
+    let bps = breakpoints_of(&many(&taus, one), 10.0);
     assert_bounded_and_sorted(&bps, 10.0);
     let level_1 = bps.iter().filter(|&&t| t < 0.2).count();
     assert_eq!(level_1, 400);
@@ -545,8 +447,8 @@ fn read_lists_of_the_wrong_shape_are_named_in_the_message() {
          ascending and distinct, found 2 then 1"
     );
     // Lists that do not match the system.
-    let mut sys = Uncoupled::new(vec![1.0; 3], vec![0.1, 0.2, 0.3], one, true);
-    sys.layout = Layout::Own(DelayedReads::from_lists(3, &[[0u32], [1]]).expect("valid"));
+    let mut sys = uncoupled(vec![1.0; 3], vec![0.1, 0.2, 0.3], one, Layout::Own);
+    sys.reads = Some(DelayedReads::from_lists(3, &[[0u32], [1]]).expect("valid"));
     let mut obs = |_: &StepView<'_>| ControlFlow::Continue(());
     let settings = DdeSettings::new(0.0, 1.0);
     let err = integrate(&sys, &settings, &mut obs, None).expect_err("rejected");
@@ -554,7 +456,7 @@ fn read_lists_of_the_wrong_shape_are_named_in_the_message() {
         err.to_string(),
         "invalid integration setup: delayed_reads has lists for 2 delays, but delay_count is 3"
     );
-    sys.layout = Layout::Own(DelayedReads::from_lists(4, &[[0u32], [1], [3]]).expect("valid"));
+    sys.reads = Some(DelayedReads::from_lists(4, &[[0u32], [1], [3]]).expect("valid"));
     let err = integrate(&sys, &settings, &mut obs, None).expect_err("rejected");
     assert_eq!(
         err.to_string(),
@@ -572,11 +474,11 @@ fn history_memory_of_a_per_read_system_does_not_grow_with_the_horizon() {
         (std::f64::consts::FRAC_PI_2 * t).sin()
     }
     let n = 2000;
-    let sys = Uncoupled::new(
+    let sys = uncoupled(
         vec![std::f64::consts::FRAC_PI_2; n],
         vec![1.0; n],
         sine,
-        true,
+        Layout::Own,
     );
     let stats = |t_end: f64| {
         let mut obs = |_: &StepView<'_>| ControlFlow::Continue(());

@@ -58,3 +58,51 @@ impl DdeSystem for Scalar {
         y[0] = (self.history)(t);
     }
 }
+
+/// f of a [`PerRead`] system: (y, z, dy) with dy = f(y, z).
+pub type PerReadRhs = Box<dyn Fn(&[f64], &[f64], &mut [f64])>;
+
+/// phi of a [`PerRead`] system: (t, y) with y = phi(t), all components.
+pub type PerReadHistory = Box<dyn Fn(f64, &mut [f64])>;
+
+/// A system with constant delays, one per entry of `taus`, and (optionally) per-delay read
+/// lists: the shape of every per-read test system, written once.
+pub struct PerRead {
+    pub delayed: Vec<usize>,
+    pub taus: Vec<f64>,
+    pub reads: Option<scalecert::sim::dde::DelayedReads>,
+    /// (y, z, dy): dy = f(y, z).
+    pub f: PerReadRhs,
+    /// (t, y): y = phi(t), all components.
+    pub phi: PerReadHistory,
+}
+
+impl DdeSystem for PerRead {
+    fn dim(&self) -> usize {
+        self.delayed.len()
+    }
+    fn delayed_components(&self) -> &[usize] {
+        &self.delayed
+    }
+    fn delayed_reads(&self) -> Option<&scalecert::sim::dde::DelayedReads> {
+        self.reads.as_ref()
+    }
+    fn delay_count(&self) -> usize {
+        self.taus.len()
+    }
+    fn delays(&self, _t: f64, out: &mut [f64]) {
+        out.copy_from_slice(&self.taus);
+    }
+    fn max_delay(&self) -> f64 {
+        self.taus.iter().copied().fold(0.0, f64::max)
+    }
+    fn constant_delay(&self) -> bool {
+        true
+    }
+    fn rhs(&self, _t: f64, y: &[f64], z: &[f64], dy: &mut [f64]) {
+        (self.f)(y, z, dy);
+    }
+    fn history(&self, t: f64, y: &mut [f64]) {
+        (self.phi)(t, y);
+    }
+}
