@@ -12,10 +12,17 @@
 //! four reads per delay, 4 * 2N values of z, instead of 2N * 2N for every component at every
 //! delay.
 //!
-//! The group `dde_reads` integrates N = 1,000 (2,000 delays) and times the integrator's setup
-//! (the breakpoints) for N = 1,000 and 5,000 (10^4 delays). The setup prints each run's
-//! steps, rejected steps, right-hand-side evaluations and breakpoints, and the error of the
-//! final state against a run at rtol 1e-10 (atol 1e-13).
+//! The group `dde_reads` integrates N = 1,000 (2,000 delays), with steps that cross the
+//! breakpoints (the ring's jumps per link are small: [`DdeSystem::cross_breakpoints`]) and,
+//! the default, landing on each; and times the integrator's setup (the breakpoints, with two
+//! evaluations of f and the first-step heuristic) for N = 1,000 and 5,000 (10^4 delays). The
+//! setup prints each run's steps, rejected steps, right-hand-side evaluations and
+//! breakpoints, and the error of the final state against a run at rtol 1e-10 (atol 1e-13).
+//!
+//! Measured (two cores, release, criterion medians): crossing, 172 ms (115 steps, 4
+//! rejected, 1,460 evaluations of f, 2,000 breakpoints, error 3.4e-10); landing on each,
+//! 3.6 s (2,111 steps, 2 rejected, 15,388 evaluations, the same error); setup 0.18 ms for
+//! 2,000 delays and 1.0 ms for 10^4 (2,000 breakpoints each).
 
 use std::hint::black_box;
 use std::ops::ControlFlow;
@@ -189,6 +196,28 @@ fn benches(c: &mut Criterion) {
     g.bench_function("ring of 1000, 2000 link delays, 40 s, rtol 1e-6", |b| {
         b.iter(|| run(black_box(&ring), 1e-6, 1e-9))
     });
+    // The default of a system: every breakpoint landed on.
+    let mut landing = Ring::new(1000);
+    landing.cross = false;
+    let (stats, y) = run(&landing, 1e-6, 1e-9);
+    let err = y
+        .iter()
+        .zip(&y_ref)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "the same, landing on every breakpoint: {} steps, {} rejected, {} rhs evaluations, \
+         history peak {} steps / {} bytes; max |y(40) - y_tight(40)| = {err:e}",
+        stats.steps,
+        stats.rejected_steps,
+        stats.rhs_evaluations,
+        stats.history_peak_steps,
+        stats.history_peak_bytes,
+    );
+    g.bench_function(
+        "ring of 1000, 2000 link delays, 40 s, rtol 1e-6, landing on each",
+        |b| b.iter(|| run(black_box(&landing), 1e-6, 1e-9)),
+    );
     for agents in [1000, 5000] {
         let ring = Ring::new(agents);
         eprintln!(

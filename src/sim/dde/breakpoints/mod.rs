@@ -56,13 +56,15 @@
 //! R_3 = 5.5e-3, R_4 = 0.021, R_5 = 0.049, R_6 = 0.090.
 //!
 //! # Cost
-//! Level 1 is the D delays, sorted: O(D log D). Level l + 1 is built from the clusters of
-//! level l and those of level 1 (constant delays: the sums of their intervals; time-varying:
-//! the roots from each cluster's ends along every delay), each side first coarsened to
-//! R_(l+1) / 4, so the candidates number about (l tau_max / R_(l+1))^2 (constant), whatever
-//! D; at most [`WORK`] candidates are formed per level (a level cut there is complete up to
-//! where it stopped, and kept only that far), so generation costs O(D log D + WORK log WORK)
-//! time and O(D + WORK) memory for any D, constant or time-varying delays.
+//! Level 1 is the D delays, sorted: O(D log D) (time-varying: D root searches). Level l + 1
+//! is built from the clusters of level l, first coarsened to R_(l+1) / 4: for constant delays
+//! their sums with the clusters of level 1, coarsened the same way, about
+//! 16 l (tau_max / R_(l+1))^2 candidates whatever D; for time-varying delays the roots from
+//! both ends of each coarsened cluster along every delay. At most [`WORK`] candidates are
+//! formed per level (a level cut there is complete up to where it stopped, and kept only that
+//! far), so generation costs O(D log D + LEVELS WORK log WORK) time and O(D + WORK) memory
+//! for any D, constant or time-varying delays (measured, `dde_reads` bench, median of the
+//! setup with two evaluations of f: 0.18 ms for 2,000 constant delays, 1.0 ms for 10^4).
 
 mod exact;
 mod merged;
