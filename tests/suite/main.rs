@@ -23,6 +23,7 @@ mod dc_grid;
 mod dde_behaviour;
 mod dde_closed_forms;
 mod dde_multi_delay;
+mod dde_per_read;
 mod dde_time_varying;
 mod design;
 mod design_hints;

@@ -20,15 +20,16 @@
 //!    R_l are merged into the earliest of each cluster (every point of a cluster lies within
 //!    R_l after its first), and a cluster is dropped when a point already kept lies within R_l
 //!    of all its points; the argument for R_l follows.
-//! 4. **No slivers with many delays.** In the merged regime a step is shortened only to the
-//!    last breakpoint within its reach, crossing the ones before it: the steps are those the
-//!    controller picks, each ending on a breakpoint. A crossed jump shows in the error
-//!    estimate (for a kink of f at a fraction theta of the step, at 1/5 to 1/50 of the step's
-//!    error over most theta), while a landing costs a step: with D distinct delays the jumps
-//!    of a level are shared among about D points, each small. Measured on the ring of the
-//!    `dde_reads` bench (2,000 link delays, rtol 1e-6): landing on each of the 2,000 level-1
-//!    points took 2,111 steps, crossing them 115, with the same error against a run at
-//!    rtol 1e-10 (3.4e-10 both).
+//! 4. **Crossing instead of landing, on request.** A system whose delays each carry a small
+//!    jump ([`DdeSystem::cross_breakpoints`]) has its steps, in the merged regime, shortened
+//!    only to the last breakpoint within their reach, crossing the ones before it: the steps
+//!    are those the controller picks, each ending on a breakpoint. Not the default: a crossed
+//!    kink of f at a fraction theta of the step shows in the error estimate at 1/5 to 1/50 of
+//!    the error it makes (over most theta). Measured: on the ring of the `dde_reads` bench
+//!    (2,000 link delays, rtol 1e-6), landing on each of the 2,000 level-1 points took 2,111
+//!    steps, crossing them 115, with the same error against a run at rtol 1e-10 (3.4e-10);
+//!    on u_c' = -a_c u_c(t - tau_c) with 150 delays and a_c tau_c up to 1.2 (rtol 1e-8),
+//!    landing gives the method-of-steps solution to 6e-15, crossing to 9e-7.
 //!
 //! # The merge radius
 //! Landing at r when the discontinuity is at q = r + d, d small against the step h: the
@@ -55,13 +56,15 @@
 //! R_3 = 5.5e-3, R_4 = 0.021, R_5 = 0.049, R_6 = 0.090.
 //!
 //! # Cost
-//! Level 1 is the D delays, sorted: O(D log D). Level l + 1 is built from the clusters of
-//! level l and those of level 1 (constant delays: the sums of their intervals; time-varying:
-//! the roots from each cluster's ends along every delay), each side first coarsened to
-//! R_(l+1) / 4, so the candidates number about (l tau_max / R_(l+1))^2 (constant), whatever
-//! D; at most [`WORK`] candidates are formed per level (a level cut there is complete up to
-//! where it stopped, and kept only that far), so generation costs O(D log D + WORK log WORK)
-//! time and O(D + WORK) memory for any D, constant or time-varying delays.
+//! Level 1 is the D delays, sorted: O(D log D) (time-varying: D root searches). Level l + 1
+//! is built from the clusters of level l, first coarsened to R_(l+1) / 4: for constant delays
+//! their sums with the clusters of level 1, coarsened the same way, about
+//! 16 l (tau_max / R_(l+1))^2 candidates whatever D; for time-varying delays the roots from
+//! both ends of each coarsened cluster along every delay. At most [`WORK`] candidates are
+//! formed per level (a level cut there is complete up to where it stopped, and kept only that
+//! far), so generation costs O(D log D + LEVELS WORK log WORK) time and O(D + WORK) memory
+//! for any D, constant or time-varying delays (measured, `dde_reads` bench, median of the
+//! setup with two evaluations of f: 0.18 ms for 2,000 constant delays, 1.0 ms for 10^4).
 
 mod exact;
 mod merged;
@@ -120,8 +123,8 @@ pub struct Span {
 pub struct Breakpoints {
     /// In (t0, t_end), ascending, at most [`MAX_BREAKPOINTS`].
     pub points: Vec<f64>,
-    /// Whether the delays are many (merged regime): a step then lands only on the last
-    /// breakpoint within its reach (module docs).
+    /// Whether the delays are many (merged regime): a system may then let its steps cross
+    /// breakpoints (module docs).
     pub many: bool,
 }
 
