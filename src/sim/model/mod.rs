@@ -494,6 +494,13 @@ impl DdeSystem for ClosedLoop {
         self.links.as_ref().map(|l| &l.lists)
     }
 
+    /// With a delay per link, each delay carries the jump of its own links' share of the
+    /// coupling only: steps cross the merged breakpoints (when there are many) instead of
+    /// landing on each.
+    fn cross_breakpoints(&self) -> bool {
+        self.links.is_some()
+    }
+
     fn delay(&self, k: usize, t: f64, _scratch: &mut [f64]) -> f64 {
         match &self.links {
             None => self.delay(t),
