@@ -112,6 +112,9 @@ impl Simulation {
         if let Some(inside) = self.stayed_in_state_box {
             v["stayed_in_state_box"] = json!(inside);
         }
+        if let Some(d) = self.distinct_delays {
+            v["distinct_delays"] = json!(d);
+        }
         if let Some(e) = &self.equilibrium {
             v["equilibrium"] = crate::certify::equilibrium_json(e);
         }
@@ -250,6 +253,12 @@ impl Simulation {
             "  {} agents, horizon {} s: {} steps ({} rejected), {} right-hand-side evaluations",
             self.agents, self.horizon, self.steps, self.rejected_steps, self.rhs_evaluations
         );
+        if let Some(d) = self.distinct_delays {
+            let _ = writeln!(
+                s,
+                "  link delays: {d} distinct, each link's delayed coupling read exactly at its own t - tau_ij(t) (dense output, no rounding to the step)"
+            );
+        }
         let _ = writeln!(
             s,
             "  peak deviation max_i sup_t |x_i - x_i*|_2 = {}; at the horizon {}",

@@ -179,6 +179,9 @@ pub struct Simulation {
     pub rejected_steps: usize,
     pub rhs_evaluations: usize,
     pub history_peak_bytes: usize,
+    /// With a delay per link (`topology.delays`): the number of distinct delays, each read
+    /// at its own t - tau_k(t).
+    pub distinct_delays: Option<usize>,
     pub trajectory: Option<Trajectory>,
 }
 
@@ -830,6 +833,7 @@ pub fn simulate(
         rejected_steps: stats.rejected_steps,
         rhs_evaluations: stats.rhs_evaluations,
         history_peak_bytes: stats.history_peak_bytes,
+        distinct_delays: net.delays().map(|d| d.distinct.len()),
         trajectory: rec.record.map(|(_, _, t)| t),
     })
 }
