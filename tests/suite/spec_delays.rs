@@ -29,6 +29,23 @@ delayed_gains = [0.1, 0.05]
 instant_gains = [0.5, 0.2]
 "#;
 
+/// A ring of 4 (agent i hears i - 1 and i + 1) with its delays from `tau.csv`. Line 7 is
+/// `delays`.
+const RING: &str = r#"name = "ring"
+dimension = 1
+
+[topology]
+kind = "ring"
+agents = 4
+delays = { csv = "tau.csv" }
+
+[protocol]
+layers = 1
+delay = 0.05
+leader_gains = [1.0, 0.5]
+delayed_gains = [0.1, 0.05]
+"#;
+
 /// `src` with the line starting with `prefix` replaced by `line` (`None`: removed).
 fn edit(src: &str, prefix: &str, line: Option<&str>) -> String {
     assert!(
@@ -186,20 +203,7 @@ fn protocol_delay_may_be_omitted_when_every_link_has_one() {
 fn a_csv_matrix_gives_a_family_its_delays_and_zero_entries_the_default() {
     // A ring of 4: agent i hears i - 1 and i + 1. Entry (row i, column j) = tau_ij; agent 3
     // hearing agent 0 is left 0 and takes protocol.delay.
-    let src = r#"name = "ring"
-dimension = 1
-
-[topology]
-kind = "ring"
-agents = 4
-delays = { csv = "tau.csv" }
-
-[protocol]
-layers = 1
-delay = 0.05
-leader_gains = [1.0, 0.5]
-delayed_gains = [0.1, 0.05]
-"#;
+    let src = RING;
     let csv = "0,0.11,0,0.14\n0.21,0,0.23,0\n0,0.32,0,0.34\n0,0,0.43,0\n";
     let case = Case::new(src, &[("tau.csv", csv)]);
     let spec = case.spec();
@@ -327,20 +331,7 @@ delayed_gains = [0.1, 0.05]
 
 #[test]
 fn sweeps_refuse_other_sizes_of_a_family_with_link_delays() {
-    let src = r#"name = "ring"
-dimension = 1
-
-[topology]
-kind = "ring"
-agents = 4
-delays = { csv = "tau.csv" }
-
-[protocol]
-layers = 1
-delay = 0.05
-leader_gains = [1.0, 0.5]
-delayed_gains = [0.1, 0.05]
-"#;
+    let src = RING;
     let csv = "0,0.11,0,0.14\n0.21,0,0.23,0\n0,0.32,0,0.34\n0.41,0,0.43,0\n";
     let case = Case::new(src, &[("tau.csv", csv)]);
     let out = scalecert()

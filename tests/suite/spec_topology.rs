@@ -83,7 +83,7 @@ fn field_of_another_topology_kind() {
     );
     assert_eq!(
         d.hint.as_deref(),
-        Some("kind = \"ring\" takes: kind, agents, spacing, leader")
+        Some("kind = \"ring\" takes: kind, agents, spacing, leader, delays")
     );
 }
 
