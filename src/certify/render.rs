@@ -25,13 +25,13 @@ impl Certificate {
             };
             let from = d
                 .smallest
-                .map_or(String::new(), |lo| format!("from {} s ", numfmt::lower(lo)));
+                .map_or(String::new(), |lo| format!("from {} s ", written(lo)));
             let _ = writeln!(
                 s,
                 "  link delays: {} links, {} distinct{varying}, {from}up to {} s on agent {i} hearing agent {j}; C1-C3 do not involve them, lambda_hat uses tau_max",
                 d.links,
                 d.distinct,
-                numfmt::upper(d.largest)
+                written(d.largest)
             );
         }
         let state_box = self.general.as_ref().and_then(|g| g.state_box);
@@ -222,4 +222,9 @@ impl Certificate {
         s.extend(self.headroom.as_ref().map(|h| h.render()));
         s
     }
+}
+
+/// A number of the spec as written (a delay): nearest, not a bound.
+fn written(x: f64) -> String {
+    numfmt::format(x, numfmt::TEXT_DIGITS, numfmt::Rounding::Nearest)
 }
