@@ -4,7 +4,7 @@
 //! (distinct delays per stored edge), and bad input: the exact message, field, line and
 //! column through the parser, and exit 2 with that text through the binary.
 
-use crate::util::scalecert;
+use crate::util::{scalecert, spec_cases};
 use scalecert::network::Network;
 use scalecert::spec::{self, Delay, Spec};
 
@@ -98,14 +98,7 @@ impl Case {
             Err(d) => d.0,
         };
         assert_eq!(diags.len(), 1, "one diagnostic wanted, got {diags:#?}");
-        let d = &diags[0];
-        assert_eq!(d.message, message);
-        assert_eq!(d.field, field, "field of `{message}`");
-        assert_eq!(
-            (d.line, d.column),
-            (line, column),
-            "position of `{message}`"
-        );
+        spec_cases::check(&diags[0], field, line, column, message);
         let out = scalecert()
             .arg("certify")
             .arg(self.path())
