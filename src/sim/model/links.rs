@@ -18,6 +18,8 @@ use crate::sim::dde::DelayedReads;
 pub(super) struct LinkReads {
     /// tau_k(t), one per distinct delay.
     pub taus: Vec<DelayFn>,
+    /// tau_max, the largest bound of the distinct delays.
+    pub tau_max: f64,
     /// What the integrator reads at each delay: the `width` delayed components of each
     /// read's agent.
     pub lists: DelayedReads,
@@ -94,17 +96,13 @@ impl LinkReads {
         .expect("internal: the reads are ascending per delay and within the agents");
         LinkReads {
             taus: delays.distinct.iter().map(DelayFn::of).collect(),
+            tau_max: delays.max(),
             lists,
             read_agent: pairs.iter().map(|&(_, a)| a).collect(),
             read_delay: pairs.iter().map(|&(k, _)| k).collect(),
             from,
             own,
         }
-    }
-
-    /// tau_max, the largest bound of the distinct delays.
-    pub fn max_delay(&self) -> f64 {
-        self.taus.iter().map(DelayFn::max).fold(0.0, f64::max)
     }
 
     /// Whether every distinct delay is constant.

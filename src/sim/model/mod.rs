@@ -552,7 +552,7 @@ impl DdeSystem for ClosedLoop {
     fn max_delay(&self) -> f64 {
         match &self.links {
             None => self.delay.max(),
-            Some(l) => l.max_delay(),
+            Some(l) => l.tau_max,
         }
     }
 
