@@ -1,6 +1,7 @@
 //! `sweep`, `check` and `merge`: runs across the instances of a family, whole or in shards.
 
 use super::args::{CheckArgs, MergeArgs, SweepArgs};
+use super::progress::Progress;
 use super::{
     certify_spec, check_writable, fail, input_error, load_spec_and_source, stdout, write_atomic,
     EXIT_FAIL, EXIT_OK,
@@ -9,33 +10,7 @@ use anyhow::Result;
 use scalecert::gate::{self, Header, Merged, Shard};
 use scalecert::sim::{self, SimOptions};
 use serde_json::{json, Value};
-use std::io::IsTerminal;
 use std::path::Path;
-
-/// A progress bar on a terminal (none with --json or when stderr is not a terminal).
-struct Progress(Option<indicatif::ProgressBar>);
-
-impl Progress {
-    fn new(json: bool, len: usize, what: &str) -> Progress {
-        Progress((!json && std::io::stderr().is_terminal()).then(|| {
-            let b = indicatif::ProgressBar::new(len as u64);
-            b.set_message(what.to_string());
-            b
-        }))
-    }
-
-    fn tick(&self) {
-        if let Some(b) = &self.0 {
-            b.inc(1);
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(b) = &self.0 {
-            b.finish_and_clear();
-        }
-    }
-}
 
 fn header(
     command: &str,

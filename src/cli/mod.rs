@@ -6,6 +6,7 @@
 
 mod args;
 mod gate;
+mod progress;
 #[cfg(feature = "report")]
 mod report;
 mod stdout;
@@ -335,7 +336,15 @@ fn run_simulate(a: SimulateArgs) -> Result<u8> {
     if a.out.is_some() {
         opts.record_every = Some(0.05);
     }
-    let sim = scalecert::sim::simulate(&spec, &net, &cert, &opts, None).map_err(fail)?;
+    let bar = progress::Progress::over_time(a.json, opts.horizon);
+    let reached = |t: f64| bar.reached(t, opts.horizon);
+    let watch = scalecert::sim::Watch {
+        progress: Some(&reached),
+        ..Default::default()
+    };
+    let sim = scalecert::sim::simulate(&spec, &net, &cert, &opts, Some(&watch));
+    bar.finish();
+    let sim = sim.map_err(fail)?;
     if let (Some(dir), Some(csv)) = (&a.out, sim.trajectory_csv()) {
         write_atomic(&dir.join("deviations.csv"), csv.as_bytes())?;
     }

@@ -162,6 +162,13 @@ impl Csr {
         }
     }
 
+    /// The graph of row offsets (length N + 1, from 0, non-decreasing) and column indices
+    /// (length E, each row sorted ascending), as [`Csr::raw_parts`] gives them.
+    pub(super) fn from_raw_parts(offsets: Vec<usize>, cols: Vec<u32>) -> Csr {
+        debug_assert!(offsets.first() == Some(&0) && offsets.last() == Some(&cols.len()));
+        Csr { offsets, cols }
+    }
+
     /// Row offsets (length N + 1) and column indices (length E), for sparse matrix assembly.
     pub fn raw_parts(&self) -> (&[usize], &[u32]) {
         (&self.offsets, &self.cols)

@@ -9,12 +9,14 @@ mod classes;
 mod csr;
 mod distance;
 mod families;
+mod order;
 mod sizing;
 
 pub use classes::{family_classes, AgentClass, ClassInfo};
 pub use csr::{Csr, DegreeStats};
 pub use distance::{distances_from, max_per_distance};
 pub use families::circles_ties;
+pub use order::{bandwidth, reverse_cuthill_mckee, Order};
 pub use sizing::{Sizing, MAX_CIRCLES, MAX_FAMILY_AGENTS, MAX_SIDE};
 
 use std::collections::HashMap;

@@ -1,15 +1,18 @@
 //! Derivative-free maximisation over small boxes of transform parameters, shared by the
 //! certifier's transform search and the design: a grid enumeration ([`Grid`]) to find
-//! starting points and Nelder-Mead ([`NelderMead`]) to refine them.
+//! starting points and Nelder-Mead ([`NelderMead`]) to refine them; and on an interval, the
+//! simulation's peak of a deviation within a step, Brent's method ([`maximise_on`]).
 //!
 //! As in argmin, the solver only knows how to take one step ([`NelderMead::step`]); one
 //! executor ([`maximise`]) owns the loop, the budget and the stopping rule, and says why it
 //! stopped ([`Termination`]).
 
 mod grid;
+mod line;
 mod nelder_mead;
 
 pub use grid::{best_first, Grid};
+pub use line::maximise_on;
 pub use nelder_mead::{Contraction, NelderMead, Simplex, XTolerance};
 
 use std::cmp::Ordering;

@@ -7,16 +7,20 @@ pub mod eq5;
 pub mod growth;
 pub mod model;
 mod output;
+mod par;
+mod record;
 mod run;
 mod sweep;
 
 pub use dde::{
-    integrate, longest_horizon, time_resolution, DdeSettings, DdeSystem, Integrator, Observer,
-    SimError, Stats, StepView, DELAY_SPAN,
+    integrate, longest_horizon, time_resolution, DdeSettings, DdeSystem, Integrator, Interpolant,
+    Observer, SimError, Stats, StepView, DELAY_SPAN,
 };
 pub use growth::{Growth, GrowthVerdict};
 pub use model::{ClosedLoop, ModelError, ModelOptions};
-pub use run::{simulate, Eq5Check, Eq5Verdict, RunError, SimOptions, Simulation, Trajectory};
+pub use run::{
+    simulate, Eq5Check, Eq5Verdict, RunError, SimOptions, Simulation, Trajectory, Watch,
+};
 pub use sweep::{
     check_sizes, compare_groups, conclude, instance, simulate_instances, sizing_of, sweep,
     Amplification, Sweep, SweepError, SweepRun, ABS_TOL, REL_TOL,

@@ -1,6 +1,7 @@
 //! Step-size control: the error norm, the PI controller of `DOPRI5`, the first step.
 
 use super::{DdeSettings, SimError};
+use crate::sim::par;
 
 /// Safety factor on the predicted optimal step.
 const SAFETY: f64 = 0.9;
@@ -14,33 +15,34 @@ const EXPO1: f64 = 0.2 - 0.75 * BETA;
 
 /// err = sqrt(mean((e_i / (atol + rtol max(|y_i - c_i|, |y_new_i - c_new_i|)))^2)), with
 /// (c, c_new) the origin of the system's error coordinates at the step's two ends (`None`:
-/// c = c_new = 0).
+/// c = c_new = 0) and e_i = `e(i)`. The terms are computed in parallel into `terms` (at
+/// least `y.len()` entries), then added in one pass in the order of i: the sum of the
+/// sequential loop, bit for bit, for any number of threads.
 pub fn error_norm(
-    e: impl Iterator<Item = f64>,
+    e: impl Fn(usize) -> f64 + Sync,
     y: &[f64],
     y_new: &[f64],
     origin: Option<(&[f64], &[f64])>,
     rtol: f64,
     atol: f64,
+    terms: &mut [f64],
 ) -> f64 {
-    let mut sum = 0.0;
-    match origin {
-        None => {
-            for ((e, y), y_new) in e.zip(y).zip(y_new) {
-                let sk = atol + rtol * y.abs().max(y_new.abs());
-                let q = e / sk;
-                sum += q * q;
-            }
+    let n = y.len();
+    par::for_chunks(&mut terms[..n], par::COMPONENTS, |start, part| {
+        for (k, term) in part.iter_mut().enumerate() {
+            let i = start + k;
+            let sk = match origin {
+                None => atol + rtol * y[i].abs().max(y_new[i].abs()),
+                Some((c, c_new)) => {
+                    atol + rtol * (y[i] - c[i]).abs().max((y_new[i] - c_new[i]).abs())
+                }
+            };
+            let q = e(i) / sk;
+            *term = q * q;
         }
-        Some((c, c_new)) => {
-            for ((((e, y), y_new), c), c_new) in e.zip(y).zip(y_new).zip(c).zip(c_new) {
-                let sk = atol + rtol * (y - c).abs().max((y_new - c_new).abs());
-                let q = e / sk;
-                sum += q * q;
-            }
-        }
-    }
-    (sum / y.len().max(1) as f64).sqrt()
+    });
+    let sum = terms[..n].iter().fold(0.0, |sum, term| sum + term);
+    (sum / n.max(1) as f64).sqrt()
 }
 
 /// The PI step-size controller with its memory of the last accepted error.

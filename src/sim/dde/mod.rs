@@ -64,6 +64,13 @@
 //!   step starts with a fresh derivative from the right, so a jump of phi at t0
 //!   (phi(t0) != phi(t0-)) is integrated exactly.
 //!
+//! # Parallelism
+//! The stage sums y + h sum_j a_ij k_j, the delayed reads into z, the error norm's terms and
+//! the history's coefficients are computed in parallel over parts of fixed size
+//! (`crate::sim::par`), each element as the sequential loop computes it; the error norm's
+//! terms are added in one pass in order. So the integration is the same bits for any number
+//! of threads, provided the system's right-hand side is (the closed loop's is).
+//!
 //! # Structure
 //! [`Integrator`] makes one accepted step per call; [`integrate`] is the driver that owns the
 //! loop, the step limit, cancellation and the [`Observer`].
@@ -86,4 +93,4 @@ pub use reads::DelayedReads;
 pub use settings::{longest_horizon, time_resolution, DdeSettings, Stats, DELAY_SPAN};
 pub use step::Integrator;
 pub use system::DdeSystem;
-pub use view::StepView;
+pub use view::{Interpolant, StepView};

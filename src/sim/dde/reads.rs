@@ -119,6 +119,32 @@ impl DelayedReads {
         &self.positions[self.range(k)]
     }
 
+    /// The delays whose values in z overlap `range` (a part of z), each with the part of
+    /// `range` it owns, in order: a part of z read by one thread.
+    pub fn delays_in(
+        &self,
+        range: Range<usize>,
+    ) -> impl Iterator<Item = (usize, Range<usize>)> + '_ {
+        // The first delay whose values end after range.start.
+        let first = self.offsets[1..].partition_point(|&end| end <= range.start);
+        (first..self.delay_count())
+            .take_while(move |&k| self.offsets[k] < range.end)
+            .map(move |k| {
+                (
+                    k,
+                    self.offsets[k].max(range.start)..self.offsets[k + 1].min(range.end),
+                )
+            })
+    }
+
+    /// The positions read into the values `range` of z.
+    ///
+    /// # Panics
+    /// If `range` is not within `0..len()`.
+    pub fn positions(&self, range: Range<usize>) -> &[u32] {
+        &self.positions[range]
+    }
+
     /// Where the values read at delay k (from 0) sit in z.
     ///
     /// # Panics

@@ -7,6 +7,7 @@ use super::settings::{longest_horizon, time_resolution, DELAY_SPAN};
 use super::tableau::{dense_coefficients, A, C, E};
 use super::DdeSystem;
 use super::{DdeSettings, DelayedReads, SimError, Stats, StepView};
+use crate::sim::par;
 use std::borrow::Cow;
 
 /// From which side a stage reads the delayed value when s = t - tau(t) falls on t0, where
@@ -33,16 +34,26 @@ struct Rhs<'a, S: ?Sized> {
     tau_max: f64,
     /// Distance below which s counts as t0 (a few ulps of the time scale).
     snap: f64,
-    /// tau_1(t), ..., tau_m(t) at the stage being evaluated.
+    /// tau_1(t), ..., tau_m(t) at the stage being evaluated, and where each delay reads.
     taus: Vec<f64>,
-    /// phi(s), all components, and z: for each k, the components delay k reads at
-    /// t - tau_k(t).
-    full: Vec<f64>,
+    sources: Vec<Source>,
+    /// z: for each k, the components delay k reads at t - tau_k(t).
     z: Vec<f64>,
     evaluations: usize,
     /// Start of the step being attempted, and whether a delayed argument passed it.
     step_start: f64,
     overlap: bool,
+}
+
+/// Where a delay reads at one stage.
+#[derive(Clone, Copy)]
+enum Source {
+    /// A vanishing delay: the stage's own state, exact, no extrapolation.
+    Own,
+    /// s = t - tau <= t0: phi(s).
+    Phi(f64),
+    /// s > t0: the history's dense output (or its extrapolation) at s.
+    History(f64),
 }
 
 impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
@@ -60,30 +71,43 @@ impl<S: DdeSystem + ?Sized> Rhs<'_, S> {
                     self.tau_max
                 )));
             }
-            let positions = self.reads.reads(k);
-            let block = &mut self.z[self.reads.range(k)];
-            if tau <= 0.0 {
-                // A vanishing delay reads the stage's own state: exact, no extrapolation.
-                for (z, &p) in block.iter_mut().zip(positions) {
-                    *z = y[self.delayed[p as usize]];
-                }
-                continue;
-            }
-            let mut s = t - tau;
-            if (s - self.t0).abs() <= self.snap {
-                match side {
-                    Side::Left => s = self.t0 - self.snap,
-                    Side::Right => s = self.t0,
-                    Side::Inside => {}
-                }
-            }
-            if s <= self.t0 {
-                self.sys.history_reads(s, positions, &mut self.full, block);
+            self.sources[k] = if tau <= 0.0 {
+                Source::Own
             } else {
-                self.overlap |= s > self.step_start;
-                self.history.eval_at(s, positions, block);
-            }
+                let mut s = t - tau;
+                if (s - self.t0).abs() <= self.snap {
+                    match side {
+                        Side::Left => s = self.t0 - self.snap,
+                        Side::Right => s = self.t0,
+                        Side::Inside => {}
+                    }
+                }
+                if s <= self.t0 {
+                    Source::Phi(s)
+                } else {
+                    self.overlap |= s > self.step_start;
+                    Source::History(s)
+                }
+            };
         }
+        // z in parts of fixed size, in parallel; each value is read as alone.
+        let (sys, reads, sources) = (self.sys, &*self.reads, &self.sources[..]);
+        let (history, delayed) = (&self.history, self.delayed);
+        par::for_chunks(&mut self.z, par::COMPONENTS, |start, part| {
+            for (k, range) in reads.delays_in(start..start + part.len()) {
+                let positions = reads.positions(range.clone());
+                let out = &mut part[range.start - start..range.end - start];
+                match sources[k] {
+                    Source::Own => {
+                        for (z, &p) in out.iter_mut().zip(positions) {
+                            *z = y[delayed[p as usize]];
+                        }
+                    }
+                    Source::Phi(s) => sys.history_reads(s, positions, out),
+                    Source::History(s) => history.eval_at(s, positions, out),
+                }
+            }
+        });
         self.sys.rhs(t, y, &self.z, dy);
         self.evaluations += 1;
         Ok(())
@@ -163,7 +187,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             tau_max: sys.max_delay(),
             snap,
             taus: vec![0.0; m],
-            full: vec![0.0; dim],
+            sources: vec![Source::Own; m],
             z: vec![0.0; reads.len()],
             reads,
             evaluations: 0,
@@ -198,10 +222,11 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
         };
         // Whether y_D jumps at t0 (phi(t0-) against phi(t0), in the error weights): the
         // order of the jumps the breakpoints carry.
-        rhs.sys.history(t0 - snap, &mut rhs.full);
+        let mut left = vec![0.0; dim];
+        rhs.sys.history(t0 - snap, &mut left);
         let jump_at_t0 = delayed
             .iter()
-            .any(|&i| (rhs.full[i] - y[i]).abs() > settings.atol + settings.rtol * y[i].abs());
+            .any(|&i| (left[i] - y[i]).abs() > settings.atol + settings.rtol * y[i].abs());
         let resolution = Resolution::new(tau_max, settings.rtol, snap, jump_at_t0);
         let breakpoints = breakpoints(sys, t0, settings.t_end - snap, &resolution);
         let thin = breakpoints.many && sys.cross_breakpoints();
@@ -363,13 +388,15 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             let attempt = self.attempt(h, t_new);
             self.rhs.history.pop_back();
             attempt?;
+            let (before, after) = (&self.y_sweep, &self.y_new);
             let change = error_norm(
-                self.y_sweep.iter().zip(&self.y_new).map(|(a, b)| a - b),
+                |i| before[i] - after[i],
                 &self.y,
                 &self.y_new,
                 self.origin.as_ref().map(|[c, c_new]| (&c[..], &c_new[..])),
                 self.settings.rtol,
                 self.settings.atol,
+                &mut self.stage,
             );
             if change.is_nan() || change <= 0.1 {
                 break;
@@ -387,15 +414,21 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             } else {
                 &mut self.stage
             };
-            out.copy_from_slice(&self.y);
-            for (j, kj) in done.iter().enumerate() {
-                let a = h * A[i][j];
-                if a.abs() > 0.0 {
-                    for (o, kv) in out.iter_mut().zip(kj) {
-                        *o += a * kv;
+            // y + h sum_j a_ij k_j, component by component in parts of fixed size (in
+            // parallel), the terms added in the order of j.
+            let (done, y) = (&*done, &self.y);
+            par::for_chunks(out, par::COMPONENTS, |start, part| {
+                let range = start..start + part.len();
+                part.copy_from_slice(&y[range.clone()]);
+                for (j, kj) in done.iter().enumerate() {
+                    let a = h * A[i][j];
+                    if a.abs() > 0.0 {
+                        for (o, kv) in part.iter_mut().zip(&kj[range.clone()]) {
+                            *o += a * kv;
+                        }
                     }
                 }
-            }
+            });
             // c_6 = c_7 = 1: both last stages sit at the step's end.
             let (t_stage, side) = if i >= 5 {
                 (t_new, Side::Left)
@@ -408,25 +441,16 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
     }
 
     /// The error norm of the step just attempted.
-    fn error(&self, h: f64) -> f64 {
-        let n = self.y.len();
+    fn error(&mut self, h: f64) -> f64 {
         let k = &self.k;
-        let (k1, k3, k4, k5, k6, k7) = (
-            &k[0][..n],
-            &k[2][..n],
-            &k[3][..n],
-            &k[4][..n],
-            &k[5][..n],
-            &k[6][..n],
-        );
-        let e = (0..n).map(|i| {
-            h * (E[0] * k1[i]
-                + E[2] * k3[i]
-                + E[3] * k4[i]
-                + E[4] * k5[i]
-                + E[5] * k6[i]
-                + E[6] * k7[i])
-        });
+        let e = |i: usize| {
+            h * (E[0] * k[0][i]
+                + E[2] * k[2][i]
+                + E[3] * k[3][i]
+                + E[4] * k[4][i]
+                + E[5] * k[5][i]
+                + E[6] * k[6][i])
+        };
         error_norm(
             e,
             &self.y,
@@ -434,6 +458,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
             self.origin.as_ref().map(|[c, c_new]| (&c[..], &c_new[..])),
             self.settings.rtol,
             self.settings.atol,
+            &mut self.stage,
         )
     }
 
@@ -464,7 +489,7 @@ impl<'a, S: DdeSystem + ?Sized> Integrator<'a, S> {
 
 /// The dense-output coefficients of the delayed components of a step of size h from y_start
 /// to y_end with stages k, into a history buffer (r_1..r_5 of delayed component j at
-/// [5 j, 5 j + 5)).
+/// [5 j, 5 j + 5)); in parallel over parts of fixed size.
 fn fill_segment(
     coeffs: &mut [f64],
     delayed: &[usize],
@@ -473,12 +498,14 @@ fn fill_segment(
     y_end: &[f64],
     k: &[Vec<f64>; 7],
 ) {
-    for (r, &i) in coeffs.chunks_exact_mut(5).zip(delayed) {
-        let ki = [
-            k[0][i], k[1][i], k[2][i], k[3][i], k[4][i], k[5][i], k[6][i],
-        ];
-        r.copy_from_slice(&dense_coefficients(h, y_start[i], y_end[i], ki));
-    }
+    par::for_chunks(coeffs, 5 * par::COMPONENTS, |start, part| {
+        for (r, &i) in part.chunks_exact_mut(5).zip(&delayed[start / 5..]) {
+            let ki = [
+                k[0][i], k[1][i], k[2][i], k[3][i], k[4][i], k[5][i], k[6][i],
+            ];
+            r.copy_from_slice(&dense_coefficients(h, y_start[i], y_end[i], ki));
+        }
+    });
 }
 
 /// The system's shape: dim > 0, delayed components ascending, distinct and < dim, at least

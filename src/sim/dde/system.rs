@@ -14,7 +14,12 @@ use super::DelayedReads;
 ///
 /// A system with several delays overrides [`DdeSystem::delay_count`] (1 by default); every
 /// system writes its delays with [`DdeSystem::delays`].
-pub trait DdeSystem {
+///
+/// A system is `Sync`: the integrator reads the history and phi in parallel over parts of z
+/// (`crate::sim::par`), and a large system evaluates its right-hand side in parallel
+/// itself. Whatever a system parallelises should give the same bits for any number of
+/// threads, as the closed loop does.
+pub trait DdeSystem: Sync {
     /// Dimension of y.
     fn dim(&self) -> usize;
     /// Indices, ascending and distinct, of the components whose delayed values f reads.
@@ -53,14 +58,16 @@ pub trait DdeSystem {
     /// The initial function phi(t) for t in [t0 - tau_max, t0] (all `dim()` components).
     fn history(&self, t: f64, y: &mut [f64]);
     /// phi(t) of the delayed components at `positions` (into `delayed_components()`), into
-    /// `out`: what a delay with read lists reads before t0. The default evaluates all of
-    /// phi(t) with [`DdeSystem::history`] into `scratch` (`dim()` entries) and picks, O(dim)
-    /// per delay; a system with many delays overrides it with O(positions.len()).
-    fn history_reads(&self, t: f64, positions: &[u32], scratch: &mut [f64], out: &mut [f64]) {
-        self.history(t, scratch);
+    /// `out`: what a delay with read lists, or a part of z read by one thread, reads before
+    /// t0. The default evaluates all of phi(t) with [`DdeSystem::history`] into a buffer of
+    /// `dim()` entries it allocates, and picks: O(dim) per call; a system with many delays or
+    /// many delayed components overrides it with O(positions.len()).
+    fn history_reads(&self, t: f64, positions: &[u32], out: &mut [f64]) {
+        let mut full = vec![0.0; self.dim()];
+        self.history(t, &mut full);
         let delayed = self.delayed_components();
         for (o, &p) in out.iter_mut().zip(positions) {
-            *o = scratch[delayed[p as usize]];
+            *o = full[delayed[p as usize]];
         }
     }
     /// Whether, with many distinct delays (more than about 60, when the breakpoints are

@@ -2,6 +2,29 @@
 
 use super::tableau::{dense_coefficients, dense_eval, E};
 
+/// The 4th-order continuous extension of one component over one step
+/// ([`StepView::interpolant`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Interpolant {
+    t_prev: f64,
+    h: f64,
+    r: [f64; 5],
+}
+
+impl Interpolant {
+    /// The component at s in [t_prev, t] (outside, it extrapolates).
+    #[inline]
+    pub fn at(&self, s: f64) -> f64 {
+        dense_eval((s - self.t_prev) / self.h, self.r)
+    }
+
+    /// Whether the component is constant over the step (every coefficient but the value at
+    /// the start is 0): [`Interpolant::at`] then gives that value at every s in the step.
+    pub fn is_constant(&self) -> bool {
+        self.r[1..].iter().all(|&r| r == 0.0)
+    }
+}
+
 /// One accepted step [t_prev, t] with its continuous extension, borrowed from the integrator
 /// until its next step.
 pub struct StepView<'a> {
@@ -59,13 +82,26 @@ impl StepView<'_> {
     /// # Panics
     /// If i is not a component index.
     pub fn dense_component(&self, s: f64, i: usize) -> f64 {
+        self.interpolant(i).at(s)
+    }
+
+    /// The continuous extension of component i over the step, its coefficients computed
+    /// once: [`Interpolant::at`] gives what [`StepView::dense_component`] does, bit for bit,
+    /// at a fraction of the cost when a component is evaluated at several times.
+    ///
+    /// # Panics
+    /// If i is not a component index.
+    pub fn interpolant(&self, i: usize) -> Interpolant {
         let h = self.h();
-        let theta = (s - self.t_prev) / h;
         let k = self.k;
         let ki = [
             k[0][i], k[1][i], k[2][i], k[3][i], k[4][i], k[5][i], k[6][i],
         ];
-        dense_eval(theta, dense_coefficients(h, self.y_prev[i], self.y[i], ki))
+        Interpolant {
+            t_prev: self.t_prev,
+            h,
+            r: dense_coefficients(h, self.y_prev[i], self.y[i], ki),
+        }
     }
 
     /// Component i of the step's local error estimate, h sum_j e_j k_j with e = b - b_hat:

@@ -11,7 +11,10 @@
 //! x_j - x_i - delta_ji = e_j - e_i), then writing u_i = h_{i,0} + h_{i,0}^tau + r_{i,1} and
 //! r_{i,k}' = h_{i,k} + h_{i,k}^tau + r_{i,k+1} (r_{i,q+1} = 0).
 
+use std::ops::Range;
+
 use crate::network::Csr;
+use crate::sim::par;
 
 /// The gain vectors a, b, c (each of length q + 1) and which sums are needed at all.
 #[derive(Clone, Debug)]
@@ -68,16 +71,37 @@ pub(super) struct Layout {
 }
 
 /// Writes u_i into `dy[i * block..][..n]` and r_{i,k}' into the layer slots of `dy`, for
-/// every agent. One pass over the graph; no allocation.
+/// every agent. One pass over the graph, in parallel over chunks of agents
+/// ([`crate::sim::par`]), each agent's entries computed as the sequential loop does; no
+/// allocation.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn couple(
     graph: &Csr,
     leader: &[bool],
     gains: &Gains,
-    psi: impl Fn(f64) -> f64,
+    psi: impl Fn(f64) -> f64 + Sync,
     e: Errors<'_>,
     layout: Layout,
     y: &[f64],
+    dy: &mut [f64],
+) {
+    par::for_chunks(dy, par::AGENTS * layout.block, |start, part| {
+        let agents = start / layout.block..(start + part.len()) / layout.block;
+        couple_agents(graph, leader, gains, &psi, e, layout, y, agents, part);
+    });
+}
+
+/// [`couple`] for the agents in `agents`, whose blocks of dy are `dy` (from the first's).
+#[allow(clippy::too_many_arguments)]
+fn couple_agents(
+    graph: &Csr,
+    leader: &[bool],
+    gains: &Gains,
+    psi: &impl Fn(f64) -> f64,
+    e: Errors<'_>,
+    layout: Layout,
+    y: &[f64],
+    agents: Range<usize>,
     dy: &mut [f64],
 ) {
     let Layout {
@@ -87,9 +111,12 @@ pub(super) fn couple(
         first_layer,
     } = layout;
     let offsets = graph.raw_parts().0;
-    for (i, &hears) in leader.iter().enumerate() {
+    let first = agents.start;
+    for i in agents {
+        let hears = leader[i];
         let nbrs = graph.neighbours(i);
         let base = i * block;
+        let local = (i - first) * block;
         for c in 0..n {
             let ei = e.now[i * e.now_stride + c];
             let mut sum = 0.0;
@@ -126,9 +153,9 @@ pub(super) fn couple(
                     0.0
                 };
                 let slot = if k == 0 {
-                    base + c
+                    local + c
                 } else {
-                    base + first_layer + (k - 1) * n + c
+                    local + first_layer + (k - 1) * n + c
                 };
                 dy[slot] = h + next;
             }

@@ -42,6 +42,14 @@ impl Disturbances {
         Disturbances { list }
     }
 
+    /// The agents renamed by `position` (the list kept sorted by agent).
+    pub(super) fn renumber(&mut self, position: impl Fn(usize) -> usize) {
+        for d in &mut self.list {
+            d.agent = position(d.agent);
+        }
+        self.list.sort_by_key(|d| d.agent);
+    }
+
     /// Every disturbed agent.
     pub(super) fn iter(&self) -> impl Iterator<Item = &Disturbed> {
         self.list.iter()

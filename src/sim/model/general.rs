@@ -13,7 +13,10 @@
 //! the equilibrium's rounding). For the neighbour form psi(x_j) is computed once per agent
 //! and evaluation, and the sums are weighted sums of those values.
 
+use std::ops::Range;
+
 use crate::expr::Compiled;
+use crate::sim::par;
 
 use super::coupling::Gains;
 use super::psi::Psi;
@@ -38,44 +41,68 @@ impl ClosedLoop {
     /// dy without the disturbances; y holds `[e_i, r_{i,1}, ..., r_{i,q}]` per agent, z the
     /// delayed e_i.
     pub(super) fn general_rhs(&self, g: &General, t: f64, y: &[f64], z: &[f64], dy: &mut [f64]) {
-        let (n, q, block) = (self.n, self.q, self.block);
-        let (offsets, cols) = self.graph.raw_parts();
+        let (n, block) = (self.n, self.block);
         let gains: &Gains = &self.gains;
-        let mut scratch = self.scratch.borrow_mut();
+        let mut scratch = self.scratch.lock();
         let agents = self.agents;
         let links = self.links.as_ref();
         let reads = links.map_or(agents, |l| l.reads());
         // Neighbour form: psi(x_j* + e_j) now and delayed, once per agent (per read, with
         // per-link delays) and component.
-        let (now_psi, delayed_psi, env) = {
-            let (a, rest) = scratch.split_at_mut(agents * n);
-            let (b, env) = rest.split_at_mut(reads * n);
-            (a, b, env)
-        };
+        let (now_psi, delayed_psi) = scratch.split_at_mut(agents * n);
+        let delayed_psi = &mut delayed_psi[..reads * n];
         if g.form == CouplingForm::Neighbour {
-            for j in 0..agents {
-                for c in 0..n {
-                    let x = g.x_star[j * n + c];
-                    if gains.any_instant {
-                        now_psi[j * n + c] = self.psi.eval(x + y[j * block + c]);
+            if gains.any_instant {
+                par::for_chunks(now_psi, par::AGENTS * n, |start, part| {
+                    for (k, v) in part.iter_mut().enumerate() {
+                        let (j, c) = ((start + k) / n, (start + k) % n);
+                        *v = self.psi.eval(g.x_star[j * n + c] + y[j * block + c]);
                     }
-                    if gains.any_delayed && links.is_none() {
-                        delayed_psi[j * n + c] = self.psi.eval(x + z[j * n + c]);
-                    }
-                }
+                });
             }
-            if let (Some(l), true) = (links, gains.any_delayed) {
-                for (r, &a) in l.read_agent.iter().enumerate() {
-                    for c in 0..n {
-                        let x = g.x_star[a as usize * n + c];
-                        delayed_psi[r * n + c] = self.psi.eval(x + z[r * n + c]);
+            if gains.any_delayed {
+                // Value r n + c is component c of read r: agent r with one delay, the read's
+                // agent with per-link delays.
+                par::for_chunks(delayed_psi, par::AGENTS * n, |start, part| {
+                    for (k, v) in part.iter_mut().enumerate() {
+                        let (r, c) = ((start + k) / n, (start + k) % n);
+                        let a = links.map_or(r, |l| l.read_agent[r] as usize);
+                        *v = self.psi.eval(g.x_star[a * n + c] + z[r * n + c]);
                     }
-                }
+                });
             }
         }
+        let (now_psi, delayed_psi) = (&*now_psi, &*delayed_psi);
+        par::for_chunks(dy, par::AGENTS * block, |start, part| {
+            let agents = start / block..(start + part.len()) / block;
+            self.general_agents(g, t, y, z, (now_psi, delayed_psi), agents, part);
+        });
+    }
+
+    /// [`ClosedLoop::general_rhs`] for the agents in `agents`, whose blocks of dy are `dy`
+    /// (from the first's), given psi of the neighbour form now and delayed.
+    #[allow(clippy::too_many_arguments)]
+    fn general_agents(
+        &self,
+        g: &General,
+        t: f64,
+        y: &[f64],
+        z: &[f64],
+        (now_psi, delayed_psi): (&[f64], &[f64]),
+        agents: Range<usize>,
+        dy: &mut [f64],
+    ) {
+        let (n, q, block) = (self.n, self.q, self.block);
+        let (offsets, cols) = self.graph.raw_parts();
+        let gains: &Gains = &self.gains;
+        let links = self.links.as_ref();
         let psi: &Psi = &self.psi;
-        for i in 0..agents {
+        // The environment of f_i: (x, t) then x_i* + e_i.
+        let mut env = vec![0.0; 2 + n];
+        let first = agents.start;
+        for i in agents {
             let base = i * block;
+            let local = (i - first) * block;
             let slots = offsets[i]..offsets[i + 1];
             if g.dynamics.is_some() {
                 env[0] = 0.0;
@@ -136,14 +163,14 @@ impl ClosedLoop {
                         + gains.delayed[k] * sum_tau;
                     let next = if k < q { y[base + n + k * n + c] } else { 0.0 };
                     let slot = if k == 0 {
-                        base + c
+                        local + c
                     } else {
-                        base + n + (k - 1) * n + c
+                        local + n + (k - 1) * n + c
                     };
                     dy[slot] = h + next;
                 }
                 if let Some(groups) = &g.dynamics {
-                    dy[base + c] += groups[g.group_of[i]][c].eval_env(env);
+                    dy[local + c] += groups[g.group_of[i]][c].eval_env(&env);
                 }
             }
         }

@@ -36,7 +36,7 @@ mod links;
 mod psi;
 mod unicycle;
 
-use std::cell::RefCell;
+use std::sync::{Mutex, MutexGuard};
 
 use coupling::Gains;
 use disturbance::Disturbances;
@@ -44,7 +44,7 @@ use psi::Psi;
 
 use super::DdeSystem;
 use crate::expr::Compiled;
-use crate::network::{Csr, Network};
+use crate::network::{bandwidth, reverse_cuthill_mckee, Csr, Delays, Network, Order};
 use crate::spec::{AgentModel, Spec};
 
 /// Which parts of the disturbances the model applies.
@@ -113,6 +113,25 @@ enum Kind {
     General,
 }
 
+/// The buffer the right-hand side writes through `&self`, one lock per evaluation.
+#[derive(Debug, Default)]
+struct Scratch(Mutex<Vec<f64>>);
+
+impl Scratch {
+    fn lock(&self) -> MutexGuard<'_, Vec<f64>> {
+        // A panic inside an evaluation leaves only scratch values behind: nothing to repair.
+        self.0
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+}
+
+impl Clone for Scratch {
+    fn clone(&self) -> Scratch {
+        Scratch(Mutex::new(self.lock().clone()))
+    }
+}
+
 /// tau(t), evaluated.
 #[derive(Clone, Debug)]
 enum DelayFn {
@@ -122,9 +141,11 @@ enum DelayFn {
 
 /// The closed loop of a spec on a network, as a delay-differential system.
 ///
-/// `rhs` makes one pass over the in-neighbour lists and allocates nothing; it is linear in
-/// N + E. The unicycle keeps a scratch buffer of hand errors in a `RefCell`, so a
-/// `ClosedLoop` is `Send` but not `Sync`: give each thread its own.
+/// `rhs` makes one pass over the in-neighbour lists, in parallel over chunks of agents
+/// (fixed chunks: the same bits for any number of threads), and is linear in N + E.
+/// The unicycle and the general model keep a scratch buffer (hand errors, values of psi)
+/// behind a mutex that each evaluation holds: a `ClosedLoop` is `Sync`, but evaluations of
+/// one closed loop from several threads at once wait for each other; a clone has its own.
 #[derive(Clone, Debug)]
 pub struct ClosedLoop {
     kind: Kind,
@@ -149,17 +170,20 @@ pub struct ClosedLoop {
     /// Per-link delays: the reads of each distinct delay and each link's place among them
     /// (`None`: one delay, every link reads y_D(t - tau(t))).
     links: Option<links::LinkReads>,
-    /// Unicycle: [hand errors now (2N) | delayed hand errors (2R) | cos, sin of theta (2N)
-    /// | with per-link delays, tau_k(t) per distinct delay].
-    /// General: [psi now (nN) | psi delayed (nR) | the environment of f_i (2 + n)], R the
-    /// number of delayed reads (N with one delay).
-    scratch: RefCell<Vec<f64>>,
+    /// Unicycle: [per agent its hand error now and cos, sin of theta (4N) | delayed hand
+    /// errors (2R) | with per-link delays, tau_k(t) per distinct delay].
+    /// General: [psi now (nN) | psi delayed (nR)], R the number of delayed reads (N with one
+    /// delay).
+    scratch: Scratch,
     /// The parts of a general closed loop.
     general: Option<general::General>,
     /// The desired solution of custom agents (its equilibrium, if computed).
     solution: Option<crate::equilibrium::DesiredSolution>,
     /// The state box of a local certificate of custom agents.
     state_box: Option<f64>,
+    /// The agents' order when renumbered ([`ClosedLoop::in_local_order`]): position p holds
+    /// agent `order.agent[p]` of the network; `None`: the network's own numbering.
+    order: Option<Order>,
 }
 
 impl ClosedLoop {
@@ -262,7 +286,7 @@ impl ClosedLoop {
         let scratch = match kind {
             Kind::HandPosition => Vec::new(),
             Kind::Unicycle { .. } => vec![0.0; 4 * agents + 2 * reads + distinct],
-            Kind::General => vec![0.0; n * agents + n * reads + 2 + n],
+            Kind::General => vec![0.0; n * agents + n * reads],
         };
         let mut offsets = spec.simulation.offsets.clone();
         offsets.sort_by_key(|(i, _)| *i);
@@ -287,11 +311,94 @@ impl ClosedLoop {
             ),
             delayed,
             links,
-            scratch: RefCell::new(scratch),
+            scratch: Scratch(Mutex::new(scratch)),
             general,
             solution,
             state_box: spec.agent.custom().and_then(|c| c.state_box),
+            order: None,
         })
+    }
+
+    /// For an explicit graph (`kind = "edges"`, or weights from a file), the closed loop
+    /// renumbered in reverse Cuthill-McKee order ([`reverse_cuthill_mckee`]) when that
+    /// narrows the bandwidth, so that the agents a right-hand side reads together sit near
+    /// each other in memory; the families are numbered so already and are left alone.
+    pub fn in_local_order(self, network: &Network) -> ClosedLoop {
+        if network.family().is_some() || self.order.is_some() {
+            return self;
+        }
+        let order = reverse_cuthill_mckee(network.graph());
+        if bandwidth(network.graph(), Some(&order)) < bandwidth(network.graph(), None) {
+            self.renumbered(network, order)
+        } else {
+            self
+        }
+    }
+
+    /// The same closed loop with its agents at the positions of `order`: the state, the graph
+    /// and every part given per agent or per link in that numbering (position p holds agent
+    /// `order.agent[p]` of `network`, which this closed loop was built on). Agent indices
+    /// into this closed loop ([`ClosedLoop::deviation`] and the others) are then positions;
+    /// [`ClosedLoop::order`] maps them back.
+    ///
+    /// # Panics
+    /// If the closed loop is renumbered already or `order` is not of the network's agents.
+    pub fn renumbered(mut self, network: &Network, order: Order) -> ClosedLoop {
+        assert!(self.order.is_none(), "renumbered: renumbered already");
+        assert_eq!(
+            order.len(),
+            self.agents,
+            "renumbered: an order of other agents"
+        );
+        let n = self.n;
+        let (graph, slot) = self.graph.renumbered(&order);
+        let position = |i: usize| order.position[i] as usize;
+        self.leader = order.gather(&self.leader, 1);
+        self.desired = order.gather(&self.desired, n);
+        for (i, _) in &mut self.offsets {
+            *i = position(*i);
+        }
+        self.offsets.sort_by_key(|(i, _)| *i);
+        self.disturbances.renumber(position);
+        let per_slot = |v: &[f64]| slot.iter().map(|&s| v[s]).collect::<Vec<f64>>();
+        let mut form = crate::spec::CouplingForm::Difference;
+        if let Some(g) = &mut self.general {
+            form = g.form;
+            if !g.group_of.is_empty() {
+                g.group_of = order.gather(&g.group_of, 1);
+            }
+            g.x_star = order.gather(&g.x_star, n);
+            g.weights = g.weights.as_deref().map(per_slot);
+        }
+        if let Some(d) = network.delays() {
+            let d = Delays {
+                distinct: d.distinct.clone(),
+                of_slot: slot.iter().map(|&s| d.of_slot[s]).collect(),
+                spec_index: slot.iter().map(|&s| d.spec_index[s]).collect(),
+            };
+            let (offsets, cols) = graph.raw_parts();
+            self.links = Some(links::LinkReads::new(
+                &d,
+                offsets,
+                cols,
+                form,
+                self.support_width(),
+            ));
+        }
+        self.graph = graph;
+        self.order = Some(order);
+        self
+    }
+
+    /// The order of a renumbered closed loop ([`ClosedLoop::renumbered`]); `None` in the
+    /// network's numbering.
+    pub fn order(&self) -> Option<&Order> {
+        self.order.as_ref()
+    }
+
+    /// The in-neighbour graph, in the closed loop's numbering.
+    pub fn graph(&self) -> &Csr {
+        &self.graph
     }
 
     /// The equilibrium the deviations are measured from, when the spec asks for one.
@@ -304,11 +411,10 @@ impl ClosedLoop {
         self.state_box
     }
 
-    /// The argument of psi on link i <- j, component c, at the deviations `dev` (n per
-    /// agent): e_j - e_i for the formations, around x* for the general closed loop.
-    pub fn psi_argument(&self, i: usize, j: usize, c: usize, dev: &[f64]) -> f64 {
+    /// The argument of psi on link i <- j, component c, at the deviations e_i and e_j of
+    /// that component: e_j - e_i for the formations, around x* for the general closed loop.
+    pub fn psi_argument(&self, i: usize, j: usize, c: usize, ei: f64, ej: f64) -> f64 {
         let n = self.n;
-        let (ei, ej) = (dev[i * n + c], dev[j * n + c]);
         match &self.general {
             None => ej - ei,
             Some(g) => match g.form {
@@ -366,15 +472,34 @@ impl ClosedLoop {
     /// If `i >= agents()`, `y.len() != dim()` or `out.len() != dimension()`.
     pub fn deviation(&self, t: f64, y: &[f64], i: usize, out: &mut [f64]) {
         assert_eq!(y.len(), self.dim(), "deviation: y must have dim() entries");
+        self.deviation_from(t, i, &y[self.support(i)], out);
+    }
+
+    /// The entries of y that agent i's deviation depends on: its position error e_i, or
+    /// the unicycle's p_i and theta_i; the first `support_width()` entries of its block.
+    pub fn support(&self, i: usize) -> std::ops::Range<usize> {
+        let base = i * self.block;
+        base..base + self.support_width()
+    }
+
+    /// The number of entries of [`ClosedLoop::support`]: n, or 3 for the unicycle.
+    pub fn support_width(&self) -> usize {
+        match self.kind {
+            Kind::HandPosition | Kind::General => self.n,
+            Kind::Unicycle { .. } => 3,
+        }
+    }
+
+    /// [`ClosedLoop::deviation`] from agent i's support entries alone (`support_width()` of
+    /// them, the values of [`ClosedLoop::support`] at time t).
+    ///
+    /// # Panics
+    /// If `support` is shorter than `support_width()` or `out.len() != dimension()`.
+    pub fn deviation_from(&self, t: f64, i: usize, support: &[f64], out: &mut [f64]) {
         assert_eq!(out.len(), self.n, "deviation: out must have n entries");
         match self.kind {
-            Kind::HandPosition | Kind::General => {
-                out.copy_from_slice(&y[i * self.block..][..self.n])
-            }
-            Kind::Unicycle { .. } => {
-                let s = &y[i * self.block..][..3];
-                out.copy_from_slice(&self.hand_error(t, i, s));
-            }
+            Kind::HandPosition | Kind::General => out.copy_from_slice(&support[..self.n]),
+            Kind::Unicycle { .. } => out.copy_from_slice(&self.hand_error(t, i, &support[..3])),
         }
     }
 
@@ -510,7 +635,7 @@ impl DdeSystem for ClosedLoop {
 
     /// phi at the listed delayed components, each from its agent's history alone: O(reads),
     /// the same values as [`DdeSystem::history`].
-    fn history_reads(&self, t: f64, positions: &[u32], _scratch: &mut [f64], out: &mut [f64]) {
+    fn history_reads(&self, t: f64, positions: &[u32], out: &mut [f64]) {
         let width = self.delayed.len() / self.agents;
         for (o, &p) in out.iter_mut().zip(positions) {
             let (i, c) = (p as usize / width, p as usize % width);
@@ -597,24 +722,30 @@ impl DdeSystem for ClosedLoop {
         if matches!(self.kind, Kind::HandPosition | Kind::General) && !polynomial {
             return false;
         }
-        c.fill(0.0);
-        if let Kind::Unicycle { hand_offset: l } = self.kind {
-            let (vx, vy) = (self.leader_velocity[0], self.leader_velocity[1]);
-            let speed = vx.hypot(vy);
-            let (cos, sin, theta) = if speed > 0.0 {
-                (vx / speed, vy / speed, vy.atan2(vx))
-            } else {
-                (1.0, 0.0, 0.0)
-            };
-            let mut star = [0.0; 2];
-            for i in 0..self.agents {
-                self.desired(t, i, &mut star);
-                let base = i * self.block;
-                c[base] = star[0] - l * cos;
-                c[base + 1] = star[1] - l * sin;
-                c[base + 2] = theta;
+        let unicycle = match self.kind {
+            Kind::Unicycle { hand_offset: l } => {
+                let (vx, vy) = (self.leader_velocity[0], self.leader_velocity[1]);
+                let speed = vx.hypot(vy);
+                Some(if speed > 0.0 {
+                    (l, vx / speed, vy / speed, vy.atan2(vx))
+                } else {
+                    (l, 1.0, 0.0, 0.0)
+                })
             }
-        }
+            Kind::HandPosition | Kind::General => None,
+        };
+        crate::sim::par::for_chunks(c, crate::sim::par::AGENTS * self.block, |start, part| {
+            part.fill(0.0);
+            if let Some((l, cos, sin, theta)) = unicycle {
+                let mut star = [0.0; 2];
+                for (k, a) in part.chunks_exact_mut(self.block).enumerate() {
+                    self.desired(t, start / self.block + k, &mut star);
+                    a[0] = star[0] - l * cos;
+                    a[1] = star[1] - l * sin;
+                    a[2] = theta;
+                }
+            }
+        });
         let first = self.first_layer();
         for d in self.disturbances.iter() {
             let base = d.agent * self.block + first;

@@ -4,6 +4,7 @@
 
 use super::coupling::{Errors, Layout};
 use super::ClosedLoop;
+use crate::sim::par;
 
 impl ClosedLoop {
     /// The hand error eta_i - eta_i*(t) of agent i from its `[p_x, p_y, theta]`.
@@ -25,44 +26,52 @@ impl ClosedLoop {
     pub(super) fn unicycle_rhs(&self, t: f64, l: f64, y: &[f64], z: &[f64], dy: &mut [f64]) {
         let agents = self.agents;
         let reads = self.links.as_ref().map_or(agents, |r| r.reads());
-        let mut scratch = self.scratch.borrow_mut();
-        let (now, rest) = scratch.split_at_mut(2 * agents);
-        let (delayed, rest) = rest.split_at_mut(2 * reads);
-        let (trig, taus) = rest.split_at_mut(2 * agents);
-        for i in 0..agents {
-            let s = &y[i * self.block..][..3];
-            let (sin, cos) = core_math::sincos(s[2]);
-            trig[2 * i] = cos;
-            trig[2 * i + 1] = sin;
-            let star = self.desired_pair(t, i);
-            now[2 * i] = s[0] + l * cos - star[0];
-            now[2 * i + 1] = s[1] + l * sin - star[1];
-        }
+        let mut scratch = self.scratch.lock();
+        // Per agent [hand error (2) | cos, sin of theta], then the delayed hand errors (2 per
+        // read), then tau_k(t) per distinct delay.
+        let (now, rest) = scratch.split_at_mut(4 * agents);
+        let (delayed, taus) = rest.split_at_mut(2 * reads);
+        par::for_chunks(now, 4 * par::AGENTS, |start, part| {
+            for (k, a) in part.chunks_exact_mut(4).enumerate() {
+                let i = start / 4 + k;
+                let s = &y[i * self.block..][..3];
+                let (sin, cos) = core_math::sincos(s[2]);
+                let star = self.desired_pair(t, i);
+                a[0] = s[0] + l * cos - star[0];
+                a[1] = s[1] + l * sin - star[1];
+                a[2] = cos;
+                a[3] = sin;
+            }
+        });
         match &self.links {
             None => {
                 let past = t - self.delay(t);
-                for i in 0..agents {
-                    let e = self.hand_error(past, i, &z[3 * i..3 * i + 3]);
-                    delayed[2 * i] = e[0];
-                    delayed[2 * i + 1] = e[1];
-                }
+                par::for_chunks(delayed, 2 * par::AGENTS, |start, part| {
+                    for (k, d) in part.chunks_exact_mut(2).enumerate() {
+                        let i = start / 2 + k;
+                        d.copy_from_slice(&self.hand_error(past, i, &z[3 * i..3 * i + 3]));
+                    }
+                });
             }
             // Read r is agent read_agent[r] at t - tau_k(t), k its delay.
             Some(links) => {
                 for (tau, f) in taus.iter_mut().zip(&links.taus) {
                     *tau = f.at(t);
                 }
-                for (r, (&a, &k)) in links.read_agent.iter().zip(&links.read_delay).enumerate() {
-                    let past = t - taus[k as usize];
-                    let e = self.hand_error(past, a as usize, &z[3 * r..3 * r + 3]);
-                    delayed[2 * r] = e[0];
-                    delayed[2 * r + 1] = e[1];
-                }
+                let taus = &*taus;
+                par::for_chunks(delayed, 2 * par::AGENTS, |start, part| {
+                    for (k, d) in part.chunks_exact_mut(2).enumerate() {
+                        let r = start / 2 + k;
+                        let (a, delay) = (links.read_agent[r], links.read_delay[r]);
+                        let past = t - taus[delay as usize];
+                        d.copy_from_slice(&self.hand_error(past, a as usize, &z[3 * r..3 * r + 3]));
+                    }
+                });
             }
         }
         let errors = Errors {
             now,
-            now_stride: 2,
+            now_stride: 4,
             delayed,
             delayed_stride: 2,
             links: self.link_places(),
@@ -76,17 +85,20 @@ impl ClosedLoop {
         self.couple_with(errors, layout, y, dy);
         // dy[base..base + 2] holds h_{i,0} + h_{i,0}^tau + r_{i,1}; add v_l and linearise.
         let (vx, vy) = (self.leader_velocity[0], self.leader_velocity[1]);
-        for i in 0..agents {
-            let base = i * self.block;
-            let nu = [vx + dy[base], vy + dy[base + 1]];
-            let (cos, sin) = (trig[2 * i], trig[2 * i + 1]);
-            // M^-1 = [[cos, sin], [-sin / l, cos / l]] (det M = l > 0).
-            let v = cos * nu[0] + sin * nu[1];
-            let omega = (cos * nu[1] - sin * nu[0]) / l;
-            dy[base] = v * cos;
-            dy[base + 1] = v * sin;
-            dy[base + 2] = omega;
-        }
+        let now = &*now;
+        par::for_chunks(dy, par::AGENTS * self.block, |start, part| {
+            for (k, d) in part.chunks_exact_mut(self.block).enumerate() {
+                let i = start / self.block + k;
+                let nu = [vx + d[0], vy + d[1]];
+                let (cos, sin) = (now[4 * i + 2], now[4 * i + 3]);
+                // M^-1 = [[cos, sin], [-sin / l, cos / l]] (det M = l > 0).
+                let v = cos * nu[0] + sin * nu[1];
+                let omega = (cos * nu[1] - sin * nu[0]) / l;
+                d[0] = v * cos;
+                d[1] = v * sin;
+                d[2] = omega;
+            }
+        });
     }
 
     /// eta_i*(t) for the plane.
