@@ -58,6 +58,7 @@ mod report_general;
 mod sim_allowance;
 mod sim_growth;
 mod sim_memory;
+mod sim_parallel;
 mod sim_seed;
 mod slope_couplings;
 mod spec_delays;

@@ -9,14 +9,14 @@ pub struct Scalar {
     /// The declared tau_max (normally `tau`; larger or smaller to test the checks).
     pub max: f64,
     /// (t, y(t), y(t - tau)) -> y'(t).
-    pub f: Box<dyn Fn(f64, f64, f64) -> f64>,
+    pub f: Box<dyn Fn(f64, f64, f64) -> f64 + Sync>,
     /// y(t) for t <= t0.
-    pub history: Box<dyn Fn(f64) -> f64>,
+    pub history: Box<dyn Fn(f64) -> f64 + Sync>,
 }
 
 impl Scalar {
     /// y' = -a y(t - tau) with the given history.
-    pub fn linear(a: f64, tau: f64, history: impl Fn(f64) -> f64 + 'static) -> Scalar {
+    pub fn linear(a: f64, tau: f64, history: impl Fn(f64) -> f64 + Sync + 'static) -> Scalar {
         Scalar {
             tau,
             max: tau,
@@ -60,10 +60,10 @@ impl DdeSystem for Scalar {
 }
 
 /// f of a [`PerRead`] system: (y, z, dy) with dy = f(y, z).
-pub type PerReadRhs = Box<dyn Fn(&[f64], &[f64], &mut [f64])>;
+pub type PerReadRhs = Box<dyn Fn(&[f64], &[f64], &mut [f64]) + Sync>;
 
 /// phi of a [`PerRead`] system: (t, y) with y = phi(t), all components.
-pub type PerReadHistory = Box<dyn Fn(f64, &mut [f64])>;
+pub type PerReadHistory = Box<dyn Fn(f64, &mut [f64]) + Sync>;
 
 /// A system with constant delays, one per entry of `taus`, and (optionally) per-delay read
 /// lists: the shape of every per-read test system, written once.
