@@ -140,7 +140,7 @@ impl DdeSystem for Ring {
     fn history(&self, _t: f64, y: &mut [f64]) {
         y.copy_from_slice(&self.initial);
     }
-    fn history_reads(&self, _t: f64, positions: &[u32], _scratch: &mut [f64], out: &mut [f64]) {
+    fn history_reads(&self, _t: f64, positions: &[u32], out: &mut [f64]) {
         for (o, &p) in out.iter_mut().zip(positions) {
             *o = self.initial[p as usize];
         }

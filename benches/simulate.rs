@@ -1,4 +1,7 @@
-//! Simulation speed: the seed run, 30 circles, and the sweep over 1..=30 circles.
+//! Simulation speed: the seed family at 20, 100 and 224 circles (840, 20,200 and 100,800
+//! robots), a ring of 10^6 agents, the sweep over 1..=30 circles, and a ring whose links each
+//! have their own delay. Each case prints its steps and right-hand-side evaluations, so the
+//! cost per robot and evaluation is the median over robots x evaluations.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use scalecert::certify::{certify, CertifyOptions};
@@ -7,30 +10,48 @@ use scalecert::sim::{simulate, sweep, SimOptions};
 use scalecert::spec::{self, Override};
 use std::hint::black_box;
 
-fn load(sets: &[&str]) -> spec::Spec {
-    let src = std::fs::read_to_string("examples/seed.toml").expect("example exists");
+fn load(path: &str, sets: &[&str]) -> spec::Spec {
+    let src = std::fs::read_to_string(path).expect("example exists");
     let ov: Vec<Override> = sets.iter().map(|s| s.parse().expect("override")).collect();
-    spec::parse(&src, "seed.toml", &ov).expect("example parses")
+    spec::parse(&src, path, &ov).expect("example parses")
+}
+
+/// Benchmarks one simulation of `spec` (certified first), named `name`.
+fn case(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    spec: &spec::Spec,
+) {
+    let net = Network::build(&spec.topology).expect("builds");
+    let cert = certify(spec, &net, &CertifyOptions::from_spec(spec)).expect("certifies");
+    let opts = SimOptions::from_spec(spec);
+    let s = simulate(spec, &net, &cert, &opts, None).expect("runs");
+    eprintln!(
+        "{name}: {} agents, {} steps, {} rejected, {} rhs evaluations, {} robot-evaluations, history peak {} bytes",
+        s.agents,
+        s.steps,
+        s.rejected_steps,
+        s.rhs_evaluations,
+        s.agents * s.rhs_evaluations,
+        s.history_peak_bytes
+    );
+    g.bench_function(name, |b| {
+        b.iter(|| simulate(black_box(spec), &net, &cert, &opts, None).expect("runs"))
+    });
 }
 
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("simulate");
     g.sample_size(10);
-    for k in [10usize, 30] {
-        let spec = load(&[&format!("topology.circles={k}")]);
-        let net = Network::build(&spec.topology).expect("builds");
-        let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).expect("certifies");
-        let opts = SimOptions::from_spec(&spec);
-        let s = simulate(&spec, &net, &cert, &opts, None).expect("runs");
-        eprintln!(
-            "{k} circles ({} robots): {} steps, {} rejected, {} rhs evaluations",
-            s.agents, s.steps, s.rejected_steps, s.rhs_evaluations
+    for k in [20usize, 100, 224] {
+        let spec = load("examples/seed.toml", &[&format!("topology.circles={k}")]);
+        case(
+            &mut g,
+            &format!("{k} circles, horizon 80, rtol 1e-8"),
+            &spec,
         );
-        g.bench_function(format!("{k} circles, horizon 80, rtol 1e-8"), |b| {
-            b.iter(|| simulate(black_box(&spec), &net, &cert, &opts, None).expect("runs"))
-        });
     }
-    let spec = load(&[]);
+    let spec = load("examples/seed.toml", &[]);
     let net = Network::build(&spec.topology).expect("builds");
     let cert = certify(&spec, &net, &CertifyOptions::from_spec(&spec)).expect("certifies");
     let opts = SimOptions::from_spec(&spec);
@@ -38,6 +59,17 @@ fn benches(c: &mut Criterion) {
     g.bench_function("sweep 1..=30 circles", |b| {
         b.iter(|| sweep(black_box(&spec), &cert, &ks, &opts, &|| {}).expect("runs"))
     });
+    g.finish();
+}
+
+/// A ring of 10^6 agents (examples/ring.toml, the seed's protocol), over 80 s: about a
+/// minute per run, so the group runs only the 10 samples criterion requires.
+fn million(c: &mut Criterion) {
+    let mut g = c.benchmark_group("simulate 10^6");
+    g.sample_size(10);
+    g.warm_up_time(std::time::Duration::from_secs(1));
+    let spec = load("examples/ring.toml", &["topology.agents=1000000"]);
+    case(&mut g, "ring of 10^6, horizon 80, rtol 1e-8", &spec);
     g.finish();
 }
 
@@ -93,5 +125,5 @@ fn link_delays(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(simulate_benches, benches, link_delays);
+criterion_group!(simulate_benches, benches, million, link_delays);
 criterion_main!(simulate_benches);
