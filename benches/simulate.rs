@@ -1,5 +1,5 @@
-//! Simulation speed: the seed family at 20, 100 and 224 circles (840, 20,200 and 100,800
-//! robots), a ring of 10^6 agents, the sweep over 1..=30 circles, and a ring whose links each
+//! Simulation speed: the seed family at 20, 29, 100 and 224 circles (840, 1,740, 20,200 and
+//! 100,800 robots), a ring of 10^6 agents, the sweep over 1..=30 circles, and a ring whose links each
 //! have their own delay. Each case prints its steps and right-hand-side evaluations, so the
 //! cost per robot and evaluation is the median over robots x evaluations.
 
@@ -25,17 +25,22 @@ fn case(
     let net = Network::build(&spec.topology).expect("builds");
     let cert = certify(spec, &net, &CertifyOptions::from_spec(spec)).expect("certifies");
     let opts = SimOptions::from_spec(spec);
-    let s = simulate(spec, &net, &cert, &opts, None).expect("runs");
-    eprintln!(
-        "{name}: {} agents, {} steps, {} rejected, {} rhs evaluations, {} robot-evaluations, history peak {} bytes",
-        s.agents,
-        s.steps,
-        s.rejected_steps,
-        s.rhs_evaluations,
-        s.agents * s.rhs_evaluations,
-        s.history_peak_bytes
-    );
+    let mut told = false;
     g.bench_function(name, |b| {
+        // Once, and only when the filter selects this case.
+        if !told {
+            let s = simulate(spec, &net, &cert, &opts, None).expect("runs");
+            eprintln!(
+                "{name}: {} agents, {} steps, {} rejected, {} rhs evaluations, {} robot-evaluations, history peak {} bytes",
+                s.agents,
+                s.steps,
+                s.rejected_steps,
+                s.rhs_evaluations,
+                s.agents * s.rhs_evaluations,
+                s.history_peak_bytes
+            );
+            told = true;
+        }
         b.iter(|| simulate(black_box(spec), &net, &cert, &opts, None).expect("runs"))
     });
 }
@@ -43,7 +48,7 @@ fn case(
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("simulate");
     g.sample_size(10);
-    for k in [20usize, 100, 224] {
+    for k in [20usize, 29, 100, 224] {
         let spec = load("examples/seed.toml", &[&format!("topology.circles={k}")]);
         case(
             &mut g,

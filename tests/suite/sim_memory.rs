@@ -42,22 +42,7 @@ fn history_memory_does_not_grow_with_the_horizon() {
 /// row, so every delay is distinct and the largest is below 0.3.
 fn link_delay_history_bytes(agents: usize, horizon: f64) -> (usize, usize, f64) {
     let dir = tempfile::tempdir().expect("temp dir");
-    let mut csv = String::new();
-    let mut k = 0usize;
-    for i in 0..agents {
-        let row: Vec<String> = (0..agents)
-            .map(|j| {
-                if j == (i + 1) % agents || j == (i + agents - 1) % agents {
-                    k += 1;
-                    format!("{}", 0.05 + 0.25 * k as f64 / (2 * agents + 1) as f64)
-                } else {
-                    "0".to_string()
-                }
-            })
-            .collect();
-        csv.push_str(&row.join(","));
-        csv.push('\n');
-    }
+    let csv = crate::util::examples::ring_link_delays_csv(agents);
     std::fs::write(dir.path().join("tau.csv"), csv).expect("write csv");
     let src = std::fs::read_to_string("examples/ring.toml")
         .unwrap()

@@ -52,22 +52,7 @@ fn parse_in_dir(text: &str, files: &[(&str, String)], sets: &[&str]) -> Spec {
 /// examples/ring.toml with `agents` agents and a delay on each of its 2N links from a CSV
 /// matrix, all distinct in (0.05, 0.3) s.
 fn ring_with_link_delays(agents: usize, horizon: f64) -> Spec {
-    let mut csv = String::new();
-    let mut k = 0usize;
-    for i in 0..agents {
-        let row: Vec<String> = (0..agents)
-            .map(|j| {
-                if j == (i + 1) % agents || j == (i + agents - 1) % agents {
-                    k += 1;
-                    format!("{}", 0.05 + 0.25 * k as f64 / (2 * agents + 1) as f64)
-                } else {
-                    "0".to_string()
-                }
-            })
-            .collect();
-        csv.push_str(&row.join(","));
-        csv.push('\n');
-    }
+    let csv = crate::util::examples::ring_link_delays_csv(agents);
     let src = std::fs::read_to_string(crate::util::repo().join("examples/ring.toml"))
         .expect("example")
         .replace(

@@ -52,3 +52,26 @@ pub fn seed_simulations() -> &'static (Simulation, Simulation) {
         )
     })
 }
+
+/// The N x N delay matrix of a ring of `agents` (examples/ring.toml) whose 2N links each have
+/// their own delay: link (i, j) gets 0.05 + 0.25 (k + 1) / (2N + 1), k numbering the links
+/// row by row, so every delay is distinct and the largest is below 0.3.
+pub fn ring_link_delays_csv(agents: usize) -> String {
+    let mut csv = String::new();
+    let mut k = 0usize;
+    for i in 0..agents {
+        let row: Vec<String> = (0..agents)
+            .map(|j| {
+                if j == (i + 1) % agents || j == (i + agents - 1) % agents {
+                    k += 1;
+                    format!("{}", 0.05 + 0.25 * k as f64 / (2 * agents + 1) as f64)
+                } else {
+                    "0".to_string()
+                }
+            })
+            .collect();
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    csv
+}
