@@ -189,7 +189,8 @@ fn a_scrambled_ring_is_renumbered_and_reported_in_the_users_numbering() {
         .expect("model")
         .in_local_order(&net);
     let order = model.order().expect("an explicit graph is renumbered");
-    assert!(bandwidth(net.graph(), None) > 200);
+    // Ring neighbours k, k + 1 sit 257 or 700 - 257 = 443 apart.
+    assert_eq!(bandwidth(net.graph(), None), 443);
     assert_eq!(bandwidth(net.graph(), Some(order)), 2);
     // The family in its own numbering is left alone.
     let (ring, ring_net, _) = certified(

@@ -113,6 +113,18 @@ enum Kind {
     General,
 }
 
+impl Kind {
+    /// The leading entries of an agent's block that its deviation depends on, which are also
+    /// its delayed components: e_i (n) for the hand-position and general models, p_i and
+    /// theta_i (3) for the unicycle; the layers r_{i,k} follow them.
+    fn support_width(self, n: usize) -> usize {
+        match self {
+            Kind::HandPosition | Kind::General => n,
+            Kind::Unicycle { .. } => 3,
+        }
+    }
+}
+
 /// The buffer the right-hand side writes through `&self`, one lock per evaluation.
 #[derive(Debug, Default)]
 struct Scratch(Mutex<Vec<f64>>);
@@ -268,11 +280,7 @@ impl ClosedLoop {
                 .collect(),
         };
         let general = (kind == Kind::General).then(|| general_parts(spec, network, &solution));
-        // e_i for the hand-position and general models; p_i and theta_i for the unicycle.
-        let width = match kind {
-            Kind::HandPosition | Kind::General => n,
-            Kind::Unicycle { .. } => 3,
-        };
+        let width = kind.support_width(n);
         let delayed = (0..agents)
             .flat_map(|i| i * block..i * block + width)
             .collect();
@@ -319,7 +327,8 @@ impl ClosedLoop {
         })
     }
 
-    /// For an explicit graph (`kind = "edges"`, or weights from a file), the closed loop
+    /// For an explicit graph (`kind = "edges"`: its edges listed, or the nonzeros of a
+    /// weight matrix), the closed loop
     /// renumbered in reverse Cuthill-McKee order ([`reverse_cuthill_mckee`]) when that
     /// narrows the bandwidth, so that the agents a right-hand side reads together sit near
     /// each other in memory; the families are numbered so already and are left alone.
@@ -484,10 +493,7 @@ impl ClosedLoop {
 
     /// The number of entries of [`ClosedLoop::support`]: n, or 3 for the unicycle.
     pub fn support_width(&self) -> usize {
-        match self.kind {
-            Kind::HandPosition | Kind::General => self.n,
-            Kind::Unicycle { .. } => 3,
-        }
+        self.kind.support_width(self.n)
     }
 
     /// [`ClosedLoop::deviation`] from agent i's support entries alone (`support_width()` of
@@ -574,12 +580,9 @@ impl ClosedLoop {
         }
     }
 
-    /// Offset of r_{i,1} inside an agent's block.
+    /// Offset of r_{i,1} inside an agent's block: the layers follow the support.
     fn first_layer(&self) -> usize {
-        match self.kind {
-            Kind::HandPosition | Kind::General => self.n,
-            Kind::Unicycle { .. } => 3,
-        }
+        self.support_width()
     }
 
     /// Adds d_i(t) to the first n entries of every disturbed agent's block of dy.
@@ -636,7 +639,7 @@ impl DdeSystem for ClosedLoop {
     /// phi at the listed delayed components, each from its agent's history alone: O(reads),
     /// the same values as [`DdeSystem::history`].
     fn history_reads(&self, t: f64, positions: &[u32], out: &mut [f64]) {
-        let width = self.delayed.len() / self.agents;
+        let width = self.support_width();
         for (o, &p) in out.iter_mut().zip(positions) {
             let (i, c) = (p as usize / width, p as usize % width);
             let offset = self
